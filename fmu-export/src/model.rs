@@ -1,0 +1,495 @@
+//! What a model implements to become an FMU: the [`FmuModel`] trait and its
+//! variable table ([`Variable`]). Nothing here is `unsafe`; the C boundary lives in
+//! [`crate::ffi`].
+
+use serde::{Serialize, de::DeserializeOwned};
+
+/// FMI 2.0 causality.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Causality {
+    /// A value the user sets before or during initialisation (or while stepping, if tunable).
+    Parameter,
+    /// A value computed from parameters during initialisation.
+    CalculatedParameter,
+    /// Set by the master at communication points.
+    Input,
+    /// Read by the master at communication points.
+    Output,
+    /// Visible, but not meant for connections.
+    Local,
+}
+
+/// FMI 2.0 variability.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Variability {
+    /// Never changes.
+    Constant,
+    /// Changes only before the end of initialisation.
+    Fixed,
+    /// May be changed by the master between steps (parameters only).
+    Tunable,
+    /// Changes only at discrete instants (Integer/Boolean outputs, sampled signals).
+    Discrete,
+    /// May change at any time (Real only).
+    Continuous,
+}
+
+/// FMI 2.0 `initial` attribute.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Initial {
+    /// The start value is the value.
+    Exact,
+    /// The start value is a guess the model may change during initialisation.
+    Approx,
+    /// Computed by the model; no start value.
+    Calculated,
+}
+
+/// The type of a variable, with its type-specific attributes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum VarType {
+    /// `<Real>`: unit as declared in the unit table, optional display unit, bounds.
+    Real {
+        /// Unit name, e.g. `"deg"`; must be declared by [`ModelInfo::units`].
+        unit: Option<&'static str>,
+        /// Display unit, e.g. `"kJ"` for a `J` variable.
+        display_unit: Option<&'static str>,
+        /// Lower bound (inclusive), checked by `fmi2SetReal`.
+        min: Option<f64>,
+        /// Upper bound (inclusive), checked by `fmi2SetReal`.
+        max: Option<f64>,
+        /// Start value (`None` for calculated variables).
+        start: Option<f64>,
+    },
+    /// `<Integer>`.
+    Integer {
+        /// Lower bound (inclusive).
+        min: Option<i32>,
+        /// Upper bound (inclusive).
+        max: Option<i32>,
+        /// Start value.
+        start: Option<i32>,
+    },
+    /// `<Boolean>`.
+    Boolean {
+        /// Start value.
+        start: Option<bool>,
+    },
+    /// `<Enumeration declaredType=..>`: accessed as Integer; legal values are the items.
+    Enumeration {
+        /// Name of the enumeration in [`ModelInfo::enumerations`].
+        declared_type: &'static str,
+        /// Start value (an item value).
+        start: Option<i32>,
+    },
+}
+
+/// How the export layer reads and writes one variable on the model.
+///
+/// Plain function pointers (non-capturing closures coerce to them), so a table is a
+/// `static` and lookups cost nothing at run time.
+#[derive(Clone, Copy)]
+pub enum Access<M> {
+    /// Real-valued variable.
+    Real {
+        /// Read the current value.
+        get: fn(&M) -> f64,
+        /// Write a value (`None`: read-only, e.g. outputs).
+        set: Option<fn(&mut M, f64)>,
+    },
+    /// Integer or Enumeration variable.
+    Integer {
+        /// Read the current value.
+        get: fn(&M) -> i32,
+        /// Write a value (`None`: read-only).
+        set: Option<fn(&mut M, i32)>,
+    },
+    /// Boolean variable.
+    Boolean {
+        /// Read the current value.
+        get: fn(&M) -> bool,
+        /// Write a value (`None`: read-only).
+        set: Option<fn(&mut M, bool)>,
+    },
+}
+
+/// One row of the variable table: everything the FMI layer and the model description
+/// need to know about a variable, declared once.
+#[derive(Clone, Copy)]
+pub struct Variable<M> {
+    /// Explicit value reference (never derived from position).
+    pub vr: u32,
+    /// Structured name, e.g. `"site.latitude"`.
+    pub name: &'static str,
+    /// Human-readable description.
+    pub description: &'static str,
+    /// Causality.
+    pub causality: Causality,
+    /// Variability.
+    pub variability: Variability,
+    /// `initial` attribute, `None` where FMI forbids or defaults it.
+    pub initial: Option<Initial>,
+    /// Type with start value, unit and bounds.
+    pub ty: VarType,
+    /// Getter and setter.
+    pub access: Access<M>,
+    /// Value references of the inputs this output depends on directly (within a step).
+    /// `None`: not declared (the FMI default: depends on everything).
+    pub dependencies: Option<&'static [u32]>,
+}
+
+/// A unit definition with its SI base-unit exponents (FMI 2.0 `<BaseUnit>`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UnitDef {
+    /// Unit name as used in variables (`"deg"`, `"W/m2"`, ...).
+    pub name: &'static str,
+    /// Exponents of kg, m, s, A, K, mol, cd, rad.
+    pub base: BaseUnit,
+    /// Display units: name, factor, offset (value_display = factor·value + offset).
+    pub display_units: &'static [(&'static str, f64, f64)],
+}
+
+/// SI base-unit exponents, factor and offset of a unit.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct BaseUnit {
+    /// Kilogram exponent.
+    pub kg: i32,
+    /// Metre exponent.
+    pub m: i32,
+    /// Second exponent.
+    pub s: i32,
+    /// Ampere exponent.
+    pub a: i32,
+    /// Kelvin exponent.
+    pub k: i32,
+    /// Mole exponent.
+    pub mol: i32,
+    /// Candela exponent.
+    pub cd: i32,
+    /// Radian exponent.
+    pub rad: i32,
+    /// value_SI = factor · value + offset.
+    pub factor: f64,
+    /// See `factor`.
+    pub offset: f64,
+}
+
+/// An enumeration type: name and `(item name, value, description)` triples.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EnumDef {
+    /// Type name, referenced by [`VarType::Enumeration::declared_type`].
+    pub name: &'static str,
+    /// Items: name, value, description.
+    pub items: &'static [(&'static str, i32, &'static str)],
+}
+
+/// Static facts about a model that go into `modelDescription.xml`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ModelInfo {
+    /// `modelName`.
+    pub model_name: &'static str,
+    /// `modelIdentifier` (also the shared library's file stem).
+    pub model_identifier: &'static str,
+    /// `description`.
+    pub description: &'static str,
+    /// `author`.
+    pub author: &'static str,
+    /// `version`.
+    pub version: &'static str,
+    /// `DefaultExperiment`: start, stop, step size.
+    pub default_experiment: (f64, f64, f64),
+    /// Declared units.
+    pub units: &'static [UnitDef],
+    /// Declared enumerations.
+    pub enumerations: &'static [EnumDef],
+}
+
+/// A parameter problem found by validation: which variable, its value, and why.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Problem {
+    /// The FMI variable name, e.g. `"array.P"`.
+    pub variable: &'static str,
+    /// The offending value as text (e.g. `"40"`).
+    pub value: String,
+    /// What is wrong, e.g. `"must exceed array.D = 50 mm"`.
+    pub reason: String,
+}
+
+impl Problem {
+    /// Convenience constructor.
+    pub fn new(variable: &'static str, value: impl ToString, reason: impl Into<String>) -> Self {
+        Self {
+            variable,
+            value: value.to_string(),
+            reason: reason.into(),
+        }
+    }
+}
+
+impl std::fmt::Display for Problem {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} = {}: {}", self.variable, self.value, self.reason)
+    }
+}
+
+/// Why a step could not be completed.
+#[derive(Debug, Clone, PartialEq)]
+pub enum StepError {
+    /// A numerical failure the master may recover from (fmi2Discard): the model state
+    /// is that of `last_successful_time`.
+    Discard {
+        /// Message for the log.
+        message: String,
+        /// Time up to which the step succeeded.
+        last_successful_time: f64,
+    },
+    /// The model cannot continue (fmi2Error).
+    Error(String),
+}
+
+/// A model that can be exported as an FMI 2.0 co-simulation FMU.
+///
+/// The export layer owns time, the FMI state machine, logging and the variable
+/// plumbing; the model owns physics. The whole value (parameters and state) is cloned
+/// for `fmi2GetFMUstate` and serialized with serde for `fmi2SerializeFMUstate`, so
+/// everything that determines the future must live inside it.
+pub trait FmuModel: Clone + Default + Serialize + DeserializeOwned + Send + 'static {
+    /// Static model facts.
+    fn info() -> &'static ModelInfo;
+
+    /// The variable table, sorted by value reference.
+    fn variables() -> &'static [Variable<Self>];
+
+    /// Validate the complete parameter set (called by `fmi2ExitInitializationMode`).
+    /// Return every problem, not just the first.
+    fn validate(&self) -> Vec<Problem>;
+
+    /// Compute the initial state and outputs at `start_time` from parameters and inputs.
+    ///
+    /// Called on entering initialisation mode, before any `fmi2Get*` during
+    /// initialisation that follows a `fmi2Set*`, and at `fmi2ExitInitializationMode`
+    /// after a successful [`FmuModel::validate`]. Must be idempotent and must not panic
+    /// on an invalid parameter set (outputs may then be meaningless but finite).
+    fn initialize(&mut self, start_time: f64);
+
+    /// Advance from `t` to `t + h` (h > 0, already checked). On return every output
+    /// reflects time `t + h`.
+    fn do_step(&mut self, t: f64, h: f64) -> Result<(), StepError>;
+}
+
+// ---------------------------------------------------------------------------------
+// Builder: tables are `static`s, so these are `const fn`s. A misuse (a unit on an
+// Integer, say) panics during constant evaluation, i.e. fails the build.
+
+impl<M> Variable<M> {
+    const fn base(vr: u32, name: &'static str, ty: VarType, access: Access<M>) -> Self {
+        Self {
+            vr,
+            name,
+            description: "",
+            causality: Causality::Local,
+            variability: Variability::Continuous,
+            initial: None,
+            ty,
+            access,
+            dependencies: None,
+        }
+    }
+
+    /// A Real variable read by `get` (local and continuous until told otherwise).
+    pub const fn real(vr: u32, name: &'static str, get: fn(&M) -> f64) -> Self {
+        let ty = VarType::Real {
+            unit: None,
+            display_unit: None,
+            min: None,
+            max: None,
+            start: None,
+        };
+        Self::base(vr, name, ty, Access::Real { get, set: None })
+    }
+
+    /// An Integer variable read by `get` (discrete).
+    pub const fn integer(vr: u32, name: &'static str, get: fn(&M) -> i32) -> Self {
+        let ty = VarType::Integer {
+            min: None,
+            max: None,
+            start: None,
+        };
+        let mut v = Self::base(vr, name, ty, Access::Integer { get, set: None });
+        v.variability = Variability::Discrete;
+        v
+    }
+
+    /// A Boolean variable read by `get` (discrete).
+    pub const fn boolean(vr: u32, name: &'static str, get: fn(&M) -> bool) -> Self {
+        let ty = VarType::Boolean { start: None };
+        let mut v = Self::base(vr, name, ty, Access::Boolean { get, set: None });
+        v.variability = Variability::Discrete;
+        v
+    }
+
+    /// An Enumeration variable of type `declared_type`, accessed as Integer.
+    pub const fn enumeration(
+        vr: u32,
+        name: &'static str,
+        declared_type: &'static str,
+        get: fn(&M) -> i32,
+    ) -> Self {
+        let ty = VarType::Enumeration {
+            declared_type,
+            start: None,
+        };
+        let mut v = Self::base(vr, name, ty, Access::Integer { get, set: None });
+        v.variability = Variability::Discrete;
+        v
+    }
+
+    /// Set the description.
+    pub const fn describe(mut self, description: &'static str) -> Self {
+        self.description = description;
+        self
+    }
+
+    /// Set the unit of a Real.
+    pub const fn unit(mut self, name: &'static str) -> Self {
+        match &mut self.ty {
+            VarType::Real { unit, .. } => *unit = Some(name),
+            _ => panic!("unit() on a non-Real variable"),
+        }
+        self
+    }
+
+    /// Set the display unit of a Real.
+    pub const fn display_unit(mut self, name: &'static str) -> Self {
+        match &mut self.ty {
+            VarType::Real { display_unit, .. } => *display_unit = Some(name),
+            _ => panic!("display_unit() on a non-Real variable"),
+        }
+        self
+    }
+
+    /// Set inclusive bounds of a Real (use `f64::NEG_INFINITY`/`INFINITY` for one side:
+    /// an infinite bound is not written).
+    pub const fn range(mut self, lo: f64, hi: f64) -> Self {
+        match &mut self.ty {
+            VarType::Real { min, max, .. } => {
+                *min = if lo.is_finite() { Some(lo) } else { None };
+                *max = if hi.is_finite() { Some(hi) } else { None };
+            }
+            _ => panic!("range() on a non-Real variable"),
+        }
+        self
+    }
+
+    /// Set inclusive bounds of an Integer.
+    pub const fn int_range(mut self, lo: i32, hi: i32) -> Self {
+        match &mut self.ty {
+            VarType::Integer { min, max, .. } => {
+                *min = Some(lo);
+                *max = Some(hi);
+            }
+            _ => panic!("int_range() on a non-Integer variable"),
+        }
+        self
+    }
+
+    /// Set the start value of a Real.
+    pub const fn start(mut self, value: f64) -> Self {
+        match &mut self.ty {
+            VarType::Real { start, .. } => *start = Some(value),
+            _ => panic!("start() on a non-Real variable"),
+        }
+        self
+    }
+
+    /// Set the start value of an Integer or Enumeration.
+    pub const fn start_int(mut self, value: i32) -> Self {
+        match &mut self.ty {
+            VarType::Integer { start, .. } | VarType::Enumeration { start, .. } => {
+                *start = Some(value)
+            }
+            _ => panic!("start_int() on a non-Integer variable"),
+        }
+        self
+    }
+
+    /// Set the start value of a Boolean.
+    pub const fn start_bool(mut self, value: bool) -> Self {
+        match &mut self.ty {
+            VarType::Boolean { start } => *start = Some(value),
+            _ => panic!("start_bool() on a non-Boolean variable"),
+        }
+        self
+    }
+
+    /// Make a Real writable.
+    pub const fn set_real(mut self, set: fn(&mut M, f64)) -> Self {
+        match self.access {
+            Access::Real { get, .. } => self.access = Access::Real { get, set: Some(set) },
+            _ => panic!("set_real() on a non-Real variable"),
+        }
+        self
+    }
+
+    /// Make an Integer or Enumeration writable.
+    pub const fn set_int(mut self, set: fn(&mut M, i32)) -> Self {
+        match self.access {
+            Access::Integer { get, .. } => self.access = Access::Integer { get, set: Some(set) },
+            _ => panic!("set_int() on a non-Integer variable"),
+        }
+        self
+    }
+
+    /// Make a Boolean writable.
+    pub const fn set_bool(mut self, set: fn(&mut M, bool)) -> Self {
+        match self.access {
+            Access::Boolean { get, .. } => self.access = Access::Boolean { get, set: Some(set) },
+            _ => panic!("set_bool() on a non-Boolean variable"),
+        }
+        self
+    }
+
+    /// A fixed parameter (`initial="exact"`); needs a start value and a setter.
+    pub const fn parameter(mut self) -> Self {
+        self.causality = Causality::Parameter;
+        self.variability = Variability::Fixed;
+        self.initial = Some(Initial::Exact);
+        self
+    }
+
+    /// A tunable parameter: may be set between steps.
+    pub const fn tunable(mut self) -> Self {
+        self.causality = Causality::Parameter;
+        self.variability = Variability::Tunable;
+        self.initial = Some(Initial::Exact);
+        self
+    }
+
+    /// A calculated parameter (computed during initialisation, read-only).
+    pub const fn calculated_parameter(mut self) -> Self {
+        self.causality = Causality::CalculatedParameter;
+        self.variability = Variability::Fixed;
+        self.initial = Some(Initial::Calculated);
+        self
+    }
+
+    /// An input; needs a start value and a setter.
+    pub const fn input(mut self) -> Self {
+        self.causality = Causality::Input;
+        self
+    }
+
+    /// An output (`initial="calculated"`).
+    pub const fn output(mut self) -> Self {
+        self.causality = Causality::Output;
+        self.initial = Some(Initial::Calculated);
+        self
+    }
+
+    /// Declare the inputs (by value reference) this output depends on directly;
+    /// `&[]` means none: the output changes only in `fmi2DoStep`.
+    pub const fn depends_on(mut self, vrs: &'static [u32]) -> Self {
+        self.dependencies = Some(vrs);
+        self
+    }
+}

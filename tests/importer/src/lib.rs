@@ -1,0 +1,1 @@
+//! Rust master over the fmi crate importer.
