@@ -1,6 +1,22 @@
-//! The FMI 2.0 co-simulation export layer.
+//! The FMI 2.0 co-simulation export layer, written once for every model of this
+//! project and the only crate with `unsafe`.
+//!
+//! A model implements [`FmuModel`] (a variable table, validation, initialisation and a
+//! step) and invokes [`export_fmu!`] once; this crate supplies the 34 C functions, the
+//! state machine ([`instance::allowed`]), GUID check, logging, panic containment and
+//! FMU-state serialization.
 #![deny(missing_docs)]
 #![deny(unsafe_op_in_unsafe_fn)]
 
+pub mod codec;
+pub mod description;
+pub mod ffi;
+#[cfg(feature = "harness")]
+pub mod harness;
+pub mod instance;
+mod macros;
 pub mod model;
+
+pub use description::{guid, model_description};
+pub use instance::{Instance, Status};
 pub use model::*;

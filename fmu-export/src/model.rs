@@ -88,7 +88,6 @@ pub enum VarType {
 ///
 /// Plain function pointers (non-capturing closures coerce to them), so a table is a
 /// `static` and lookups cost nothing at run time.
-#[derive(Clone, Copy)]
 pub enum Access<M> {
     /// Real-valued variable.
     Real {
@@ -115,7 +114,6 @@ pub enum Access<M> {
 
 /// One row of the variable table: everything the FMI layer and the model description
 /// need to know about a variable, declared once.
-#[derive(Clone, Copy)]
 pub struct Variable<M> {
     /// Explicit value reference (never derived from position).
     pub vr: u32,
@@ -137,6 +135,20 @@ pub struct Variable<M> {
     /// `None`: not declared (the FMI default: depends on everything).
     pub dependencies: Option<&'static [u32]>,
 }
+
+// Function pointers are Copy whatever M is; a derive would demand `M: Copy`.
+impl<M> Clone for Access<M> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<M> Copy for Access<M> {}
+impl<M> Clone for Variable<M> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<M> Copy for Variable<M> {}
 
 /// A unit definition with its SI base-unit exponents (FMI 2.0 `<BaseUnit>`).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -425,7 +437,12 @@ impl<M> Variable<M> {
     /// Make a Real writable.
     pub const fn set_real(mut self, set: fn(&mut M, f64)) -> Self {
         match self.access {
-            Access::Real { get, .. } => self.access = Access::Real { get, set: Some(set) },
+            Access::Real { get, .. } => {
+                self.access = Access::Real {
+                    get,
+                    set: Some(set),
+                }
+            }
             _ => panic!("set_real() on a non-Real variable"),
         }
         self
@@ -434,7 +451,12 @@ impl<M> Variable<M> {
     /// Make an Integer or Enumeration writable.
     pub const fn set_int(mut self, set: fn(&mut M, i32)) -> Self {
         match self.access {
-            Access::Integer { get, .. } => self.access = Access::Integer { get, set: Some(set) },
+            Access::Integer { get, .. } => {
+                self.access = Access::Integer {
+                    get,
+                    set: Some(set),
+                }
+            }
             _ => panic!("set_int() on a non-Integer variable"),
         }
         self
@@ -443,7 +465,12 @@ impl<M> Variable<M> {
     /// Make a Boolean writable.
     pub const fn set_bool(mut self, set: fn(&mut M, bool)) -> Self {
         match self.access {
-            Access::Boolean { get, .. } => self.access = Access::Boolean { get, set: Some(set) },
+            Access::Boolean { get, .. } => {
+                self.access = Access::Boolean {
+                    get,
+                    set: Some(set),
+                }
+            }
             _ => panic!("set_bool() on a non-Boolean variable"),
         }
         self

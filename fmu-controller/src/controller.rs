@@ -1,0 +1,511 @@
+//! The dual-mode tilt controller of MODEL.md section 8 (paper section 2.3, Fig. 5), as
+//! plain Rust: no FMI types. Angles in degrees, irradiance in W/m², time in seconds.
+//!
+//! One [`Controller::sample`] is steps 1–7 of section 8, in order; [`Controller::do_step`]
+//! decides which samples fall in a communication step.
+
+use serde::{Deserialize, Serialize};
+
+use fmu_export::Problem;
+
+/// Samples within this fraction of `Ts` of a step boundary count as lying on it, so a
+/// master whose clock has drifted by round-off neither skips nor doubles a sample.
+/// 1e-6 s at Ts = 1 s: far above f64 round-off at t ≈ 1e5 s (≈ 1e-11 s per operation),
+/// far below any meaningful step.
+pub const SAMPLE_TOLERANCE: f64 = 1e-6;
+
+/// Which control law runs (the `strategy` parameter).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Strategy {
+    /// Dual mode: track the sun below I_sat, defocus above it (paper 2.3).
+    DualMode = 1,
+    /// Continuous sun tracking, never defocus (Baseline B).
+    Tracking = 2,
+}
+
+impl Strategy {
+    /// The enumeration item with FMI value `value`, if there is one.
+    pub fn from_value(value: i32) -> Option<Self> {
+        match value {
+            1 => Some(Self::DualMode),
+            2 => Some(Self::Tracking),
+            _ => None,
+        }
+    }
+
+    /// The FMI enumeration value.
+    pub fn value(self) -> i32 {
+        self as i32
+    }
+}
+
+/// The controller's operating mode (the `mode` output).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Mode {
+    /// Mode I: face the sun (β_ref = θ_z).
+    Tracking = 1,
+    /// Mode II: tilt away so the incidence is θ* = acos(I_sat / I_f).
+    Defocusing = 2,
+}
+
+impl Mode {
+    /// The FMI output value (1 or 2).
+    pub fn value(self) -> i32 {
+        self as i32
+    }
+}
+
+/// Parameters. `i_sat`, `di_hys`, `k_p`, `k_i`, `k_d` and `omega_max` are tunable: they
+/// are read at every sample, so a change takes effect at the next one.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ControllerParams {
+    /// `strategy`.
+    pub strategy: Strategy,
+    /// `I_sat`, W/m²: saturation irradiance, the defocusing setpoint.
+    pub i_sat: f64,
+    /// `dI_hys`, W/m²: hysteresis half-band.
+    pub di_hys: f64,
+    /// `K_p`, 1/s.
+    pub k_p: f64,
+    /// `K_i`, 1/s².
+    pub k_i: f64,
+    /// `K_d`, dimensionless.
+    pub k_d: f64,
+    /// `Ts`, s: sample period.
+    pub ts: f64,
+    /// `tau_f`, s: first-order filter time constant on I_av (0: no filter).
+    pub tau_f: f64,
+    /// `omega_max`, deg/s: slew-rate limit.
+    pub omega_max: f64,
+    /// `beta_min`, deg: lower clamp on β_ref.
+    pub beta_min: f64,
+    /// `beta_max`, deg: upper clamp on β_ref.
+    pub beta_max: f64,
+    /// `beta_hw`, deg: rigid dead zone ±β_hw.
+    pub beta_hw: f64,
+}
+
+impl Default for ControllerParams {
+    /// The INTERFACE.md defaults (the paper's values).
+    fn default() -> Self {
+        Self {
+            strategy: Strategy::DualMode,
+            i_sat: 450.0,
+            di_hys: 20.0,
+            k_p: 1.25,
+            k_i: 0.05,
+            k_d: 0.10,
+            ts: 1.0,
+            tau_f: 15.0,
+            omega_max: 1.4,
+            // The plant's linkage limits at L = 300 mm, stroke = 280 mm (MODEL.md §5).
+            beta_min: -55.636,
+            beta_max: 55.636,
+            beta_hw: 70.0,
+        }
+    }
+}
+
+/// Inputs, read at each sample (held between samples by the master).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct ControllerInputs {
+    /// `I_av`, W/m²: reference-sensor irradiance.
+    pub i_av: f64,
+    /// `beta`, deg: encoder tilt.
+    pub beta: f64,
+    /// `sun_zenith`, deg.
+    pub sun_zenith: f64,
+}
+
+/// Everything that evolves from sample to sample, plus the held outputs.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ControllerState {
+    /// Start of the sample grid: sample k is at `start_time + k·Ts`.
+    pub start_time: f64,
+    /// Index of the next sample to take. An integer, so sample instants never
+    /// accumulate floating-point error.
+    pub next_k: u64,
+    /// Filtered irradiance I_f, W/m² (the `I_filt` output).
+    pub i_f: f64,
+    /// False until the first sample has initialised I_f (and β_prev).
+    pub filter_initialised: bool,
+    /// Current mode.
+    pub mode: Mode,
+    /// Mode switches so far.
+    pub switches: u32,
+    /// Σ e·Ts, deg·s.
+    pub integral: f64,
+    /// β at the previous sample, deg (derivative on measurement).
+    pub beta_prev: f64,
+    /// Held command u, deg/s (the `u_cmd` output).
+    pub u: f64,
+    /// Target tilt at the last sample, deg.
+    pub beta_ref: f64,
+    /// β_ref − β at the last sample, deg.
+    pub error: f64,
+}
+
+impl Default for ControllerState {
+    /// The state before the first sample: every output 0 except `mode` = 1.
+    fn default() -> Self {
+        Self {
+            start_time: 0.0,
+            next_k: 0,
+            i_f: 0.0,
+            filter_initialised: false,
+            mode: Mode::Tracking,
+            switches: 0,
+            integral: 0.0,
+            beta_prev: 0.0,
+            u: 0.0,
+            beta_ref: 0.0,
+            error: 0.0,
+        }
+    }
+}
+
+/// Why [`Controller::do_step`] cannot run.
+#[derive(Clone, Debug, PartialEq)]
+pub enum StepProblem {
+    /// `Ts` is not a positive finite number, so there is no sample grid.
+    InvalidSamplePeriod(f64),
+    /// The step does not end at a finite time (it would never finish sampling).
+    InvalidStep {
+        /// Start of the step.
+        t: f64,
+        /// Its length.
+        h: f64,
+    },
+}
+
+impl std::fmt::Display for StepProblem {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::InvalidSamplePeriod(ts) => write!(f, "Ts = {ts}: no sample grid (must be > 0)"),
+            Self::InvalidStep { t, h } => write!(f, "step from {t} by {h} does not end"),
+        }
+    }
+}
+
+/// The sampled dual-mode controller: parameters, inputs and state.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Controller {
+    /// Parameters.
+    pub params: ControllerParams,
+    /// Inputs as last set.
+    pub inputs: ControllerInputs,
+    /// Sample-to-sample state and held outputs.
+    pub state: ControllerState,
+    /// Filter coefficient a = exp(−Ts/τ_f), computed once by [`Controller::initialize`]
+    /// (Ts and τ_f are fixed) so a sample costs no `exp`.
+    filter_a: f64,
+    /// A `strategy` value that is not an enumeration item, kept so that
+    /// [`Controller::validate`] can name it instead of the setter silently dropping it.
+    rejected_strategy: Option<i32>,
+}
+
+impl Default for Controller {
+    fn default() -> Self {
+        let mut c = Self {
+            params: ControllerParams::default(),
+            inputs: ControllerInputs::default(),
+            state: ControllerState::default(),
+            filter_a: 0.0,
+            rejected_strategy: None,
+        };
+        c.initialize(0.0);
+        c
+    }
+}
+
+/// −1, 0 or 1 (sgn(0) = 0, unlike `f64::signum`).
+fn sign(x: f64) -> f64 {
+    if x > 0.0 {
+        1.0
+    } else if x < 0.0 {
+        -1.0
+    } else {
+        0.0
+    }
+}
+
+/// `x` limited to [lo, hi]; unlike `f64::clamp` it never panics (lo > hi can reach here
+/// from an invalid parameter set, which must not crash `initialize` or a getter).
+fn limit(x: f64, lo: f64, hi: f64) -> f64 {
+    x.max(lo).min(hi)
+}
+
+impl Controller {
+    /// A controller with the given parameters, initialised at `start_time`.
+    pub fn new(params: ControllerParams, start_time: f64) -> Self {
+        let mut c = Self {
+            params,
+            ..Self::default()
+        };
+        c.initialize(start_time);
+        c
+    }
+
+    /// Set `strategy` from its FMI value; a value that is not an item is remembered and
+    /// reported by [`Controller::validate`].
+    pub fn set_strategy_value(&mut self, value: i32) {
+        match Strategy::from_value(value) {
+            Some(s) => {
+                self.params.strategy = s;
+                self.rejected_strategy = None;
+            }
+            None => self.rejected_strategy = Some(value),
+        }
+    }
+
+    /// The `strategy` value as last set (also an invalid one).
+    pub fn strategy_value(&self) -> i32 {
+        self.rejected_strategy
+            .unwrap_or_else(|| self.params.strategy.value())
+    }
+
+    /// Every problem with the parameter set, each naming the FMI variable and its value.
+    ///
+    /// Beyond the obvious signs, `beta_min`/`beta_max` must lie inside ±`beta_hw`: a
+    /// target beyond the rigid dead zone can never be reached, and the integral would
+    /// sit at the anti-windup bound for as long as it is commanded.
+    pub fn validate(&self) -> Vec<Problem> {
+        let p = &self.params;
+        let mut out = Vec::new();
+        if let Some(v) = self.rejected_strategy {
+            out.push(Problem::new(
+                "strategy",
+                v,
+                "must be 1 (dual_mode) or 2 (tracking)",
+            ));
+        }
+        let mut positive = |name: &'static str, v: f64| {
+            if !(v.is_finite() && v > 0.0) {
+                out.push(Problem::new(name, v, "must be finite and > 0"));
+            }
+        };
+        positive("Ts", p.ts);
+        positive("I_sat", p.i_sat);
+        positive("omega_max", p.omega_max);
+        let mut non_negative = |name: &'static str, v: f64| {
+            if !(v.is_finite() && v >= 0.0) {
+                out.push(Problem::new(name, v, "must be finite and >= 0"));
+            }
+        };
+        non_negative("tau_f", p.tau_f);
+        non_negative("dI_hys", p.di_hys);
+        non_negative("K_p", p.k_p);
+        non_negative("K_i", p.k_i);
+        non_negative("K_d", p.k_d);
+
+        let hw_ok = p.beta_hw.is_finite() && p.beta_hw > 0.0 && p.beta_hw <= 90.0;
+        if !hw_ok {
+            out.push(Problem::new("beta_hw", p.beta_hw, "must be in (0, 90] deg"));
+        }
+        for (name, v) in [("beta_min", p.beta_min), ("beta_max", p.beta_max)] {
+            if !v.is_finite() {
+                out.push(Problem::new(name, v, "must be finite"));
+            } else if hw_ok && v.abs() > p.beta_hw {
+                out.push(Problem::new(
+                    name,
+                    v,
+                    format!(
+                        "must lie within ±beta_hw = ±{} deg (a target beyond the dead zone \
+                         cannot be reached)",
+                        p.beta_hw
+                    ),
+                ));
+            }
+        }
+        if p.beta_min.is_finite() && p.beta_max.is_finite() && p.beta_min >= p.beta_max {
+            out.push(Problem::new(
+                "beta_min",
+                p.beta_min,
+                format!("must be < beta_max = {} deg", p.beta_max),
+            ));
+        }
+        out
+    }
+
+    /// Reset the sample grid to `start_time + k·Ts` and every state and output to its
+    /// pre-sample value (`u_cmd` = 0, `mode` = 1, `switches` = 0, and `beta_ref`,
+    /// `I_filt`, `error` = 0: nothing has been sampled yet, and constants keep the outputs
+    /// independent of the inputs until the first `do_step`, as declared). Idempotent;
+    /// never panics, whatever the parameters.
+    pub fn initialize(&mut self, start_time: f64) {
+        self.state = ControllerState {
+            start_time,
+            ..ControllerState::default()
+        };
+        let p = &self.params;
+        // τ_f = 0 means no filter (a = 0). An invalid Ts or τ_f gives a finite a
+        // anyway; validate() reports them and do_step() refuses to run without a grid.
+        let a = if p.tau_f > 0.0 && p.ts > 0.0 {
+            (-p.ts / p.tau_f).exp()
+        } else {
+            0.0
+        };
+        self.filter_a = if a.is_finite() { a } else { 0.0 };
+    }
+
+    /// Time of sample `k`: `start_time + k·Ts`, computed from the integer index.
+    pub fn sample_time(&self, k: u64) -> f64 {
+        self.state.start_time + k as f64 * self.params.ts
+    }
+
+    /// Time of the next sample to be taken.
+    pub fn next_sample_time(&self) -> f64 {
+        self.sample_time(self.state.next_k)
+    }
+
+    /// Advance from `t` to `t + h`: take every sample `t_k` with `t_k < t + h` not yet
+    /// taken (normally those in [t, t + h); a `t_k` within [`SAMPLE_TOLERANCE`]·Ts of
+    /// `t + h` belongs to the next step, one that close to `t` to this one). All use the
+    /// inputs as set now, so with steps longer than Ts they are held across the step.
+    /// Returns the number of samples taken. No allocation.
+    pub fn do_step(&mut self, t: f64, h: f64) -> Result<u64, StepProblem> {
+        self.do_step_observed(t, h, |_, _| {})
+    }
+
+    /// [`Controller::do_step`], calling `observe(k, self)` after each sample `k` (to
+    /// record every sample of a step that takes several).
+    pub fn do_step_observed(
+        &mut self,
+        t: f64,
+        h: f64,
+        mut observe: impl FnMut(u64, &Self),
+    ) -> Result<u64, StepProblem> {
+        let ts = self.params.ts;
+        if !(ts.is_finite() && ts > 0.0) {
+            return Err(StepProblem::InvalidSamplePeriod(ts));
+        }
+        if !(t + h).is_finite() {
+            return Err(StepProblem::InvalidStep { t, h });
+        }
+        let end = t + h - SAMPLE_TOLERANCE * ts;
+        let mut n = 0;
+        // Samples are taken in order and exactly once, so no lower bound on t_k is
+        // needed: any earlier sample was taken by an earlier step.
+        while self.next_sample_time() < end {
+            self.sample();
+            let k = self.state.next_k;
+            self.state.next_k += 1;
+            n += 1;
+            observe(k, self);
+        }
+        Ok(n)
+    }
+
+    /// One sample: steps 1–7 of MODEL.md section 8, in order. Does not advance the
+    /// sample index (that is [`Controller::do_step`]'s job). Assumes Ts > 0, which
+    /// `do_step` checks; it never panics.
+    pub fn sample(&mut self) {
+        let p = &self.params;
+        let s = &mut self.state;
+
+        // 1. Read inputs.
+        let ControllerInputs {
+            i_av,
+            beta,
+            sun_zenith,
+        } = self.inputs;
+
+        // 2. Filter; the first sample initialises I_f.
+        let first = !s.filter_initialised;
+        if first {
+            s.i_f = i_av;
+            s.filter_initialised = true;
+        } else {
+            let a = self.filter_a;
+            s.i_f = a * s.i_f + (1.0 - a) * i_av;
+        }
+        let i_f = s.i_f;
+
+        // 3. Mode, with hysteresis. Tracking (Baseline B) never leaves Mode I.
+        let new_mode = match (p.strategy, s.mode) {
+            (Strategy::Tracking, _) => Mode::Tracking,
+            (Strategy::DualMode, Mode::Tracking) if i_f > p.i_sat + p.di_hys => Mode::Defocusing,
+            (Strategy::DualMode, Mode::Defocusing) if i_f < p.i_sat - p.di_hys => Mode::Tracking,
+            (_, m) => m,
+        };
+        if new_mode != s.mode {
+            s.mode = new_mode;
+            s.switches = s.switches.saturating_add(1);
+        }
+
+        // 4. Target tilt.
+        let mut beta_ref = sun_zenith;
+        if s.mode == Mode::Defocusing && i_f > p.i_sat {
+            // The ratio is in (0, 1) for valid parameters; the limit only keeps an
+            // invalid (negative) I_sat from producing NaN.
+            let theta_star = limit(p.i_sat / i_f, -1.0, 1.0).acos().to_degrees();
+            beta_ref = sun_zenith - theta_star;
+        }
+        let beta_ref = limit(beta_ref, p.beta_min, p.beta_max);
+
+        // 5. PID, derivative on measurement, conditional anti-windup.
+        let ts = p.ts;
+        let e = beta_ref - beta;
+        let integral = s.integral + e * ts;
+        // β_prev = β at the first sample: no derivative kick.
+        let beta_prev = if first { beta } else { s.beta_prev };
+        let derivative = (beta - beta_prev) / ts;
+        let mut u = p.k_p * e + p.k_i * integral - p.k_d * derivative;
+        // As written in §8: the update is discarded when it would push further into
+        // saturation; u keeps the value computed with it and is then saturated.
+        if !(u.abs() > p.omega_max && sign(e) == sign(u)) {
+            s.integral = integral;
+        }
+        u = limit(u, -p.omega_max, p.omega_max);
+
+        // 6. Rigid dead zone ±β_hw.
+        let hw = p.beta_hw;
+        if beta + u * ts > hw {
+            u = (hw - beta) / ts;
+        } else if beta + u * ts < -hw {
+            u = (-hw - beta) / ts;
+        }
+        // Only binds when β is already outside ±β_hw (impossible with the plant's hard
+        // stop): the return command then still respects the slew-rate limit.
+        u = limit(u, -p.omega_max, p.omega_max);
+
+        // 7. Zero-order hold: u is held until the next sample.
+        s.u = u;
+        s.beta_ref = beta_ref;
+        s.error = e;
+        s.beta_prev = beta;
+    }
+
+    /// `u_cmd`, deg/s: the held command.
+    pub fn u_cmd(&self) -> f64 {
+        self.state.u
+    }
+
+    /// `mode`.
+    pub fn mode(&self) -> Mode {
+        self.state.mode
+    }
+
+    /// `beta_ref`, deg: target tilt at the last sample (0 before the first).
+    pub fn beta_ref(&self) -> f64 {
+        self.state.beta_ref
+    }
+
+    /// `I_filt`, W/m²: filtered irradiance (0 before the first sample).
+    pub fn i_filt(&self) -> f64 {
+        self.state.i_f
+    }
+
+    /// `switches`: mode switches so far.
+    pub fn switches(&self) -> u32 {
+        self.state.switches
+    }
+
+    /// `error`, deg: β_ref − β at the last sample (0 before the first).
+    pub fn error(&self) -> f64 {
+        self.state.error
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,222 @@
+//! The model description generated from the same variable table that serves
+//! `fmi2Get*`/`fmi2Set*`, so the XML and the binary cannot disagree.
+
+use model_description as md;
+
+use crate::model::{Causality, FmuModel, Initial, VarType, Variability};
+
+/// The typed model description of `M`, GUID included.
+pub fn model_description<M: FmuModel>() -> md::ModelDescription {
+    let info = M::info();
+    let vars = M::variables();
+    let index_of = |vr: u32| vars.iter().position(|v| v.vr == vr).map(|i| i + 1);
+
+    let variables = vars
+        .iter()
+        .map(|v| md::ScalarVariable {
+            name: v.name.into(),
+            value_reference: v.vr,
+            description: v.description.into(),
+            causality: causality(v.causality),
+            variability: variability(v.variability),
+            initial: v.initial.map(initial),
+            ty: type_element(v.ty),
+        })
+        .collect();
+
+    let outputs = vars
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.causality == Causality::Output)
+        .map(|(i, v)| md::Unknown {
+            index: i + 1,
+            dependencies: v.dependencies.map(|deps| {
+                deps.iter()
+                    .map(|&vr| {
+                        // An unknown reference is left as is; the lint reports it.
+                        index_of(vr).map_or_else(|| format!("vr{vr}"), |i| i.to_string())
+                    })
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            }),
+        })
+        .collect();
+
+    let initial_unknowns = vars
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| {
+            let calculated = matches!(
+                v.initial,
+                None | Some(Initial::Approx | Initial::Calculated)
+            );
+            (v.causality == Causality::Output && calculated)
+                || v.causality == Causality::CalculatedParameter
+        })
+        .map(|(i, _)| md::Unknown {
+            index: i + 1,
+            dependencies: None,
+        })
+        .collect();
+
+    md::ModelDescription {
+        fmi_version: "2.0",
+        model_name: info.model_name.into(),
+        guid: String::new(),
+        description: info.description.into(),
+        author: info.author.into(),
+        version: info.version.into(),
+        generation_tool: concat!("fmu-export ", env!("CARGO_PKG_VERSION")).into(),
+        variable_naming_convention: "structured",
+        number_of_event_indicators: 0,
+        co_simulation: md::CoSimulation {
+            model_identifier: info.model_identifier.into(),
+            needs_execution_tool: false,
+            can_handle_variable_communication_step_size: true,
+            can_interpolate_inputs: false,
+            max_output_derivative_order: 0,
+            can_run_asynchronuously: false,
+            can_be_instantiated_only_once_per_process: false,
+            can_not_use_memory_management_functions: true,
+            can_get_and_set_fmu_state: true,
+            can_serialize_fmu_state: true,
+            provides_directional_derivative: false,
+        },
+        unit_definitions: md::UnitDefinitions {
+            units: info.units.iter().map(unit).collect(),
+        },
+        type_definitions: md::TypeDefinitions {
+            simple_types: info
+                .enumerations
+                .iter()
+                .map(|e| md::SimpleType {
+                    name: e.name.into(),
+                    enumeration: md::EnumerationType {
+                        items: e
+                            .items
+                            .iter()
+                            .map(|&(name, value, description)| md::Item {
+                                name: name.into(),
+                                value,
+                                description: description.into(),
+                            })
+                            .collect(),
+                    },
+                })
+                .collect(),
+        },
+        log_categories: md::LogCategories {
+            categories: md::LOG_CATEGORIES
+                .iter()
+                .map(|(name, description)| md::Category {
+                    name: (*name).into(),
+                    description: (*description).into(),
+                })
+                .collect(),
+        },
+        default_experiment: md::DefaultExperiment {
+            start_time: md::Num(info.default_experiment.0),
+            stop_time: md::Num(info.default_experiment.1),
+            step_size: md::Num(info.default_experiment.2),
+        },
+        model_variables: md::ModelVariables { variables },
+        model_structure: md::ModelStructure {
+            outputs: md::Unknowns { unknowns: outputs },
+            initial_unknowns: md::Unknowns {
+                unknowns: initial_unknowns,
+            },
+        },
+    }
+    .with_guid()
+}
+
+/// The GUID of `M`'s description (what `fmi2Instantiate` checks).
+pub fn guid<M: FmuModel>() -> String {
+    model_description::<M>().guid
+}
+
+fn unit(u: &crate::model::UnitDef) -> md::Unit {
+    let nz = |x: i32| (x != 0).then_some(x);
+    let b = &u.base;
+    md::Unit {
+        name: u.name.into(),
+        base_unit: md::BaseUnit {
+            kg: nz(b.kg),
+            m: nz(b.m),
+            s: nz(b.s),
+            a: nz(b.a),
+            k: nz(b.k),
+            mol: nz(b.mol),
+            cd: nz(b.cd),
+            rad: nz(b.rad),
+            factor: (b.factor != 1.0 && b.factor != 0.0).then_some(md::Num(b.factor)),
+            offset: (b.offset != 0.0).then_some(md::Num(b.offset)),
+        },
+        display_units: u
+            .display_units
+            .iter()
+            .map(|&(name, factor, offset)| md::DisplayUnit {
+                name: name.into(),
+                factor: (factor != 1.0).then_some(md::Num(factor)),
+                offset: (offset != 0.0).then_some(md::Num(offset)),
+            })
+            .collect(),
+    }
+}
+
+fn causality(c: Causality) -> &'static str {
+    match c {
+        Causality::Parameter => "parameter",
+        Causality::CalculatedParameter => "calculatedParameter",
+        Causality::Input => "input",
+        Causality::Output => "output",
+        Causality::Local => "local",
+    }
+}
+
+fn variability(v: Variability) -> &'static str {
+    match v {
+        Variability::Constant => "constant",
+        Variability::Fixed => "fixed",
+        Variability::Tunable => "tunable",
+        Variability::Discrete => "discrete",
+        Variability::Continuous => "continuous",
+    }
+}
+
+fn initial(i: Initial) -> &'static str {
+    match i {
+        Initial::Exact => "exact",
+        Initial::Approx => "approx",
+        Initial::Calculated => "calculated",
+    }
+}
+
+fn type_element(ty: VarType) -> md::TypeElement {
+    match ty {
+        VarType::Real {
+            unit,
+            display_unit,
+            min,
+            max,
+            start,
+        } => md::TypeElement::Real(md::RealAttrs {
+            unit: unit.map(Into::into),
+            display_unit: display_unit.map(Into::into),
+            min: min.map(md::Num),
+            max: max.map(md::Num),
+            start: start.map(md::Num),
+        }),
+        VarType::Integer { min, max, start } => {
+            md::TypeElement::Integer(md::IntegerAttrs { min, max, start })
+        }
+        VarType::Boolean { start } => md::TypeElement::Boolean(md::BooleanAttrs { start }),
+        VarType::Enumeration {
+            declared_type,
+            start,
+        } => md::TypeElement::Enumeration(md::EnumerationAttrs {
+            declared_type: declared_type.into(),
+            start,
+        }),
+    }
+}

@@ -1,0 +1,448 @@
+//! A safe, in-process driver of the C functions of [`crate::ffi`] for one model, with
+//! a logger that records every message as a master would see it. The model crates'
+//! tests use it to walk legal and illegal call sequences through the real C
+//! boundary without loading a shared library.
+
+use std::ffi::{CStr, CString, c_char, c_int, c_void};
+use std::sync::{Arc, Mutex};
+
+use crate::ffi::{self, *};
+use crate::instance::Call;
+use crate::model::FmuModel;
+
+/// One message received by the logger.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LogRecord {
+    /// `instanceName` as passed to the logger.
+    pub instance: String,
+    /// Status of the message.
+    pub status: fmi2Status,
+    /// Category.
+    pub category: String,
+    /// The formatted message.
+    pub message: String,
+}
+
+type Sink = Mutex<Vec<LogRecord>>;
+
+#[repr(C)]
+struct HarnessEnv {
+    record:
+        unsafe extern "C" fn(*mut c_void, *const c_char, fmi2Status, *const c_char, *const c_char),
+    sink: *mut c_void,
+}
+
+unsafe extern "C" {
+    fn fmu_export_harness_logger(
+        env: *mut c_void,
+        instance: *const c_char,
+        status: fmi2Status,
+        category: *const c_char,
+        message: *const c_char,
+        ...
+    );
+}
+
+/// Called by the C shim with the formatted message.
+///
+/// # Safety
+/// `sink` is the `Arc<Sink>` pointer of a live harness; strings are NUL-terminated.
+unsafe extern "C" fn record(
+    sink: *mut c_void,
+    instance: *const c_char,
+    status: fmi2Status,
+    category: *const c_char,
+    message: *const c_char,
+) {
+    // SAFETY: see the function's contract; the shim passes non-NULL strings.
+    let (sink, text) = unsafe {
+        (&*(sink as *const Sink), |p: *const c_char| {
+            CStr::from_ptr(p).to_string_lossy().into_owned()
+        })
+    };
+    let rec = LogRecord {
+        instance: text(instance),
+        status,
+        category: text(category),
+        message: text(message),
+    };
+    if let Ok(mut v) = sink.lock() {
+        v.push(rec);
+    }
+}
+
+/// An owned FMU state returned by [`Harness::get_state`]; free it with
+/// [`Harness::free_state`] (or let the harness free it on drop).
+#[derive(Debug)]
+pub struct StateHandle(fmi2FMUstate);
+
+/// One FMU instance driven through the C functions.
+pub struct Harness<M: FmuModel> {
+    c: fmi2Component,
+    guid: &'static str,
+    log: Arc<Sink>,
+    // Boxed so their addresses stay fixed while the instance holds them.
+    _env: Box<HarnessEnv>,
+    _callbacks: Box<fmi2CallbackFunctions>,
+    states: Vec<fmi2FMUstate>,
+    _m: std::marker::PhantomData<M>,
+}
+
+fn leak_guid<M: FmuModel>() -> &'static str {
+    // One small leak per harness keeps the API free of lifetimes; tests only.
+    Box::leak(crate::guid::<M>().into_boxed_str())
+}
+
+impl<M: FmuModel> Harness<M> {
+    /// Callbacks and environment for a new harness.
+    fn callbacks(log: &Arc<Sink>) -> (Box<HarnessEnv>, Box<fmi2CallbackFunctions>) {
+        let mut env = Box::new(HarnessEnv {
+            record,
+            sink: Arc::as_ptr(log) as *mut c_void,
+        });
+        let callbacks = Box::new(fmi2CallbackFunctions {
+            logger: Some(fmu_export_harness_logger),
+            allocateMemory: None,
+            freeMemory: None,
+            stepFinished: None,
+            componentEnvironment: (&mut *env as *mut HarnessEnv).cast(),
+        });
+        (env, callbacks)
+    }
+
+    /// `fmi2Instantiate` with this model's GUID (or `guid` if given), as
+    /// co-simulation unless `fmu_type` says otherwise. `Err` holds the log of a refusal.
+    pub fn try_instantiate(
+        name: &str,
+        guid: Option<&str>,
+        fmu_type: fmi2Type,
+        logging_on: bool,
+    ) -> Result<Self, Vec<LogRecord>> {
+        let real_guid = leak_guid::<M>();
+        let log = Arc::new(Sink::default());
+        let (env, callbacks) = Self::callbacks(&log);
+        let name_c = CString::new(name).expect("no NUL in test names");
+        let guid_c = CString::new(guid.unwrap_or(real_guid)).expect("no NUL in GUIDs");
+        // SAFETY: all pointers are valid NUL-terminated strings or our boxed callback
+        // struct, which outlives the instance (it is dropped after fmi2FreeInstance).
+        let c = unsafe {
+            ffi::instantiate::<M>(
+                real_guid,
+                if name.is_empty() {
+                    std::ptr::null()
+                } else {
+                    name_c.as_ptr()
+                },
+                fmu_type,
+                guid_c.as_ptr(),
+                std::ptr::null(),
+                &*callbacks,
+                0,
+                c_int::from(logging_on),
+            )
+        };
+        if c.is_null() {
+            return Err(log.lock().map(|v| v.clone()).unwrap_or_default());
+        }
+        Ok(Self {
+            c,
+            guid: real_guid,
+            log,
+            _env: env,
+            _callbacks: callbacks,
+            states: Vec::new(),
+            _m: std::marker::PhantomData,
+        })
+    }
+
+    /// A co-simulation instance with logging on.
+    pub fn new(name: &str) -> Self {
+        Self::try_instantiate(name, None, FMI2_CO_SIMULATION, true)
+            .unwrap_or_else(|log| panic!("fmi2Instantiate refused: {log:?}"))
+    }
+
+    /// The messages logged so far.
+    pub fn log(&self) -> Vec<LogRecord> {
+        self.log.lock().map(|v| v.clone()).unwrap_or_default()
+    }
+
+    /// Forget the messages logged so far.
+    pub fn clear_log(&self) {
+        if let Ok(mut v) = self.log.lock() {
+            v.clear();
+        }
+    }
+
+    /// The last message, if any.
+    pub fn last_message(&self) -> Option<String> {
+        self.log().last().map(|r| r.message.clone())
+    }
+
+    /// `fmi2SetupExperiment` without tolerance.
+    pub fn setup(&mut self, start: f64, stop: Option<f64>) -> fmi2Status {
+        // SAFETY: `self.c` is live until drop.
+        unsafe {
+            ffi::setup_experiment::<M>(
+                self.guid,
+                self.c,
+                0,
+                0.0,
+                start,
+                c_int::from(stop.is_some()),
+                stop.unwrap_or(0.0),
+            )
+        }
+    }
+
+    fn simple(&mut self, call: SimpleCall) -> fmi2Status {
+        // SAFETY: `self.c` is live until drop.
+        unsafe { ffi::simple::<M>(self.guid, self.c, call) }
+    }
+
+    /// `fmi2EnterInitializationMode`.
+    pub fn enter_init(&mut self) -> fmi2Status {
+        self.simple(SimpleCall::EnterInitializationMode)
+    }
+
+    /// `fmi2ExitInitializationMode`.
+    pub fn exit_init(&mut self) -> fmi2Status {
+        self.simple(SimpleCall::ExitInitializationMode)
+    }
+
+    /// `fmi2Terminate`.
+    pub fn terminate(&mut self) -> fmi2Status {
+        self.simple(SimpleCall::Terminate)
+    }
+
+    /// `fmi2Reset`.
+    pub fn reset(&mut self) -> fmi2Status {
+        self.simple(SimpleCall::Reset)
+    }
+
+    /// Setup, enter and exit initialisation; panics with the log on failure.
+    pub fn init(&mut self, start: f64, stop: Option<f64>) {
+        for (what, s) in [
+            ("fmi2SetupExperiment", self.setup(start, stop)),
+            ("fmi2EnterInitializationMode", self.enter_init()),
+            ("fmi2ExitInitializationMode", self.exit_init()),
+        ] {
+            assert_eq!(s, 0, "{what} returned {s}: {:?}", self.log());
+        }
+    }
+
+    /// `fmi2DoStep`.
+    pub fn do_step(&mut self, t: f64, h: f64) -> fmi2Status {
+        // SAFETY: `self.c` is live until drop.
+        unsafe { ffi::do_step::<M>(self.guid, self.c, t, h, 0) }
+    }
+
+    /// `fmi2GetReal`.
+    pub fn get_real(&mut self, vrs: &[u32]) -> (fmi2Status, Vec<f64>) {
+        let mut out = vec![0.0; vrs.len()];
+        // SAFETY: both arrays hold `vrs.len()` elements.
+        let s = unsafe {
+            ffi::get_real::<M>(self.guid, self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
+        };
+        (s, out)
+    }
+
+    /// `fmi2GetInteger`.
+    pub fn get_integer(&mut self, vrs: &[u32]) -> (fmi2Status, Vec<i32>) {
+        let mut out = vec![0; vrs.len()];
+        // SAFETY: both arrays hold `vrs.len()` elements.
+        let s = unsafe {
+            ffi::get_integer::<M>(self.guid, self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
+        };
+        (s, out)
+    }
+
+    /// `fmi2GetBoolean`.
+    pub fn get_boolean(&mut self, vrs: &[u32]) -> (fmi2Status, Vec<bool>) {
+        let mut out = vec![0; vrs.len()];
+        // SAFETY: both arrays hold `vrs.len()` elements.
+        let s = unsafe {
+            ffi::get_boolean::<M>(self.guid, self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
+        };
+        (s, out.into_iter().map(|b| b != 0).collect())
+    }
+
+    /// `fmi2GetString` (these models have no String variables).
+    pub fn get_string(&mut self, vrs: &[u32]) -> fmi2Status {
+        let mut out = vec![std::ptr::null(); vrs.len()];
+        // SAFETY: both arrays hold `vrs.len()` elements.
+        unsafe {
+            ffi::get_string::<M>(self.guid, self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
+        }
+    }
+
+    /// `fmi2SetReal`.
+    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> fmi2Status {
+        assert_eq!(vrs.len(), values.len());
+        // SAFETY: both arrays hold `vrs.len()` elements.
+        unsafe { ffi::set_real::<M>(self.guid, self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
+    }
+
+    /// `fmi2SetInteger`.
+    pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> fmi2Status {
+        assert_eq!(vrs.len(), values.len());
+        // SAFETY: both arrays hold `vrs.len()` elements.
+        unsafe {
+            ffi::set_integer::<M>(self.guid, self.c, vrs.as_ptr(), vrs.len(), values.as_ptr())
+        }
+    }
+
+    /// `fmi2SetBoolean`.
+    pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> fmi2Status {
+        assert_eq!(vrs.len(), values.len());
+        let v: Vec<c_int> = values.iter().map(|&b| c_int::from(b)).collect();
+        // SAFETY: both arrays hold `vrs.len()` elements.
+        unsafe { ffi::set_boolean::<M>(self.guid, self.c, vrs.as_ptr(), vrs.len(), v.as_ptr()) }
+    }
+
+    /// `fmi2SetString` with empty strings.
+    pub fn set_string(&mut self, vrs: &[u32]) -> fmi2Status {
+        let v = vec![c"".as_ptr(); vrs.len()];
+        // SAFETY: both arrays hold `vrs.len()` elements.
+        unsafe { ffi::set_string::<M>(self.guid, self.c, vrs.as_ptr(), vrs.len(), v.as_ptr()) }
+    }
+
+    /// `fmi2SetDebugLogging`.
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> fmi2Status {
+        let owned: Vec<CString> = categories
+            .iter()
+            .map(|c| CString::new(*c).expect("no NUL"))
+            .collect();
+        let ptrs: Vec<*const c_char> = owned.iter().map(|c| c.as_ptr()).collect();
+        // SAFETY: `ptrs` holds `categories.len()` valid strings.
+        unsafe {
+            ffi::set_debug_logging::<M>(
+                self.guid,
+                self.c,
+                c_int::from(on),
+                ptrs.len(),
+                ptrs.as_ptr(),
+            )
+        }
+    }
+
+    /// `fmi2GetFMUstate` into a new state.
+    pub fn get_state(&mut self) -> (fmi2Status, Option<StateHandle>) {
+        let mut s: fmi2FMUstate = std::ptr::null_mut();
+        // SAFETY: `s` is a valid out-pointer holding NULL.
+        let st = unsafe { ffi::get_fmu_state::<M>(self.guid, self.c, &mut s) };
+        if s.is_null() {
+            (st, None)
+        } else {
+            self.states.push(s);
+            (st, Some(StateHandle(s)))
+        }
+    }
+
+    /// `fmi2GetFMUstate` overwriting an existing state.
+    pub fn update_state(&mut self, state: &StateHandle) -> fmi2Status {
+        let mut s = state.0;
+        // SAFETY: `s` is a live state of this harness.
+        unsafe { ffi::get_fmu_state::<M>(self.guid, self.c, &mut s) }
+    }
+
+    /// `fmi2SetFMUstate`.
+    pub fn set_state(&mut self, state: &StateHandle) -> fmi2Status {
+        // SAFETY: a live state of this harness.
+        unsafe { ffi::set_fmu_state::<M>(self.guid, self.c, state.0) }
+    }
+
+    /// `fmi2FreeFMUstate`.
+    pub fn free_state(&mut self, state: StateHandle) -> fmi2Status {
+        let mut s = state.0;
+        self.states.retain(|&p| p != s);
+        // SAFETY: a live state of this harness, freed once.
+        unsafe { ffi::free_fmu_state::<M>(self.guid, self.c, &mut s) }
+    }
+
+    /// `fmi2SerializedFMUstateSize` + `fmi2SerializeFMUstate`.
+    pub fn serialize(&mut self, state: &StateHandle) -> (fmi2Status, Vec<u8>) {
+        let mut n = 0usize;
+        // SAFETY: a live state; `n` is a valid out-pointer.
+        let s = unsafe { ffi::serialized_fmu_state_size::<M>(self.guid, self.c, state.0, &mut n) };
+        if s != 0 {
+            return (s, Vec::new());
+        }
+        let mut buf = vec![0u8; n];
+        // SAFETY: `buf` holds `n` bytes.
+        let s = unsafe {
+            ffi::serialize_fmu_state::<M>(self.guid, self.c, state.0, buf.as_mut_ptr().cast(), n)
+        };
+        (s, buf)
+    }
+
+    /// `fmi2DeSerializeFMUstate` into a new state.
+    pub fn deserialize(&mut self, bytes: &[u8]) -> (fmi2Status, Option<StateHandle>) {
+        let mut s: fmi2FMUstate = std::ptr::null_mut();
+        // SAFETY: `bytes` is valid for its length; `s` a valid out-pointer.
+        let st = unsafe {
+            ffi::deserialize_fmu_state::<M>(
+                self.guid,
+                self.c,
+                bytes.as_ptr().cast(),
+                bytes.len(),
+                &mut s,
+            )
+        };
+        if s.is_null() {
+            (st, None)
+        } else {
+            self.states.push(s);
+            (st, Some(StateHandle(s)))
+        }
+    }
+
+    /// `fmi2GetRealStatus(fmi2LastSuccessfulTime)`.
+    pub fn last_successful_time(&mut self) -> (fmi2Status, f64) {
+        let mut t = f64::NAN;
+        // SAFETY: `t` is a valid out-pointer.
+        let s = unsafe {
+            ffi::get_status::<M>(
+                self.guid,
+                self.c,
+                "fmi2GetRealStatus",
+                FMI2_LAST_SUCCESSFUL_TIME,
+                StatusOut::Real(&mut t),
+            )
+        };
+        (s, t)
+    }
+
+    /// `fmi2GetBooleanStatus(fmi2Terminated)`.
+    pub fn terminated(&mut self) -> (fmi2Status, bool) {
+        let mut b = 0;
+        // SAFETY: `b` is a valid out-pointer.
+        let s = unsafe {
+            ffi::get_status::<M>(
+                self.guid,
+                self.c,
+                "fmi2GetBooleanStatus",
+                FMI2_TERMINATED,
+                StatusOut::Boolean(&mut b),
+            )
+        };
+        (s, b != 0)
+    }
+
+    /// One of the functions this FMU does not provide (directional derivatives, input
+    /// or output derivatives, cancel step).
+    pub fn not_provided(&mut self, call: Call) -> fmi2Status {
+        // SAFETY: `self.c` is live until drop.
+        unsafe { ffi::not_provided::<M>(self.guid, self.c, call, "not provided") }
+    }
+}
+
+impl<M: FmuModel> Drop for Harness<M> {
+    fn drop(&mut self) {
+        for mut s in std::mem::take(&mut self.states) {
+            // SAFETY: states still owned by this harness, freed once.
+            unsafe { ffi::free_fmu_state::<M>(self.guid, self.c, &mut s) };
+        }
+        // SAFETY: the component was created by this harness and is freed once.
+        unsafe { ffi::free_instance::<M>(self.guid, self.c) };
+    }
+}

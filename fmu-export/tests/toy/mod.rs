@@ -1,0 +1,193 @@
+//! A toy model with one variable of every kind, used to test the export layer on
+//! its own. Included by the test files with `mod toy;`.
+#![allow(dead_code)]
+
+use fmu_export::*;
+use serde::{Deserialize, Serialize};
+
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct Toy {
+    pub u: f64,
+    pub k: f64,
+    pub gain: f64,
+    pub n: i32,
+    pub flag: bool,
+    pub mode: i32,
+    pub panic_at: f64,
+    pub nan_at: f64,
+    pub k2: f64,
+    pub y: f64,
+    pub count: i32,
+    pub positive: bool,
+}
+
+pub const U: u32 = 1;
+pub const K: u32 = 100;
+pub const GAIN: u32 = 101;
+pub const N: u32 = 102;
+pub const FLAG: u32 = 103;
+pub const MODE: u32 = 104;
+pub const PANIC_AT: u32 = 105;
+pub const NAN_AT: u32 = 106;
+pub const K2: u32 = 200;
+pub const Y: u32 = 300;
+pub const COUNT: u32 = 301;
+pub const POSITIVE: u32 = 302;
+
+static VARIABLES: [Variable<Toy>; 12] = [
+    Variable::real(U, "u", |m: &Toy| m.u)
+        .set_real(|m, v| m.u = v)
+        .input()
+        .start(0.0)
+        .range(-10.0, 10.0),
+    Variable::real(K, "p.k", |m: &Toy| m.k)
+        .set_real(|m, v| m.k = v)
+        .parameter()
+        .unit("deg")
+        .start(1.0)
+        .range(0.0, 100.0),
+    Variable::real(GAIN, "p.gain", |m: &Toy| m.gain)
+        .set_real(|m, v| m.gain = v)
+        .tunable()
+        .start(2.0),
+    Variable::integer(N, "p.n", |m: &Toy| m.n)
+        .set_int(|m, v| m.n = v)
+        .parameter()
+        .start_int(3)
+        .int_range(1, 10),
+    Variable::boolean(FLAG, "p.flag", |m: &Toy| m.flag)
+        .set_bool(|m, v| m.flag = v)
+        .parameter()
+        .start_bool(false),
+    Variable::enumeration(MODE, "p.mode", "Mode", |m: &Toy| m.mode)
+        .set_int(|m, v| m.mode = v)
+        .parameter()
+        .start_int(1),
+    Variable::real(PANIC_AT, "p.panic_at", |m: &Toy| m.panic_at)
+        .set_real(|m, v| m.panic_at = v)
+        .parameter()
+        .start(-1.0),
+    Variable::real(NAN_AT, "p.nan_at", |m: &Toy| m.nan_at)
+        .set_real(|m, v| m.nan_at = v)
+        .parameter()
+        .start(-1.0),
+    Variable::real(K2, "k2", |m: &Toy| m.k2)
+        .calculated_parameter()
+        .unit("deg"),
+    Variable::real(Y, "y", |m: &Toy| m.y)
+        .output()
+        .depends_on(&[]),
+    Variable::integer(COUNT, "count", |m: &Toy| m.count)
+        .output()
+        .depends_on(&[]),
+    Variable::boolean(POSITIVE, "positive", |m: &Toy| m.positive)
+        .output()
+        .depends_on(&[]),
+];
+
+static INFO: ModelInfo = ModelInfo {
+    model_name: "Toy",
+    model_identifier: "Toy",
+    description: "A toy model for testing the export layer",
+    author: "test",
+    version: "1",
+    default_experiment: (0.0, 10.0, 0.5),
+    units: &[UnitDef {
+        name: "deg",
+        base: BaseUnit {
+            kg: 0,
+            m: 0,
+            s: 0,
+            a: 0,
+            k: 0,
+            mol: 0,
+            cd: 0,
+            rad: 1,
+            factor: std::f64::consts::PI / 180.0,
+            offset: 0.0,
+        },
+        display_units: &[],
+    }],
+    enumerations: &[EnumDef {
+        name: "Mode",
+        items: &[("one", 1, "first"), ("two", 2, "second")],
+    }],
+};
+
+impl FmuModel for Toy {
+    fn info() -> &'static ModelInfo {
+        &INFO
+    }
+
+    fn variables() -> &'static [Variable<Self>] {
+        &VARIABLES
+    }
+
+    fn validate(&self) -> Vec<Problem> {
+        let mut p = Vec::new();
+        if self.k * f64::from(self.n) > 50.0 {
+            p.push(Problem::new("p.k", self.k, "p.k · p.n must not exceed 50"));
+        }
+        if self.flag && self.mode == 2 {
+            p.push(Problem::new(
+                "p.flag",
+                self.flag,
+                "cannot be set in mode two",
+            ));
+        }
+        p
+    }
+
+    fn initialize(&mut self, _start_time: f64) {
+        self.k2 = 2.0 * self.k;
+        self.y = self.k;
+        self.count = 0;
+        self.positive = self.y > 0.0;
+    }
+
+    fn do_step(&mut self, t: f64, h: f64) -> Result<(), StepError> {
+        if self.panic_at >= 0.0 && t >= self.panic_at {
+            panic!("toy panics at t = {t}");
+        }
+        self.y += self.gain * self.u * h;
+        self.count += 1;
+        if self.nan_at >= 0.0 && t >= self.nan_at {
+            self.y = f64::NAN;
+        }
+        self.positive = self.y > 0.0;
+        Ok(())
+    }
+}
+
+/// A second model type with another GUID, for foreign-state tests.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct Other(pub Toy);
+
+static OTHER_VARIABLES: [Variable<Other>; 1] = [Variable::real(1, "x", |m: &Other| m.0.y)
+    .set_real(|m, v| m.0.y = v)
+    .input()
+    .start(0.0)];
+
+static OTHER_INFO: ModelInfo = ModelInfo {
+    model_name: "Other",
+    model_identifier: "Other",
+    units: &[],
+    enumerations: &[],
+    ..INFO
+};
+
+impl FmuModel for Other {
+    fn info() -> &'static ModelInfo {
+        &OTHER_INFO
+    }
+    fn variables() -> &'static [Variable<Self>] {
+        &OTHER_VARIABLES
+    }
+    fn validate(&self) -> Vec<Problem> {
+        Vec::new()
+    }
+    fn initialize(&mut self, _: f64) {}
+    fn do_step(&mut self, _: f64, _: f64) -> Result<(), StepError> {
+        Ok(())
+    }
+}
