@@ -1,0 +1,61 @@
+# Every target installs what it needs: Debian packages (libclang-dev for the fmi
+# crate's bindgen, valgrind for the memory checks), the Python virtual environment
+# with pinned versions, and the Rust crates (through cargo).
+
+SHELL   := /bin/bash
+VENV    := .venv
+PY      := $(VENV)/bin/python
+CARGO   ?= cargo
+APT_PKGS := libclang-dev valgrind
+FMUS    := target/fmu/BpvPlant.fmu target/fmu/BpvController.fmu
+SUDO    := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+
+.PHONY: all run paper test bench fmus deps venv lint rust-test py-test clean
+
+all: fmus
+
+## The main job: build the FMUs, co-simulate the design day for the three
+## strategies, print the energy budget, write results/design_day/.
+run: deps venv fmus
+	$(PY) -m experiments run
+
+## The paper's studies (section 10 of MODEL.md): results/paper/.
+paper: deps venv fmus
+	$(PY) -m experiments paper
+
+## Every test: formatting, lints, Rust unit and black-box tests, FMPy tests.
+test: deps venv lint fmus rust-test py-test
+
+bench: deps venv fmus
+	$(PY) -m experiments bench
+
+fmus: deps
+	$(CARGO) run --release -p build-fmu
+
+deps:
+	@missing=""; for p in $(APT_PKGS); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
+	if [ -n "$$missing" ]; then \
+	  echo "installing Debian packages:$$missing"; \
+	  $(SUDO) apt-get update -qq && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq $$missing; \
+	fi
+
+venv: $(VENV)/.installed
+
+$(VENV)/.installed: requirements.txt
+	python3 -m venv $(VENV)
+	$(VENV)/bin/pip install -q --disable-pip-version-check -r requirements.txt
+	touch $@
+
+lint:
+	$(CARGO) fmt --all -- --check
+	$(CARGO) clippy --workspace --all-targets -- -D warnings
+
+rust-test: fmus
+	$(CARGO) test --workspace
+
+py-test: venv fmus
+	$(PY) -m pytest tests -q
+
+clean:
+	$(CARGO) clean
+	rm -rf $(VENV) results/design_day

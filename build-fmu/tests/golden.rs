@@ -1,0 +1,79 @@
+//! The generated `modelDescription.xml` of each FMU equals the golden file kept in
+//! the repository, so an interface change shows up in review as a diff. After an
+//! intended change: `UPDATE_GOLDEN=1 cargo test -p build-fmu --test golden`.
+
+use build_fmu::Fmu;
+use std::path::Path;
+
+fn check(fmu: &Fmu, golden: &str) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("..")
+        .join(golden);
+    let xml = fmu.description.to_xml();
+    if std::env::var_os("UPDATE_GOLDEN").is_some() {
+        std::fs::write(&path, &xml).expect("write golden file");
+    }
+    let expected = std::fs::read_to_string(&path)
+        .unwrap_or_else(|e| panic!("{}: {e} (set UPDATE_GOLDEN=1 to create it)", path.display()));
+    if xml != expected {
+        let line = xml
+            .lines()
+            .zip(expected.lines())
+            .position(|(a, b)| a != b)
+            .map_or(xml.lines().count().min(expected.lines().count()), |i| i);
+        panic!(
+            "{golden} differs from the generated description at line {}:\n  generated: {:?}\n  golden:    {:?}\n\
+             If the change is intended, run UPDATE_GOLDEN=1 cargo test -p build-fmu --test golden",
+            line + 1,
+            xml.lines().nth(line),
+            expected.lines().nth(line)
+        );
+    }
+}
+
+#[test]
+fn plant_description_matches_golden_file() {
+    check(&Fmu::plant(), "fmu-plant/modelDescription.xml");
+}
+
+#[test]
+fn controller_description_matches_golden_file() {
+    check(&Fmu::controller(), "fmu-controller/modelDescription.xml");
+}
+
+#[test]
+fn descriptions_are_lint_clean_and_deterministic() {
+    for (a, b) in [
+        (Fmu::plant(), Fmu::plant()),
+        (Fmu::controller(), Fmu::controller()),
+    ] {
+        assert_eq!(
+            model_description::lint(&a.description),
+            Vec::<String>::new()
+        );
+        assert_eq!(a.description.guid, b.description.guid);
+        assert_eq!(a.description.to_xml(), b.description.to_xml());
+    }
+    assert_ne!(
+        Fmu::plant().description.guid,
+        Fmu::controller().description.guid
+    );
+}
+
+#[test]
+fn ssd_names_existing_connectors_with_the_right_causality() {
+    let (plant, controller) = (Fmu::plant(), Fmu::controller());
+    let causality = |fmu: &Fmu, name: &str| {
+        fmu.description
+            .model_variables
+            .variables
+            .iter()
+            .find(|v| v.name == name)
+            .map(|v| v.causality)
+    };
+    for (from, fc, to, tc) in build_fmu::ssp::CONNECTIONS {
+        let pick = |e: &str| if e == "plant" { &plant } else { &controller };
+        assert_eq!(causality(pick(from), fc), Some("output"), "{from}.{fc}");
+        assert_eq!(causality(pick(to), tc), Some("input"), "{to}.{tc}");
+    }
+}
