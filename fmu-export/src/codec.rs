@@ -6,7 +6,7 @@
 //! `magic[8] | format u32 | guid_len u32 | guid | payload_len u64 | payload | fnv64 u64`,
 //! where the checksum covers everything before it.
 
-use crate::instance::Snapshot;
+use crate::instance::{Snapshot, State};
 use crate::model::FmuModel;
 
 /// Identifies the frame.
@@ -64,7 +64,16 @@ pub fn decode<M: FmuModel>(guid: &str, bytes: &[u8]) -> Result<Snapshot<M>, Stri
     if sum != fnv1a_64(&bytes[..body_len]) {
         return Err("checksum mismatch: the state is corrupted".into());
     }
-    postcard::from_bytes(payload).map_err(|e| format!("the state does not decode: {e}"))
+    let snapshot: Snapshot<M> =
+        postcard::from_bytes(payload).map_err(|e| format!("the state does not decode: {e}"))?;
+    // fmi2GetFMUstate is refused in these machine states, so no genuine state holds them.
+    if matches!(snapshot.state, State::Error | State::Fatal) {
+        return Err(format!(
+            "the state records machine state {:?}, which fmi2GetFMUstate never saves",
+            snapshot.state
+        ));
+    }
+    Ok(snapshot)
 }
 
 struct Reader<'a> {

@@ -76,13 +76,17 @@ fn tag(guid: &str) -> u64 {
     model_description::fnv1a_128(guid.as_bytes()) as u64
 }
 
-/// What `fmi2Component` points at.
+/// What `fmi2Component` points at. `repr(C)` puts the tag first whatever `M` is, so
+/// that checking the tag of a component of the other FMU (a master that mixes up its
+/// pointers) reads inside that component's allocation.
+#[repr(C)]
 struct Component<M: FmuModel> {
     tag: u64,
     instance: Instance<M>,
 }
 
-/// What `fmi2FMUstate` points at.
+/// What `fmi2FMUstate` points at; `repr(C)` for the same reason as [`Component`].
+#[repr(C)]
 struct StateBox<M> {
     tag: u64,
     snapshot: Snapshot<M>,

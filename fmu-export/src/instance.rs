@@ -131,6 +131,8 @@ pub fn allowed(call: Call, state: State) -> bool {
             StepFailed,
             Terminated,
         ],
+        // The master owns its FMU states: it can always give them back, also after a
+        // caught panic, or they would leak.
         Call::FreeFmuState => &[
             Instantiated,
             InitializationMode,
@@ -138,6 +140,7 @@ pub fn allowed(call: Call, state: State) -> bool {
             StepFailed,
             Terminated,
             Error,
+            Fatal,
         ],
         Call::GetDirectionalDerivative => {
             &[InitializationMode, StepComplete, StepFailed, Terminated]
@@ -606,7 +609,11 @@ impl<M: FmuModel> Instance<M> {
                 &format!("currentCommunicationPoint = {current} does not match the FMU time {t}"),
             ));
         }
-        let end = self.s.time + h;
+        // From here on the master's time is the time: it is close to ours (checked
+        // above), and adding h to our own copy step after step would drift by round-off
+        // (about 1e-7 s after 68,000 steps of 0.1 s), which models that snap to a grid
+        // would see as a sliver step.
+        let end = current + h;
         if let Some(stop) = self.s.stop_time
             && end > stop
             && !time_close(end, stop)
@@ -619,7 +626,7 @@ impl<M: FmuModel> Instance<M> {
             ));
         }
         self.trace(|| format!("{F}(t = {current}, h = {h})"));
-        match self.s.model.do_step(self.s.time, h) {
+        match self.s.model.do_step(current, h) {
             Ok(()) => {}
             Err(StepError::Discard {
                 message,

@@ -280,6 +280,25 @@ fn do_step_checks_its_arguments() {
 }
 
 #[test]
+fn the_model_sees_the_masters_time_not_an_accumulated_copy() {
+    // A master computing t = start + i*h exactly must hand the model exactly that t,
+    // even after many steps: models snap to their own grid and would take sliver
+    // steps from a drifting time.
+    let mut h = Harness::<Toy>::new("toy");
+    h.init(28800.0, None);
+    for i in 0..70_000u32 {
+        let t = 28800.0 + f64::from(i) * 0.1;
+        assert_eq!(h.do_step(t, 0.1), OK);
+        let seen = h.get_real(&[T_SEEN]).1[0];
+        assert_eq!(
+            seen.to_bits(),
+            t.to_bits(),
+            "step {i}: model saw {seen}, master said {t}"
+        );
+    }
+}
+
+#[test]
 fn a_panic_becomes_fatal_and_reset_recovers() {
     let mut h = Harness::<Toy>::new("toy");
     assert_eq!(h.set_real(&[PANIC_AT], &[1.0]), OK);

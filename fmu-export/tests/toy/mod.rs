@@ -19,6 +19,7 @@ pub struct Toy {
     pub y: f64,
     pub count: i32,
     pub positive: bool,
+    pub t_seen: f64,
 }
 
 pub const U: u32 = 1;
@@ -33,8 +34,9 @@ pub const K2: u32 = 200;
 pub const Y: u32 = 300;
 pub const COUNT: u32 = 301;
 pub const POSITIVE: u32 = 302;
+pub const T_SEEN: u32 = 303;
 
-static VARIABLES: [Variable<Toy>; 12] = [
+static VARIABLES: [Variable<Toy>; 13] = [
     Variable::real(U, "u", |m: &Toy| m.u)
         .set_real(|m, v| m.u = v)
         .input()
@@ -81,6 +83,9 @@ static VARIABLES: [Variable<Toy>; 12] = [
         .output()
         .depends_on(&[]),
     Variable::boolean(POSITIVE, "positive", |m: &Toy| m.positive)
+        .output()
+        .depends_on(&[]),
+    Variable::real(T_SEEN, "t_seen", |m: &Toy| m.t_seen)
         .output()
         .depends_on(&[]),
 ];
@@ -149,6 +154,7 @@ impl FmuModel for Toy {
         if self.panic_at >= 0.0 && t >= self.panic_at {
             panic!("toy panics at t = {t}");
         }
+        self.t_seen = t;
         self.y += self.gain * self.u * h;
         self.count += 1;
         if self.nan_at >= 0.0 && t >= self.nan_at {

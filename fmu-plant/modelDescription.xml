@@ -1,0 +1,314 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="BpvPlant" guid="{1d16e3ca-5cb9-587d-2c06-9d9104c6392d}" description="Bio-photovoltaic tube array on a tilt tracker: sun position, clear-sky DNI, canyon factor, Steele biology, linkage limits, velocity servo with Stribeck friction (RK4 at mech.h), energy accounting" author="BPV FMU project" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="BpvPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="1">
+      <BaseUnit/>
+    </Unit>
+    <Unit name="deg">
+      <BaseUnit rad="1" factor="0.017453292519943295"/>
+    </Unit>
+    <Unit name="deg/s">
+      <BaseUnit s="-1" rad="1" factor="0.017453292519943295"/>
+    </Unit>
+    <Unit name="W/m2">
+      <BaseUnit kg="1" s="-3"/>
+    </Unit>
+    <Unit name="W">
+      <BaseUnit kg="1" m="2" s="-3"/>
+    </Unit>
+    <Unit name="J">
+      <BaseUnit kg="1" m="2" s="-2"/>
+      <DisplayUnit name="kJ" factor="0.001"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+    <Unit name="h">
+      <BaseUnit s="1" factor="3600"/>
+    </Unit>
+    <Unit name="mm">
+      <BaseUnit m="1" factor="0.001"/>
+    </Unit>
+    <Unit name="m2">
+      <BaseUnit m="2"/>
+    </Unit>
+    <Unit name="N.m">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="N.m.s/deg">
+      <BaseUnit kg="1" m="2" s="-1" rad="-1" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="kg.m2">
+      <BaseUnit kg="1" m="2"/>
+    </Unit>
+  </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="SkySource">
+      <Enumeration>
+        <Item name="clear_sky" value="1" description="clear-sky Meinel DNI, normalised to sky.I_peak at solar noon"/>
+        <Item name="input" value="2" description="DNI from the dni_in input (measured or TMY data)"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="MountType">
+      <Enumeration>
+        <Item name="tracker" value="1" description="tilt tracker on the linkage, azimuth following the sun"/>
+        <Item name="fixed" value="2" description="fixed plane (Baseline A): no dynamics, no actuator losses"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Mode switches, limits reached, initialisation"/>
+    <Category name="logStatusWarning" description="Messages with status fmi2Warning"/>
+    <Category name="logStatusError" description="Messages with status fmi2Error (always reported)"/>
+    <Category name="logStatusFatal" description="Messages with status fmi2Fatal (always reported)"/>
+    <Category name="logAll" description="Every message, including call traces"/>
+  </LogCategories>
+  <DefaultExperiment startTime="28800" stopTime="64800" stepSize="0.1"/>
+  <ModelVariables>
+    <ScalarVariable name="u_cmd" valueReference="1" description="Commanded tilt rate (velocity-servo set point)" causality="input" variability="continuous">
+      <Real unit="deg/s" min="-1000" max="1000" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="dni_in" valueReference="2" description="External DNI, used when sky.source = input; a negative value reads as 0" causality="input" variability="continuous">
+      <Real unit="W/m2" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_ext" valueReference="3" description="External torque on the tilt axis (wind, imbalance)" causality="input" variability="continuous">
+      <Real unit="N.m" min="-1000000" max="1000000" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="bio_scale" valueReference="4" description="Multiplier on the biological power (from a thermal or electrochemical model)" causality="input" variability="continuous">
+      <Real unit="1" min="0" max="1000" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="site.latitude" valueReference="100" description="Latitude, north positive" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="deg" min="-90" max="90" start="23.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="site.longitude" valueReference="101" description="Longitude, east positive" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="deg" min="-180" max="180" start="120"/>
+    </ScalarVariable>
+    <ScalarVariable name="site.utc_offset" valueReference="102" description="UTC offset of the clock that simulation time counts (s since local midnight)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="h" min="-14" max="14" start="8"/>
+    </ScalarVariable>
+    <ScalarVariable name="site.day_of_year" valueReference="103" description="Day of year at t = 0 (later days follow for runs past midnight)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="366" start="172"/>
+    </ScalarVariable>
+    <ScalarVariable name="sky.source" valueReference="110" description="Where the DNI comes from" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="SkySource" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="sky.I_peak" valueReference="111" description="DNI at solar noon; &lt;= 0 selects raw Meinel (sky.I_sc times transmittance)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="W/m2" start="1000"/>
+    </ScalarVariable>
+    <ScalarVariable name="sky.I_sc" valueReference="112" description="Solar constant for raw Meinel (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="W/m2" min="0" start="1353"/>
+    </ScalarVariable>
+    <ScalarVariable name="array.D" valueReference="120" description="Tube outer diameter (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="mm" min="0" start="50"/>
+    </ScalarVariable>
+    <ScalarVariable name="array.P" valueReference="121" description="Tube centre-to-centre pitch (must exceed array.D)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="mm" min="0" start="69"/>
+    </ScalarVariable>
+    <ScalarVariable name="array.area" valueReference="122" description="Aperture area A (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2" min="0" start="8"/>
+    </ScalarVariable>
+    <ScalarVariable name="linkage.L" valueReference="130" description="Link length (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="mm" min="0" start="300"/>
+    </ScalarVariable>
+    <ScalarVariable name="linkage.stroke" valueReference="131" description="Actuator stroke each way (0 &lt; stroke &lt;= 2 linkage.L)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="mm" min="0" start="280"/>
+    </ScalarVariable>
+    <ScalarVariable name="linkage.e" valueReference="132" description="Eccentricity (stroke + |e| &lt;= 2 linkage.L)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="mm" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="linkage.beta_offset" valueReference="133" description="Mounting angle added to the linkage tilt" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="deg" min="-90" max="90" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="linkage.beta_hw" valueReference="134" description="Rigid hardware tilt limit (0 &lt; beta_hw &lt;= 90)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="deg" min="0" max="90" start="70"/>
+    </ScalarVariable>
+    <ScalarVariable name="mount.type" valueReference="140" description="Tracker or fixed plane (Baseline A)" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="MountType" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="mount.fixed_tilt" valueReference="141" description="Tilt of the fixed plane (mount.type = fixed)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="deg" min="0" max="90" start="23.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="mount.fixed_azimuth" valueReference="142" description="Facing of the fixed plane, clockwise from north (180 = south)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="deg" min="0" max="360" start="180"/>
+    </ScalarVariable>
+    <ScalarVariable name="bio.I_sat" valueReference="150" description="Saturation irradiance of the Steele response (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="W/m2" min="0" start="450"/>
+    </ScalarVariable>
+    <ScalarVariable name="bio.P_max" valueReference="151" description="Peak areal electrical power density of the biofilm" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="W/m2" min="0" start="7.7"/>
+    </ScalarVariable>
+    <ScalarVariable name="mech.J" valueReference="160" description="Inertia of the tilting array (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" min="0" start="770"/>
+    </ScalarVariable>
+    <ScalarVariable name="mech.K_v" valueReference="161" description="Velocity-servo stiffness, tau_drive = K_v (u_cmd - omega) (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s/deg" min="0" start="100"/>
+    </ScalarVariable>
+    <ScalarVariable name="mech.tau_s" valueReference="162" description="Static (break-away) friction torque (&gt;= mech.tau_c)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m" min="0" start="65"/>
+    </ScalarVariable>
+    <ScalarVariable name="mech.tau_c" valueReference="163" description="Coulomb friction torque" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m" min="0" start="40"/>
+    </ScalarVariable>
+    <ScalarVariable name="mech.omega_s" valueReference="164" description="Stribeck velocity (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="deg/s" min="0" start="0.1"/>
+    </ScalarVariable>
+    <ScalarVariable name="mech.b" valueReference="165" description="Viscous friction coefficient" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s/deg" min="0" start="5"/>
+    </ScalarVariable>
+    <ScalarVariable name="mech.eta_drive" valueReference="166" description="Drive-chain efficiency (0 &lt; eta &lt;= 1)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0" max="1" start="0.6"/>
+    </ScalarVariable>
+    <ScalarVariable name="mech.P_standby" valueReference="167" description="Standby power of the tracker electronics (tracker only)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="W" min="0" start="3.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="mech.h" valueReference="168" description="RK4 substep, aligned to startTime + k h (&gt; 0, within RK4's stability limit)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" start="0.1"/>
+    </ScalarVariable>
+    <ScalarVariable name="mech.start_aligned" valueReference="169" description="Start with the tilt aligned to the sun (clamped to the limits), else mech.beta_start" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="mech.beta_start" valueReference="170" description="Start tilt when mech.start_aligned = false (within the linkage limits)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="deg" min="-90" max="90" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="sensor.noise_sigma" valueReference="180" description="Standard deviation of the Gaussian noise on I_av (0: none)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="W/m2" min="0" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="sensor.noise_seed" valueReference="181" description="Seed of the counter-based noise generator" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="7"/>
+    </ScalarVariable>
+    <ScalarVariable name="sensor.noise_start" valueReference="182" description="Start of the noise window" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" start="43200"/>
+    </ScalarVariable>
+    <ScalarVariable name="sensor.noise_stop" valueReference="183" description="End of the noise window (exclusive, &gt;= sensor.noise_start)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" start="45000"/>
+    </ScalarVariable>
+    <ScalarVariable name="sensor.noise_period" valueReference="184" description="Hold period of a noise draw (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="linkage.beta_min" valueReference="200" description="Lower tilt limit g(-stroke), clamped to -beta_hw" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="deg"/>
+    </ScalarVariable>
+    <ScalarVariable name="linkage.beta_max" valueReference="201" description="Upper tilt limit g(+stroke), clamped to +beta_hw" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="deg"/>
+    </ScalarVariable>
+    <ScalarVariable name="beta" valueReference="300" description="Tilt (encoder)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="deg"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega" valueReference="301" description="Tilt rate" causality="output" variability="continuous" initial="calculated">
+      <Real unit="deg/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="s_actuator" valueReference="302" description="Actuator displacement for the current tilt (inverse of the linkage)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="mm"/>
+    </ScalarVariable>
+    <ScalarVariable name="at_limit" valueReference="303" description="The tracker sits on a linkage limit" causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="sun_zenith" valueReference="310" description="Solar zenith angle" causality="output" variability="continuous" initial="calculated">
+      <Real unit="deg"/>
+    </ScalarVariable>
+    <ScalarVariable name="sun_azimuth" valueReference="311" description="Solar azimuth, clockwise from north" causality="output" variability="continuous" initial="calculated">
+      <Real unit="deg"/>
+    </ScalarVariable>
+    <ScalarVariable name="sun_altitude" valueReference="312" description="Solar altitude (negative at night)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="deg"/>
+    </ScalarVariable>
+    <ScalarVariable name="dni" valueReference="320" description="Direct normal irradiance" causality="output" variability="continuous" initial="calculated">
+      <Real unit="W/m2"/>
+    </ScalarVariable>
+    <ScalarVariable name="xi" valueReference="321" description="Canyon-effect factor of the tube array" causality="output" variability="continuous" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="I_av" valueReference="322" description="Reference-sensor irradiance xi DNI plus sensor noise (the switching signal)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="W/m2"/>
+    </ScalarVariable>
+    <ScalarVariable name="I_eff" valueReference="323" description="Effective irradiance on the array" causality="output" variability="continuous" initial="calculated">
+      <Real unit="W/m2"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_bio" valueReference="324" description="Steele response f_bio(I_eff)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="P_bio" valueReference="330" description="Biological electrical power" causality="output" variability="continuous" initial="calculated">
+      <Real unit="W"/>
+    </ScalarVariable>
+    <ScalarVariable name="P_drive" valueReference="331" description="Drive electrical power" causality="output" variability="continuous" initial="calculated">
+      <Real unit="W"/>
+    </ScalarVariable>
+    <ScalarVariable name="P_standby" valueReference="332" description="Standby power (tracker only)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="W"/>
+    </ScalarVariable>
+    <ScalarVariable name="P_net" valueReference="333" description="P_bio - P_drive - P_standby" causality="output" variability="continuous" initial="calculated">
+      <Real unit="W"/>
+    </ScalarVariable>
+    <ScalarVariable name="E_bio" valueReference="340" description="Biological energy since startTime" causality="output" variability="continuous" initial="calculated">
+      <Real unit="J" displayUnit="kJ"/>
+    </ScalarVariable>
+    <ScalarVariable name="E_drive" valueReference="341" description="Drive energy since startTime" causality="output" variability="continuous" initial="calculated">
+      <Real unit="J" displayUnit="kJ"/>
+    </ScalarVariable>
+    <ScalarVariable name="E_standby" valueReference="342" description="Standby energy since startTime" causality="output" variability="continuous" initial="calculated">
+      <Real unit="J" displayUnit="kJ"/>
+    </ScalarVariable>
+    <ScalarVariable name="E_net" valueReference="343" description="E_bio - E_drive - E_standby" causality="output" variability="continuous" initial="calculated">
+      <Real unit="J" displayUnit="kJ"/>
+    </ScalarVariable>
+    <ScalarVariable name="t_over" valueReference="350" description="Time with I_eff &gt; bio.I_sat" causality="output" variability="continuous" initial="calculated">
+      <Real unit="s"/>
+    </ScalarVariable>
+    <ScalarVariable name="t_moving" valueReference="351" description="Time the tilt axis moved" causality="output" variability="continuous" initial="calculated">
+      <Real unit="s"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="43" dependencies=""/>
+      <Unknown index="44" dependencies=""/>
+      <Unknown index="45" dependencies=""/>
+      <Unknown index="46" dependencies=""/>
+      <Unknown index="47" dependencies=""/>
+      <Unknown index="48" dependencies=""/>
+      <Unknown index="49" dependencies=""/>
+      <Unknown index="50" dependencies=""/>
+      <Unknown index="51" dependencies=""/>
+      <Unknown index="52" dependencies=""/>
+      <Unknown index="53" dependencies=""/>
+      <Unknown index="54" dependencies=""/>
+      <Unknown index="55" dependencies=""/>
+      <Unknown index="56" dependencies=""/>
+      <Unknown index="57" dependencies=""/>
+      <Unknown index="58" dependencies=""/>
+      <Unknown index="59" dependencies=""/>
+      <Unknown index="60" dependencies=""/>
+      <Unknown index="61" dependencies=""/>
+      <Unknown index="62" dependencies=""/>
+      <Unknown index="63" dependencies=""/>
+      <Unknown index="64" dependencies=""/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="41"/>
+      <Unknown index="42"/>
+      <Unknown index="43"/>
+      <Unknown index="44"/>
+      <Unknown index="45"/>
+      <Unknown index="46"/>
+      <Unknown index="47"/>
+      <Unknown index="48"/>
+      <Unknown index="49"/>
+      <Unknown index="50"/>
+      <Unknown index="51"/>
+      <Unknown index="52"/>
+      <Unknown index="53"/>
+      <Unknown index="54"/>
+      <Unknown index="55"/>
+      <Unknown index="56"/>
+      <Unknown index="57"/>
+      <Unknown index="58"/>
+      <Unknown index="59"/>
+      <Unknown index="60"/>
+      <Unknown index="61"/>
+      <Unknown index="62"/>
+      <Unknown index="63"/>
+      <Unknown index="64"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>

@@ -1,0 +1,42 @@
+//! Biology (MODEL.md §4): Steele's photosynthesis–irradiance response and the
+//! resulting biological electrical power of the array.
+
+/// Steele response `f_bio(I) = (I / I_sat) · exp(1 − I / I_sat)`: rises to 1 at
+/// `I = I_sat` and falls beyond it (photo-inhibition), which is why the controller
+/// defocuses under strong sun.
+#[inline]
+pub fn f_bio(i: f64, i_sat: f64) -> f64 {
+    let x = i / i_sat;
+    x * (1.0 - x).exp()
+}
+
+/// Biological electrical power `P_bio = bio_scale · P_max · A · f_bio` in W, with P_max
+/// in W/m² and the aperture A in m².
+#[inline]
+pub fn p_bio(bio_scale: f64, p_max: f64, area: f64, f_bio: f64) -> f64 {
+    bio_scale * p_max * area * f_bio
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn steele_peak_and_shape() {
+        // f(450) = 1 · e^0 = 1 exactly.
+        assert_eq!(f_bio(450.0, 450.0), 1.0);
+        assert_eq!(f_bio(0.0, 450.0), 0.0);
+        // f(900) = 2 · e^−1 = 0.735759; f(225) = 0.5 · e^0.5 = 0.824361.
+        assert!((f_bio(900.0, 450.0) - 0.735_758_88).abs() < 1e-8);
+        assert!((f_bio(225.0, 450.0) - 0.824_360_64).abs() < 1e-8);
+        // Peak is at I_sat.
+        assert!(f_bio(440.0, 450.0) < 1.0 && f_bio(460.0, 450.0) < 1.0);
+    }
+
+    #[test]
+    fn power_scales() {
+        // 7.7 W/m² · 8 m² = 61.6 W at the peak.
+        assert!((p_bio(1.0, 7.7, 8.0, 1.0) - 61.6).abs() < 1e-12);
+        assert!((p_bio(0.5, 7.7, 8.0, 1.0) - 30.8).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,682 @@
+//! Tests of the composed plant: the paper's Baseline A, energy bookkeeping, time
+//! slicing, robustness by day and night, validation.
+
+use super::*;
+
+fn fixed() -> Plant {
+    let mut p = Plant::new(PlantParams {
+        mount_type: MountType::Fixed as i32,
+        ..PlantParams::default()
+    });
+    p.initialize(28_800.0);
+    p
+}
+
+/// Step from the current time to `stop` in steps of `dt` (times computed from the
+/// step index, as FMPy does).
+fn run_to(p: &mut Plant, stop: f64, dt: f64) {
+    let t0 = p.time();
+    let n = ((stop - t0) / dt).round() as i64;
+    for i in 0..n {
+        let t = t0 + i as f64 * dt;
+        let t1 = if i + 1 == n {
+            stop
+        } else {
+            t0 + (i + 1) as f64 * dt
+        };
+        p.do_step(t, t1 - t);
+    }
+}
+
+#[test]
+fn baseline_a_design_day() {
+    let mut p = fixed();
+    run_to(&mut p, 64_800.0, 0.1);
+    let o = p.outputs();
+    let e_net_kj = o.E_net / 1000.0;
+    let t_over_h = o.t_over / 3600.0;
+    eprintln!(
+        "Baseline A: E_net = {e_net_kj:.2} kJ ({:?} J), t_over = {t_over_h:.4} h ({} s)",
+        o.E_net, o.t_over
+    );
+    assert!(
+        (e_net_kj - 1393.7).abs() <= 0.005 * 1393.7,
+        "E_net = {e_net_kj} kJ"
+    );
+    assert!((t_over_h - 4.24).abs() <= 0.05, "t_over = {t_over_h} h");
+}
+
+fn tracker() -> Plant {
+    let mut p = Plant::default();
+    p.initialize(28_800.0);
+    p
+}
+
+/// A sampled P controller toward the (clamped) zenith, like Mode I of MODEL.md §8
+/// without the filter and integral: enough to make the axis stick and slip.
+fn track(o: &PlantOutputs) -> f64 {
+    let target = clamp(o.sun_zenith, o.beta_min, o.beta_max);
+    clamp(1.25 * (target - o.beta), -1.4, 1.4)
+}
+
+/// Run from the current time to `stop` in steps of `dt`, updating `u_cmd` from the
+/// outputs every `ts` seconds (at the communication point that starts a sample), and
+/// calling `each` after every step.
+fn run_controlled(p: &mut Plant, stop: f64, dt: f64, ts: f64, mut each: impl FnMut(&Plant)) {
+    let t0 = p.time();
+    // The last step may be shorter (0.37 s does not divide the day).
+    let n = ((stop - t0) / dt - 1e-9).ceil() as i64;
+    let per = (ts / dt).round() as i64;
+    for i in 0..n {
+        let t = t0 + i as f64 * dt;
+        if i % per == 0 {
+            p.inputs.u_cmd = track(p.outputs());
+        }
+        let t1 = if i + 1 == n {
+            stop
+        } else {
+            t0 + (i + 1) as f64 * dt
+        };
+        p.do_step(t, t1 - t);
+        each(p);
+    }
+}
+
+/// Every output as a list, for comparisons.
+fn fields(o: &PlantOutputs) -> Vec<(&'static str, f64)> {
+    vec![
+        ("beta", o.beta),
+        ("omega", o.omega),
+        ("s_actuator", o.s_actuator),
+        ("at_limit", f64::from(u8::from(o.at_limit))),
+        ("sun_zenith", o.sun_zenith),
+        ("sun_azimuth", o.sun_azimuth),
+        ("sun_altitude", o.sun_altitude),
+        ("dni", o.dni),
+        ("xi", o.xi),
+        ("I_av", o.I_av),
+        ("I_eff", o.I_eff),
+        ("f_bio", o.f_bio),
+        ("P_bio", o.P_bio),
+        ("P_drive", o.P_drive),
+        ("P_standby", o.P_standby),
+        ("P_net", o.P_net),
+        ("E_bio", o.E_bio),
+        ("E_drive", o.E_drive),
+        ("E_standby", o.E_standby),
+        ("E_net", o.E_net),
+        ("t_over", o.t_over),
+        ("t_moving", o.t_moving),
+        ("beta_min", o.beta_min),
+        ("beta_max", o.beta_max),
+    ]
+}
+
+fn assert_all_finite(p: &Plant) {
+    for (name, x) in fields(p.outputs()) {
+        assert!(x.is_finite(), "{name} = {x} at t = {}", p.time());
+    }
+}
+
+fn assert_close(a: &PlantOutputs, b: &PlantOutputs, rel: f64, what: &str) {
+    for ((name, x), (_, y)) in fields(a).into_iter().zip(fields(b)) {
+        assert!(
+            (x - y).abs() <= rel * x.abs().max(y.abs()).max(1.0),
+            "{what}: {name} {x} vs {y}"
+        );
+    }
+}
+
+#[test]
+fn standby_energy_over_ten_hours() {
+    // 3.5 W · 36 000 s = 126 000 J = 126.0 kJ; u = 0 leaves the axis stuck, so no
+    // drive energy.
+    let mut p = tracker();
+    run_to(&mut p, 64_800.0, 1.0);
+    let o = p.outputs();
+    assert!((o.E_standby - 126_000.0).abs() < 1e-6, "{}", o.E_standby);
+    assert_eq!((o.E_drive, o.t_moving, o.P_standby), (0.0, 0.0, 3.5));
+    assert!((o.E_net - (o.E_bio - 126_000.0)).abs() < 1e-6);
+    assert!((o.P_net - (o.P_bio - 3.5)).abs() < 1e-12);
+}
+
+#[test]
+fn fixed_mount_has_no_actuator() {
+    let mut p = fixed();
+    p.inputs.u_cmd = 1.4; // ignored
+    run_to(&mut p, 43_200.0, 1.0);
+    let o = p.outputs();
+    assert_eq!((o.beta, o.omega, o.at_limit), (23.5, 0.0, false));
+    // s(23.5°) = 2 · 300 · sin(11.75°) = 122.18 mm: where the actuator would stand.
+    assert!((o.s_actuator - 122.18).abs() < 0.01, "{}", o.s_actuator);
+    assert_eq!(
+        (o.P_drive, o.P_standby, o.E_drive, o.E_standby, o.t_moving),
+        (0.0, 0.0, 0.0, 0.0, 0.0)
+    );
+    assert!(o.E_bio > 0.0 && o.E_net == o.E_bio);
+}
+
+#[test]
+fn below_breakaway_the_tracker_stays_put() {
+    // K_v · u = 100 · 0.6 = 60 N·m ≤ τ_s = 65 N·m.
+    let mut p = tracker();
+    let beta = p.outputs().beta;
+    p.inputs.u_cmd = 0.6;
+    run_to(&mut p, 29_400.0, 0.1);
+    let o = p.outputs();
+    assert_eq!(
+        (o.beta, o.omega, o.t_moving, o.E_drive),
+        (beta, 0.0, 0.0, 0.0)
+    );
+    // 0.7 → 70 N·m > 65 N·m: it moves.
+    p.inputs.u_cmd = 0.7;
+    run_to(&mut p, 29_410.0, 0.1);
+    assert!(p.outputs().beta < beta + 10.0 && p.outputs().beta != beta);
+}
+
+#[test]
+fn hard_stop_holds_in_the_plant() {
+    let mut p = tracker();
+    p.inputs.u_cmd = 1.4;
+    run_to(&mut p, 28_800.0 + 300.0, 0.1);
+    let o = p.outputs().clone();
+    assert!(o.at_limit);
+    assert_eq!((o.beta, o.omega, o.P_drive), (o.beta_max, 0.0, 0.0));
+    assert!((o.s_actuator - 280.0).abs() < 1e-9, "{}", o.s_actuator);
+    // Pushing on: nothing moves and no drive energy is spent.
+    run_to(&mut p, 28_800.0 + 600.0, 0.1);
+    assert_eq!(
+        (p.outputs().beta, p.outputs().E_drive),
+        (o.beta_max, o.E_drive)
+    );
+    // A command back in releases it.
+    p.inputs.u_cmd = -1.4;
+    run_to(&mut p, 28_800.0 + 610.0, 0.1);
+    assert!(!p.outputs().at_limit && p.outputs().beta < o.beta_max);
+}
+
+#[test]
+fn aligned_tracker_sees_xi_dni() {
+    // Dual-axis sanity: with β = θ_z the incidence is 0, so I_eff = ξ · DNI.
+    for clock in [32_400.0, 36_000.0, 43_200.0, 50_400.0, 54_000.0] {
+        let mut p = Plant::default();
+        p.initialize(clock);
+        let o = p.outputs();
+        assert!(
+            o.sun_zenith < o.beta_max,
+            "θ_z = {} at {clock}",
+            o.sun_zenith
+        );
+        assert!((o.beta - o.sun_zenith).abs() < 1e-12);
+        assert!(
+            (o.I_eff - o.xi * o.dni).abs() < 1e-9 * o.I_eff.max(1.0),
+            "{clock}"
+        );
+        assert!((o.I_av - o.I_eff).abs() < 1e-9 * o.I_eff.max(1.0));
+        assert!(o.I_eff > 0.0);
+    }
+    // 07:30: θ_z ≈ 61.6° is beyond the limit; the aligned start clamps to β_max and
+    // the incidence is θ_z − β_max. (At 08:00, θ_z = 54.9° is just inside.)
+    let mut p = Plant::default();
+    p.initialize(27_000.0);
+    let o = p.outputs();
+    assert!(o.sun_zenith > o.beta_max && o.beta == o.beta_max && o.at_limit);
+    let expect = o.xi * o.dni * (o.sun_zenith - o.beta_max).to_radians().cos();
+    assert!((o.I_eff - expect).abs() < 1e-9);
+}
+
+#[test]
+fn not_aligned_start_uses_beta_start() {
+    let mut p = Plant::new(PlantParams {
+        mech_start_aligned: false,
+        mech_beta_start: -12.5,
+        ..PlantParams::default()
+    });
+    p.initialize(28_800.0);
+    assert_eq!(p.outputs().beta, -12.5);
+    assert!(p.validate().is_empty());
+    p.params.mech_beta_start = 60.0;
+    let problems = p.validate();
+    assert_eq!(problems.len(), 1);
+    assert_eq!(problems[0].variable, "mech.beta_start");
+}
+
+#[test]
+fn step_size_invariance_0p1_vs_1s() {
+    // The controller samples every 1 s in both runs, so the held input is the same;
+    // both slicings are multiples of h, so the substeps are the same.
+    let stop = 28_800.0 + 7_200.0;
+    let mut fine = tracker();
+    let mut at_seconds = Vec::new();
+    let mut i = 0;
+    run_controlled(&mut fine, stop, 0.1, 1.0, |p| {
+        i += 1;
+        if i % 10 == 0 {
+            at_seconds.push(p.outputs().clone());
+        }
+    });
+    let mut coarse = tracker();
+    let mut k = 0;
+    run_controlled(&mut coarse, stop, 1.0, 1.0, |p| {
+        assert_close(
+            p.outputs(),
+            &at_seconds[k],
+            1e-9,
+            &format!("t = {}", p.time()),
+        );
+        k += 1;
+    });
+    assert_eq!(k, 7_200);
+    let o = coarse.outputs();
+    // The run did stick and slip, and met the over-saturation condition.
+    assert!(
+        o.t_moving > 10.0 && o.E_drive > 0.0 && o.t_over > 0.0,
+        "{o:?}"
+    );
+    eprintln!(
+        "2 h tracking: t_moving = {} s, E_drive = {} J",
+        o.t_moving, o.E_drive
+    );
+}
+
+#[test]
+fn accumulated_master_time_snaps_to_the_grid() {
+    // A master that sums t += 0.1 drifts by round-off; the substeps still land on the
+    // grid start + k·h, so the result is bit-identical to exact times.
+    let mut exact = tracker();
+    let mut summed = tracker();
+    exact.inputs.u_cmd = 1.0;
+    summed.inputs.u_cmd = 1.0;
+    let mut t = 28_800.0;
+    for i in 0..20_000 {
+        let te = 28_800.0 + f64::from(i) * 0.1;
+        exact.do_step(te, 28_800.0 + f64::from(i + 1) * 0.1 - te);
+        summed.do_step(t, 0.1);
+        t += 0.1;
+        if i % 600 == 0 {
+            exact.inputs.u_cmd = -exact.inputs.u_cmd;
+            summed.inputs.u_cmd = -summed.inputs.u_cmd;
+        }
+    }
+    assert_eq!(fields(exact.outputs()), fields(summed.outputs()));
+}
+
+#[test]
+fn odd_step_0p37s_works() {
+    // Constant command: 0.37 s slices cut substeps (0.37 = 3·0.1 + 0.07, next step
+    // completes the partial one), so the result is close to, not identical with, the
+    // aligned run; compared every 3.7 s (a common multiple).
+    let mut a = tracker();
+    let mut b = tracker();
+    for p in [&mut a, &mut b] {
+        p.inputs.u_cmd = -0.8;
+    }
+    let mut t = 28_800.0;
+    for block in 0..100 {
+        for j in 0..37 {
+            let ta = 28_800.0 + f64::from(block * 37 + j) * 0.1;
+            a.do_step(ta, 28_800.0 + f64::from(block * 37 + j + 1) * 0.1 - ta);
+        }
+        for j in 0..10 {
+            let tb = 28_800.0 + f64::from(block * 10 + j) * 0.37;
+            b.do_step(tb, 28_800.0 + f64::from(block * 10 + j + 1) * 0.37 - tb);
+        }
+        t += 3.7;
+        assert!((a.time() - t).abs() < 1e-6 && (b.time() - t).abs() < 1e-6);
+        assert_all_finite(&b);
+        let (oa, ob) = (a.outputs(), b.outputs());
+        // Measured: the break-away transient leaves 4e-7 deg and 3e-6 J between the two.
+        assert!(
+            (oa.beta - ob.beta).abs() < 1e-5,
+            "β {} vs {}",
+            oa.beta,
+            ob.beta
+        );
+        assert!((oa.E_drive - ob.E_drive).abs() < 1e-4 + 1e-6 * oa.E_drive.abs());
+        assert!((oa.E_net - ob.E_net).abs() < 1e-4 + 1e-9 * oa.E_net.abs());
+        assert!((oa.t_moving - ob.t_moving).abs() < 0.1 + 1e-9);
+        assert_eq!(oa.at_limit, ob.at_limit);
+    }
+    // Closed loop at 0.37 s (the controller now samples at the communication points):
+    // a different but sane day.
+    let mut c = tracker();
+    run_controlled(&mut c, 64_800.0, 0.37, 0.37, assert_all_finite);
+    let mut d = tracker();
+    run_controlled(&mut d, 64_800.0, 1.0, 1.0, |_| {});
+    let (oc, od) = (c.outputs(), d.outputs());
+    assert!(
+        (oc.E_bio - od.E_bio).abs() < 0.01 * od.E_bio,
+        "{} vs {}",
+        oc.E_bio,
+        od.E_bio
+    );
+    assert!((c.time() - 64_800.0).abs() < 1e-6);
+}
+
+#[test]
+fn full_day_and_three_days_are_finite() {
+    // From midnight, with tracking commands through the night (the target clamps to the
+    // limit when the sun is down).
+    let mut p = Plant::default();
+    p.initialize(0.0);
+    let mut night_seen = false;
+    run_controlled(&mut p, 86_400.0, 1.0, 1.0, |p| {
+        assert_all_finite(p);
+        let o = p.outputs();
+        if o.sun_altitude < 0.0 {
+            night_seen = true;
+            assert_eq!((o.dni, o.xi, o.I_eff, o.P_bio), (0.0, 0.0, 0.0, 0.0));
+        }
+        assert!(o.beta >= o.beta_min && o.beta <= o.beta_max);
+    });
+    assert!(night_seen);
+    assert!((p.outputs().E_standby - 3.5 * 86_400.0).abs() < 1e-6);
+
+    let mut q = Plant::new(PlantParams {
+        sensor_noise_sigma: 50.0,
+        ..PlantParams::default()
+    });
+    q.initialize(0.0);
+    let mut e_prev = 0.0;
+    run_controlled(&mut q, 3.0 * 86_400.0, 5.0, 5.0, |p| {
+        assert_all_finite(p);
+        assert!(p.outputs().E_bio >= e_prev);
+        e_prev = p.outputs().E_bio;
+    });
+    // Three similar days: E_bio close to 3 × one day's.
+    let ratio = q.outputs().E_bio / p.outputs().E_bio;
+    assert!((ratio - 3.0).abs() < 0.1, "{ratio}");
+}
+
+#[test]
+fn multi_day_rollover_matches_the_next_day() {
+    // Day 172 at t = 86 400 + 36 000 is day 173 at 10:00.
+    let mut a = Plant::default();
+    a.initialize(86_400.0 + 36_000.0);
+    let mut b = Plant::new(PlantParams {
+        site_day_of_year: 173,
+        ..PlantParams::default()
+    });
+    b.initialize(36_000.0);
+    let (oa, ob) = (a.outputs(), b.outputs());
+    assert_eq!(
+        (oa.sun_zenith, oa.sun_azimuth, oa.dni, oa.I_eff),
+        (ob.sun_zenith, ob.sun_azimuth, ob.dni, ob.I_eff)
+    );
+    // And stepping across midnight picks the new day up.
+    let mut c = Plant::default();
+    c.initialize(86_000.0);
+    run_to(&mut c, 86_400.0 + 36_000.0, 10.0);
+    assert_eq!(c.outputs().sun_zenith, oa.sun_zenith);
+    // Day 366 → 367 (no wrap; the formulas are periodic): finite.
+    let mut d = Plant::new(PlantParams {
+        site_day_of_year: 366,
+        ..PlantParams::default()
+    });
+    d.initialize(86_400.0 + 43_200.0);
+    assert_all_finite(&d);
+}
+
+#[test]
+fn sensor_noise_only_in_its_window_and_slicing_independent() {
+    let params = PlantParams {
+        sensor_noise_sigma: 50.0,
+        ..PlantParams::default()
+    };
+    let mut fine = Plant::new(params.clone());
+    fine.initialize(43_000.0);
+    let mut coarse = Plant::new(params);
+    coarse.initialize(43_000.0);
+    let mut noisy = 0;
+    for s in 0..2_400 {
+        let t = 43_000.0 + f64::from(s);
+        for j in 0..10 {
+            let tf = t + f64::from(j) * 0.1;
+            fine.do_step(tf, t + f64::from(j + 1) * 0.1 - tf);
+        }
+        coarse.do_step(t, 1.0);
+        let (of, oc) = (fine.outputs(), coarse.outputs());
+        assert_eq!(of.I_av, oc.I_av);
+        let clean = oc.xi * oc.dni;
+        let t1 = t + 1.0;
+        if (43_200.0..45_000.0).contains(&t1) {
+            noisy += usize::from(oc.I_av != clean);
+            assert!((oc.I_av - clean).abs() < 6.0 * 50.0);
+        } else {
+            assert_eq!(oc.I_av, clean, "noise outside the window at {t1}");
+        }
+    }
+    assert!(noisy > 1_790, "{noisy}");
+    // The noise is on the sensor only: the plant's energy does not see it.
+    let mut clean = Plant::default();
+    clean.initialize(43_000.0);
+    run_to(&mut clean, 45_400.0, 1.0);
+    assert_eq!(clean.outputs().E_bio, coarse.outputs().E_bio);
+}
+
+#[test]
+fn external_dni_input() {
+    let mut p = Plant::new(PlantParams {
+        sky_source: SkySource::Input as i32,
+        ..PlantParams::default()
+    });
+    p.inputs.dni_in = 800.0;
+    p.initialize(43_200.0);
+    assert_eq!(p.outputs().dni, 800.0);
+    assert!((p.outputs().I_av - p.outputs().xi * 800.0).abs() < 1e-9);
+    p.inputs.dni_in = -5.0; // treated as 0
+    p.do_step(43_200.0, 1.0);
+    let o = p.outputs();
+    assert_eq!((o.dni, o.I_av, o.I_eff, o.P_bio), (0.0, 0.0, 0.0, 0.0));
+    // The new input holds over the whole step, including its first stage.
+    let e = o.E_bio;
+    p.inputs.dni_in = 0.0;
+    p.do_step(43_201.0, 1.0);
+    assert_eq!(p.outputs().E_bio, e);
+}
+
+#[test]
+fn bio_scale_scales_biology_only() {
+    let mut a = fixed();
+    let mut b = fixed();
+    b.inputs.bio_scale = 0.5;
+    run_to(&mut a, 36_000.0, 1.0);
+    run_to(&mut b, 36_000.0, 1.0);
+    assert!((b.outputs().E_bio - 0.5 * a.outputs().E_bio).abs() < 1e-9 * a.outputs().E_bio);
+    assert_eq!(a.outputs().t_over, b.outputs().t_over);
+}
+
+#[test]
+fn restored_state_continues_identically() {
+    let mut p = tracker();
+    run_controlled(&mut p, 30_000.0, 1.0, 1.0, |_| {});
+    let mut q = p.clone();
+    // What deserialization does: the caches are skipped and rebuilt on demand.
+    q.day = Day::default();
+    q.memo = StageMemo::default();
+    q.end_optics = None;
+    run_controlled(&mut p, 31_000.0, 1.0, 1.0, |_| {});
+    run_controlled(&mut q, 31_000.0, 1.0, 1.0, |_| {});
+    assert_eq!(fields(p.outputs()), fields(q.outputs()));
+    assert_eq!(p.state, q.state);
+}
+
+#[test]
+fn initialize_is_idempotent() {
+    let mut p = tracker();
+    let first = p.outputs().clone();
+    p.inputs.u_cmd = 1.0;
+    run_to(&mut p, 29_000.0, 1.0);
+    p.inputs.u_cmd = 0.0;
+    p.initialize(28_800.0);
+    assert_eq!(p.outputs(), &first);
+    assert_eq!(p.time(), 28_800.0);
+}
+
+#[test]
+fn defaults_validate() {
+    assert!(PlantParams::default().linkage().is_defined());
+    assert_eq!(Plant::default().validate(), vec![]);
+    assert_eq!(fixed().validate(), vec![]);
+}
+
+#[test]
+fn validation_reports_every_problem() {
+    let p = Plant::new(PlantParams {
+        site_latitude: 95.0,
+        site_day_of_year: 400,
+        sky_source: 3,
+        array_P: 40.0,
+        linkage_L: 100.0,
+        mount_type: 0,
+        mech_tau_s: 30.0,
+        mech_eta_drive: 0.0,
+        mech_h: 0.0,
+        sensor_noise_period: 0.0,
+        sensor_noise_stop: 40_000.0,
+        ..PlantParams::default()
+    });
+    let problems = p.validate();
+    let names: Vec<&str> = problems.iter().map(|q| q.variable).collect();
+    for n in [
+        "site.latitude",
+        "site.day_of_year",
+        "sky.source",
+        "array.P",
+        "linkage.stroke",
+        "mount.type",
+        "mech.tau_s",
+        "mech.eta_drive",
+        "mech.h",
+        "sensor.noise_period",
+        "sensor.noise_stop",
+    ] {
+        assert!(names.contains(&n), "{n} not reported: {problems:#?}");
+    }
+    let p_problem = problems.iter().find(|q| q.variable == "array.P").unwrap();
+    assert_eq!(p_problem.value, "40");
+    assert!(p_problem.reason.contains("array.D = 50"));
+    // A linkage that the eccentricity makes undefined, a NaN, an RK4-unstable h.
+    let q = PlantParams {
+        linkage_e: 30.0,
+        linkage_stroke: 590.0,
+        bio_I_sat: f64::NAN,
+        mech_h: 0.5,
+        ..PlantParams::default()
+    };
+    let names: Vec<&str> = validate(&q).iter().map(|q| q.variable).collect();
+    assert_eq!(names, vec!["linkage.e", "bio.I_sat", "mech.h"]);
+}
+
+#[test]
+fn invalid_parameters_still_initialize_finite() {
+    let bad = [
+        PlantParams {
+            array_P: 0.0,
+            array_D: 0.0,
+            ..PlantParams::default()
+        },
+        PlantParams {
+            linkage_L: 0.0,
+            ..PlantParams::default()
+        },
+        PlantParams {
+            linkage_L: -5.0,
+            linkage_beta_hw: -10.0,
+            ..PlantParams::default()
+        },
+        PlantParams {
+            mech_J: 0.0,
+            mech_h: 0.0,
+            ..PlantParams::default()
+        },
+        PlantParams {
+            bio_I_sat: 0.0,
+            ..PlantParams::default()
+        },
+        PlantParams {
+            site_latitude: f64::NAN,
+            ..PlantParams::default()
+        },
+        PlantParams {
+            sky_I_peak: f64::INFINITY,
+            ..PlantParams::default()
+        },
+        PlantParams {
+            mech_eta_drive: 0.0,
+            mech_omega_s: 0.0,
+            ..PlantParams::default()
+        },
+        PlantParams {
+            mount_type: 7,
+            sky_source: -1,
+            ..PlantParams::default()
+        },
+        PlantParams {
+            mount_type: MountType::Fixed as i32,
+            mount_fixed_tilt: f64::NAN,
+            ..PlantParams::default()
+        },
+        PlantParams {
+            mech_start_aligned: false,
+            mech_beta_start: f64::NAN,
+            ..PlantParams::default()
+        },
+        PlantParams {
+            sensor_noise_sigma: 50.0,
+            sensor_noise_period: 0.0,
+            ..PlantParams::default()
+        },
+    ];
+    for (i, params) in bad.into_iter().enumerate() {
+        let mut p = Plant::new(params);
+        for t in [0.0, 28_800.0, 43_200.0] {
+            p.initialize(t);
+            assert_all_finite(&p);
+        }
+        assert!(!p.validate().is_empty(), "case {i} accepted");
+        // Stepping an invalid set is not required, but must neither panic nor hang.
+        p.inputs.u_cmd = 1.0;
+        p.do_step(43_200.0, 1.0);
+        assert_all_finite(&p);
+    }
+}
+
+#[test]
+fn tiny_and_off_grid_steps_integrate_everything() {
+    // Steps far below h, off the grid: every sliver is integrated (nothing skipped),
+    // and the result agrees with one aligned step over the same interval.
+    let mut a = fixed();
+    a.initialize(43_200.0);
+    a.do_step(43_200.0, 43_200.03 - 43_200.0);
+    let ti = |i: i32| 43_200.03 + f64::from(i) * 1e-8;
+    for i in 0..1000 {
+        a.do_step(ti(i), ti(i + 1) - ti(i));
+    }
+    a.do_step(ti(1000), 43_201.0 - ti(1000));
+    let mut b = fixed();
+    b.initialize(43_200.0);
+    b.do_step(43_200.0, 1.0);
+    assert!((a.time() - 43_201.0).abs() < 1e-9);
+    let (ea, eb) = (a.outputs().E_bio, b.outputs().E_bio);
+    assert!((ea - eb).abs() < 1e-9 * eb, "{ea} vs {eb}");
+    assert!((a.outputs().t_over - b.outputs().t_over).abs() < 1e-9);
+}
+
+#[test]
+fn floor_without_libm() {
+    for x in [
+        0.0,
+        0.5,
+        1.0,
+        -0.5,
+        -1.0,
+        -1.5,
+        2.999_999_999,
+        1e12 + 0.5,
+        -3.0,
+    ] {
+        assert_eq!(floor_i64(x), x.floor() as i64, "{x}");
+    }
+    assert_eq!(floor_i64(f64::NAN), 0);
+}
