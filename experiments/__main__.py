@@ -1,0 +1,73 @@
+"""Command line: ``python -m experiments {run,paper,bench} [options]``.
+
+Examples::
+
+    python -m experiments run
+    python -m experiments run --set plant.array.P=75 --set controller.K_p=1.0
+    python -m experiments run --scenario my_day.toml --plant-step 1
+    python -m experiments paper
+    python -m experiments bench
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from .common import START, STOP
+from .master import Options, load_scenario, merge, parse_set
+
+
+def _common_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--set", action="append", default=[], metavar="FMU.NAME=VALUE",
+                   help="override a parameter, e.g. plant.array.P=75 or controller.K_p=1.0 (repeatable)")
+    p.add_argument("--scenario", metavar="FILE", help="JSON or TOML scenario file (see master.load_scenario)")
+    p.add_argument("--start", type=float, help=f"start time, s since local midnight (default {START:g})")
+    p.add_argument("--stop", type=float, help=f"stop time (default {STOP:g})")
+    p.add_argument("--backend", choices=("fmu", "reference"), default="fmu",
+                   help="simulate with the FMUs (default) or the Python reference model")
+    p.add_argument("--workers", type=int, default=2, help="worker processes (default 2)")
+
+
+def _overrides_and_window(args) -> tuple[dict, float, float]:
+    scenario, window = load_scenario(args.scenario) if args.scenario else ({}, {})
+    overrides = merge(scenario, parse_set(args.set))   # command line beats scenario file
+    start = args.start if args.start is not None else window.get("start", START)
+    stop = args.stop if args.stop is not None else window.get("stop", STOP)
+    return overrides, start, stop
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m experiments", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = parser.add_subparsers(dest="command", required=True)
+    p_run = sub.add_parser("run", help="co-simulate the design day for the three configurations")
+    _common_args(p_run)
+    p_run.add_argument("--plant-step", type=float, default=0.1,
+                       help="plant doStep size inside each 1 s controller step (default 0.1)")
+    p_paper = sub.add_parser("paper", help="reproduce MODEL.md section 10 into results/paper/")
+    _common_args(p_paper)
+    p_bench = sub.add_parser("bench", help="time the Python reference against the FMUs")
+    p_bench.add_argument("--rel-tol", type=float, default=1e-3, help="E_net agreement required")
+    p_bench.add_argument("--json", metavar="FILE", help="also write the timings as JSON")
+    args = parser.parse_args(argv)
+
+    if args.command == "bench":
+        from . import bench_python
+        return bench_python.main(args.rel_tol, args.json)
+    overrides, start, stop = _overrides_and_window(args)
+    if args.command == "run":
+        from . import design_day
+        n_sub = round(1.0 / args.plant_step)
+        if abs(n_sub * args.plant_step - 1.0) > 1e-12:
+            parser.error("--plant-step must divide 1 s")
+        design_day.main(overrides, Options(start, stop, 1.0, n_sub, True), args.backend,
+                        workers=args.workers)
+        return 0
+    from . import paper
+    paper.main(overrides, Options(start, stop), args.backend, args.workers)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,110 @@
+"""Things the reference model, the FMU master and the reports share: the result record,
+the design day, the three configurations, and the paper's numbers (MODEL.md section 10)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+REPO = Path(__file__).resolve().parent.parent
+FMU_DIR = REPO / "target" / "fmu"
+PLANT_FMU = FMU_DIR / "BpvPlant.fmu"
+CONTROLLER_FMU = FMU_DIR / "BpvController.fmu"
+
+#: Nominal design day: 21 June (day 172), 23.5 N, 120 E, UTC+8, 08:00-18:00 local clock.
+START, STOP = 28800.0, 64800.0
+NOON = 43200.0
+
+#: Configurations (MODEL.md section 9): plant overrides, controller overrides (None = no
+#: controller).  These are applied on top of any user overrides.
+TRACKER, FIXED = 1, 2          # plant mount.type
+DUAL_MODE, TRACKING = 1, 2     # controller strategy
+CLEAR_SKY, EXTERNAL = 1, 2     # plant sky.source
+CONFIGS: dict[str, tuple[dict, dict | None]] = {
+    "A": ({"mount.type": FIXED}, None),
+    "B": ({"mount.type": TRACKER}, {"strategy": TRACKING}),
+    "dual": ({"mount.type": TRACKER}, {"strategy": DUAL_MODE}),
+}
+LABELS = {"A": "Baseline A (fixed 23.5° S)", "B": "Baseline B (tracking)", "dual": "Dual-mode"}
+
+#: Plant and controller outputs recorded in trajectories (INTERFACE.md names).
+PLANT_OUTPUTS = ("beta", "omega", "s_actuator", "sun_zenith", "sun_azimuth", "sun_altitude",
+                 "dni", "xi", "I_av", "I_eff", "f_bio", "P_bio", "P_drive", "P_standby",
+                 "P_net", "E_bio", "E_drive", "E_standby", "E_net", "t_over", "t_moving")
+CONTROLLER_REAL_OUTPUTS = ("u_cmd", "beta_ref", "I_filt", "error")
+CONTROLLER_INT_OUTPUTS = ("mode", "switches")
+CONTROLLER_OUTPUTS = CONTROLLER_REAL_OUTPUTS + CONTROLLER_INT_OUTPUTS
+
+
+@dataclass
+class Result:
+    """Outcome of one day simulation, from either the reference model or the FMUs.
+
+    Energies in J, times in s.  ``traj`` maps signal names (``"time"``, plant and
+    controller outputs) to arrays sampled at the communication points; empty when the
+    run was not recorded.
+    """
+    config: str
+    E_bio: float
+    E_drive: float
+    E_standby: float
+    E_net: float
+    t_over: float
+    t_moving: float
+    switches: int
+    mode2_time: float
+    I_eff_peak: float
+    P_drive_peak: float
+    run_length: float
+    #: The plant's linkage limits (beta_min, beta_max) in deg, for plots.
+    limits: tuple[float, float] = (float("nan"), float("nan"))
+    traj: dict[str, np.ndarray] = field(default_factory=dict, repr=False)
+
+    @property
+    def duty_cycle(self) -> float:
+        """Fraction of the run with the axis moving."""
+        return self.t_moving / self.run_length
+
+    def summary(self) -> dict[str, float]:
+        """The scalar figures in report units (kJ, h)."""
+        return {
+            "E_net_kJ": self.E_net / 1e3, "E_bio_kJ": self.E_bio / 1e3,
+            "E_drive_kJ": self.E_drive / 1e3, "E_standby_kJ": self.E_standby / 1e3,
+            "t_over_h": self.t_over / 3600.0, "t_moving_s": self.t_moving,
+            "switches": int(self.switches), "mode2_h": self.mode2_time / 3600.0,
+            "I_eff_peak": self.I_eff_peak, "P_drive_peak_W": self.P_drive_peak,
+            "duty_cycle_pct": 100.0 * self.duty_cycle,
+        }
+
+
+def gain_pct(new: float, base: float) -> float:
+    """Relative gain of ``new`` over ``base`` in percent."""
+    return 100.0 * (new / base - 1.0)
+
+
+#: The paper's numbers (MODEL.md section 10): value, absolute tolerance, unit.
+PAPER = {
+    "E_net_A": (1393.7, 0.005 * 1393.7, "kJ"),
+    "t_over_A": (4.24, 0.05, "h"),
+    "E_net_dual": (1482.6, 0.01 * 1482.6, "kJ"),
+    "gain_vs_A": (6.3, 1.0, "%"),
+    "gain_vs_B": (14.9, 2.0, "%"),
+    "E_standby": (126.0, 0.5, "kJ"),
+    "t_over_B": (5.28, 0.15, "h"),
+    "t_over_dual": (3.08, 0.2, "h"),
+    "mode2": (5.28, 0.2, "h"),
+    "switches": (2, 0, ""),
+    "switches_noise": (2, 0, ""),
+    "I_eff_peak": (571.0, 15.0, "W/m²"),
+    "grid_best": (1554.2, 0.01 * 1554.2, "kJ"),
+    "mc_vs_A_mean": (6.3, 1.0, "%"),
+    "mc_vs_B_mean": (14.9, 2.5, "%"),
+    "pmax_dual": (-13.9, 2.0, "kJ"),
+    "pmax_B": (-27.1, 2.0, "kJ"),
+    "pmax_A": (98.1, 2.0, "kJ"),
+    # Reported side by side only; MODEL.md says this model's servo differs here.
+    "duty_cycle": (0.21, None, "%"),
+    "P_mech_peak": (9.5, None, "W"),
+}

@@ -1,0 +1,108 @@
+"""``python -m experiments run``: the nominal design day for the three configurations.
+
+Prints the daily energy budget in the spirit of the paper's Fig. 11 beside the paper's
+values, writes ``results/design_day/trajectories.csv`` and Figs. 7, 8 and 11.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from . import figures
+from .common import CONTROLLER_OUTPUTS, PAPER, PLANT_OUTPUTS, REPO, Result, gain_pct
+from .master import Options
+from .reference import CONTROLLER_DEFAULTS, PLANT_DEFAULTS
+from .sweep import run_tasks, tasks_for_all
+
+OUT = REPO / "results" / "design_day"
+
+
+def simulate_design_day(overrides: dict | None = None, opt: Options | None = None,
+                        backend: str = "fmu", workers: int = 2) -> dict[str, Result]:
+    """The three configurations, recorded at every communication point."""
+    opt = opt or Options(record=True)
+    res = run_tasks(tasks_for_all("day", overrides, opt), backend, workers, label="design day")
+    return {c: res[("day", c)] for c in ("A", "B", "dual")}
+
+
+def eta_drive(overrides: dict | None) -> float:
+    """The drive efficiency in effect (to turn electrical P_drive into mechanical power)."""
+    return float((overrides or {}).get("plant", {}).get("mech.eta_drive", PLANT_DEFAULTS["mech.eta_drive"]))
+
+
+def i_sat(overrides: dict | None) -> float:
+    return float((overrides or {}).get("controller", {}).get("I_sat", CONTROLLER_DEFAULTS["I_sat"]))
+
+
+def budget_rows(res: dict[str, Result], eta: float) -> list[tuple[str, str, str]]:
+    """(quantity, ours, paper) rows of the daily budget table."""
+    a, b, d = res["A"], res["B"], res["dual"]
+    rows = []
+    for q, attr in (("gross biological output", "E_bio"), ("standby loss", "E_standby"),
+                    ("driving loss", "E_drive"), ("net yield", "E_net")):
+        paper = {"E_standby": "126.0 kJ (trackers)", "E_net": "1482.6 kJ (dual)"}.get(attr, "-")
+        ours = " / ".join(f"{getattr(r, attr) / 1e3:.1f}" for r in (a, b, d)) + " kJ"
+        rows.append((q + " (A / B / dual)", ours, paper))
+    rows += [
+        ("dual-mode gain over A", f"{gain_pct(d.E_net, a.E_net):+.2f} %", f"{PAPER['gain_vs_A'][0]:+.1f} %"),
+        ("dual-mode gain over B", f"{gain_pct(d.E_net, b.E_net):+.2f} %", f"{PAPER['gain_vs_B'][0]:+.1f} %"),
+        ("exposure above I_sat (A / B / dual)",
+         " / ".join(f"{r.t_over / 3600:.2f}" for r in (a, b, d)) + " h", "4.24 / 5.28 / 3.08 h"),
+        ("mode switches (dual)", f"{d.switches}", "2"),
+        ("Mode II duration", f"{d.mode2_time / 3600:.2f} h", "5.28 h"),
+        ("noon peak of I_eff (dual)", f"{d.I_eff_peak:.1f} W/m²", "571 W/m²"),
+        ("duty cycle t_moving/run (B / dual)",
+         f"{100 * b.duty_cycle:.2f} / {100 * d.duty_cycle:.2f} %", "0.21 %"),
+        ("peak driving power, electrical (B / dual)",
+         f"{b.P_drive_peak:.2f} / {d.P_drive_peak:.2f} W", "-"),
+        ("peak driving power, mechanical (B / dual)",
+         f"{eta * b.P_drive_peak:.2f} / {eta * d.P_drive_peak:.2f} W", "9.5 W"),
+    ]
+    return rows
+
+
+def print_budget(res: dict[str, Result], eta: float) -> None:
+    rows = budget_rows(res, eta)
+    w = max(len(r[0]) for r in rows)
+    wo = max(len(r[1]) for r in rows)
+    print(f"\nDaily energy budget, design day (cf. paper Fig. 11)\n{'quantity':<{w}}  {'ours':>{wo}}  paper")
+    print("-" * (w + wo + 24))
+    for q, ours, paper in rows:
+        print(f"{q:<{w}}  {ours:>{wo}}  {paper}")
+
+
+def write_trajectories(res: dict[str, Result], path: Path) -> Path:
+    """One CSV: time, then ``<config>.<signal>`` for every recorded signal."""
+    t = res["dual"].traj["time"]
+    cols, names = [t], ["time"]
+    for c in ("A", "B", "dual"):
+        tr = res[c].traj
+        if not np.array_equal(tr["time"], t):
+            raise ValueError("configurations recorded on different time grids")
+        for k in PLANT_OUTPUTS + CONTROLLER_OUTPUTS:
+            if k in tr:
+                cols.append(tr[k])
+                names.append(f"{c}.{k}")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    np.savetxt(path, np.column_stack(cols), delimiter=",", header=",".join(names), comments="", fmt="%.10g")
+    return path
+
+
+def write_figures(res: dict[str, Result], out: Path, overrides: dict | None) -> list[Path]:
+    return [figures.fig7_tracking(res["dual"], out / "fig7_tracking.png"),
+            figures.fig8_irradiance(res, i_sat(overrides), out / "fig8_irradiance.png"),
+            figures.fig11_budget(res, out / "fig11_energy_budget.png")]
+
+
+def main(overrides: dict | None = None, opt: Options | None = None, backend: str = "fmu",
+         out: Path = OUT, workers: int = 2) -> dict[str, Result]:
+    res = simulate_design_day(overrides, opt, backend, workers)
+    print_budget(res, eta_drive(overrides))
+    csv = write_trajectories(res, out / "trajectories.csv")
+    figs = write_figures(res, out, overrides)
+    print(f"\nwrote {csv.relative_to(REPO) if csv.is_relative_to(REPO) else csv}")
+    for f in figs:
+        print(f"wrote {f.relative_to(REPO) if f.is_relative_to(REPO) else f}")
+    return res

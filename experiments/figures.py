@@ -1,0 +1,171 @@
+"""The paper's figures (7-12) from simulation results, drawn with matplotlib's Agg backend."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")   # files only; no display on the build machine
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from .common import LABELS, Result  # noqa: E402
+
+COLORS = {"A": "tab:gray", "B": "tab:blue", "dual": "tab:red"}
+
+
+def _hours(t: np.ndarray) -> np.ndarray:
+    return np.asarray(t) / 3600.0
+
+
+def _mode2_spans(traj: dict) -> list[tuple[float, float]]:
+    """(start, end) in hours of every interval with mode == 2."""
+    on = np.asarray(traj["mode"]) == 2
+    t = _hours(traj["time"])
+    edges = np.flatnonzero(np.diff(np.concatenate(([0], on.astype(int), [0]))))
+    return [(t[a], t[min(b, len(t) - 1)]) for a, b in zip(edges[::2], edges[1::2])]
+
+
+def _shade_mode2(ax, traj: dict) -> None:
+    for i, (a, b) in enumerate(_mode2_spans(traj)):
+        ax.axvspan(a, b, color="gold", alpha=0.25, label="Mode II" if i == 0 else None)
+
+
+def _save(fig, path: Path) -> Path:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+    return path
+
+
+def fig7_tracking(dual: Result, path: Path) -> Path:
+    """Zenith reference, commanded and actual tilt; Mode II shaded; linkage limits dotted."""
+    tr = dual.traj
+    t = _hours(tr["time"])
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    _shade_mode2(ax, tr)
+    ax.plot(t, tr["sun_zenith"], "k--", lw=1.2, label="zenith reference θz")
+    ax.plot(t, tr["beta_ref"], color="tab:orange", lw=1.2, label="commanded β_ref")
+    ax.plot(t, tr["beta"], color="tab:red", lw=1.6, label="actual tilt β")
+    lo, hi = dual.limits
+    for i, b in enumerate((lo, hi)):
+        ax.axhline(b, color="tab:purple", ls=":", lw=1.2,
+                   label=f"linkage limits ±{abs(hi):.1f}°" if i == 0 else None)
+    ax.set_xlabel("local time (h)")
+    ax.set_ylabel("angle (deg)")
+    ax.set_title("Fig. 7 - tracking trajectories under dual-mode control")
+    ax.legend(loc="lower left", fontsize=8)
+    ax.grid(alpha=0.3)
+    return _save(fig, path)
+
+
+def fig8_irradiance(results: dict[str, Result], i_sat: float, path: Path) -> Path:
+    """I_eff of the three strategies, the I_sat line and the Mode II window."""
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    _shade_mode2(ax, results["dual"].traj)
+    for c in ("A", "B", "dual"):
+        tr = results[c].traj
+        ax.plot(_hours(tr["time"]), tr["I_eff"], color=COLORS[c], lw=1.4, label=LABELS[c])
+    ax.axhline(i_sat, color="k", ls="--", lw=1, label=f"I_sat = {i_sat:.0f} W/m²")
+    peak = results["dual"].I_eff_peak
+    ax.annotate(f"dual-mode peak {peak:.0f} W/m²", xy=(12, peak), xytext=(13.2, peak + 80),
+                arrowprops={"arrowstyle": "->"}, fontsize=8)
+    ax.set_xlabel("local time (h)")
+    ax.set_ylabel("effective irradiance I_eff (W/m²)")
+    ax.set_title("Fig. 8 - effective irradiance of the three strategies")
+    ax.legend(loc="upper left", fontsize=8)
+    ax.grid(alpha=0.3)
+    return _save(fig, path)
+
+
+def fig9_canyon(curves: dict[float, Result], path: Path) -> Path:
+    """Canyon factor xi and effective beam irradiance xi*DNI for several pitches."""
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.2))
+    colors = plt.cm.viridis(np.linspace(0.1, 0.85, len(curves)))
+    dni_shown = False
+    for color, (pitch, res) in zip(colors, sorted(curves.items())):
+        tr = res.traj
+        t = _hours(tr["time"])
+        a1.plot(t, tr["xi"], color=color, label=f"P = {pitch:g} mm")
+        a2.plot(t, tr["xi"] * tr["dni"], color=color, label=f"P = {pitch:g} mm")
+        if not dni_shown:
+            a2.plot(t, tr["dni"], "k--", lw=1, label="unshaded DNI")
+            dni_shown = True
+        lit = np.flatnonzero(tr["xi"] > 0)
+        if lit.size:   # where the canyon shadow starts/stops covering the whole tube
+            for ax in (a1, a2):
+                for k in (lit[0], lit[-1]):
+                    ax.axvline(t[k], color=color, ls=":", lw=1)
+    a1.set_ylabel("canyon factor ξ")
+    a2.set_ylabel("beam irradiance (W/m²)")
+    for ax in (a1, a2):
+        ax.set_xlabel("local time (h)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    a1.set_title("Fig. 9a - shading penalty factor")
+    a2.set_title("Fig. 9b - effective beam irradiance")
+    return _save(fig, path)
+
+
+def fig10_grid(pitches: list[float], lengths: list[float], energy_kj: np.ndarray,
+               nominal: tuple[float, float], path: Path) -> Path:
+    """Heat map of dual-mode net energy over (P, L) with the optimum and the nominal point."""
+    fig, ax = plt.subplots(figsize=(7.5, 5))
+    im = ax.imshow(energy_kj.T, origin="lower", aspect="auto", cmap="viridis",
+                   extent=(pitches[0] - 1, pitches[-1] + 1, lengths[0] - 12.5, lengths[-1] + 12.5))
+    fig.colorbar(im, ax=ax, label="daily net energy (kJ)")
+    for i, p in enumerate(pitches):
+        for j, l in enumerate(lengths):
+            ax.text(p, l, f"{energy_kj[i, j]:.0f}", ha="center", va="center", fontsize=6, color="w")
+    i, j = np.unravel_index(np.argmax(energy_kj), energy_kj.shape)
+    ax.plot(pitches[i], lengths[j], "k*", ms=20, mfc="none", mew=1.5,
+            label=f"optimum {energy_kj[i, j]:.1f} kJ (P = {pitches[i]:g}, L = {lengths[j]:g})")
+    ax.plot(*nominal, "s", color="tab:red", mfc="none", ms=22, mew=1.8,
+            label=f"nominal P = {nominal[0]:g}, L = {nominal[1]:g}")
+    ax.set_xlabel("tube pitch P (mm)")
+    ax.set_ylabel("link length L (mm)")
+    ax.set_title("Fig. 10 - dual-mode daily net energy over (P, L)")
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2, fontsize=8)
+    return _save(fig, path)
+
+
+def fig11_budget(results: dict[str, Result], path: Path) -> Path:
+    """Stacked bars: net yield, standby loss and driving loss summing to gross output."""
+    configs = ["A", "B", "dual"]
+    net = np.array([results[c].E_net for c in configs]) / 1e3
+    standby = np.array([results[c].E_standby for c in configs]) / 1e3
+    drive = np.array([results[c].E_drive for c in configs]) / 1e3
+    x = np.arange(len(configs))
+    fig, ax = plt.subplots(figsize=(7, 4.8))
+    ax.bar(x, net, color=[COLORS[c] for c in configs], label="net yield")
+    ax.bar(x, standby, bottom=net, color="w", edgecolor="k", hatch="//", label="standby loss")
+    ax.bar(x, drive, bottom=net + standby, color="w", edgecolor="k", hatch="xx", label="driving loss")
+    for xi, n, d, g in zip(x, net, drive, net + standby + drive):
+        ax.text(xi, n / 2, f"net\n{n:.1f} kJ", ha="center", va="center", color="w", fontsize=9)
+        # The driving loss is far too thin to see as a bar segment: print it.
+        ax.text(xi, g + 15, f"gross {g:.1f}\n(drive {d:.2f})", ha="center", fontsize=8)
+    ax.set_xticks(x, [LABELS[c] for c in configs], fontsize=8)
+    ax.set_ylabel("daily energy (kJ)")
+    ax.set_ylim(0, 1.16 * (net + standby + drive).max())
+    ax.set_title("Fig. 11 - daily energy budget (gross = net + standby + drive)")
+    ax.legend(loc="lower right", fontsize=8)
+    return _save(fig, path)
+
+
+def fig12_monte_carlo(gain_a: np.ndarray, gain_b: np.ndarray, seed: int, path: Path) -> Path:
+    """Box plot of the Monte Carlo gains over A and B with jittered trial points."""
+    fig, ax = plt.subplots(figsize=(6.5, 4.8))
+    data = [gain_a, gain_b]
+    ax.boxplot(data, whis=1.5, widths=0.45, showfliers=False)
+    rng = np.random.default_rng(seed)
+    for k, d in enumerate(data, start=1):
+        ax.plot(k + rng.uniform(-0.12, 0.12, d.size), d, "o", ms=3, alpha=0.6)
+    ax.axhline(0, color="k", lw=0.8)
+    ax.set_xticks([1, 2], [f"vs Baseline A\n{gain_a.mean():+.1f} ± {gain_a.std(ddof=1):.1f} %",
+                           f"vs Baseline B\n{gain_b.mean():+.1f} ± {gain_b.std(ddof=1):.1f} %"])
+    ax.set_ylabel("daily net energy gain (%)")
+    ax.set_title(f"Fig. 12 - Monte Carlo, N = {gain_a.size}, ±10 % on I_sat, η_drive, P")
+    ax.grid(alpha=0.3, axis="y")
+    return _save(fig, path)

@@ -1,0 +1,401 @@
+"""FMPy-based co-simulation master for BpvPlant and BpvController.
+
+Gauss-Seidel coupling at a fixed communication step (MODEL.md section 8): at each
+communication point t the controller's inputs (I_av, beta, sun_zenith) are set from
+the plant's outputs, the controller steps [t, t+dt), the plant's u_cmd is set from the
+controller's output and the plant steps [t, t+dt) (optionally in several doSteps).
+
+The inner loop calls the FMI functions through FMPy's loaded ctypes function pointers
+with pre-built value-reference and value arrays: the plant's output array for
+(I_av, beta, sun_zenith) is passed unchanged as the controller's input array, so one
+step costs six foreign calls and no Python-level list or dict building.
+
+Usage::
+
+    files = FmuFiles()                       # extracts both FMUs once
+    res = run(files, "dual", {"plant": {"array.P": 75}})
+    files.cleanup()
+"""
+
+from __future__ import annotations
+
+import ctypes
+import json
+import math
+import shutil
+import tomllib
+from contextlib import contextmanager
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
+
+from .common import (CONFIGS, CONTROLLER_FMU, CONTROLLER_INT_OUTPUTS, CONTROLLER_REAL_OUTPUTS,
+                     PLANT_FMU, PLANT_OUTPUTS, START, STOP, Result)
+
+#: Plant outputs wired to the controller's inputs of the same name, in this order.
+COUPLED = ("I_av", "beta", "sun_zenith")
+#: Plant totals read at the end of a run.
+TOTALS = ("E_bio", "E_drive", "E_standby", "E_net", "t_over", "t_moving")
+
+
+class FmuError(RuntimeError):
+    """An FMI call returned an error status."""
+
+
+# --------------------------------------------------------------------------- FMU files
+
+class FmuFile:
+    """One FMU archive, extracted once, with its model description and variables by name."""
+
+    def __init__(self, path: Path | str, unzipdir: Path | str | None = None):
+        self.path = Path(path)
+        if not self.path.is_file():
+            raise FileNotFoundError(f"FMU not found: {self.path} (build it with the packager first)")
+        self.md = read_model_description(str(self.path))
+        self.dir = extract(str(self.path), unzipdir=unzipdir)
+        self.vars = {v.name: v for v in self.md.modelVariables}
+        self.identifier = self.md.coSimulation.modelIdentifier
+
+    def vr(self, name: str) -> int:
+        """Value reference of a variable, with a helpful error for a wrong name."""
+        try:
+            return self.vars[name].valueReference
+        except KeyError:
+            raise KeyError(f"{self.identifier} has no variable {name!r}") from None
+
+    def instantiate(self, name: str) -> FMU2Slave:
+        """A new, instantiated co-simulation slave (library loaded from the extracted dir)."""
+        fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=str(self.dir),
+                        modelIdentifier=self.identifier, instanceName=name)
+        fmu.instantiate(loggingOn=False)
+        return fmu
+
+    def cleanup(self) -> None:
+        shutil.rmtree(self.dir, ignore_errors=True)
+
+
+class FmuFiles:
+    """The plant and controller FMUs, extracted once and reused for every run of a sweep."""
+
+    def __init__(self, plant: Path | str = PLANT_FMU, controller: Path | str = CONTROLLER_FMU,
+                 root: Path | str | None = None):
+        """Extract into temporary directories, or into ``root/plant`` and ``root/controller``."""
+        sub = (lambda n: Path(root) / n) if root is not None else (lambda n: None)
+        self.plant = FmuFile(plant, sub("plant"))
+        self.controller = FmuFile(controller, sub("controller"))
+
+    def cleanup(self) -> None:
+        self.plant.cleanup()
+        self.controller.cleanup()
+
+
+# --------------------------------------------------------------------------- parameters
+
+def coerce(var, value):
+    """Convert a value (possibly a string from the command line) to the variable's type."""
+    if var.type == "Boolean":
+        if isinstance(value, str):
+            if value.lower() not in ("true", "false", "1", "0"):
+                raise ValueError(f"{var.name}: {value!r} is not a Boolean")
+            return value.lower() in ("true", "1")
+        return bool(value)
+    if var.type in ("Integer", "Enumeration"):
+        if isinstance(value, str) and var.type == "Enumeration" and not value.lstrip("-").isdigit():
+            items = {it.name: it for it in var.declaredType.items}
+            if value not in items:
+                raise ValueError(f"{var.name}: {value!r} is not one of {list(items)}")
+            item = items[value]
+            # FMI 2.0 items carry their value; fall back to the 1-based position.
+            if getattr(item, "value", None) is not None:
+                return int(item.value)
+            return list(items).index(value) + 1
+        f = float(value)
+        if f != int(f):
+            raise ValueError(f"{var.name}: {value!r} is not an integer")
+        return int(f)
+    return float(value)
+
+
+def set_values(fmu: FMU2Slave, file: FmuFile, values: dict) -> None:
+    """Set parameters/inputs by name, using the setter that matches each variable's type."""
+    for name, value in values.items():
+        var = file.vars.get(name)
+        if var is None:
+            raise KeyError(f"{file.identifier} has no variable {name!r}")
+        v = coerce(var, value)
+        if var.type == "Real":
+            fmu.setReal([var.valueReference], [v])
+        elif var.type in ("Integer", "Enumeration"):
+            fmu.setInteger([var.valueReference], [v])
+        elif var.type == "Boolean":
+            fmu.setBoolean([var.valueReference], [v])
+        else:
+            raise TypeError(f"{name}: unsupported type {var.type}")
+
+
+def parse_set(items: list[str]) -> dict[str, dict]:
+    """``["plant.array.P=75", "controller.K_p=1"]`` -> ``{"plant": {...}, "controller": {...}}``.
+
+    Values stay strings; they are converted with the variable's declared type when set.
+    """
+    out: dict[str, dict] = {"plant": {}, "controller": {}}
+    for item in items:
+        key, sep, value = item.partition("=")
+        fmu, dot, name = key.partition(".")
+        if not sep or not dot or fmu not in out:
+            raise ValueError(f"--set expects plant.NAME=VALUE or controller.NAME=VALUE, got {item!r}")
+        out[fmu][name] = value.strip()
+    return out
+
+
+#: Scenario-file sections that map onto plant/controller variables: section -> (fmu, key map).
+_SECTIONS = {
+    "site": ("plant", lambda k: f"site.{k}"),
+    "noise": ("plant", lambda k: k if "." in k else f"sensor.noise_{k}"),
+    "gains": ("controller", lambda k: k),
+    "geometry": ("plant", lambda k: k if "." in k else
+                 {"P": "array.P", "D": "array.D", "area": "array.area"}.get(k, f"linkage.{k}")),
+    "plant": ("plant", lambda k: k),
+    "controller": ("controller", lambda k: k),
+}
+
+
+def load_scenario(path: Path | str) -> tuple[dict[str, dict], dict[str, float]]:
+    """Read a JSON or TOML scenario file.
+
+    Sections: ``site`` (latitude, longitude, utc_offset, day_of_year), ``geometry``
+    (P, D, area -> array.*, L, stroke, e, ... -> linkage.*), ``gains`` (controller K_p ...),
+    ``noise`` (sigma, seed, start, stop, period -> sensor.noise_*), ``plant`` and
+    ``controller`` (any variable by its full name), ``window`` (start, stop in s).
+    Returns (overrides, window).
+    """
+    path = Path(path)
+    text = path.read_bytes()
+    data = tomllib.loads(text.decode()) if path.suffix == ".toml" else json.loads(text)
+    overrides: dict[str, dict] = {"plant": {}, "controller": {}}
+    window = {}
+    for section, content in data.items():
+        if section == "window":
+            window = {k: float(v) for k, v in content.items()}
+            unknown = set(window) - {"start", "stop"}
+            if unknown:
+                raise ValueError(f"{path}: unknown window keys {sorted(unknown)}")
+            continue
+        if section not in _SECTIONS:
+            raise ValueError(f"{path}: unknown section [{section}]")
+        fmu, key = _SECTIONS[section]
+        for k, v in content.items():
+            overrides[fmu][key(k)] = v
+    return overrides, window
+
+
+def merge(*overrides: dict | None) -> dict[str, dict]:
+    """Merge override dicts ``{"plant": ..., "controller": ...}``; later ones win."""
+    out: dict[str, dict] = {"plant": {}, "controller": {}}
+    for o in overrides:
+        for fmu in ("plant", "controller"):
+            out[fmu].update((o or {}).get(fmu, {}))
+    return out
+
+
+# --------------------------------------------------------------------------- one run
+
+@dataclass
+class Options:
+    """How to run: window, communication step, plant doSteps per step, recording."""
+    start: float = START
+    stop: float = STOP
+    comm_step: float = 1.0
+    plant_substeps: int = 1     # plant doSteps inside one communication step (10 -> 0.1 s)
+    record: bool = True
+
+
+def _initialise(fmu: FMU2Slave, file: FmuFile, values: dict, opt: Options, inputs: dict | None = None) -> None:
+    """setupExperiment, parameters, initialization mode, optional inputs, exit."""
+    fmu.setupExperiment(startTime=opt.start, stopTime=opt.stop)
+    set_values(fmu, file, values)
+    fmu.enterInitializationMode()
+    if inputs:
+        set_values(fmu, file, inputs)
+    fmu.exitInitializationMode()
+
+
+def _free(fmu: FMU2Slave | None) -> None:
+    """terminate + freeInstance, tolerating an instance already in error."""
+    if fmu is None:
+        return
+    try:
+        fmu.terminate()
+    except Exception:
+        pass
+    fmu.freeInstance()
+
+
+def run(files: FmuFiles, config: str = "dual", overrides: dict | None = None,
+        opt: Options | None = None, name: str = "") -> Result:
+    """Co-simulate one configuration ("A", "B", "dual") and return its :class:`Result`."""
+    opt = opt or Options()
+    overrides = overrides or {}
+    plant_cfg, ctrl_cfg = CONFIGS[config]
+    plant_values = {**overrides.get("plant", {}), **plant_cfg}
+    plant = ctrl = None
+    try:
+        plant = files.plant.instantiate(f"plant{name}")
+        _initialise(plant, files.plant, plant_values, opt)
+        if ctrl_cfg is not None:
+            pf = files.plant
+            beta_min, beta_max = plant.getReal([pf.vr("linkage.beta_min"), pf.vr("linkage.beta_max")])
+            ctrl_values = {"beta_min": beta_min, "beta_max": beta_max,
+                           **overrides.get("controller", {}), **ctrl_cfg}
+            coupled = dict(zip(COUPLED, plant.getReal([pf.vr(n) for n in COUPLED])))
+            ctrl = files.controller.instantiate(f"controller{name}")
+            _initialise(ctrl, files.controller, ctrl_values, opt, inputs=coupled)
+        res = _loop(files, plant, ctrl, config, opt)
+        res.limits = tuple(plant.getReal([files.plant.vr("linkage.beta_min"),
+                                          files.plant.vr("linkage.beta_max")]))
+        return res
+    finally:
+        _free(ctrl)
+        _free(plant)
+
+
+def _arr(ctype, values):
+    return (ctype * len(values))(*values)
+
+
+def _loop(files: FmuFiles, plant: FMU2Slave, ctrl: FMU2Slave | None, config: str, opt: Options) -> Result:
+    """The Gauss-Seidel stepping loop and the bookkeeping of the result."""
+    pf, cf = files.plant, files.controller
+    n_steps = int(round((opt.stop - opt.start) / opt.comm_step))
+    if not math.isclose(opt.start + n_steps * opt.comm_step, opt.stop, rel_tol=1e-12, abs_tol=1e-9):
+        raise ValueError("the window must be a whole number of communication steps")
+    dt, n_sub, start, record = opt.comm_step, opt.plant_substeps, opt.start, opt.record
+    h = dt / n_sub
+
+    # Raw ctypes entry points (argtypes already declared by FMPy) and their arguments,
+    # built once: the loop below then makes only foreign calls.
+    p_c, p_step, p_get, p_set = (plant.component, plant._functions["fmi2DoStep"],
+                                 plant._functions["fmi2GetReal"], plant._functions["fmi2SetReal"])
+    vr_coupled_p = _arr(ctypes.c_uint, [pf.vr(n) for n in COUPLED])
+    val_coupled = (ctypes.c_double * len(COUPLED))()
+    vr_u_p = _arr(ctypes.c_uint, [pf.vr("u_cmd")])
+    val_u = (ctypes.c_double * 1)()
+    recorder = _Recorder(files, plant, ctrl, n_steps + 1) if record else None
+    if ctrl is not None:
+        c_c, c_step, c_get, c_set = (ctrl.component, ctrl._functions["fmi2DoStep"],
+                                     ctrl._functions["fmi2GetReal"], ctrl._functions["fmi2SetReal"])
+        vr_coupled_c = _arr(ctypes.c_uint, [cf.vr(n) for n in COUPLED])
+        vr_u_c = _arr(ctypes.c_uint, [cf.vr("u_cmd")])
+
+    for i in range(n_steps):
+        t = start + i * dt            # no accumulated round-off in the communication points
+        status = 0
+        if ctrl is not None:
+            # fmi2Status values OR together: the result is > 1 iff some call returned
+            # discard/error/fatal, so one test per step suffices.
+            status = (p_get(p_c, vr_coupled_p, 3, val_coupled)     # plant outputs at t
+                      | c_set(c_c, vr_coupled_c, 3, val_coupled)   # -> controller inputs
+                      | c_step(c_c, t, dt, 1)                      # controller samples at t
+                      | c_get(c_c, vr_u_c, 1, val_u)
+                      | p_set(p_c, vr_u_p, 1, val_u))              # -> plant u_cmd, held
+        if record:
+            recorder.row(i)           # plant outputs at t, controller outputs after its sample
+        if n_sub == 1:
+            status |= p_step(p_c, t, dt, 1)
+        else:
+            for j in range(n_sub):
+                status |= p_step(p_c, t + j * h, h, 1)
+        if status > 1:
+            raise FmuError(f"an FMI call in the step from t = {t} returned status {status}")
+    if record:
+        recorder.row(n_steps)
+    return _result(files, plant, ctrl, config, opt, recorder)
+
+
+class _Recorder:
+    """Trajectory buffers: one row per communication point, filled from ctypes buffers."""
+
+    def __init__(self, files: FmuFiles, plant: FMU2Slave, ctrl: FMU2Slave | None, rows: int):
+        pf, cf = files.plant, files.controller
+        self.plant, self.ctrl = plant, ctrl
+        self.p_get, self.p_c = plant._functions["fmi2GetReal"], plant.component
+        self.vr_p = _arr(ctypes.c_uint, [pf.vr(n) for n in PLANT_OUTPUTS])
+        self.buf_p = (ctypes.c_double * len(PLANT_OUTPUTS))()
+        self.view_p = np.ctypeslib.as_array(self.buf_p)
+        self.plant_rows = np.empty((rows, len(PLANT_OUTPUTS)))
+        if ctrl is not None:
+            self.c_get, self.c_geti, self.c_c = (ctrl._functions["fmi2GetReal"],
+                                                 ctrl._functions["fmi2GetInteger"], ctrl.component)
+            self.vr_cr = _arr(ctypes.c_uint, [cf.vr(n) for n in CONTROLLER_REAL_OUTPUTS])
+            self.buf_cr = (ctypes.c_double * len(CONTROLLER_REAL_OUTPUTS))()
+            self.vr_ci = _arr(ctypes.c_uint, [cf.vr(n) for n in CONTROLLER_INT_OUTPUTS])
+            self.buf_ci = (ctypes.c_int * len(CONTROLLER_INT_OUTPUTS))()
+            self.n_cr = len(CONTROLLER_REAL_OUTPUTS)
+            self.ctrl_rows = np.empty((rows, self.n_cr + len(CONTROLLER_INT_OUTPUTS)))
+
+    def row(self, i: int) -> None:
+        status = self.p_get(self.p_c, self.vr_p, len(self.buf_p), self.buf_p)
+        self.plant_rows[i] = self.view_p
+        if self.ctrl is not None:
+            status |= self.c_get(self.c_c, self.vr_cr, self.n_cr, self.buf_cr)
+            status |= self.c_geti(self.c_c, self.vr_ci, len(self.buf_ci), self.buf_ci)
+            self.ctrl_rows[i, :self.n_cr] = self.buf_cr
+            self.ctrl_rows[i, self.n_cr:] = self.buf_ci
+        if status > 1:
+            raise FmuError(f"reading outputs for row {i} returned status {status}")
+
+    def trajectories(self, start: float, dt: float) -> dict[str, np.ndarray]:
+        traj = {"time": start + dt * np.arange(self.plant_rows.shape[0])}
+        traj.update({k: self.plant_rows[:, i] for i, k in enumerate(PLANT_OUTPUTS)})
+        if self.ctrl is not None:
+            names = CONTROLLER_REAL_OUTPUTS + CONTROLLER_INT_OUTPUTS
+            traj.update({k: self.ctrl_rows[:, i] for i, k in enumerate(names)})
+        return traj
+
+
+def _result(files: FmuFiles, plant: FMU2Slave, ctrl: FMU2Slave | None, config: str, opt: Options,
+            recorder: _Recorder | None) -> Result:
+    """Totals read from the plant at the end, switches from the controller, and the
+    recorded figures (Mode II time, peaks) when there is a trajectory."""
+    pf, cf = files.plant, files.controller
+    totals = dict(zip(TOTALS, plant.getReal([pf.vr(n) for n in TOTALS])))
+    switches = ctrl.getInteger([cf.vr("switches")])[0] if ctrl is not None else 0
+    traj = recorder.trajectories(opt.start, opt.comm_step) if recorder is not None else {}
+    if "mode" in traj:
+        # mode[i] holds over the step [t_i, t_i + dt): count the steps, not the last point.
+        mode2_time = float(np.count_nonzero(traj["mode"][:-1] == 2) * opt.comm_step)
+    else:
+        mode2_time = 0.0 if ctrl is None else math.nan
+    return Result(
+        config=config, E_bio=totals["E_bio"], E_drive=totals["E_drive"],
+        E_standby=totals["E_standby"], E_net=totals["E_net"], t_over=totals["t_over"],
+        t_moving=totals["t_moving"], switches=int(switches), mode2_time=mode2_time,
+        I_eff_peak=float(traj["I_eff"].max()) if traj else math.nan,
+        P_drive_peak=float(traj["P_drive"].max()) if traj else math.nan,
+        run_length=opt.stop - opt.start, traj=traj)
+
+
+def run_all(files: FmuFiles, overrides: dict | None = None, opt: Options | None = None) -> dict[str, Result]:
+    """The three configurations with the same overrides."""
+    return {c: run(files, c, overrides, opt) for c in CONFIGS}
+
+
+def plant_only(files: FmuFiles, plant_values: dict, opt: Options | None = None) -> Result:
+    """The plant alone (inputs at their defaults), e.g. for Fig. 9 or the sun-position test."""
+    opt = opt or Options()
+    with instance(files.plant, "plant_only", plant_values, opt) as fmu:
+        return _loop(files, fmu, None, "plant", opt)
+
+
+@contextmanager
+def instance(file: FmuFile, name: str, values: dict, opt: Options, inputs: dict | None = None):
+    """An initialised slave (setup, parameters, initialization mode, inputs), freed on exit."""
+    fmu = file.instantiate(name)
+    try:
+        _initialise(fmu, file, values, opt, inputs)
+        yield fmu
+    finally:
+        _free(fmu)
