@@ -18,11 +18,20 @@ pub const CONNECTIONS: [(&str, &str, &str, &str); 4] = [
 /// Annotation type for the step-size hints.
 pub const STEP_ANNOTATION: &str = "org.bpv-fmu.StepSizes";
 
-/// Connectors of one component: its inputs and outputs.
-fn connectors(md: &ModelDescription) -> String {
+/// Connectors of one component: the inputs that are connected, and every output
+/// (so that masters can record them). Unconnected inputs are left out on purpose:
+/// some masters (fmpy.ssp) set every input connector each step, starting from 0,
+/// which would override start values such as `bio_scale = 1`.
+fn connectors(element: &str, md: &ModelDescription) -> String {
+    let connected = |name: &str| CONNECTIONS.iter().any(|c| c.2 == element && c.3 == name);
     let mut s = String::new();
     for v in &md.model_variables.variables {
-        if !matches!(v.causality, "input" | "output") {
+        let listed = match v.causality {
+            "output" => true,
+            "input" => connected(&v.name),
+            _ => false,
+        };
+        if !listed {
             continue;
         }
         let ty = match &v.ty {
@@ -88,7 +97,7 @@ pub fn system_structure(plant: &Fmu, controller: &Fmu) -> String {
         format!(
             "      <ssd:Component name=\"{name}\" type=\"application/x-fmu-sharedlibrary\" source=\"resources/{id}.fmu\">\n        <ssd:Connectors>\n{connectors}        </ssd:Connectors>\n      </ssd:Component>\n",
             id = fmu.model_identifier(),
-            connectors = connectors(&fmu.description),
+            connectors = connectors(name, &fmu.description),
         )
     };
     let connections: String = CONNECTIONS
@@ -113,14 +122,14 @@ pub fn system_structure(plant: &Fmu, controller: &Fmu) -> String {
   <ssd:Units>
 {units}  </ssd:Units>
   <ssd:DefaultExperiment startTime="{start}" stopTime="{stop}">
-    <ssc:Annotations>
+    <ssd:Annotations>
       <ssc:Annotation type="{STEP_ANNOTATION}">
         <StepSizes xmlns="urn:bpv-fmu:step-sizes" communicationStepSize="{comm}">
           <Component name="plant" stepSize="{plant_step}"/>
           <Component name="controller" stepSize="{controller_step}"/>
         </StepSizes>
       </ssc:Annotation>
-    </ssc:Annotations>
+    </ssd:Annotations>
   </ssd:DefaultExperiment>
 </ssd:SystemStructureDescription>
 "#,
