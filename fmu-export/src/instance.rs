@@ -334,9 +334,16 @@ impl<M: FmuModel> Instance<M> {
         self.logging_on = logging_on;
         if idx.is_empty() {
             self.categories = [logging_on; 5];
+        } else if logging_on {
+            // "If loggingOn = fmi2True and nCategories > 0, then only debug messages
+            // according to the categories argument shall be output" (FMI 2.0, 2.1.5).
+            self.categories = [false; 5];
+            for i in idx {
+                self.categories[i] = true;
+            }
         } else {
             for i in idx {
-                self.categories[i] = logging_on;
+                self.categories[i] = false;
             }
         }
         Ok(())

@@ -17,10 +17,22 @@ macro_rules! export_fmu {
             use $crate::instance::Call;
             use ::std::ffi::c_char;
 
-            /// This model's GUID, derived once from its description.
+            /// This model's GUID, derived once from its description. Kept in a
+            /// fixed buffer, not a `String`: the heap block of a static would leak
+            /// each time a master unloads the library (no destructor runs then).
             fn guid() -> &'static str {
-                static GUID: ::std::sync::OnceLock<String> = ::std::sync::OnceLock::new();
-                GUID.get_or_init($crate::description::guid::<$model>)
+                static GUID: ::std::sync::OnceLock<([u8; 64], usize)> =
+                    ::std::sync::OnceLock::new();
+                let (bytes, len) = GUID.get_or_init(|| {
+                    // "{8-4-4-4-12}": 38 ASCII bytes (never truncated in practice; a
+                    // truncated one would only make fmi2Instantiate refuse, not panic).
+                    let g = $crate::description::guid::<$model>();
+                    let n = g.len().min(64);
+                    let mut buf = [0u8; 64];
+                    buf[..n].copy_from_slice(&g.as_bytes()[..n]);
+                    (buf, n)
+                });
+                ::std::str::from_utf8(&bytes[..*len]).unwrap_or_default()
             }
 
             // SAFETY (every function below): the arguments come from an FMI 2.0 master

@@ -62,10 +62,18 @@ impl Fmu {
         &self.import.model_description().guid
     }
 
-    /// A co-simulation instance, not yet set up.
+    /// A co-simulation instance with debug logging on (every call is traced to the
+    /// `log` crate: what the black-box tests want to see), not yet set up.
     pub fn instantiate(&self, name: &str) -> Result<InstanceCS> {
+        self.instantiate_logging(name, true)
+    }
+
+    /// A co-simulation instance with debug logging on or off, not yet set up. Off is
+    /// what a production master uses: the FMU then formats no trace message per call
+    /// (errors are reported either way).
+    pub fn instantiate_logging(&self, name: &str, logging_on: bool) -> Result<InstanceCS> {
         self.import
-            .instantiate_cs(name, false, true)
+            .instantiate_cs(name, false, logging_on)
             .map_err(|err| format!("instantiate {name}: {err}"))
     }
 }
@@ -137,6 +145,11 @@ pub struct Run<'a> {
     pub config: Config,
     /// Parameter overrides.
     pub overrides: Overrides,
+    /// Instantiate with debug logging on (`loggingOn`): the FMUs then trace every call
+    /// to the master's logger, which costs about a microsecond per call (message
+    /// formatting in the FMU and in the `fmi` crate's C logger shim). Off by default, as
+    /// in any production master; errors are logged either way.
+    pub debug_logging: bool,
 }
 
 impl<'a> Run<'a> {
@@ -151,14 +164,15 @@ impl<'a> Run<'a> {
             plant_substeps: 1,
             config,
             overrides: Overrides::default(),
+            debug_logging: false,
         }
     }
 
     /// Run it; `trace` receives (t, beta, u_cmd, E_net) after every communication step.
     pub fn simulate(&self, mut trace: impl FnMut(f64, f64, f64, f64)) -> Result<Summary> {
         let (p, c) = (self.plant, self.controller);
-        let mut pi = p.instantiate("plant")?;
-        let mut ci = c.instantiate("controller")?;
+        let mut pi = p.instantiate_logging("plant", self.debug_logging)?;
+        let mut ci = c.instantiate_logging("controller", self.debug_logging)?;
         let has_controller = self.config != Config::BaselineA;
 
         pi.setup_experiment(None, self.start, Some(self.stop))
