@@ -1,10 +1,8 @@
 //! The FMI face of [`Controller`]: model facts, the variable table (INTERFACE.md,
 //! BpvController) and the [`FmuModel`] glue. No physics here.
 
-use std::f64::consts::PI;
-
 use fmu_export::{
-    BaseUnit, EnumDef, FmuModel, ModelInfo, Problem, StepError, UnitDef, Variability, Variable,
+    EnumDef, FmuModel, ModelInfo, Problem, StepError, UnitDef, Variability, Variable, units,
 };
 
 use crate::controller::Controller;
@@ -56,35 +54,14 @@ pub mod vr {
     pub const ERROR: u32 = 305;
 }
 
-const fn unit(name: &'static str, s: i32, rad: i32, kg: i32, factor: f64) -> UnitDef {
-    UnitDef {
-        name,
-        base: BaseUnit {
-            kg,
-            m: 0,
-            s,
-            a: 0,
-            k: 0,
-            mol: 0,
-            cd: 0,
-            rad,
-            factor,
-            offset: 0.0,
-        },
-        display_units: &[],
-    }
-}
-
-const DEG: f64 = PI / 180.0;
-
 static UNITS: [UnitDef; 7] = [
-    unit("1", 0, 0, 0, 1.0),
-    unit("1/s", -1, 0, 0, 1.0),
-    unit("1/s2", -2, 0, 0, 1.0),
-    unit("W/m2", -3, 0, 1, 1.0), // W/m² = kg·s⁻³
-    unit("deg", 0, 1, 0, DEG),
-    unit("deg/s", -1, 1, 0, DEG),
-    unit("s", 1, 0, 0, 1.0),
+    units::ONE,
+    units::PER_S,
+    units::PER_S2,
+    units::W_PER_M2,
+    units::DEG_ANGLE,
+    units::DEG_PER_S,
+    units::S,
 ];
 
 static ENUMS: [EnumDef; 1] = [EnumDef {

@@ -16,6 +16,7 @@ pub mod harness;
 pub mod instance;
 mod macros;
 pub mod model;
+pub mod units;
 
 pub use description::{guid, model_description};
 pub use instance::{Instance, Status};

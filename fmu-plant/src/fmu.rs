@@ -2,9 +2,7 @@
 //! and the [`FmuModel`] glue. Nothing but mapping; the physics is in [`crate::plant`].
 #![deny(unsafe_code)]
 
-use std::f64::consts::PI;
-
-use fmu_export::{BaseUnit, EnumDef, FmuModel, ModelInfo, Problem, StepError, UnitDef, Variable};
+use fmu_export::{EnumDef, FmuModel, ModelInfo, Problem, StepError, UnitDef, Variable, units};
 
 use crate::plant::Plant;
 
@@ -145,117 +143,20 @@ pub mod vr {
     pub const T_MOVING: u32 = 351;
 }
 
-/// No exponents, factor 1: the base for the unit table below.
-const ONE: BaseUnit = BaseUnit {
-    kg: 0,
-    m: 0,
-    s: 0,
-    a: 0,
-    k: 0,
-    mol: 0,
-    cd: 0,
-    rad: 0,
-    factor: 1.0,
-    offset: 0.0,
-};
-
-const DEG: f64 = PI / 180.0;
-
-const fn unit(name: &'static str, base: BaseUnit) -> UnitDef {
-    UnitDef {
-        name,
-        base,
-        display_units: &[],
-    }
-}
-
 static UNITS: [UnitDef; 13] = [
-    unit("1", ONE),
-    unit(
-        "deg",
-        BaseUnit {
-            rad: 1,
-            factor: DEG,
-            ..ONE
-        },
-    ),
-    unit(
-        "deg/s",
-        BaseUnit {
-            rad: 1,
-            s: -1,
-            factor: DEG,
-            ..ONE
-        },
-    ),
-    // W/m² = kg·s⁻³.
-    unit(
-        "W/m2",
-        BaseUnit {
-            kg: 1,
-            s: -3,
-            ..ONE
-        },
-    ),
-    unit(
-        "W",
-        BaseUnit {
-            kg: 1,
-            m: 2,
-            s: -3,
-            ..ONE
-        },
-    ),
-    UnitDef {
-        name: "J",
-        base: BaseUnit {
-            kg: 1,
-            m: 2,
-            s: -2,
-            ..ONE
-        },
-        display_units: &[("kJ", 0.001, 0.0)],
-    },
-    unit("s", BaseUnit { s: 1, ..ONE }),
-    unit(
-        "h",
-        BaseUnit {
-            s: 1,
-            factor: 3600.0,
-            ..ONE
-        },
-    ),
-    unit(
-        "mm",
-        BaseUnit {
-            m: 1,
-            factor: 0.001,
-            ..ONE
-        },
-    ),
-    unit("m2", BaseUnit { m: 2, ..ONE }),
-    unit(
-        "N.m",
-        BaseUnit {
-            kg: 1,
-            m: 2,
-            s: -2,
-            ..ONE
-        },
-    ),
-    // N·m·s/deg = kg·m²·s⁻¹·rad⁻¹ · (180/π).
-    unit(
-        "N.m.s/deg",
-        BaseUnit {
-            kg: 1,
-            m: 2,
-            s: -1,
-            rad: -1,
-            factor: 180.0 / PI,
-            ..ONE
-        },
-    ),
-    unit("kg.m2", BaseUnit { kg: 1, m: 2, ..ONE }),
+    units::ONE,
+    units::DEG_ANGLE,
+    units::DEG_PER_S,
+    units::W_PER_M2,
+    units::W,
+    units::J,
+    units::S,
+    units::H,
+    units::MM,
+    units::M2,
+    units::N_M,
+    units::N_M_S_PER_DEG,
+    units::KG_M2,
 ];
 
 static ENUMS: [EnumDef; 2] = [
