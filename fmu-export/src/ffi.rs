@@ -72,8 +72,29 @@ pub struct fmi2CallbackFunctions {
 
 /// Our boxes start with a tag so that a pointer from another FMU (or a state of the
 /// other model type) is refused. The tag is derived from the GUID.
+///
+/// It is recomputed on every call (there is no per-model static to cache it in), so it
+/// is a cheap hash: the GUID eight bytes at a time, one multiply and xor-shift per word
+/// (SplitMix64's mixing constants), a few ns for a 38-byte GUID. The byte-wise 128-bit
+/// FNV-1a it replaces (38 dependent 128-bit multiplies) cost about 30 ns per call,
+/// more than the rest of a typical fmi2GetReal or fmi2SetReal.
 fn tag(guid: &str) -> u64 {
-    model_description::fnv1a_128(guid.as_bytes()) as u64
+    let bytes = guid.as_bytes();
+    let mut h = 0x9E37_79B9_7F4A_7C15_u64 ^ bytes.len() as u64;
+    let mut mix = |w: u64| {
+        h = (h ^ w).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        h ^= h >> 31;
+    };
+    let mut words = bytes.chunks_exact(8);
+    for w in &mut words {
+        mix(u64::from_le_bytes(w.try_into().unwrap_or_default()));
+    }
+    // The last 0–7 bytes assembled in a register (a copy into a buffer would be a
+    // memcpy call and a stalled load).
+    let last =
+        (words.remainder().iter().enumerate()).fold(0u64, |w, (i, &b)| w | u64::from(b) << (8 * i));
+    mix(last);
+    h
 }
 
 /// What `fmi2Component` points at. `repr(C)` puts the tag first whatever `M` is, so

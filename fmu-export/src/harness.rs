@@ -246,6 +246,23 @@ impl<M: FmuModel> Harness<M> {
         (s, out)
     }
 
+    /// `fmi2GetReal` into `out` (as many values as `vrs`), without allocating: for
+    /// loops that must show the FMU allocates nothing ([`CountingAlloc`]).
+    pub fn get_real_into(&mut self, vrs: &[u32], out: &mut [f64]) -> fmi2Status {
+        assert_eq!(vrs.len(), out.len());
+        // SAFETY: both arrays hold `vrs.len()` elements.
+        unsafe { ffi::get_real::<M>(self.guid, self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) }
+    }
+
+    /// `fmi2GetInteger` into `out`, without allocating (see [`Harness::get_real_into`]).
+    pub fn get_integer_into(&mut self, vrs: &[u32], out: &mut [i32]) -> fmi2Status {
+        assert_eq!(vrs.len(), out.len());
+        // SAFETY: both arrays hold `vrs.len()` elements.
+        unsafe {
+            ffi::get_integer::<M>(self.guid, self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
+        }
+    }
+
     /// `fmi2GetInteger`.
     pub fn get_integer(&mut self, vrs: &[u32]) -> (fmi2Status, Vec<i32>) {
         let mut out = vec![0; vrs.len()];
@@ -444,5 +461,58 @@ impl<M: FmuModel> Drop for Harness<M> {
         }
         // SAFETY: the component was created by this harness and is freed once.
         unsafe { ffi::free_instance::<M>(self.guid, self.c) };
+    }
+}
+
+/// A global allocator that counts the allocations of each thread, for tests that show a
+/// call path allocates nothing (fmi2DoStep, fmi2Get/SetReal in a co-simulation loop).
+/// A test binary installs it with
+/// `#[global_allocator] static ALLOC: CountingAlloc = CountingAlloc;` (safe code), then
+/// compares [`CountingAlloc::count`] before and after the loop. Allocation itself is
+/// the system allocator's.
+pub struct CountingAlloc;
+
+thread_local! {
+    // `const`-initialised and without a destructor: reading it never allocates, so it
+    // can be used from inside the allocator.
+    static ALLOCATIONS: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
+}
+
+impl CountingAlloc {
+    /// Allocations (`alloc`, `alloc_zeroed`, `realloc`) made by the calling thread so far.
+    pub fn count() -> u64 {
+        ALLOCATIONS.with(|n| n.get())
+    }
+
+    fn bump() {
+        // `try_with`: during thread teardown the slot may be gone; do not count then.
+        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
+    }
+}
+
+// SAFETY: every call is forwarded unchanged to the system allocator, which upholds the
+// `GlobalAlloc` contract; the counter neither allocates nor unwinds.
+unsafe impl std::alloc::GlobalAlloc for CountingAlloc {
+    unsafe fn alloc(&self, layout: std::alloc::Layout) -> *mut u8 {
+        Self::bump();
+        // SAFETY: forwarded with the caller's guarantees.
+        unsafe { std::alloc::GlobalAlloc::alloc(&std::alloc::System, layout) }
+    }
+
+    unsafe fn alloc_zeroed(&self, layout: std::alloc::Layout) -> *mut u8 {
+        Self::bump();
+        // SAFETY: forwarded with the caller's guarantees.
+        unsafe { std::alloc::GlobalAlloc::alloc_zeroed(&std::alloc::System, layout) }
+    }
+
+    unsafe fn realloc(&self, ptr: *mut u8, layout: std::alloc::Layout, new: usize) -> *mut u8 {
+        Self::bump();
+        // SAFETY: forwarded with the caller's guarantees.
+        unsafe { std::alloc::GlobalAlloc::realloc(&std::alloc::System, ptr, layout, new) }
+    }
+
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: std::alloc::Layout) {
+        // SAFETY: forwarded with the caller's guarantees.
+        unsafe { std::alloc::GlobalAlloc::dealloc(&std::alloc::System, ptr, layout) }
     }
 }

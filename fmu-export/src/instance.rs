@@ -208,7 +208,19 @@ pub struct Instance<M: FmuModel> {
     logging_on: bool,
     categories: [bool; 5],
     s: Snapshot<M>,
+    /// Position in `M::variables()` of each value reference below its length
+    /// (`u16::MAX`: none), see [`Instance::lookup`].
+    by_vr: Box<[u16]>,
+    /// Getter and name of every Real output, for the check after each step.
+    real_outputs: Box<[RealOutput<M>]>,
 }
+
+/// A Real output's getter and name.
+type RealOutput<M> = (fn(&M) -> f64, &'static str);
+
+/// Value references up to this bound are looked up in a per-instance table, larger
+/// ones by binary search (the table would grow with the largest value reference).
+const DENSE_VR_LIMIT: u32 = 4096;
 
 /// Relative tolerance for comparing communication points with the FMU's own time.
 const TIME_TOLERANCE: f64 = 1e-9;
@@ -226,7 +238,39 @@ impl<M: FmuModel> Instance<M> {
             logging_on,
             categories: [true; 5],
             s: Self::fresh_snapshot(),
+            by_vr: Self::vr_table(),
+            real_outputs: M::variables()
+                .iter()
+                .filter_map(|v| match v.access {
+                    Access::Real { get, .. } if v.causality == Causality::Output => {
+                        Some((get, v.name))
+                    }
+                    _ => None,
+                })
+                .collect(),
         }
+    }
+
+    /// The table of [`Instance::lookup`]: every value reference below
+    /// [`DENSE_VR_LIMIT`] mapped to its row.
+    fn vr_table() -> Box<[u16]> {
+        let vars = M::variables();
+        if vars.len() >= usize::from(u16::MAX) {
+            return Box::default(); // u16::MAX must mean "none": binary search only
+        }
+        let len = vars
+            .iter()
+            .map(|v| v.vr)
+            .filter(|&vr| vr < DENSE_VR_LIMIT)
+            .max()
+            .map_or(0, |vr| vr as usize + 1);
+        let mut table = vec![u16::MAX; len];
+        for (i, v) in vars.iter().enumerate() {
+            if let (Some(slot), Ok(i)) = (table.get_mut(v.vr as usize), u16::try_from(i)) {
+                *slot = i;
+            }
+        }
+        table.into_boxed_slice()
     }
 
     fn fresh_snapshot() -> Snapshot<M> {
@@ -432,11 +476,19 @@ impl<M: FmuModel> Instance<M> {
         self.log(Status::Ok, "reset");
     }
 
+    /// The variable of value reference `vr`. Every fmi2Get/fmi2Set looks up each of
+    /// its value references, about ten per coupled communication step, so the common
+    /// case is a table index (about 1 ns) rather than a binary search over the
+    /// variable table (about 5 ns).
     fn lookup(&self, vr: u32) -> Option<&'static Variable<M>> {
         let vars = M::variables();
-        vars.binary_search_by_key(&vr, |v| v.vr)
-            .ok()
-            .map(|i| &vars[i])
+        match self.by_vr.get(vr as usize) {
+            Some(&i) => vars.get(usize::from(i)),
+            None => vars
+                .binary_search_by_key(&vr, |v| v.vr)
+                .ok()
+                .map(|i| &vars[i]),
+        }
     }
 
     fn prepare_get(&mut self, func: &'static str, n_vr: usize, n_values: usize) -> CallResult {
@@ -553,7 +605,10 @@ impl<M: FmuModel> Instance<M> {
         if vrs.len() != values.len() {
             return Err(self.fail(func, "value and reference arrays differ in length"));
         }
-        let mut rows = Vec::with_capacity(vrs.len());
+        // All or nothing: check every value first, then apply them. The second pass
+        // looks the variables up again (cheap, see `lookup`) rather than collecting
+        // them in a Vec, so that a set does not allocate: it sits in every
+        // communication step of a co-simulation.
         for (&vr, &x) in vrs.iter().zip(values) {
             let Some(v) = self.lookup(vr) else {
                 return Err(self.fail(func, &format!("unknown value reference {vr}")));
@@ -561,10 +616,11 @@ impl<M: FmuModel> Instance<M> {
             if let Err(why) = self.settable(v).and_then(|()| check(v, x)) {
                 return Err(self.fail(func, &format!("refused {} = {x}: {why}", v.name)));
             }
-            rows.push((v, x));
         }
-        for (v, x) in rows {
-            apply(v, &mut self.s.model, x);
+        for (&vr, &x) in vrs.iter().zip(values) {
+            if let Some(v) = self.lookup(vr) {
+                apply(v, &mut self.s.model, x);
+            }
         }
         if self.s.state != State::StepComplete {
             self.s.dirty = true;
@@ -660,14 +716,12 @@ impl<M: FmuModel> Instance<M> {
     }
 
     fn first_non_finite_output(&self) -> Option<&'static str> {
-        M::variables().iter().find_map(|v| match v.access {
-            Access::Real { get, .. }
-                if v.causality == Causality::Output && !get(&self.s.model).is_finite() =>
-            {
-                Some(v.name)
-            }
-            _ => None,
-        })
+        // Over the Real outputs collected at instantiation: going through the whole
+        // variable table with a match per row cost about twice as much, after every
+        // step.
+        self.real_outputs
+            .iter()
+            .find_map(|&(get, name)| (!get(&self.s.model).is_finite()).then_some(name))
     }
 
     /// fmi2GetRealStatus(fmi2LastSuccessfulTime).

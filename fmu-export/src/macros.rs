@@ -32,7 +32,10 @@ macro_rules! export_fmu {
                     buf[..n].copy_from_slice(&g.as_bytes()[..n]);
                     (buf, n)
                 });
-                ::std::str::from_utf8(&bytes[..*len]).unwrap_or_default()
+                // Validated once: every fmi2 call starts here, and a UTF-8 check of
+                // the 38 bytes each time cost about 7 ns.
+                static TEXT: ::std::sync::OnceLock<&'static str> = ::std::sync::OnceLock::new();
+                TEXT.get_or_init(|| ::std::str::from_utf8(&bytes[..*len]).unwrap_or_default())
             }
 
             // SAFETY (every function below): the arguments come from an FMI 2.0 master
