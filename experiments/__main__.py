@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 
 from .common import START, STOP
 from .master import Options, load_scenario, merge, parse_set
@@ -47,14 +48,20 @@ def main(argv: list[str] | None = None) -> int:
                        help="plant doStep size inside each 1 s controller step (default 0.1)")
     p_paper = sub.add_parser("paper", help="reproduce MODEL.md section 10 into results/paper/")
     _common_args(p_paper)
+    p_paper.add_argument("--out", metavar="DIR", help="output directory (default results/paper)")
     p_bench = sub.add_parser("bench", help="time the Python reference against the FMUs")
     p_bench.add_argument("--rel-tol", type=float, default=1e-3, help="E_net agreement required")
     p_bench.add_argument("--json", metavar="FILE", help="also write the timings as JSON")
+    p_bench.add_argument("--rust-json", metavar="FILE",
+                         help="figures of the Rust bench (default target/bench/rust.json)")
+    p_bench.add_argument("--paper", action="store_true",
+                         help="also time `python -m experiments paper` (about a minute)")
+    p_bench.add_argument("--repeat", type=int, default=5, help="best of N for the FMU timings")
     args = parser.parse_args(argv)
 
     if args.command == "bench":
         from . import bench_python
-        return bench_python.main(args.rel_tol, args.json)
+        return bench_python.main(args.rel_tol, args.json, args.rust_json, args.paper, args.repeat)
     overrides, start, stop = _overrides_and_window(args)
     if args.command == "run":
         from . import design_day
@@ -65,7 +72,8 @@ def main(argv: list[str] | None = None) -> int:
                         workers=args.workers)
         return 0
     from . import paper
-    paper.main(overrides, Options(start, stop), args.backend, args.workers)
+    out = Path(args.out) if args.out else paper.OUT
+    paper.main(overrides, Options(start, stop), args.backend, args.workers, out=out)
     return 0
 
 

@@ -1,24 +1,46 @@
 """``python -m experiments bench``: the Python reference vs the FMUs on the design day.
 
-Times the dual-mode design day three ways and checks that they agree:
+Times the dual-mode design day (36,000 controller samples, 360,000 plant substeps)
+several ways in one run, checks that they agree, and prints the ratios:
 
 * the Python reference model (``experiments.reference``), the way the paper's authors
   worked: one Python loop over 0.1 s RK4 substeps;
-* the FMUs coupled by the FMPy master at 1 s (the plant substeps internally);
+* the FMUs coupled by the FMPy master at 1 s (the plant substeps internally), split
+  into FMPy's own per-call cost (the same loop with every FMI call replaced by a call
+  that returns at once in the FMU) and the rest, the time inside the FMUs;
+* the same coupled day through the Rust master on the ``fmi`` crate, read from the JSON
+  that ``cargo run --release -p importer-tests --bin bench -- --json FILE`` writes
+  (``make bench`` runs it first), so the speed-up over the reference is also reported
+  without the Python master's overhead;
 * the plant FMU alone over the whole day in one ``fmi2DoStep`` (Baseline A, the same
-  physics minus the controller), which shows the FMU's own cost without the master's
-  per-step Python overhead.
+  physics minus the controller);
+* optionally (``--paper``) the whole ``python -m experiments paper``, timed as a
+  subprocess writing to a temporary directory.
+
+Timings are best-of-N; the machine and its load average are printed with them.
+Nothing is asserted about speed; the exit code is non-zero only if the results disagree.
 """
 
 from __future__ import annotations
 
+import ctypes
 import json
+import math
+import os
+import platform
+import re
+import subprocess
+import sys
+import tempfile
 import time
 from pathlib import Path
 
 from . import reference
-from .common import START, STOP
-from .master import FmuFiles, Options, run
+from .common import REPO, START, STOP
+from .master import FmuFiles, Options, instance, run
+
+#: Where the Rust benchmark writes its figures (``make bench``).
+RUST_JSON = REPO / "target" / "bench" / "rust.json"
 
 
 def time_reference_design_day(config: str = "dual") -> tuple[float, float]:
@@ -40,34 +62,204 @@ def time_fmu_design_day(files: FmuFiles, config: str = "dual", repeat: int = 3,
     return best, e_net
 
 
-def main(rel_tol: float = 1e-3, json_path: str | None = None) -> int:
-    """Print timings and ratios (optionally also as JSON); non-zero exit code if the results disagree."""
+def time_fmpy_call_overhead(files: FmuFiles, repeat: int = 3) -> float:
+    """Best-of-``repeat`` seconds of FMPy's own cost in the coupled design day.
+
+    The loop of ``master._loop`` (dual-mode, 1 s steps: six FMI calls per step through
+    FMPy's ctypes function pointers, the same status bookkeeping), with every call
+    replaced by ``fmi2GetReal`` of zero variables, which the FMU answers after its
+    state check without touching the model: what remains is the ctypes and
+    interpreter cost per call, i.e. the master's share of the coupled run.
+    """
+    opt = Options(record=False)
+    n_steps = int(round((opt.stop - opt.start) / opt.comm_step))
+    dt, start = opt.comm_step, opt.start
+    best = float("inf")
+    with instance(files.plant, "plant_noop", {}, opt) as plant, \
+            instance(files.controller, "controller_noop", {}, opt) as ctrl:
+        p_c, p_get = plant.component, plant._functions["fmi2GetReal"]
+        c_c, c_get = ctrl.component, ctrl._functions["fmi2GetReal"]
+        vr = (ctypes.c_uint * 3)()
+        val = (ctypes.c_double * 3)()
+        for _ in range(repeat):
+            t0 = time.perf_counter()
+            for i in range(n_steps):
+                t = start + i * dt   # as the master computes its communication points
+                status = (p_get(p_c, vr, 0, val)      # plant outputs
+                          | c_get(c_c, vr, 0, val)    # controller inputs
+                          | c_get(c_c, vr, 0, val)    # controller doStep
+                          | c_get(c_c, vr, 0, val)    # controller u_cmd
+                          | p_get(p_c, vr, 0, val))   # plant u_cmd
+                status |= p_get(p_c, vr, 0, val)      # plant doStep
+                if status > 1:
+                    raise RuntimeError(f"no-op call failed at t = {t}")
+            best = min(best, time.perf_counter() - t0)
+    return best
+
+
+def time_rust_design_day(exe: Path, repeat: int) -> dict | None:
+    """The dual-mode design day through the Rust master on the ``fmi`` crate, best of
+    ``repeat``: ``bench --coupled-only`` (built by ``make bench``); None if missing."""
+    if not exe.is_file():
+        return None
+    proc = subprocess.run([str(exe), "--coupled-only", "--repeat", str(repeat)], cwd=REPO,
+                          capture_output=True, text=True)
+    if proc.returncode != 0:
+        print(f"  ({exe} failed: {proc.stderr.strip()})")
+        return None
+    return json.loads(proc.stdout.strip().splitlines()[-1])
+
+
+def time_paper() -> tuple[float, int, int]:
+    """(wall seconds, exit code, day simulations) of ``python -m experiments paper`` into
+    a temporary directory (what ``make paper`` runs, minus make's dependency checks)."""
+    with tempfile.TemporaryDirectory(prefix="bench_paper_") as out:
+        env = {**os.environ, "PYTHONPATH": str(REPO)}
+        t0 = time.perf_counter()
+        proc = subprocess.run([sys.executable, "-m", "experiments", "paper", "--out", out],
+                              cwd=REPO, env=env, stdout=subprocess.DEVNULL,
+                              stderr=subprocess.DEVNULL)
+        wall = time.perf_counter() - t0
+        report = Path(out) / "REPORT.md"
+        found = re.search(r"(\d+) day simulations", report.read_text()) if report.is_file() else None
+        return wall, proc.returncode, int(found.group(1)) if found else 0
+
+
+def machine() -> str:
+    """CPU model, cores, Python and library versions."""
+    cpu = platform.processor() or platform.machine()
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    import fmpy
+    import numpy
+    return (f"{cpu} | {os.cpu_count()} cores | Python {platform.python_version()}, "
+            f"NumPy {numpy.__version__}, FMPy {fmpy.__version__}")
+
+
+def load() -> str:
+    try:
+        return " ".join(f"{x:.2f}" for x in os.getloadavg())
+    except OSError:
+        return "n/a"
+
+
+def main(rel_tol: float = 1e-3, json_path: str | None = None, rust_json: str | None = None,
+         paper: bool = False, repeat: int = 5) -> int:
+    """Print timings, the FMPy split and the ratios (optionally also as JSON); non-zero
+    exit code if the results disagree."""
+    print("== Python benchmarks: reference model, FMPy master ==")
+    print(f"machine: {machine()}")
+    print(f"load average at start: {load()}   (FMU timings best of {repeat})")
+    rust_path = Path(rust_json) if rust_json else RUST_JSON
+    rust = json.loads(rust_path.read_text()) if rust_path.is_file() else None
+    exe = Path(rust["exe"]) if rust and rust.get("exe") else REPO / "target" / "release" / "bench"
     files = FmuFiles()
     try:
-        t_ref, e_ref = time_reference_design_day("dual")
-        t_fmu, e_fmu = time_fmu_design_day(files, "dual")
+        # The Rust master's day between two runs of the reference (best of the two):
+        # the speed-up is a ratio of figures measured side by side.
+        t_ref1, e_ref = time_reference_design_day("dual")
+        rust_now = time_rust_design_day(exe, repeat)
+        t_ref2, _ = time_reference_design_day("dual")
+        t_ref = min(t_ref1, t_ref2)
+        t_fmu, e_fmu = time_fmu_design_day(files, "dual", repeat)
+        t_over = time_fmpy_call_overhead(files, repeat)
         t_ref_a, e_ref_a = time_reference_design_day("A")
         whole_day = Options(comm_step=STOP - START, record=False)
-        t_fmu_a, e_fmu_a = time_fmu_design_day(files, "A", opt=whole_day)
+        t_fmu_a, e_fmu_a = time_fmu_design_day(files, "A", repeat, opt=whole_day)
     finally:
         files.cleanup()
+
+    if rust_now:
+        rust = {**(rust or {}), **rust_now, "measured": "in this run"}
+    elif rust:
+        rust["measured"] = f"earlier, from {rust_path}"
     rows = [
         ("dual-mode, Python reference (0.1 s substeps)", t_ref, e_ref),
         ("dual-mode, FMUs via FMPy master (1 s steps)", t_fmu, e_fmu),
+    ]
+    if rust:
+        rows.append(("dual-mode, FMUs via the Rust fmi-crate master", rust["coupled_dual_s_best"],
+                     rust["coupled_dual_E_net_J"]))
+    rows += [
         ("Baseline A, Python reference", t_ref_a, e_ref_a),
         ("Baseline A, plant FMU, one doStep per day", t_fmu_a, e_fmu_a),
     ]
+    print()
+    print("-- design day: 36,000 controller samples, 360,000 plant substeps --")
     for label, t, e in rows:
-        print(f"{label:<48s} {t * 1e3:10.1f} ms   E_net = {e / 1e3:9.3f} kJ")
+        print(f"  {label:<48s} {t * 1e3:10.1f} ms   E_net = {e / 1e3:9.3f} kJ")
+
+    in_fmu = t_fmu - t_over
+    print()
+    print("-- where the FMPy coupled day goes --")
+    print(f"  FMPy/ctypes calls alone (216,000 no-op FMI calls)   {t_over * 1e3:8.1f} ms "
+          f"({100 * t_over / t_fmu:4.1f} %, {t_over / 216_000 * 1e9:.0f} ns per call)")
+    print(f"  the rest: inside the FMUs                           {in_fmu * 1e3:8.1f} ms "
+          f"({100 * in_fmu / t_fmu:4.1f} %)")
+    if rust:
+        t_rust = rust["coupled_dual_s_best"]
+        print(f"  for comparison, the whole day via the Rust master   {t_rust * 1e3:8.1f} ms "
+              f"(FMPy takes {t_fmu / t_rust:.1f} x as long)")
+
     ratio, ratio_a = t_ref / t_fmu, t_ref_a / t_fmu_a
-    print(f"speed-up, coupled dual-mode day (incl. Python master overhead): {ratio:8.1f} x")
-    print(f"speed-up, plant physics alone (Baseline A, no master overhead):  {ratio_a:8.1f} x")
-    ok = abs(e_fmu / e_ref - 1) <= rel_tol and abs(e_fmu_a / e_ref_a - 1) <= rel_tol
-    print(f"agreement of E_net within {rel_tol:g} relative: {'yes' if ok else 'NO'} "
-          f"(dual {100 * (e_fmu / e_ref - 1):+.4f} %, A {100 * (e_fmu_a / e_ref_a - 1):+.4f} %)")
+    print()
+    print("-- speed-up over the Python reference, measured in this run --")
+    if rust:
+        ratio_rust = t_ref / rust["coupled_dual_s_best"]
+        print(f"  coupled dual-mode day, Rust fmi-crate master:          {ratio_rust:8.1f} x"
+              f"   (Rust day measured {rust['measured']})")
+    else:
+        ratio_rust = math.nan
+        print(f"  coupled dual-mode day, Rust fmi-crate master:          (no {exe}: build the Rust bench first)")
+    print(f"  coupled dual-mode day, FMPy master (incl. its overhead): {ratio:8.1f} x")
+    print(f"  plant physics alone (Baseline A, one doStep):          {ratio_a:8.1f} x")
+    print(f"  (reference: best of 2 runs, {t_ref1:.2f} s and {t_ref2:.2f} s)")
+
+    ok_fmu = abs(e_fmu / e_ref - 1) <= rel_tol and abs(e_fmu_a / e_ref_a - 1) <= rel_tol
+    # The two masters drive the same FMUs with the same calls: bit-identical E_net.
+    ok_rust = rust is None or rust["coupled_dual_E_net_J"] == e_fmu
+    ok = ok_fmu and ok_rust
+    print()
+    print(f"agreement of E_net with the reference within {rel_tol:g} relative: "
+          f"{'yes' if ok_fmu else 'NO'} (dual {100 * (e_fmu / e_ref - 1):+.4f} %, "
+          f"A {100 * (e_fmu_a / e_ref_a - 1):+.4f} %)")
+    if rust:
+        print(f"FMPy and Rust masters give the same E_net bit for bit: {'yes' if ok_rust else 'NO'} "
+              f"({e_fmu!r} J vs {rust['coupled_dual_E_net_J']!r} J)")
+
+    t_paper = math.nan
+    if paper:
+        print()
+        print("-- python -m experiments paper (what make paper runs), 2 worker processes --")
+        t_paper, code, n_sims = time_paper()
+        print(f"  wall time {t_paper:6.1f} s for {n_sims} day simulations"
+              f"{'' if code == 0 else f'   (FAILED, exit code {code})'}")
+        ok = ok and code == 0
+
+    def mark(good: bool) -> str:
+        return "met" if good else "NOT MET"
+    print()
+    print("-- against the targets of issue 7 (Python side) --")
+    if rust:
+        print(f"  {'>= 100 x faster than the Python reference (Rust master):':<58} "
+              f"{ratio_rust:7.1f} x   {mark(ratio_rust >= 100)}")
+    print(f"  {'FMPy run dominated by its own per-call overhead:':<58} "
+          f"{100 * t_over / t_fmu:7.1f} %   {mark(t_over > in_fmu)}")
+    if paper:
+        print(f"  {f'make paper <= 3 min on {os.cpu_count()} cores:':<58} "
+              f"{t_paper:7.1f} s   {mark(t_paper <= 180)}")
+    print(f"load average at end: {load()}")
+
     if json_path:
         Path(json_path).write_text(json.dumps(
-            {"reference_dual_s": t_ref, "fmu_dual_s": t_fmu, "ratio_dual": ratio,
+            {"reference_dual_s": t_ref, "fmu_dual_s": t_fmu, "fmpy_overhead_s": t_over,
+             "ratio_dual": ratio, "ratio_dual_rust": ratio_rust,
              "reference_A_s": t_ref_a, "fmu_A_s": t_fmu_a, "ratio_A": ratio_a,
-             "E_net_reference_dual": e_ref, "E_net_fmu_dual": e_fmu, "agree": ok}, indent=1))
+             "E_net_reference_dual": e_ref, "E_net_fmu_dual": e_fmu, "paper_s": t_paper,
+             "agree": ok}, indent=1))
     return 0 if ok else 1

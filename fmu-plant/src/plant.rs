@@ -3,11 +3,21 @@
 //!
 //! One communication step is cut into RK4 substeps aligned to `startTime + k·h`
 //! (MODEL.md §6). The sun and the β-independent optics are evaluated only at the three
-//! times an RK4 substep needs (start, midpoint, end): the end is cached as the next
-//! substep's start, the midpoint and end are computed together (their libm call chains
-//! interleaved), and everything constant over a day is cached per day. The last
-//! I_eff/f_bio evaluation is memoised, which makes a stuck substep cost two instead of
-//! four. None of this changes a bit of the result.
+//! times an RK4 substep needs (start, midpoint, end), and the end is the next
+//! substep's start. Everything constant over a day is cached per day. The substeps go
+//! in blocks of five (`Plant::run_block`):
+//!
+//! - the optics of all stage times of a block are computed together, one libm function
+//!   at a time over all of them, so that the CPU overlaps the calls' latencies;
+//! - while the axis is at rest (stuck with held inputs, or the fixed mount) the block's
+//!   P_bio values are computed the same way, then the RK4 sums in order;
+//! - where the beam is certainly 0 (night, the sun below the canyon's cut-off, or no
+//!   DNI; a per-day analytic window with margins, `Dark`) no optics are computed,
+//!   and a dark substep that leaves the state unchanged is not repeated.
+//!
+//! None of this changes a bit of the result: `plain = true` (tests only) steps one
+//! substep at a time with its own stage optics, and the tests compare both paths bit
+//! for bit over days and nights.
 #![deny(unsafe_code)]
 // Field names mirror the FMI names (`array.P` → `array_P`, `I_av`), so code, interface
 // and paper read side by side.
@@ -21,12 +31,14 @@ use crate::physics::biology::{f_bio, p_bio};
 use crate::physics::clamp;
 use crate::physics::dynamics::{self, Augmented, E_BIO, E_DRIVE, Mechanics, Stage, SubstepInput};
 use crate::physics::irradiance::{
-    canyon_factor, clear_sky_dni, dni_scale, effective_irradiance, external_dni,
-    fixed_cos_incidence_vector, meinel_each, noon_zenith, tracker_cos_incidence,
+    canyon_cutoff_sin, canyon_factor, clear_sky_dni, dni_scale, effective_irradiance, external_dni,
+    fixed_cos_incidence_vector, meinel_many, noon_zenith, tracker_cos_incidence,
 };
 use crate::physics::linkage::Linkage;
 use crate::physics::noise::SensorNoise;
-use crate::physics::sun::{DAY, DayConstants, Site, SunPosition, day_and_clock};
+use crate::physics::sun::{
+    DAY, DayConstants, Site, SunPosition, TimeAbove, day_and_clock, solar_noon_clock, time_above,
+};
 
 /// Where the DNI comes from (`sky.source`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -435,14 +447,102 @@ struct State {
     t_moving: f64,
 }
 
-/// Day-level optics constants: the sun's day constants and the DNI scale (which needs
-/// M(θ_noon)), valid for simulation times in `[t_start, t_end)`.
+/// A state that a dark substep maps onto itself bit for bit, and the substep lengths
+/// (f64 bits) for which that was seen.
+#[derive(Clone, Debug)]
+struct DarkFixedPoint {
+    state: State,
+    lengths: [u64; 4],
+    /// The entry of `lengths` to replace next.
+    next: usize,
+}
+
+impl State {
+    /// Equal bit for bit (unlike `==`, which equates ±0 and never NaN).
+    fn same_bits(&self, o: &Self) -> bool {
+        let bits = |s: &Self| {
+            [
+                s.time, s.beta, s.omega, s.e_bio, s.e_drive, s.t_over, s.t_moving,
+            ]
+            .map(f64::to_bits)
+        };
+        // OR of the XORs rather than `==` on the arrays, which is a memcmp call.
+        let (a, b) = (bits(self), bits(o));
+        a.iter().zip(&b).fold(0, |acc, (x, y)| acc | (x ^ y)) == 0
+    }
+}
+
+/// Day-level optics constants: the sun's day constants, the DNI scale (which needs
+/// M(θ_noon)) and where the day is certainly dark, valid for simulation times in
+/// `[t_start, t_end)`.
 #[derive(Clone, Copy, Debug)]
 struct Day {
     sun: DayConstants,
     dni_scale: f64,
     t_start: f64,
     t_end: f64,
+    dark: Dark,
+}
+
+/// Where in a day the beam ξ·DNI is certainly 0 at every instant, so that a substep
+/// there needs no optics: its RK4 stages all see I_eff = 0, f_bio = 0, whatever β.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Dark {
+    /// Nothing certified: every substep computes its optics.
+    Nowhere,
+    /// All day (the sun never clears the canyon's cut-off altitude, or DNI = 0).
+    AllDay,
+    /// Everywhere farther than `half` seconds from the solar noons `noon + k·86400`.
+    Outside { noon: f64, half: f64 },
+}
+
+/// Margins of the dark window. The canyon factor is 0 exactly where sin α ≤ sin α_c
+/// (the cut-off); the window is computed for sin α ≤ sin α_c − 1e-9, and then widened by
+/// 1 s on each side. Round-off in the computed sin α and ξ is about 1e-16. The window's
+/// own bounds are good to well under a millisecond (the inverse cosine is
+/// ill-conditioned near ±1, but only like a square root: 1e-8 rad for 1e-16), and where
+/// the sun's daily path is nearly flat (cos φ cos δ near 0, a pole) the 1e-9 on sin α
+/// covers what the time margin cannot. So inside the window the plain computation
+/// yields ξ = 0 exactly: skipping it changes no bit.
+const DARK_SIN_MARGIN: f64 = 1e-9;
+const DARK_TIME_MARGIN: f64 = 1.0;
+
+impl Dark {
+    fn new(sun: &DayConstants, t_start: f64, d_over_p: f64, no_dni: bool) -> Self {
+        if no_dni {
+            return Self::AllDay;
+        }
+        match time_above(sun, canyon_cutoff_sin(d_over_p) - DARK_SIN_MARGIN) {
+            TimeAbove::Never => Self::AllDay,
+            TimeAbove::Always => Self::Nowhere,
+            TimeAbove::Within(w) if w + DARK_TIME_MARGIN < DAY / 2.0 => Self::Outside {
+                // The noon of this day's constants inside [t_start, t_start + DAY).
+                noon: t_start + solar_noon_clock(sun).rem_euclid(DAY),
+                half: w + DARK_TIME_MARGIN,
+            },
+            TimeAbove::Within(_) => Self::Nowhere,
+        }
+    }
+}
+
+impl Day {
+    /// Whether every instant of `[t0, t1]` is certainly dark and lies in this day.
+    #[inline]
+    fn dark(&self, t0: f64, t1: f64) -> bool {
+        // The end must lie before midnight: a stage at t_end uses the next day's sun.
+        if !(t0 >= self.t_start && t1 < self.t_end) {
+            return false;
+        }
+        match self.dark {
+            Dark::Nowhere => false,
+            Dark::AllDay => true,
+            // Clear of the lit interval around this day's noon and its neighbours (a
+            // noon near midnight puts part of the lit interval in the next day's clock).
+            Dark::Outside { noon, half } => [noon - DAY, noon, noon + DAY]
+                .iter()
+                .all(|&c| t1 <= c - half || t0 >= c + half),
+        }
+    }
 }
 
 impl Default for Day {
@@ -459,6 +559,7 @@ impl Default for Day {
             dni_scale: 0.0,
             t_start: f64::NAN,
             t_end: f64::NAN,
+            dark: Dark::Nowhere,
         }
     }
 }
@@ -477,6 +578,15 @@ struct Optics {
 }
 
 impl Optics {
+    /// A placeholder for buffers.
+    const ZERO: Self = Self {
+        t: f64::NAN,
+        sun: SunPosition::ZERO,
+        xi: 0.0,
+        dni_clear: f64::NAN,
+        cos_fixed: 0.0,
+    };
+
     /// The beam ξ·DNI available to a sun-facing plane (DNI from `dni_ext` if given).
     #[inline]
     fn beam(&self, dni_ext: Option<f64>) -> f64 {
@@ -524,31 +634,72 @@ impl StageMemo {
         if key == self.key {
             return (self.i_eff, self.f_bio);
         }
+        let i_eff = self.irradiance(o, beam, beta, tracker);
+        let f = bio_response(i_eff, i_sat);
+        self.remember(key, i_eff, f);
+        (i_eff, f)
+    }
+
+    /// I_eff for the optics `o`, beam ξ·DNI and tilt β (not memoised; β's sine and
+    /// cosine are).
+    #[inline]
+    fn irradiance(&mut self, o: &Optics, beam: f64, beta: f64, tracker: bool) -> f64 {
         let lit = beam > 0.0;
-        let i_eff = if !lit {
+        if !lit {
             0.0 // night, or fully shaded: skip the trigonometry
         } else if tracker {
             if beta != self.beta {
                 (self.sin_beta, self.cos_beta) = beta.to_radians().sin_cos();
                 self.beta = beta;
             }
-            let cos_inc = tracker_cos_incidence(
-                o.sun.sin_alpha,
-                o.sun.cos_alpha,
-                self.sin_beta,
-                self.cos_beta,
-            );
-            effective_irradiance(beam, cos_inc)
+            tracker_irradiance(o, beam, (self.sin_beta, self.cos_beta))
         } else {
             effective_irradiance(beam, o.cos_fixed)
-        };
-        let f = if i_eff > 0.0 {
-            f_bio(i_eff, i_sat)
-        } else {
-            0.0
-        };
-        (self.key, self.i_eff, self.f_bio) = (key, i_eff, f);
-        (i_eff, f)
+        }
+    }
+
+    /// Make `(i_eff, f_bio)` the memo of `key` = (time, beam, tilt).
+    #[inline]
+    fn remember(&mut self, key: (f64, f64, f64), i_eff: f64, f_bio: f64) {
+        (self.key, self.i_eff, self.f_bio) = (key, i_eff, f_bio);
+    }
+}
+
+/// I_eff on the tracker at tilt β (given as sin β, cos β) for the optics `o` and a beam
+/// ξ·DNI > 0.
+#[inline]
+fn tracker_irradiance(o: &Optics, beam: f64, (sin_beta, cos_beta): (f64, f64)) -> f64 {
+    let cos_inc = tracker_cos_incidence(o.sun.sin_alpha, o.sun.cos_alpha, sin_beta, cos_beta);
+    effective_irradiance(beam, cos_inc)
+}
+
+/// f_bio(I_eff), with the exponential skipped where there is no light.
+#[inline]
+fn bio_response(i_eff: f64, i_sat: f64) -> f64 {
+    if i_eff > 0.0 {
+        f_bio(i_eff, i_sat)
+    } else {
+        0.0
+    }
+}
+
+/// The last actuator displacement s(β), keyed by β's bits: the outputs need s at every
+/// communication point, and between two the tilt rarely changes (a stuck axis). Valid
+/// for one linkage geometry: cleared by [`Plant::initialize`].
+#[derive(Clone, Copy, Debug, Default)]
+struct LastS(Option<(u64, f64)>);
+
+impl LastS {
+    #[inline]
+    fn get(&mut self, beta: f64, s: impl FnOnce(f64) -> f64) -> f64 {
+        match self.0 {
+            Some((bits, value)) if bits == beta.to_bits() => value,
+            _ => {
+                let value = s(beta);
+                self.0 = Some((beta.to_bits(), value));
+                value
+            }
+        }
     }
 }
 
@@ -586,7 +737,22 @@ pub struct Plant {
     end_optics: Option<Optics>,
     #[serde(skip)]
     memo: StageMemo,
+    /// A state that dark substeps map onto itself with the inputs of the current step
+    /// (see [`Plant::dark_substep`]).
+    #[serde(skip)]
+    dark_fixed_point: Option<DarkFixedPoint>,
+    #[serde(skip)]
+    s_memo: LastS,
+    /// Test switch: one substep at a time with its own stage optics and no dark
+    /// window, the plain path that the fast paths must reproduce bit for bit.
+    #[serde(skip)]
+    plain: bool,
 }
+
+/// Substeps per block of [`Plant::run_block`]: 10 stage times at once is where the
+/// overlap of their libm calls stops paying, and 1 s communication steps (10
+/// substeps) split into two whole blocks.
+const BLOCK: usize = 5;
 
 impl Default for Plant {
     /// The INTERFACE defaults, initialised at the default experiment's start (08:00).
@@ -619,6 +785,9 @@ impl Plant {
             day: Day::default(),
             end_optics: None,
             memo: StageMemo::default(),
+            dark_fixed_point: None,
+            s_memo: LastS::default(),
+            plain: false,
         };
         plant.initialize(Self::DEFAULT_START);
         plant
@@ -653,6 +822,8 @@ impl Plant {
         self.day = Day::default();
         self.end_optics = None;
         self.memo = StageMemo::default();
+        self.dark_fixed_point = None;
+        self.s_memo = LastS::default();
         let beta = match self.derived.mount {
             MountType::Fixed => self.params.mount_fixed_tilt,
             MountType::Tracker => {
@@ -690,6 +861,8 @@ impl Plant {
         if !sane {
             return;
         }
+        // The inputs may have changed since the last step.
+        self.dark_fixed_point = None;
         let (start, h) = (self.derived.start_time, self.derived.h);
         let valid_h = h > 0.0 && h.is_finite();
         if !valid_h {
@@ -728,6 +901,12 @@ impl Plant {
             }
         };
 
+        // The substep boundaries go into blocks of up to `block` substeps; each block
+        // computes the optics of all its stage times together (see `run_block`).
+        let block = if self.plain { 1 } else { BLOCK };
+        let mut bounds = [0.0; BLOCK + 1];
+        bounds[0] = cur;
+        let mut n = 0;
         while cur < end {
             let next = grid(k.saturating_add(1));
             let mut t1 = if next <= end {
@@ -740,23 +919,172 @@ impl Plant {
                 // h below the time's round-off: no grid progress possible.
                 t1 = end;
             }
-            self.substep(cur, t1);
+            n += 1;
+            bounds[n] = t1;
             cur = t1;
+            if n == block {
+                self.run_block(&bounds[..=n]);
+                bounds[0] = cur;
+                n = 0;
+            }
+        }
+        if n > 0 {
+            self.run_block(&bounds[..=n]);
         }
         self.state.time = cur;
         self.update_outputs();
     }
 
-    /// One substep from `t0` to `t1` (§6, §7).
+    /// One substep from `t0` to `t1`.
     fn substep(&mut self, t0: f64, t1: f64) {
-        let hs = t1 - t0;
-        let o0 = match self.end_optics {
-            Some(o) if o.t == t0 => o,
-            _ => self.optics(t0),
-        };
-        let [om, o1] = self.optics_pair([t0 + 0.5 * hs, t1]);
-        self.end_optics = Some(o1);
+        self.run_block(&[t0, t1]);
+    }
 
+    /// The consecutive substeps `[b[0], b[1]], [b[1], b[2]], …` (at most [`BLOCK`]).
+    ///
+    /// The optics are a function of time alone, so those of every stage time of the
+    /// block (each substep's midpoint and end; its start is the previous end) are
+    /// computed first, lane by lane, which lets the CPU overlap their libm calls
+    /// ([`SunPosition::at_many`]); then the substeps run in order. Inside the day's
+    /// certified dark window ([`Day::dark`]) no optics are computed at all. Both give
+    /// the bits of the plain path, substep by substep with its three stage optics
+    /// (`plain = true`, which the tests compare against).
+    fn run_block(&mut self, b: &[f64]) {
+        let n = b.len() - 1;
+        let dni_ext =
+            (self.derived.source == SkySource::Input).then(|| external_dni(self.inputs.dni_in));
+        if !self.plain {
+            self.day_clock(b[0]);
+            // DNI = 0 from the input, or the whole block in the dark window.
+            if dni_ext == Some(0.0) || self.day.dark(b[0], b[n]) {
+                for i in 0..n {
+                    self.dark_substep(b[i], b[i + 1]);
+                }
+                self.end_optics = None;
+                return;
+            }
+        }
+        // stage = [start of the block, mid 0, end 0, mid 1, end 1, …]: substep i reads
+        // its start, midpoint and end optics at stage[2i..2i + 3], in place.
+        let mut times = [0.0; 2 * BLOCK];
+        for i in 0..n {
+            let (t0, t1) = (b[i], b[i + 1]);
+            // The same midpoint as the plain path computes.
+            times[2 * i] = t0 + 0.5 * (t1 - t0);
+            times[2 * i + 1] = t1;
+        }
+        let mut stage = [Optics::ZERO; 2 * BLOCK + 1];
+        stage[0] = match self.end_optics {
+            Some(o) if o.t == b[0] => o,
+            _ => self.optics(b[0]),
+        };
+        self.optics_many(&times[..2 * n], &mut stage[1..]);
+        let d = &self.derived;
+        let at_rest = !self.plain
+            && match d.mount {
+                MountType::Fixed => true,
+                MountType::Tracker => {
+                    let input = self.substep_input();
+                    dynamics::stuck_at(&d.mech, self.state.beta, self.state.omega, &input)
+                }
+            };
+        if at_rest {
+            self.rest_block(b, &stage[..=2 * n], dni_ext);
+        } else {
+            for i in 0..n {
+                self.substep_with(b[i], b[i + 1], Some(&stage[2 * i..2 * i + 3]));
+            }
+        }
+        self.end_optics = Some(stage[2 * n]);
+    }
+
+    /// The substeps of a block in which the axis does not move: stuck at the block's
+    /// start (and so, with held inputs, throughout: a stuck substep leaves β and ω), or
+    /// the fixed mount. Only E_bio integrates, P_bio at the stage times and the one tilt
+    /// β, so the stage values are computed first, lane by lane like the optics (their
+    /// exponentials overlap), then the RK4 sums in order with
+    /// [`dynamics::rk4_at_rest`], which is the plain path's stuck RK4 written out.
+    fn rest_block(&mut self, b: &[f64], stage: &[Optics], dni_ext: Option<f64>) {
+        let n = b.len() - 1;
+        let d = &self.derived;
+        let tracker = d.mount == MountType::Tracker;
+        // The plain path's tilt after a stuck substep is β + 0, which is β up to the
+        // sign of a zero, and that sign cannot change I_eff where there is a beam
+        // (sin α > 0 there, so sin α cos β + cos α sin β = sin α for β = ±0).
+        let beta = self.state.beta;
+        let (mut i_eff, mut f) = ([0.0; 2 * BLOCK + 1], [0.0; 2 * BLOCK + 1]);
+        // The block's start is the previous end: usually in the memo.
+        let o = &stage[0];
+        (i_eff[0], f[0]) = self.memo.eval(o, o.beam(dni_ext), beta, tracker, d.i_sat);
+        for (i, o) in i_eff.iter_mut().zip(stage).skip(1) {
+            *i = self.memo.irradiance(o, o.beam(dni_ext), beta, tracker);
+        }
+        for (f, &i) in f.iter_mut().zip(&i_eff).take(stage.len()).skip(1) {
+            *f = bio_response(i, d.i_sat);
+        }
+        let p = f.map(|f| p_bio(self.inputs.bio_scale, d.p_max, d.area, f));
+        let s = &mut self.state;
+        let mut y: Augmented = Vector4::new(s.beta, s.omega, s.e_bio, s.e_drive);
+        for i in 0..n {
+            let hs = b[i + 1] - b[i];
+            y = dynamics::rk4_at_rest(&y, hs, [p[2 * i], p[2 * i + 1], p[2 * i + 2]]);
+            // §7: over-saturated when the condition holds at the substep's start.
+            if i_eff[2 * i] > d.i_sat {
+                s.t_over += hs;
+            }
+        }
+        (s.beta, s.omega, s.e_bio, s.e_drive) =
+            (y[dynamics::BETA], y[dynamics::OMEGA], y[E_BIO], y[E_DRIVE]);
+        // The end stage, as the plain path leaves it, for the outputs and the next block.
+        let o = &stage[2 * n];
+        self.memo
+            .remember((o.t, o.beam(dni_ext), beta), i_eff[2 * n], f[2 * n]);
+    }
+
+    /// The held inputs and limits of a substep of the tracker.
+    fn substep_input(&self) -> SubstepInput {
+        SubstepInput {
+            u: self.inputs.u_cmd,
+            tau_ext: self.inputs.tau_ext,
+            beta_min: self.derived.beta_min,
+            beta_max: self.derived.beta_max,
+        }
+    }
+
+    /// A substep in the certified dark (no optics). Such a substep is a pure function
+    /// of the state, the held inputs and its length; once one has mapped the state onto
+    /// itself bit for bit (a stuck axis: ω = 0, β held, the energies gain +0), the next
+    /// one of the same length would do the same, so it is skipped: a night at rest then
+    /// costs nothing per substep.
+    fn dark_substep(&mut self, t0: f64, t1: f64) {
+        let hs = (t1 - t0).to_bits();
+        let known = (self.dark_fixed_point.as_ref()).filter(|f| f.state.same_bits(&self.state));
+        if known.is_some_and(|f| f.lengths.contains(&hs)) {
+            return;
+        }
+        let same_state = known.is_some();
+        let before = self.state.clone();
+        self.substep_with(t0, t1, None);
+        if !before.same_bits(&self.state) {
+            self.dark_fixed_point = None;
+        } else if let (true, Some(f)) = (same_state, self.dark_fixed_point.as_mut()) {
+            // Another length of the grid (t1 − t0 varies in its last bits along it).
+            f.lengths[f.next] = hs;
+            f.next = (f.next + 1) % f.lengths.len();
+        } else {
+            self.dark_fixed_point = Some(DarkFixedPoint {
+                state: before,
+                lengths: [hs; 4],
+                next: 1,
+            });
+        }
+    }
+
+    /// One substep from `t0` to `t1` (§6, §7), with the optics at its start, midpoint
+    /// and end, or `None` where they are certainly dark (every stage then has
+    /// I_eff = 0 and f_bio = 0, which is what the optics would give).
+    fn substep_with(&mut self, t0: f64, t1: f64, optics: Option<&[Optics]>) {
+        let hs = t1 - t0;
         let d = &self.derived;
         let inputs = &self.inputs;
         let memo = &mut self.memo;
@@ -765,12 +1093,13 @@ impl Plant {
 
         let mut i_eff_start = 0.0;
         let p_bio_at = |stage: Stage, beta: f64| -> f64 {
-            let o = match stage {
-                Stage::Start => &o0,
-                Stage::Mid => &om,
-                Stage::End => &o1,
+            let (i, f) = match optics {
+                Some(stages) => {
+                    let o = &stages[stage as usize];
+                    memo.eval(o, o.beam(dni_ext), beta, tracker, d.i_sat)
+                }
+                None => (0.0, 0.0),
             };
-            let (i, f) = memo.eval(o, o.beam(dni_ext), beta, tracker, d.i_sat);
             if stage == Stage::Start {
                 i_eff_start = i;
             }
@@ -824,11 +1153,15 @@ impl Plant {
         let sun = DayConstants::new(site, n);
         let theta_noon = noon_zenith(site.latitude, sun.delta);
         let t_start = (n - i64::from(site.day_of_year)) as f64 * DAY;
+        let scale = dni_scale(self.params.sky_I_peak, self.params.sky_I_sc, theta_noon);
+        // Clear sky with a zero scale (polar night with I_peak > 0): DNI = 0 all day.
+        let no_dni = self.derived.source == SkySource::ClearSky && scale == 0.0;
         self.day = Day {
             sun,
-            dni_scale: dni_scale(self.params.sky_I_peak, self.params.sky_I_sc, theta_noon),
+            dni_scale: scale,
             t_start,
             t_end: t_start + DAY,
+            dark: Dark::new(&sun, t_start, self.derived.d_over_p, no_dni),
         };
         clock
     }
@@ -836,56 +1169,74 @@ impl Plant {
     /// The sun and the β-independent optics at time `t`.
     fn optics(&mut self, t: f64) -> Optics {
         let clock = self.day_clock(t);
-        self.optics_in_day([t], [clock])[0]
+        let mut o = [Optics::ZERO];
+        self.optics_in_day(&[t], &[clock], &mut o);
+        o[0]
     }
 
-    /// [`Plant::optics`] at two times (a substep's midpoint and end), interleaved when
-    /// both lie in the same day; bit-identical to two single calls.
-    fn optics_pair(&mut self, t: [f64; 2]) -> [Optics; 2] {
-        let c0 = self.day_clock(t[0]);
-        if t[1] >= self.day.t_start && t[1] < self.day.t_end {
-            self.optics_in_day(t, [c0, t[1] - self.day.t_start])
+    /// [`Plant::optics`] at the increasing times `t` (at most `2·BLOCK`) into `out`,
+    /// computed together when all lie in one day; bit-identical to single calls.
+    fn optics_many(&mut self, t: &[f64], out: &mut [Optics]) {
+        let n = t.len();
+        let mut clock = [0.0; 2 * BLOCK];
+        clock[0] = self.day_clock(t[0]);
+        if t[n - 1] >= self.day.t_start && t[n - 1] < self.day.t_end {
+            for i in 1..n {
+                clock[i] = t[i] - self.day.t_start;
+            }
+            self.optics_in_day(t, &clock[..n], out);
         } else {
-            // The substep crosses midnight: one day at a time.
-            [self.optics(t[0]), self.optics(t[1])]
+            // The block crosses midnight: one day at a time.
+            for (o, &ti) in out.iter_mut().zip(t) {
+                *o = self.optics(ti);
+            }
         }
     }
 
-    /// Optics at times `t` with clock times `clock`, all in the cached day.
-    fn optics_in_day<const N: usize>(&self, t: [f64; N], clock: [f64; N]) -> [Optics; N] {
+    /// Optics at times `t` with clock times `clock` (at most `2·BLOCK`), all in the
+    /// cached day, into `out`. Lane by lane, like [`SunPosition::at_many`].
+    fn optics_in_day(&self, t: &[f64], clock: &[f64], out: &mut [Optics]) {
+        let n = t.len();
+        let out = &mut out[..n];
         let day = &self.day;
         let d = &self.derived;
-        let sun = SunPosition::at_each(&day.sun, clock);
-        let xi = sun.map(|s| canyon_factor(d.d_over_p, s.sin_alpha, s.cos_alpha));
+        let mut sun = [SunPosition::ZERO; 2 * BLOCK];
+        SunPosition::at_many(&day.sun, clock, &mut sun);
+        let mut any_lit = false;
+        for ((o, &ti), &s) in out.iter_mut().zip(t).zip(&sun) {
+            let xi = canyon_factor(d.d_over_p, s.sin_alpha, s.cos_alpha);
+            any_lit |= xi > 0.0;
+            *o = Optics {
+                t: ti,
+                sun: s,
+                xi,
+                dni_clear: f64::NAN,
+                cos_fixed: 0.0,
+            };
+        }
         // The DNI only reaches the stages through ξ·DNI: skip Meinel where ξ = 0
-        // (night, or a sun below the canyon cut-off altitude).
-        let dni_clear = if xi.iter().any(|&x| x > 0.0) {
-            let m = meinel_each(sun.map(|s| s.zenith), sun.map(|s| s.sin_alpha));
-            m.map(|m| day.dni_scale * m)
-        } else {
-            [f64::NAN; N]
-        };
-        let cos_fixed = sun.map(|s| {
-            if d.mount == MountType::Fixed && s.sin_alpha > 0.0 {
-                let (east, north) = s.east_north(&day.sun);
-                fixed_cos_incidence_vector(
-                    s.sin_alpha,
+        // (night, or a sun below the canyon cut-off altitude) at every lane.
+        if any_lit {
+            let zenith: [f64; 2 * BLOCK] = std::array::from_fn(|i| sun[i].zenith);
+            let sin_alpha: [f64; 2 * BLOCK] = std::array::from_fn(|i| sun[i].sin_alpha);
+            let mut m = [0.0; 2 * BLOCK];
+            meinel_many(&zenith[..n], &sin_alpha[..n], &mut m);
+            for (o, m) in out.iter_mut().zip(m) {
+                o.dni_clear = day.dni_scale * m;
+            }
+        }
+        if d.mount == MountType::Fixed {
+            for o in out.iter_mut().filter(|o| o.sun.sin_alpha > 0.0) {
+                let (east, north) = o.sun.east_north(&day.sun);
+                o.cos_fixed = fixed_cos_incidence_vector(
+                    o.sun.sin_alpha,
                     east,
                     north,
                     d.sin_cos_tilt,
                     d.sin_cos_gamma,
-                )
-            } else {
-                0.0
+                );
             }
-        });
-        std::array::from_fn(|i| Optics {
-            t: t[i],
-            sun: sun[i],
-            xi: xi[i],
-            dni_clear: dni_clear[i],
-            cos_fixed: cos_fixed[i],
-        })
+        }
     }
 
     /// Fill the outputs for the current time from the state and the held inputs.
@@ -930,7 +1281,7 @@ impl Plant {
         self.outputs = PlantOutputs {
             beta: s.beta,
             omega: s.omega,
-            s_actuator: d.linkage.s(s.beta),
+            s_actuator: self.s_memo.get(s.beta, |b| d.linkage.s(b)),
             // The hard stop sets β exactly to the limit, so equality is the test.
             at_limit: tracker && (s.beta >= d.beta_max || s.beta <= d.beta_min),
             sun_zenith: o.sun.zenith,

@@ -127,15 +127,16 @@ pub fn hard_stop(beta: f64, omega: f64, beta_min: f64, beta_max: f64) -> (f64, f
 }
 
 /// Where in the substep an RK4 stage is evaluated: its start, its midpoint (stages 2
-/// and 3) or its end. The caller precomputes the sun and optics for these three times.
+/// and 3) or its end. The caller precomputes the sun and optics for these three times
+/// (`stage as usize` indexes them in that order).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Stage {
     /// `t`.
-    Start,
+    Start = 0,
     /// `t + h/2`.
-    Mid,
+    Mid = 1,
     /// `t + h`.
-    End,
+    End = 2,
 }
 
 /// One classical RK4 step of length `h` on `y' = f(stage, y)`.
@@ -194,7 +195,7 @@ pub fn substep(
             mech.drive_torque(input.u, omega)
         }
     };
-    let stuck = mech.is_stuck(omega0, drive(0.0), input.tau_ext);
+    let stuck = stuck_at(mech, beta0, omega0, input);
 
     let mut y = if stuck {
         // β and ω frozen, P_drive = 0 at ω = 0; the biology still integrates.
@@ -222,6 +223,38 @@ pub fn substep(
     }
     let moving = !stuck && (omega0 != 0.0 || y[OMEGA] != 0.0);
     SubstepOutcome { y, stuck, moving }
+}
+
+/// The stick test at the start of a substep from (β, ω) (§6), with the drive off if
+/// it starts on a limit pushing outwards. A stuck substep leaves β and ω as they are,
+/// so with held inputs every following substep is stuck too.
+#[inline]
+pub fn stuck_at(mech: &Mechanics, beta: f64, omega: f64, input: &SubstepInput) -> bool {
+    let blocked = drive_blocked(beta, input.u, input.beta_min, input.beta_max);
+    let tau_at_rest = if blocked {
+        0.0
+    } else {
+        mech.drive_torque(input.u, 0.0)
+    };
+    mech.is_stuck(omega, tau_at_rest, input.tau_ext)
+}
+
+/// The state after a substep of length `h` in which β and ω do not move (a stuck
+/// axis, or the fixed mount) and the biological power at its start, midpoint and end
+/// is `p = [p0, pm, p1]`: exactly what [`rk4`] computes for the derivative
+/// `[0, 0, p(stage), 0]` (the same operations in the same order, component by
+/// component), written out so a caller can compute many substeps' stage values first.
+#[inline]
+pub fn rk4_at_rest(y0: &Augmented, h: f64, [p0, pm, p1]: [f64; 3]) -> Augmented {
+    // k1 + (k2 + k3)·2 + k4 for k = [0, 0, p, 0], then times h/6 and added to y0.
+    let rest = (0.0 + (0.0 + 0.0) * 2.0 + 0.0) * (h / 6.0);
+    let bio = (p0 + (pm + pm) * 2.0 + p1) * (h / 6.0);
+    Vector4::new(
+        y0[BETA] + rest,
+        y0[OMEGA] + rest,
+        y0[E_BIO] + bio,
+        y0[E_DRIVE] + rest,
+    )
 }
 
 /// One RK4 substep of a mount without dynamics (the fixed mount): β and ω stay put,
@@ -313,6 +346,29 @@ mod tests {
         let h: f64 = 0.1;
         let expect = 1.0 - h + h * h / 2.0 - h.powi(3) / 6.0 + h.powi(4) / 24.0;
         assert!((y[0] - expect).abs() < 1e-15);
+    }
+
+    #[test]
+    fn rk4_at_rest_is_rk4_bit_for_bit() {
+        let cases = [
+            (Vector4::new(12.5, 0.0, 1234.5, 6.0), [10.0, 11.5, 13.25]),
+            (Vector4::new(-0.0, -0.0, 0.0, 0.0), [-0.0, -0.0, -0.0]),
+            (Vector4::new(55.6, 0.0, 7.0e5, 3.0), [0.0, 0.0, 0.0]),
+            (Vector4::new(1.0, 0.0, 2.0, 3.0), [f64::NAN, 1.0, 2.0]),
+        ];
+        for (y0, p) in cases {
+            for h in [0.1, 0.099_999_999_991_268_85, 0.037, 1e-6] {
+                let by_rk4 = rk4(&y0, h, |stage, _| {
+                    Vector4::new(0.0, 0.0, p[stage as usize], 0.0)
+                });
+                let written_out = rk4_at_rest(&y0, h, p);
+                assert_eq!(
+                    by_rk4.map(f64::to_bits),
+                    written_out.map(f64::to_bits),
+                    "{y0:?} {p:?} {h}"
+                );
+            }
+        }
     }
 
     #[test]

@@ -43,19 +43,38 @@ pub fn meinel_with_cos(zenith: f64, cos_zenith: f64) -> f64 {
 /// `ln AM = −ln(cos θ_z + 0.50572 · exp(−1.6364 · ln(96.07995 − θ_z)))`: the same
 /// expression as `0.7^(AM^0.678)`, with two ln and three exp instead of three `powf`.
 pub fn meinel_each<const N: usize>(zenith: [f64; N], cos_zenith: [f64; N]) -> [f64; N] {
+    let mut out = [0.0; N];
+    meinel_many(&zenith, &cos_zenith, &mut out);
+    out
+}
+
+/// [`meinel_each`] for a run-time number of zeniths: `out[i] = M(zenith[i])` given
+/// `cos_zenith[i]` (all three slices of the same length); one loop per step of the
+/// formula, so the libm calls of different lanes overlap.
+pub fn meinel_many(zenith: &[f64], cos_zenith: &[f64], out: &mut [f64]) {
+    let n = zenith.len();
+    let (cos_zenith, out) = (&cos_zenith[..n], &mut out[..n]);
     // Lanes below the horizon run on the clamped zenith (finite) and are dropped.
-    let z = zenith.map(|z| clamp(z, 0.0, 90.0));
-    let ln_x = z.map(|z| (96.07995 - z).ln());
-    let ky = ln_x.map(|l| (-1.6364 * l).exp());
-    let ln_am: [f64; N] = std::array::from_fn(|i| -(cos_zenith[i].max(0.0) + 0.50572 * ky[i]).ln());
-    let am_pow = ln_am.map(|l| (0.678 * l).exp());
-    std::array::from_fn(|i| {
-        if zenith[i] >= 90.0 || zenith[i].is_nan() {
+    // `out` holds the intermediate of each lane until the last loop.
+    for (o, &z) in out.iter_mut().zip(zenith) {
+        *o = (96.07995 - clamp(z, 0.0, 90.0)).ln(); // ln(96.07995 − θ_z)
+    }
+    for o in out.iter_mut() {
+        *o = (-1.6364 * *o).exp(); // (96.07995 − θ_z)^−1.6364
+    }
+    for (o, &c) in out.iter_mut().zip(cos_zenith) {
+        *o = -(c.max(0.0) + 0.50572 * *o).ln(); // ln AM
+    }
+    for o in out.iter_mut() {
+        *o = (0.678 * *o).exp(); // AM^0.678
+    }
+    for (o, &z) in out.iter_mut().zip(zenith) {
+        *o = if z >= 90.0 || z.is_nan() {
             0.0
         } else {
-            (LN_0_7 * am_pow[i]).exp()
-        }
-    })
+            (LN_0_7 * *o).exp()
+        };
+    }
 }
 
 /// ln 0.7.
@@ -109,6 +128,12 @@ pub fn canyon_factor(d_over_p: f64, sin_alpha: f64, cos_alpha: f64) -> f64 {
     } else {
         0.0
     }
+}
+
+/// The sine of the canyon's cut-off altitude `α_c = atan(D/P)`, below which ξ = 0:
+/// `sin α_c = (D/P) / √(1 + (D/P)²)`.
+pub fn canyon_cutoff_sin(d_over_p: f64) -> f64 {
+    d_over_p / (1.0 + d_over_p * d_over_p).sqrt()
 }
 
 /// Cosine of the incidence angle on the tracker: the azimuth axis follows the sun
@@ -195,6 +220,28 @@ mod tests {
             let direct = 0.7f64.powf(air_mass(z).powf(0.678));
             assert!((meinel(z) - direct).abs() <= 1e-14 * direct, "θ_z = {z}");
         }
+    }
+
+    #[test]
+    fn meinel_lanes_are_single_calls_bit_for_bit() {
+        let z: Vec<f64> = (0..10).map(|k| f64::from(k) * 10.3 - 5.0).collect();
+        let c: Vec<f64> = z.iter().map(|z| z.to_radians().cos()).collect();
+        let mut many = [0.0; 10];
+        meinel_many(&z, &c, &mut many);
+        for ((z, c), m) in z.iter().zip(&c).zip(many) {
+            assert_eq!(meinel_with_cos(*z, *c).to_bits(), m.to_bits(), "zenith {z}");
+        }
+    }
+
+    #[test]
+    fn canyon_cutoff() {
+        let dp = 50.0 / 69.0;
+        let s = canyon_cutoff_sin(dp);
+        // atan(50/69) = 35.9285 deg.
+        assert!((s.asin().to_degrees() - 35.9285).abs() < 1e-4);
+        let c = (1.0 - s * s).sqrt();
+        assert!(canyon_factor(dp, s - 1e-9, c) == 0.0);
+        assert!(canyon_factor(dp, s + 1e-6, (1.0 - (s + 1e-6) * (s + 1e-6)).sqrt()) > 0.0);
     }
 
     #[test]

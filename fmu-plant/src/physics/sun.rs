@@ -127,6 +127,48 @@ fn wrap_180(x: f64) -> f64 {
     if w == -180.0 { 180.0 } else { w }
 }
 
+/// Clock time of solar noon (hour angle 0) on day `day`, s since local midnight. It lies
+/// outside [0, 86400) for a clock far from its standard meridian; the sun's path repeats
+/// every 86400 s of clock time within one day's constants.
+pub fn solar_noon_clock(day: &DayConstants) -> f64 {
+    (12.0 - day.solar_time_correction) * 3600.0
+}
+
+/// When `sin α` can exceed a threshold during a day (in exact arithmetic).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum TimeAbove {
+    /// Never: `sin α ≤ s` all day.
+    Never,
+    /// Possibly at any time (or the geometry gave no usable bound).
+    Always,
+    /// Only within this many seconds of solar noon (modulo 86400 s of clock time).
+    Within(f64),
+}
+
+/// When the sun's `sin α` can exceed `s` on day `day`: `sin α = a + b cos ω` with
+/// `a = sin φ sin δ`, `b = cos φ cos δ ≥ 0` exceeds `s` exactly where
+/// `cos ω > (s − a)/b`, i.e. within `acos((s − a)/b)` degrees of hour angle, or
+/// 240 s per degree, of solar noon. The bound is the exact-arithmetic one: callers add
+/// their own margins for round-off.
+pub fn time_above(day: &DayConstants, s: f64) -> TimeAbove {
+    let a = day.sin_phi * day.sin_delta;
+    let b = day.cos_phi * day.cos_delta;
+    let sun_moves = b > 0.0; // false only for an invalid latitude (or NaN)
+    if !sun_moves {
+        return TimeAbove::Always; // no bound
+    }
+    let c = (s - a) / b;
+    if c.is_nan() {
+        TimeAbove::Always // a NaN threshold: no bound
+    } else if c >= 1.0 {
+        TimeAbove::Never
+    } else if c < -1.0 {
+        TimeAbove::Always
+    } else {
+        TimeAbove::Within(c.acos().to_degrees() * 240.0)
+    }
+}
+
 /// Where the sun is observed from: latitude φ and longitude λ in degrees (north and
 /// east positive), the clock's UTC offset in hours, and the day of year at `t = 0`.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -210,19 +252,48 @@ impl SunPosition {
     /// independent, and issuing them interleaved lets the CPU overlap their latencies
     /// (the RK4 midpoint and end of a substep cost about a third less together).
     pub fn at_each<const N: usize>(day: &DayConstants, clock: [f64; N]) -> [Self; N] {
-        let omega = clock.map(|c| hour_angle(c / 3600.0 + day.solar_time_correction));
-        let cos_omega = omega.map(|w| w.to_radians().cos());
-        let sin_alpha = cos_omega
-            .map(|c| sin_altitude(day.sin_phi, day.cos_phi, day.sin_delta, day.cos_delta, c));
-        let altitude = sin_alpha.map(|s| s.asin().to_degrees());
-        std::array::from_fn(|i| Self {
-            omega: omega[i],
-            sin_alpha: sin_alpha[i],
-            cos_alpha: (1.0 - sin_alpha[i] * sin_alpha[i]).max(0.0).sqrt(),
-            altitude: altitude[i],
-            zenith: 90.0 - altitude[i],
-        })
+        let mut out = [Self::ZERO; N];
+        Self::at_many(day, &clock, &mut out);
+        out
     }
+
+    /// [`Self::at_each`] for a run-time number of times: `out[i]` is the position at
+    /// `clock[i]` (`out` at least as long as `clock`). Each step of the formula is one
+    /// loop over all times, so the libm calls of different times follow each other
+    /// without a data dependency: with 8–10 times at once the CPU overlaps their
+    /// latencies, and the optics of a time cost less than half of what they do alone.
+    pub fn at_many(day: &DayConstants, clock: &[f64], out: &mut [Self]) {
+        let out = &mut out[..clock.len()];
+        for (o, &c) in out.iter_mut().zip(clock) {
+            o.omega = hour_angle(c / 3600.0 + day.solar_time_correction);
+        }
+        for o in out.iter_mut() {
+            let cos_omega = o.omega.to_radians().cos();
+            o.sin_alpha = sin_altitude(
+                day.sin_phi,
+                day.cos_phi,
+                day.sin_delta,
+                day.cos_delta,
+                cos_omega,
+            );
+        }
+        for o in out.iter_mut() {
+            o.altitude = o.sin_alpha.asin().to_degrees();
+        }
+        for o in out.iter_mut() {
+            o.cos_alpha = (1.0 - o.sin_alpha * o.sin_alpha).max(0.0).sqrt();
+            o.zenith = 90.0 - o.altitude;
+        }
+    }
+
+    /// A placeholder for buffers (hour angle 0, sun on the horizon).
+    pub const ZERO: Self = Self {
+        omega: 0.0,
+        sin_alpha: 0.0,
+        cos_alpha: 1.0,
+        altitude: 0.0,
+        zenith: 90.0,
+    };
 
     /// East and north components of the unit vector toward the sun (up = sin α):
     /// `east = −cos δ sin ω`, `north = cos φ sin δ − sin φ cos δ cos ω`.
@@ -426,6 +497,64 @@ mod tests {
             let norm = east * east + north * north + p.sin_alpha * p.sin_alpha;
             assert!((norm - 1.0).abs() < 1e-12);
         }
+    }
+
+    #[test]
+    fn lanes_are_single_calls_bit_for_bit() {
+        let day = DayConstants::new(&design_site(), 172);
+        let clock: Vec<f64> = (0..10).map(|k| 21_600.0 + 3_719.3 * f64::from(k)).collect();
+        let mut many = [SunPosition::ZERO; 10];
+        SunPosition::at_many(&day, &clock, &mut many);
+        for (c, m) in clock.iter().zip(&many) {
+            let one = SunPosition::at(&day, *c);
+            let bits = |p: &SunPosition| {
+                [p.omega, p.sin_alpha, p.cos_alpha, p.altitude, p.zenith].map(f64::to_bits)
+            };
+            assert_eq!(bits(&one), bits(m), "clock {c}");
+        }
+    }
+
+    #[test]
+    fn time_above_bounds_the_sampled_sun() {
+        for (lat, n) in [
+            (23.5, 172),
+            (23.5, 355),
+            (62.0, 355),
+            (-45.0, 172),
+            (89.9, 172),
+        ] {
+            let site = Site {
+                latitude: lat,
+                ..design_site()
+            };
+            let day = DayConstants::new(&site, n);
+            let noon = solar_noon_clock(&day);
+            for s in [-0.5, 0.0, 0.3, 0.587, 0.95] {
+                let above = time_above(&day, s);
+                for k in 0..=2880 {
+                    let c = f64::from(k) * 30.0;
+                    let p = SunPosition::at(&day, c);
+                    let off = ((c - noon).rem_euclid(DAY) + DAY / 2.0).rem_euclid(DAY) - DAY / 2.0;
+                    let may = match above {
+                        TimeAbove::Never => false,
+                        TimeAbove::Always => true,
+                        // 1 ms of slack for round-off at the boundary.
+                        TimeAbove::Within(w) => off.abs() < w + 1e-3,
+                    };
+                    assert!(
+                        may || p.sin_alpha <= s,
+                        "{lat} {n} {s}: clock {c}, {above:?}"
+                    );
+                }
+            }
+        }
+        // Design day: the canyon cut-off (sin 35.93 deg = 0.5869) is cleared for about
+        // 3 h 58 min either side of noon.
+        let day = DayConstants::new(&design_site(), 172);
+        let TimeAbove::Within(w) = time_above(&day, 0.5868) else {
+            panic!()
+        };
+        assert!((w / 3600.0 - 3.96).abs() < 0.05, "{}", w / 3600.0);
     }
 
     #[test]

@@ -680,3 +680,324 @@ fn floor_without_libm() {
     }
     assert_eq!(floor_i64(f64::NAN), 0);
 }
+
+// ---------------------------------------------------------------------------------
+// The fast paths of `Plant::do_step` against the plain path, bit for bit: blocks of
+// stage optics computed together, the certified dark window (no optics at night or
+// below the canyon cut-off), and the skipped dark substeps once the state is a fixed
+// point. `plain = true` steps one substep at a time with its own three stage optics.
+
+/// What the fast copy did, to show the fast paths were taken.
+#[derive(Default, Debug)]
+struct FastPathsSeen {
+    steps: usize,
+    /// Steps that ended in a dark block (no optics cached at the end).
+    dark: usize,
+    /// Steps that ended with a dark fixed point (later dark substeps skipped).
+    fixed_point: usize,
+}
+
+/// Step a fast and a plain copy of a plant with the same inputs from `start` to `stop`
+/// in steps of `dt` (the last one shorter if `dt` does not divide), with
+/// `inputs(t, outputs)` set before each step; every output and the whole state must
+/// agree bit for bit after every step.
+fn fast_equals_plain(
+    what: &str,
+    params: PlantParams,
+    start: f64,
+    stop: f64,
+    dt: f64,
+    inputs: impl Fn(f64, &PlantOutputs) -> PlantInputs,
+) -> FastPathsSeen {
+    let mut fast = Plant::new(params);
+    fast.initialize(start);
+    let mut plain = fast.clone();
+    plain.plain = true;
+    let bits = |p: &Plant| -> Vec<u64> {
+        let s = &p.state;
+        fields(p.outputs())
+            .into_iter()
+            .map(|(_, x)| x)
+            .chain([
+                s.time, s.beta, s.omega, s.e_bio, s.e_drive, s.t_over, s.t_moving,
+            ])
+            .map(f64::to_bits)
+            .collect()
+    };
+    assert_eq!(bits(&fast), bits(&plain), "{what}: after initialisation");
+    let mut seen = FastPathsSeen::default();
+    let n = ((stop - start) / dt - 1e-9).ceil() as i64;
+    for i in 0..n {
+        let t = start + i as f64 * dt;
+        let t1 = if i + 1 == n {
+            stop
+        } else {
+            start + (i + 1) as f64 * dt
+        };
+        let u = inputs(t, fast.outputs());
+        fast.inputs = u.clone();
+        plain.inputs = u;
+        fast.do_step(t, t1 - t);
+        plain.do_step(t, t1 - t);
+        if bits(&fast) != bits(&plain) {
+            let diff: Vec<_> = fields(fast.outputs())
+                .into_iter()
+                .zip(fields(plain.outputs()))
+                .filter(|((_, a), (_, b))| a.to_bits() != b.to_bits())
+                .collect();
+            panic!("{what}: fast and plain differ after the step to t = {t1}: {diff:?}");
+        }
+        seen.steps += 1;
+        seen.dark += usize::from(fast.end_optics.is_none());
+        seen.fixed_point += usize::from(fast.dark_fixed_point.is_some());
+    }
+    seen
+}
+
+/// P tracking toward the clamped zenith, refreshed at every step.
+fn tracking(_: f64, o: &PlantOutputs) -> PlantInputs {
+    PlantInputs {
+        u_cmd: track(o),
+        ..PlantInputs::default()
+    }
+}
+
+#[test]
+fn fast_paths_equal_plain_over_day_and_night() {
+    // (The windows are short because the plain copy is slow in a debug build.)
+    // Stick-slip tracking at 1 s: the sun sinks below the canyon cut-off (35.9 deg,
+    // 15:57), the axis drives to its limit and parks; midnight; sunrise and the
+    // cut-off (08:06) the next morning.
+    let hours = |h: f64| h * 3600.0;
+    for (from, to) in [(15.0, 17.0), (23.5, 24.5), (7.5, 8.5)] {
+        let seen = fast_equals_plain(
+            &format!("tracker {from} h to {to} h, 1 s"),
+            PlantParams::default(),
+            hours(from),
+            hours(to),
+            1.0,
+            tracking,
+        );
+        // Each window has dark steps, the parked axis a fixed point, and lit ones.
+        assert!(
+            seen.dark > 1000 && seen.fixed_point > 900,
+            "{from}: {seen:?}"
+        );
+        if from != 23.5 {
+            assert!(seen.dark < seen.steps - 900, "{from}: {seen:?}");
+        }
+    }
+    // A whole day and night, noon to noon, at 10 s.
+    let seen = fast_equals_plain(
+        "tracker noon to noon, 10 s",
+        PlantParams::default(),
+        hours(12.0),
+        hours(36.0),
+        10.0,
+        tracking,
+    );
+    assert!(seen.fixed_point > seen.steps / 2, "{seen:?}");
+    // Off-grid communication points (short substeps) across the cut-off.
+    fast_equals_plain(
+        "tracker 0.37 s around the cut-off",
+        PlantParams::default(),
+        hours(15.75),
+        hours(16.25),
+        0.37,
+        tracking,
+    );
+    // Long steps with a held command: the dark window left in the middle of a step.
+    for u in [0.0, 0.3, 1.2] {
+        fast_equals_plain(
+            &format!("tracker 1800 s, u = {u}"),
+            PlantParams::default(),
+            hours(7.0),
+            hours(8.5),
+            1_800.0,
+            |_, _| PlantInputs {
+                u_cmd: u,
+                ..PlantInputs::default()
+            },
+        );
+    }
+    fast_equals_plain(
+        "tracker 7.3 s across midnight",
+        PlantParams::default(),
+        hours(23.8),
+        hours(24.2),
+        7.3,
+        tracking,
+    );
+}
+
+#[test]
+fn fast_paths_equal_plain_in_other_configurations() {
+    let d = PlantParams::default;
+    let hours = |h: f64| h * 3600.0;
+    let fixed = PlantParams {
+        mount_type: MountType::Fixed as i32,
+        ..d()
+    };
+    let seen = fast_equals_plain(
+        "fixed mount, 10 s",
+        fixed,
+        hours(15.5),
+        hours(17.0),
+        10.0,
+        tracking,
+    );
+    assert!(
+        seen.fixed_point > 0 && seen.dark > 0 && seen.dark < seen.steps,
+        "{seen:?}"
+    );
+    // Measured DNI: zero at night and in a cloudy half hour (dark whatever the sun).
+    let external = PlantParams {
+        sky_source: SkySource::Input as i32,
+        ..d()
+    };
+    let seen = fast_equals_plain(
+        "external DNI, 2 s",
+        external,
+        hours(11.0),
+        hours(12.0),
+        2.0,
+        |t, o| {
+            let dni = if (hours(11.25)..hours(11.75)).contains(&t) {
+                0.0
+            } else {
+                850.0
+            };
+            PlantInputs {
+                dni_in: dni,
+                ..tracking(t, o)
+            }
+        },
+    );
+    assert!(seen.dark > 800 && seen.dark < seen.steps, "{seen:?}");
+    // Signed zeros: a negative bio_scale makes the dark P_bio −0. An outward torque
+    // beyond τ_s slips against the hard stop: not stuck, yet a fixed point. A command
+    // that changes sign at night breaks the fixed point again.
+    let seen = fast_equals_plain(
+        "bio_scale < 0, tau_ext, night commands, 5 s",
+        d(),
+        hours(20.0),
+        hours(22.0),
+        5.0,
+        |t, o| PlantInputs {
+            u_cmd: if (t / 1_000.0) as i64 % 3 == 0 {
+                -0.9
+            } else {
+                track(o)
+            },
+            tau_ext: if (t / 700.0) as i64 % 2 == 0 {
+                80.0
+            } else {
+                -20.0
+            },
+            bio_scale: -0.5,
+            ..PlantInputs::default()
+        },
+    );
+    assert!(seen.fixed_point > 100, "{seen:?}");
+    for (what, params, from, to) in [
+        // Solar noon at midnight: the lit interval spans the day boundary.
+        (
+            "clock 12 h off its meridian",
+            PlantParams {
+                site_utc_offset: -4.0,
+                ..d()
+            },
+            23.5,
+            24.5,
+        ),
+        // The sun never clears the cut-off: dark all day.
+        (
+            "62 N in December",
+            PlantParams {
+                site_latitude: 62.0,
+                site_day_of_year: 355,
+                ..d()
+            },
+            11.0,
+            13.0,
+        ),
+        // A sun circling at constant altitude.
+        (
+            "89.9 N in June",
+            PlantParams {
+                site_latitude: 89.9,
+                ..d()
+            },
+            11.0,
+            12.0,
+        ),
+        // Polar night with a normalised DNI: scale 0.
+        (
+            "80 S in June",
+            PlantParams {
+                site_latitude: -80.0,
+                ..d()
+            },
+            11.0,
+            13.0,
+        ),
+        // Year end: day 365 to 366 in the dark, noise on.
+        (
+            "day 365 to 366, noise on",
+            PlantParams {
+                site_day_of_year: 365,
+                sensor_noise_sigma: 50.0,
+                sensor_noise_start: 0.0,
+                sensor_noise_stop: 3.0 * 86_400.0,
+                ..d()
+            },
+            23.5,
+            24.5,
+        ),
+        // Raw Meinel and a wide pitch (low cut-off altitude, 14 deg).
+        (
+            "raw Meinel, P = 200 mm",
+            PlantParams {
+                sky_I_peak: 0.0,
+                array_P: 200.0,
+                ..d()
+            },
+            17.0,
+            18.5,
+        ),
+    ] {
+        fast_equals_plain(what, params, hours(from), hours(to), 5.0, tracking);
+    }
+}
+
+#[test]
+fn dark_window_bounds() {
+    // Design site, 21 June: the sun clears the canyon cut-off altitude
+    // atan(50/69) = 35.925 deg a little under 4 h either side of solar noon (12:01.5
+    // clock). The dark window must end within its 1 s margin of the first lit instant.
+    let mut p = tracker();
+    p.day_clock(43_200.0);
+    let Dark::Outside { noon, half } = p.day.dark else {
+        panic!("{:?}", p.day.dark)
+    };
+    assert!((noon - (12.0 + 1.5 / 60.0) * 3600.0).abs() < 1e-6, "{noon}");
+    // Find the cut-off crossing by bisection on the plain optics.
+    let (mut lo, mut hi) = (noon - 6.0 * 3600.0, noon);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if p.optics(mid).xi > 0.0 {
+            hi = mid
+        } else {
+            lo = mid
+        }
+    }
+    let first_lit = noon - hi;
+    assert!(
+        half > first_lit && half < first_lit + 1.01,
+        "{half} vs {first_lit}"
+    );
+    assert!(p.day.dark(0.0, noon - half) && !p.day.dark(0.0, noon - half + 0.01));
+    assert!(p.day.dark(noon + half, 86_399.9) && !p.day.dark(noon + half - 0.01, 86_399.9));
+    // Never across midnight: the next day's sun applies at t = 86 400.
+    assert!(!p.day.dark(86_000.0, 86_400.0));
+}

@@ -1,20 +1,28 @@
-//! `cargo run --release -p importer-tests --bin bench [-- --json FILE] [--quick] [--no-year]`
+//! `cargo run --release -p importer-tests --bin bench [-- OPTIONS]`
 //!
 //! Performance figures of the packaged FMUs (`target/fmu/*.fmu`), loaded through the
 //! `fmi` crate, so every figure includes the C ABI and the export layer:
 //!
 //! 1. the plant's cost per RK4 substep, with long communication steps (3600 s = 36,000
 //!    substeps per `fmi2DoStep`) so the call overhead does not hide it, in several
-//!    regimes (lit and stuck, moving, fixed mount, night);
+//!    regimes (lit and stuck, moving, fixed mount, night), and the cost of the calls
+//!    of one 1 s communication step;
 //! 2. the controller's cost per sample (3600 samples per `fmi2DoStep`);
 //! 3. the coupled design day (36,000 controller samples, 360,000 plant substeps) through
 //!    this crate's master, for the three configurations, with the split between plant,
-//!    controller and master overhead;
+//!    controller and master;
 //! 4. a year-long coupled run (365 days from 1 January, 1 s steps, night included):
 //!    wall time and resident memory sampled through the year.
 //!
-//! Timings are the best (and the median) of several repetitions; the machine and its
-//! load are printed with them. Nothing is asserted: these are figures, not tests.
+//! Timings are the best (and the median) of several repetitions, interleaved where
+//! figures are subtracted from each other so that they share the machine's phases; the
+//! machine and its load are printed with them. Nothing is asserted: these are
+//! figures, not tests.
+//!
+//! Options: `--json FILE` (also write the figures), `--quick` (fewer repetitions),
+//! `--no-year`, `--coupled-only` (only the dual-mode design day, best of `--repeat N`,
+//! as one JSON line: what `python -m experiments bench` runs next to the Python
+//! reference, to measure the speed-up in the same run).
 
 use std::time::Instant;
 
@@ -57,26 +65,39 @@ fn repeat<T>(n: usize, mut f: impl FnMut() -> Res<T>) -> Res<(Stats, T)> {
     Ok((stats(times), last))
 }
 
+fn time<T>(f: impl FnOnce() -> Res<T>) -> Res<(f64, T)> {
+    let t0 = Instant::now();
+    let r = f()?;
+    Ok((t0.elapsed().as_secs_f64(), r))
+}
+
 struct Args {
     json: Option<String>,
-    quick: bool,
+    repeat: usize,
     year: bool,
+    coupled_only: bool,
 }
 
 fn args() -> Args {
     let mut a = Args {
         json: None,
-        quick: false,
+        repeat: 9,
         year: true,
+        coupled_only: false,
     };
     let mut it = std::env::args().skip(1);
     while let Some(s) = it.next() {
         match s.as_str() {
             "--json" => a.json = it.next(),
-            "--quick" => a.quick = true,
+            "--quick" => a.repeat = 3,
+            "--repeat" => a.repeat = it.next().and_then(|n| n.parse().ok()).unwrap_or(9).max(1),
             "--no-year" => a.year = false,
+            "--coupled-only" => a.coupled_only = true,
             other => {
-                eprintln!("bench: unknown argument {other:?} (--json FILE, --quick, --no-year)");
+                eprintln!(
+                    "bench: unknown argument {other:?} \
+                     (--json FILE, --quick, --repeat N, --no-year, --coupled-only)"
+                );
                 std::process::exit(2);
             }
         }
@@ -115,16 +136,14 @@ struct Machine {
 
 fn machine() -> Machine {
     let cpuinfo = read("/proc/cpuinfo");
-    let cpu = cpuinfo
-        .lines()
-        .find_map(|l| l.strip_prefix("model name")?.split_once(':').map(|x| x.1))
-        .unwrap_or("unknown")
-        .trim()
-        .to_string();
-    let mhz = cpuinfo
-        .lines()
-        .find_map(|l| l.strip_prefix("cpu MHz")?.split_once(':').map(|x| x.1))
-        .map(|s| format!(" @ {} MHz", s.trim()))
+    let field = |name: &str| {
+        cpuinfo
+            .lines()
+            .find_map(|l| l.strip_prefix(name)?.split_once(':').map(|x| x.1.trim()))
+            .map(str::to_string)
+    };
+    let mhz = field("cpu MHz")
+        .map(|s| format!(" @ {s} MHz"))
         .unwrap_or_default();
     let rustc = std::process::Command::new(std::env::var("RUSTC").unwrap_or("rustc".into()))
         .arg("--version")
@@ -134,7 +153,7 @@ fn machine() -> Machine {
         .map(|s| s.trim().to_string())
         .unwrap_or_else(|| "unknown".into());
     Machine {
-        cpu: format!("{cpu}{mhz}"),
+        cpu: format!("{}{mhz}", field("model name").unwrap_or("unknown".into())),
         cores: std::thread::available_parallelism().map_or(0, |n| n.get()),
         rustc,
         kernel: read("/proc/sys/kernel/osrelease").trim().to_string(),
@@ -145,7 +164,8 @@ fn e<'a>(what: &'a str) -> impl Fn(fmi::fmi2::Fmi2Error) -> String + 'a {
     move |err| format!("{what}: {err}")
 }
 
-/// An initialised instance of `fmu` for [start, stop] with integer parameters `ints`.
+/// An initialised instance of `fmu` for [start, stop] with integer parameters `ints`,
+/// debug logging off (as a production master runs).
 fn initialised(fmu: &Fmu, start: f64, stop: f64, ints: &[(&str, i32)]) -> Res<InstanceCS> {
     let mut inst = fmu.instantiate_logging("bench", false)?;
     inst.setup_experiment(None, start, Some(stop))
@@ -160,7 +180,7 @@ fn initialised(fmu: &Fmu, start: f64, stop: f64, ints: &[(&str, i32)]) -> Res<In
 }
 
 /// One plant regime: a window stepped in `step`-second doSteps with `u_cmd(t)` set
-/// before each; returns E_net.
+/// before each (and, with `outputs`, the five outputs the master reads after each).
 struct Regime {
     name: &'static str,
     mount: i32,
@@ -170,20 +190,36 @@ struct Regime {
     u: fn(f64) -> f64,
 }
 
-fn plant_regime(plant: &Fmu, r: &Regime) -> Res<f64> {
+fn plant_regime(plant: &Fmu, r: &Regime, outputs: bool) -> Res<f64> {
     let mut pi = initialised(plant, r.start, r.stop, &[("mount.type", r.mount)])?;
     let u_vr = [plant.vr("u_cmd")?];
+    let out_vr = master_reads(plant)?;
+    let mut out = [0.0; 5];
     let n = ((r.stop - r.start) / r.step).round() as u64;
     for k in 0..n {
         let t = r.start + k as f64 * r.step;
         pi.set_real(&u_vr, &[(r.u)(t)]).map_err(e("set u_cmd"))?;
         pi.do_step(t, r.step, true).map_err(e("plant step"))?;
+        if outputs {
+            pi.get_real(&out_vr, &mut out).map_err(e("plant get"))?;
+        }
     }
     let mut v = [0.0];
     pi.get_real(&[plant.vr("E_net")?], &mut v)
         .map_err(e("get E_net"))?;
     pi.terminate().map_err(e("terminate"))?;
     Ok(v[0])
+}
+
+/// The plant outputs the coupled master reads after each step.
+fn master_reads(plant: &Fmu) -> Res<[u32; 5]> {
+    Ok([
+        plant.vr("I_av")?,
+        plant.vr("beta")?,
+        plant.vr("sun_zenith")?,
+        plant.vr("I_eff")?,
+        plant.vr("E_net")?,
+    ])
 }
 
 /// The controller alone: `samples` samples in doSteps of 3600 s with held inputs that
@@ -217,13 +253,7 @@ fn plant_replay(plant: &Fmu, u: &[f64]) -> Res<f64> {
     let (start, stop) = (28_800.0, 64_800.0);
     let mut pi = initialised(plant, start, stop, &[])?;
     let u_vr = [plant.vr("u_cmd")?];
-    let out_vr = [
-        plant.vr("I_av")?,
-        plant.vr("beta")?,
-        plant.vr("sun_zenith")?,
-        plant.vr("I_eff")?,
-        plant.vr("E_net")?,
-    ];
+    let out_vr = master_reads(plant)?;
     let mut out = [0.0; 5];
     for (k, &uk) in u.iter().enumerate() {
         let t = start + k as f64;
@@ -239,11 +269,28 @@ fn ns(seconds: f64, n: f64) -> f64 {
     seconds / n * 1e9
 }
 
+fn mark(ok: bool) -> &'static str {
+    if ok { "met" } else { "NOT MET" }
+}
+
 fn run() -> Res<()> {
     let a = args();
+    let plant = Fmu::load("BpvPlant")?;
+    let controller = Fmu::load("BpvController")?;
+    let n_rep = a.repeat;
+
+    if a.coupled_only {
+        let run = Run::design_day(&plant, &controller, Config::DualMode);
+        let (s, sum) = repeat(n_rep, || run.simulate(|_, _, _, _| {}))?;
+        println!(
+            "{{\"coupled_dual_s_best\": {:.6}, \"coupled_dual_s_median\": {:.6}, \"coupled_dual_E_net_J\": {:?}}}",
+            s.best, s.median, sum.e_net
+        );
+        return Ok(());
+    }
+
     let m = machine();
     let load0 = loadavg();
-    let n_rep = if a.quick { 3 } else { 9 };
     println!("== Rust benchmarks: packaged FMUs through the fmi crate (C ABI) ==");
     println!(
         "machine: {} | {} cores | Linux {} | {}",
@@ -251,26 +298,24 @@ fn run() -> Res<()> {
     );
     println!("load average at start: {load0}   (best and median of {n_rep} runs after a warm-up)");
 
-    let plant = Fmu::load("BpvPlant")?;
-    let controller = Fmu::load("BpvController")?;
-
     // ---------------------------------------------------------------- 1. plant
     println!();
     println!("-- plant: cost per RK4 substep (h = 0.1 s), long communication steps --");
+    let lit = (28_800.0, 64_800.0);
     let regimes = [
         Regime {
             name: "tracker, lit day 08-18 h, stuck (u = 0), 3600 s steps",
             mount: 1,
-            start: 28_800.0,
-            stop: 64_800.0,
+            start: lit.0,
+            stop: lit.1,
             step: 3_600.0,
             u: |_| 0.0,
         },
         Regime {
             name: "tracker, lit day, moving (u = +-1 deg/s), 40 s steps",
             mount: 1,
-            start: 28_800.0,
-            stop: 64_800.0,
+            start: lit.0,
+            stop: lit.1,
             step: 40.0,
             u: |t| {
                 if (t / 40.0) as i64 % 2 == 0 {
@@ -283,13 +328,13 @@ fn run() -> Res<()> {
         Regime {
             name: "fixed mount (Baseline A), 08-18 h, 3600 s steps",
             mount: 2,
-            start: 28_800.0,
-            stop: 64_800.0,
+            start: lit.0,
+            stop: lit.1,
             step: 3_600.0,
             u: |_| 0.0,
         },
         Regime {
-            name: "tracker, night 18-08 h, stuck, 3600 s steps",
+            name: "tracker, night 18-08 h, at rest, 3600 s steps",
             mount: 1,
             start: 64_800.0,
             stop: 115_200.0,
@@ -297,36 +342,66 @@ fn run() -> Res<()> {
             u: |_| 0.0,
         },
     ];
+    // Round robin over the regimes, so that a slow phase of the machine does not
+    // fall on all runs of one regime.
+    let mut times = vec![Vec::with_capacity(n_rep); regimes.len()];
+    let mut e_nets = vec![0.0; regimes.len()];
+    for (r, e) in regimes.iter().zip(&mut e_nets) {
+        *e = plant_regime(&plant, r, false)?; // warm-up
+    }
+    for _ in 0..n_rep {
+        for (r, t) in regimes.iter().zip(&mut times) {
+            t.push(time(|| plant_regime(&plant, r, false))?.0);
+        }
+    }
     let mut plant_json = Vec::new();
-    for r in &regimes {
+    let mut worst_lit = 0.0f64;
+    for ((r, t), e_net) in regimes.iter().zip(times).zip(e_nets) {
         let substeps = ((r.stop - r.start) / 0.1).round();
-        let (s, e_net) = repeat(n_rep, || plant_regime(&plant, r))?;
+        let s = stats(t);
+        let (best, median) = (ns(s.best, substeps), ns(s.median, substeps));
+        if r.start < 64_800.0 {
+            worst_lit = worst_lit.max(best);
+        }
         println!(
-            "  {:<56} {:7.1} ns/substep best {:7.1} median   ({:.0} substeps in {:6.1} ms, E_net {:8.1} kJ)",
+            "  {:<56} {best:7.1} ns/substep best {median:7.1} median   ({:.0} substeps in {:6.1} ms, E_net {:8.1} kJ)",
             r.name,
-            ns(s.best, substeps),
-            ns(s.median, substeps),
             substeps,
             s.best * 1e3,
             e_net / 1e3
         );
         plant_json.push(format!(
-            "{{\"regime\": \"{}\", \"ns_per_substep_best\": {:.2}, \"ns_per_substep_median\": {:.2}}}",
-            r.name,
-            ns(s.best, substeps),
-            ns(s.median, substeps)
+            "{{\"regime\": \"{}\", \"ns_per_substep_best\": {best:.2}, \"ns_per_substep_median\": {median:.2}}}",
+            r.name
         ));
     }
+    // The calls of a 1 s communication step: the night at 1 s (set u_cmd, doStep, get
+    // five outputs) against the same night in 3600 s steps, interleaved.
+    let night_1s = Regime {
+        step: 1.0,
+        ..regimes[3]
+    };
+    let (mut t_1s, mut t_long) = (Vec::new(), Vec::new());
+    for _ in 0..n_rep.min(5) {
+        t_1s.push(time(|| plant_regime(&plant, &night_1s, true))?.0);
+        t_long.push(time(|| plant_regime(&plant, &regimes[3], false))?.0);
+    }
+    let steps_1s = (night_1s.stop - night_1s.start) / night_1s.step;
+    let call_cost = ns(stats(t_1s).best - stats(t_long).best, steps_1s);
+    println!(
+        "  {:<56} {call_cost:7.1} ns per 1 s step (set u_cmd, doStep, get 5 outputs; the plant's outputs included)",
+        "calls of one communication step"
+    );
 
     // ---------------------------------------------------------------- 2. controller
     println!();
     println!("-- controller: cost per sample (Ts = 1 s), 3600 samples per doStep --");
     let samples = 36_000u64;
     let (cs, mode) = repeat(n_rep, || controller_samples(&controller, samples))?;
+    let ctrl_ns = ns(cs.best, samples as f64);
     println!(
-        "  {:<56} {:7.1} ns/sample  best {:7.1} median   (mode {mode})",
+        "  {:<56} {ctrl_ns:7.1} ns/sample  best {:7.1} median   (mode {mode})",
         "dual-mode, Mode II (held inputs)",
-        ns(cs.best, samples as f64),
         ns(cs.median, samples as f64)
     );
 
@@ -336,7 +411,6 @@ fn run() -> Res<()> {
         "-- coupled design day through the fmi-crate master (Gauss-Seidel, 1 s steps): 36,000 samples, 360,000 substeps --"
     );
     let mut dual: Option<(Stats, Summary)> = None;
-    let mut u_seq = Vec::with_capacity(36_000);
     for (label, config) in [
         ("dual-mode", Config::DualMode),
         ("Baseline B (tracking)", Config::BaselineB),
@@ -345,32 +419,49 @@ fn run() -> Res<()> {
         let run = Run::design_day(&plant, &controller, config);
         let (s, sum) = repeat(n_rep, || run.simulate(|_, _, _, _| {}))?;
         println!(
-            "  {label:<32} {:7.1} ms best {:7.1} median   E_net {:9.3} kJ, switches {}",
+            "  {label:<32} {:7.1} ms best {:7.1} median   E_net {:9.3} kJ, switches {}, axis moving {:.0} s",
             s.best * 1e3,
             s.median * 1e3,
             sum.e_net / 1e3,
-            sum.switches
+            sum.switches,
+            sum.t_moving
         );
         if config == Config::DualMode {
-            u_seq.clear();
-            run.simulate(|_, _, u, _| u_seq.push(u))?;
             dual = Some((s, sum));
         }
     }
     let (dual_s, dual_sum) = dual.expect("dual-mode ran");
-    let (replay, e_replay) = repeat(n_rep, || plant_replay(&plant, &u_seq))?;
+    // The split, from interleaved runs: the whole day, the plant alone replaying the
+    // day's u_cmd, the controller's samples alone.
+    let run = Run::design_day(&plant, &controller, Config::DualMode);
+    let mut u_seq = Vec::with_capacity(36_000);
+    run.simulate(|_, _, u, _| u_seq.push(u))?;
+    let (mut whole, mut replay, mut ctrl) = (Vec::new(), Vec::new(), Vec::new());
+    let mut e_replay = 0.0;
+    for _ in 0..n_rep {
+        whole.push(time(|| run.simulate(|_, _, _, _| {}))?.0);
+        let (t, e) = time(|| plant_replay(&plant, &u_seq))?;
+        (e_replay, _) = (e, replay.push(t));
+        ctrl.push(time(|| controller_samples(&controller, samples))?.0);
+    }
+    let (whole, replay, ctrl) = (stats(whole), stats(replay), stats(ctrl));
+    // The day's figure: the best of all its runs.
+    let dual_best = dual_s.best.min(whole.best);
     let plant_ms = replay.best * 1e3;
-    let ctrl_ms = cs.best * 1e3;
-    let overhead_ms = (dual_s.best - replay.best - cs.best) * 1e3;
+    let ctrl_ms = ctrl.best * 1e3;
+    let master_ms = (whole.best - replay.best - ctrl.best) * 1e3;
     println!(
-        "  split of the dual-mode day: plant {plant_ms:.1} ms (its u_cmd replayed, 1 s steps: {:.1} ns/substep incl. \
-         its calls, E_net {:.3} kJ), controller {ctrl_ms:.1} ms, master and remaining calls {overhead_ms:.1} ms",
+        "  split of the dual-mode day ({:.1} ms in these interleaved runs): plant {plant_ms:.1} ms ({:.1} ns per substep, \
+         its calls included; E_net {:.3} kJ replaying the day's u_cmd), controller {ctrl_ms:.1} ms, \
+         master and the controller's calls {master_ms:.1} ms",
+        whole.best * 1e3,
         ns(replay.best, 360_000.0),
         e_replay / 1e3
     );
 
     // ---------------------------------------------------------------- 4. year
     let mut year_json = String::from("null");
+    let mut year_figures = None;
     if a.year {
         println!();
         println!(
@@ -380,8 +471,6 @@ fn run() -> Res<()> {
         let run = Run {
             start: 0.0,
             stop: f64::from(days) * 86_400.0,
-            step: 1.0,
-            plant_substeps: 1,
             config: Config::DualMode,
             overrides: Overrides {
                 plant_int: vec![("site.day_of_year".into(), 1)],
@@ -389,24 +478,25 @@ fn run() -> Res<()> {
             },
             ..Run::design_day(&plant, &controller, Config::DualMode)
         };
-        let rss0 = proc_status_kb("VmRSS");
-        let mut rss = vec![(0u32, rss0)];
-        let mut next_day = 30u32;
+        let hwm_before = proc_status_kb("VmHWM");
+        let mut rss = Vec::new();
+        let mut next_day = 1u32;
         let t0 = Instant::now();
         let sum = run.simulate(|t, _, _, _| {
             if t >= f64::from(next_day) * 86_400.0 {
                 rss.push((next_day, proc_status_kb("VmRSS")));
-                next_day += 30;
+                next_day = if next_day == 1 { 30 } else { next_day + 30 };
             }
         })?;
         let wall = t0.elapsed().as_secs_f64();
-        rss.push((days, proc_status_kb("VmRSS")));
-        let peak = proc_status_kb("VmHWM");
+        // The kernel folds batched RSS counters into VmHWM lazily, so the peak is the
+        // larger of VmHWM and the samples taken during the run.
+        let hwm_after = proc_status_kb("VmHWM").max(rss.iter().fold(0.0, |m, &(_, kb)| m.max(kb)));
         let substeps = f64::from(days) * 864_000.0;
         println!(
-            "  wall time {wall:.1} s for {} steps and {substeps:.3e} substeps ({:.1} ns per substep, all calls included)",
+            "  wall time {wall:.1} s for {} steps and {substeps:.3e} substeps ({:.0} ns per communication step, all calls included)",
             sum.steps,
-            ns(wall, substeps)
+            ns(wall, sum.steps as f64)
         );
         println!(
             "  E_net over the year {:.1} MJ ({:.1} kJ/day), E_bio {:.1} MJ, mode switches {}",
@@ -417,7 +507,7 @@ fn run() -> Res<()> {
         );
         let samples: Vec<String> = rss
             .iter()
-            .map(|(d, kb)| format!("d{d} {:.1}", kb / 1024.0))
+            .map(|(d, kb)| format!("d{d} {:.2}", kb / 1024.0))
             .collect();
         let (lo, hi) = rss
             .iter()
@@ -425,41 +515,69 @@ fn run() -> Res<()> {
                 (lo.min(kb), hi.max(kb))
             });
         println!(
-            "  resident memory (MiB) through the year: {}",
+            "  resident memory (MiB) during the run: {}",
             samples.join(", ")
         );
         println!(
-            "  peak RSS (VmHWM = ru_maxrss) {:.1} MiB; spread of the samples {:.2} MiB (flat)",
-            peak / 1024.0,
-            (hi - lo) / 1024.0
+            "  spread of those samples {:.0} kB; peak RSS of the process (VmHWM, as ru_maxrss) {:.2} MiB, {:.2} MiB before the run",
+            hi - lo,
+            hwm_after / 1024.0,
+            hwm_before / 1024.0
         );
         year_json = format!(
-            "{{\"days\": {days}, \"wall_s\": {wall:.3}, \"peak_rss_kib\": {peak}, \"rss_spread_kib\": {}, \"E_net_J\": {}}}",
+            "{{\"days\": {days}, \"wall_s\": {wall:.3}, \"peak_rss_kib\": {hwm_after}, \"rss_spread_kib\": {}, \"E_net_J\": {:?}}}",
             hi - lo,
             sum.e_net
         );
+        year_figures = Some((wall, hi - lo));
     }
 
     let load1 = loadavg();
     println!();
+    println!("-- against the targets of issue 7 (Rust side) --");
+    println!(
+        "  plant <= 250 ns per substep (worst lit regime above):        {worst_lit:6.1} ns   {}",
+        mark(worst_lit <= 250.0)
+    );
+    println!(
+        "  plant time of the design day <= 90 ms:                       {plant_ms:6.1} ms   {}",
+        mark(plant_ms <= 90.0)
+    );
+    println!(
+        "  coupled design day via the Rust importer <= 150 ms:          {:6.1} ms   {}",
+        dual_best * 1e3,
+        mark(dual_best <= 0.150)
+    );
+    if let Some((wall, spread)) = year_figures {
+        println!(
+            "  year-long run <= 60 s, flat memory:                         {wall:6.1} s    {} (RSS spread {spread:.0} kB)",
+            mark(wall <= 60.0)
+        );
+    }
+    println!(
+        "  (the speed-up over Python, FMPy's split and make paper: python -m experiments bench)"
+    );
     println!("load average at end: {load1}");
 
     if let Some(path) = a.json {
+        let exe = std::env::current_exe()
+            .map(|p| p.display().to_string())
+            .unwrap_or_default();
         let json = format!(
             "{{\n \"machine\": {{\"cpu\": \"{}\", \"cores\": {}, \"kernel\": \"{}\", \"rustc\": \"{}\"}},\n \
-             \"load_start\": \"{load0}\", \"load_end\": \"{load1}\",\n \
+             \"exe\": \"{exe}\", \"load_start\": \"{load0}\", \"load_end\": \"{load1}\",\n \
              \"plant\": [{}],\n \
-             \"controller_ns_per_sample_best\": {:.2},\n \
-             \"coupled_dual_s_best\": {:.6}, \"coupled_dual_s_median\": {:.6}, \"coupled_dual_E_net_J\": {},\n \
-             \"coupled_dual_split_ms\": {{\"plant\": {plant_ms:.3}, \"controller\": {ctrl_ms:.3}, \"master\": {overhead_ms:.3}}},\n \
+             \"plant_call_ns_per_1s_step\": {call_cost:.1},\n \
+             \"controller_ns_per_sample_best\": {ctrl_ns:.2},\n \
+             \"coupled_dual_s_best\": {:.6}, \"coupled_dual_s_median\": {:.6}, \"coupled_dual_E_net_J\": {:?},\n \
+             \"coupled_dual_split_ms\": {{\"plant\": {plant_ms:.3}, \"controller\": {ctrl_ms:.3}, \"master\": {master_ms:.3}}},\n \
              \"year\": {year_json}\n}}\n",
             m.cpu.replace('"', "'"),
             m.cores,
             m.kernel,
             m.rustc,
             plant_json.join(", "),
-            ns(cs.best, samples as f64),
-            dual_s.best,
+            dual_best,
             dual_s.median,
             dual_sum.e_net,
         );
