@@ -10,7 +10,7 @@ APT_PKGS := libclang-dev valgrind
 FMUS    := target/fmu/BpvPlant.fmu target/fmu/BpvController.fmu
 SUDO    := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all run paper test bench fmus deps venv lint rust-test py-test clean
+.PHONY: all run paper test bench fuzz fmus deps venv lint rust-test py-test clean
 
 all: fmus
 
@@ -26,8 +26,17 @@ paper: deps venv fmus
 ## Every test: formatting, lints, Rust unit and black-box tests, FMPy tests.
 test: deps venv lint fmus rust-test py-test
 
+## Performance figures (issue 7): Rust benchmarks through the fmi crate (plant, controller,
+## coupled design day, year-long run), then the Python side (reference vs FMUs, FMPy split,
+## speed-up measured side by side, make paper's wall time). Prints figures, asserts nothing.
 bench: deps venv fmus
-	$(PY) -m experiments bench
+	$(CARGO) run --release -q -p importer-tests --bin bench -- --json target/bench/rust.json
+	$(PY) -m experiments bench --rust-json target/bench/rust.json --paper
+
+## Longer property-based fuzzing than the bounded run in `make test`.
+fuzz: deps fmus
+	PROPTEST_CASES=20000 $(CARGO) test --release -p fmu-export --test fuzz_sequences
+	PROPTEST_CASES=10000 $(CARGO) test --release -p importer-tests --test fuzz_models
 
 fmus: deps
 	$(CARGO) run --release -p build-fmu
