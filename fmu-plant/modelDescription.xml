@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="BpvPlant" guid="{1d16e3ca-5cb9-587d-2c06-9d9104c6392d}" description="Bio-photovoltaic tube array on a tilt tracker: sun position, clear-sky DNI, canyon factor, Steele biology, linkage limits, velocity servo with Stribeck friction (RK4 at mech.h), energy accounting" author="BPV FMU project" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="BpvPlant" guid="{9d4a7831-145e-c44c-ec07-aa5105ec7a2f}" description="Bio-photovoltaic tube array on a tilt tracker: sun position, clear-sky DNI, canyon factor, Steele biology, linkage limits, velocity servo with Stribeck friction (RK4 at mech.h), energy accounting" author="BPV FMU project" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="BpvPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -94,10 +94,10 @@
       <Enumeration declaredType="SkySource" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="sky.I_peak" valueReference="111" description="DNI at solar noon; &lt;= 0 selects raw Meinel (sky.I_sc times transmittance)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="W/m2" start="1000"/>
+      <Real unit="W/m2" max="10000" start="1000"/>
     </ScalarVariable>
     <ScalarVariable name="sky.I_sc" valueReference="112" description="Solar constant for raw Meinel (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="W/m2" min="0" start="1353"/>
+      <Real unit="W/m2" min="0" max="10000" start="1353"/>
     </ScalarVariable>
     <ScalarVariable name="array.D" valueReference="120" description="Tube outer diameter (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="mm" min="0" start="50"/>
@@ -106,7 +106,7 @@
       <Real unit="mm" min="0" start="69"/>
     </ScalarVariable>
     <ScalarVariable name="array.area" valueReference="122" description="Aperture area A (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m2" min="0" start="8"/>
+      <Real unit="m2" min="0" max="1000000" start="8"/>
     </ScalarVariable>
     <ScalarVariable name="linkage.L" valueReference="130" description="Link length (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="mm" min="0" start="300"/>
@@ -136,31 +136,31 @@
       <Real unit="W/m2" min="0" start="450"/>
     </ScalarVariable>
     <ScalarVariable name="bio.P_max" valueReference="151" description="Peak areal electrical power density of the biofilm" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="W/m2" min="0" start="7.7"/>
+      <Real unit="W/m2" min="0" max="10000" start="7.7"/>
     </ScalarVariable>
     <ScalarVariable name="mech.J" valueReference="160" description="Inertia of the tilting array (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg.m2" min="0" start="770"/>
+      <Real unit="kg.m2" min="0" max="1000000000" start="770"/>
     </ScalarVariable>
     <ScalarVariable name="mech.K_v" valueReference="161" description="Velocity-servo stiffness, tau_drive = K_v (u_cmd - omega) (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m.s/deg" min="0" start="100"/>
+      <Real unit="N.m.s/deg" min="0" max="1000000000" start="100"/>
     </ScalarVariable>
     <ScalarVariable name="mech.tau_s" valueReference="162" description="Static (break-away) friction torque (&gt;= mech.tau_c)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" min="0" start="65"/>
+      <Real unit="N.m" min="0" max="1000000000" start="65"/>
     </ScalarVariable>
     <ScalarVariable name="mech.tau_c" valueReference="163" description="Coulomb friction torque" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" min="0" start="40"/>
+      <Real unit="N.m" min="0" max="1000000000" start="40"/>
     </ScalarVariable>
     <ScalarVariable name="mech.omega_s" valueReference="164" description="Stribeck velocity (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="deg/s" min="0" start="0.1"/>
     </ScalarVariable>
     <ScalarVariable name="mech.b" valueReference="165" description="Viscous friction coefficient" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m.s/deg" min="0" start="5"/>
+      <Real unit="N.m.s/deg" min="0" max="1000000000" start="5"/>
     </ScalarVariable>
     <ScalarVariable name="mech.eta_drive" valueReference="166" description="Drive-chain efficiency (0 &lt; eta &lt;= 1)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0" max="1" start="0.6"/>
     </ScalarVariable>
     <ScalarVariable name="mech.P_standby" valueReference="167" description="Standby power of the tracker electronics (tracker only)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="W" min="0" start="3.5"/>
+      <Real unit="W" min="0" max="1000000" start="3.5"/>
     </ScalarVariable>
     <ScalarVariable name="mech.h" valueReference="168" description="RK4 substep, aligned to startTime + k h (&gt; 0, within RK4's stability limit)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0" start="0.1"/>

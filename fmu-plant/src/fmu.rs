@@ -208,6 +208,13 @@ static INFO: ModelInfo = ModelInfo {
 type V = Variable<Plant>;
 
 const INF: f64 = f64::INFINITY;
+/// Ceiling for irradiances and areal power densities (W/m²): seven times the solar
+/// constant. With the other ceilings below it keeps every power and energy of an
+/// accepted parameter set far from overflow, so a typo such as `1e308` is refused at
+/// `fmi2SetReal` with its name instead of turning into an infinite output.
+const MAX_IRRADIANCE: f64 = 1e4;
+/// Ceiling for inertia, servo stiffness, friction torques and viscous coefficient.
+const MAX_MECH: f64 = 1e9;
 
 /// A fixed Real parameter with unit, bounds and start value.
 const fn param(
@@ -318,7 +325,7 @@ static VARIABLES: [V; 64] = [
         vr::SKY_I_PEAK,
         "sky.I_peak",
         "W/m2",
-        (-INF, INF),
+        (-INF, MAX_IRRADIANCE),
         1000.0,
         |m| m.params.sky_I_peak,
         |m, v| m.params.sky_I_peak = v,
@@ -328,7 +335,7 @@ static VARIABLES: [V; 64] = [
         vr::SKY_I_SC,
         "sky.I_sc",
         "W/m2",
-        (0.0, INF),
+        (0.0, MAX_IRRADIANCE),
         1353.0,
         |m| m.params.sky_I_sc,
         |m, v| m.params.sky_I_sc = v,
@@ -359,7 +366,7 @@ static VARIABLES: [V; 64] = [
         vr::ARRAY_AREA,
         "array.area",
         "m2",
-        (0.0, INF),
+        (0.0, 1e6),
         8.0,
         |m| m.params.array_area,
         |m, v| m.params.array_area = v,
@@ -459,7 +466,7 @@ static VARIABLES: [V; 64] = [
         vr::BIO_P_MAX,
         "bio.P_max",
         "W/m2",
-        (0.0, INF),
+        (0.0, MAX_IRRADIANCE),
         7.7,
         |m| m.params.bio_P_max,
         |m, v| m.params.bio_P_max = v,
@@ -470,7 +477,7 @@ static VARIABLES: [V; 64] = [
         vr::MECH_J,
         "mech.J",
         "kg.m2",
-        (0.0, INF),
+        (0.0, MAX_MECH),
         770.0,
         |m| m.params.mech_J,
         |m, v| m.params.mech_J = v,
@@ -480,7 +487,7 @@ static VARIABLES: [V; 64] = [
         vr::MECH_K_V,
         "mech.K_v",
         "N.m.s/deg",
-        (0.0, INF),
+        (0.0, MAX_MECH),
         100.0,
         |m| m.params.mech_K_v,
         |m, v| m.params.mech_K_v = v,
@@ -490,7 +497,7 @@ static VARIABLES: [V; 64] = [
         vr::MECH_TAU_S,
         "mech.tau_s",
         "N.m",
-        (0.0, INF),
+        (0.0, MAX_MECH),
         65.0,
         |m| m.params.mech_tau_s,
         |m, v| m.params.mech_tau_s = v,
@@ -500,7 +507,7 @@ static VARIABLES: [V; 64] = [
         vr::MECH_TAU_C,
         "mech.tau_c",
         "N.m",
-        (0.0, INF),
+        (0.0, MAX_MECH),
         40.0,
         |m| m.params.mech_tau_c,
         |m, v| m.params.mech_tau_c = v,
@@ -520,7 +527,7 @@ static VARIABLES: [V; 64] = [
         vr::MECH_B,
         "mech.b",
         "N.m.s/deg",
-        (0.0, INF),
+        (0.0, MAX_MECH),
         5.0,
         |m| m.params.mech_b,
         |m, v| m.params.mech_b = v,
@@ -540,7 +547,7 @@ static VARIABLES: [V; 64] = [
         vr::MECH_P_STANDBY,
         "mech.P_standby",
         "W",
-        (0.0, INF),
+        (0.0, 1e6),
         3.5,
         |m| m.params.mech_P_standby,
         |m, v| m.params.mech_P_standby = v,

@@ -339,9 +339,8 @@ pub struct PlantOutputs {
 }
 
 impl PlantOutputs {
-    /// Replace anything non-finite by 0: the last line of defence behind the physics'
-    /// own guards, so that no output is ever NaN or infinite (even for a rejected
-    /// parameter set during initialisation).
+    /// Replace anything non-finite by 0, so that the outputs read during
+    /// initialisation are finite even for a parameter set validation will reject.
     fn sanitize(&mut self) {
         for x in [
             &mut self.beta,
@@ -846,6 +845,10 @@ impl Plant {
             t_moving: 0.0,
         };
         self.update_outputs();
+        // Only here: during initialisation the parameter set may still be one that
+        // validation will reject, and a master may read outputs then. After a step a
+        // non-finite value is not hidden but reported (fmi2Discard) by the export layer.
+        self.outputs.sanitize();
     }
 
     /// Advance from `t` to `t + dt` with the inputs held; on return the outputs are
@@ -1305,7 +1308,6 @@ impl Plant {
             beta_min: d.beta_min,
             beta_max: d.beta_max,
         };
-        self.outputs.sanitize();
     }
 }
 

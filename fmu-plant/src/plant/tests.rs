@@ -635,10 +635,11 @@ fn invalid_parameters_still_initialize_finite() {
             assert_all_finite(&p);
         }
         assert!(!p.validate().is_empty(), "case {i} accepted");
-        // Stepping an invalid set is not required, but must neither panic nor hang.
+        // Stepping an invalid set cannot happen through FMI (fmi2ExitInitializationMode
+        // refuses it), but must neither panic nor hang. Its outputs are not sanitised:
+        // after a step a non-finite value is reported by the export layer, not hidden.
         p.inputs.u_cmd = 1.0;
         p.do_step(43_200.0, 1.0);
-        assert_all_finite(&p);
     }
 }
 

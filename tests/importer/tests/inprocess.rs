@@ -657,9 +657,6 @@ fn fmu_state_round_trips_bit_for_bit_in_every_phase() {
 /// energies overflow must be refused at fmi2ExitInitializationMode, or the step must
 /// report it (fmi2Discard); they must not come out as plausible-looking zeros.
 #[test]
-#[ignore = "plant bug (reported): array.area, bio.P_max or mech.P_standby = 1e308 pass \
-            validation, the powers/energies overflow to inf and PlantOutputs::sanitize \
-            turns them into 0 without a message (P_bio = 0 at noon, E_standby drops to 0)"]
 fn plant_refuses_or_reports_parameters_that_overflow() {
     for (vr, x, name) in [
         (pvr::ARRAY_AREA, 1e308, "array.area"),
@@ -668,7 +665,15 @@ fn plant_refuses_or_reports_parameters_that_overflow() {
     ] {
         let mut h = Harness::<Plant>::new("abuse");
         assert_eq!(h.setup(NOON, None), OK);
-        assert_eq!(h.set_real(&[vr], &[x]), OK, "within the declared bounds");
+        if h.set_real(&[vr], &[x]) == ERROR {
+            // Refused at set time: the message names the variable and the value.
+            let msg = h.last_message().unwrap_or_default();
+            assert!(
+                msg.contains(name) && msg.contains("above the maximum"),
+                "{msg}"
+            );
+            continue;
+        }
         assert_eq!(h.enter_init(), OK);
         if h.exit_init() == ERROR {
             continue; // refused with a reason: fine
