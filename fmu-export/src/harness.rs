@@ -10,6 +10,22 @@ use crate::ffi::{self, *};
 use crate::instance::Call;
 use crate::model::FmuModel;
 
+/// Value references of every Real output and calculated parameter of `M`: what a
+/// test reads to check that all of a model's results are finite.
+pub fn real_output_vrs<M: FmuModel>() -> Vec<u32> {
+    M::variables()
+        .iter()
+        .filter(|v| {
+            matches!(v.access, crate::model::Access::Real { .. })
+                && matches!(
+                    v.causality,
+                    crate::model::Causality::Output | crate::model::Causality::CalculatedParameter
+                )
+        })
+        .map(|v| v.vr)
+        .collect()
+}
+
 /// One message received by the logger.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LogRecord {

@@ -502,40 +502,48 @@ impl<M: FmuModel> Instance<M> {
         Ok(())
     }
 
-    /// fmi2GetReal.
-    pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> CallResult {
-        self.prepare_get("fmi2GetReal", vrs.len(), values.len())?;
-        for (vr, out) in vrs.iter().zip(values.iter_mut()) {
-            match self.lookup(*vr).map(|v| v.access) {
-                Some(Access::Real { get, .. }) => *out = get(&self.s.model),
-                _ => return Err(self.unknown_vr("fmi2GetReal", *vr, "Real")),
+    /// Shared body of the typed getters: `read` picks the getter of the matching
+    /// type out of a variable's access, `None` for a variable of another type.
+    fn get_values<T>(
+        &mut self,
+        func: &'static str,
+        ty: &str,
+        vrs: &[u32],
+        values: &mut [T],
+        read: impl Fn(Access<M>, &M) -> Option<T>,
+    ) -> CallResult {
+        self.prepare_get(func, vrs.len(), values.len())?;
+        for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
+            match self.lookup(vr).and_then(|v| read(v.access, &self.s.model)) {
+                Some(x) => *out = x,
+                None => return Err(self.unknown_vr(func, vr, ty)),
             }
         }
         Ok(())
+    }
+
+    /// fmi2GetReal.
+    pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> CallResult {
+        self.get_values("fmi2GetReal", "Real", vrs, values, |a, m| match a {
+            Access::Real { get, .. } => Some(get(m)),
+            _ => None,
+        })
     }
 
     /// fmi2GetInteger (also Enumeration variables).
     pub fn get_integer(&mut self, vrs: &[u32], values: &mut [i32]) -> CallResult {
-        self.prepare_get("fmi2GetInteger", vrs.len(), values.len())?;
-        for (vr, out) in vrs.iter().zip(values.iter_mut()) {
-            match self.lookup(*vr).map(|v| v.access) {
-                Some(Access::Integer { get, .. }) => *out = get(&self.s.model),
-                _ => return Err(self.unknown_vr("fmi2GetInteger", *vr, "Integer")),
-            }
-        }
-        Ok(())
+        self.get_values("fmi2GetInteger", "Integer", vrs, values, |a, m| match a {
+            Access::Integer { get, .. } => Some(get(m)),
+            _ => None,
+        })
     }
 
     /// fmi2GetBoolean.
     pub fn get_boolean(&mut self, vrs: &[u32], values: &mut [bool]) -> CallResult {
-        self.prepare_get("fmi2GetBoolean", vrs.len(), values.len())?;
-        for (vr, out) in vrs.iter().zip(values.iter_mut()) {
-            match self.lookup(*vr).map(|v| v.access) {
-                Some(Access::Boolean { get, .. }) => *out = get(&self.s.model),
-                _ => return Err(self.unknown_vr("fmi2GetBoolean", *vr, "Boolean")),
-            }
-        }
-        Ok(())
+        self.get_values("fmi2GetBoolean", "Boolean", vrs, values, |a, m| match a {
+            Access::Boolean { get, .. } => Some(get(m)),
+            _ => None,
+        })
     }
 
     /// fmi2GetString: these models have no String variables.

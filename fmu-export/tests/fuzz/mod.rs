@@ -443,17 +443,7 @@ pub fn run<M: FmuModel>(t: &Target, ops: &[Op]) -> Result<(), TestCaseError> {
     let mut sh = Shadow::fresh();
     let mut slots: Vec<Option<(StateHandle, Shadow)>> = (0..4).map(|_| None).collect();
     let mut blobs: Vec<Vec<u8>> = Vec::new();
-    let real_outputs: Vec<u32> = M::variables()
-        .iter()
-        .filter(|v| {
-            matches!(v.access, Access::Real { .. })
-                && matches!(
-                    v.causality,
-                    Causality::Output | Causality::CalculatedParameter
-                )
-        })
-        .map(|v| v.vr)
-        .collect();
+    let real_outputs = fmu_export::harness::real_output_vrs::<M>();
     for (i, op) in ops.iter().enumerate() {
         let resolved;
         let op = match op {

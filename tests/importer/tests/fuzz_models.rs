@@ -77,7 +77,7 @@ mod parameter_sets {
     //! with finite outputs, the tilt within its limits and the energies accumulating.
 
     use fmu_export::harness::Harness;
-    use fmu_export::{Access, Causality, FmuModel, VarType};
+    use fmu_export::{Causality, FmuModel, VarType};
     use fmu_plant::Plant;
     use fmu_plant::fmu::vr;
     use proptest::prelude::*;
@@ -166,17 +166,7 @@ mod parameter_sets {
     }
 
     fn outputs() -> Vec<u32> {
-        Plant::variables()
-            .iter()
-            .filter(|v| {
-                matches!(v.access, Access::Real { .. })
-                    && matches!(
-                        v.causality,
-                        Causality::Output | Causality::CalculatedParameter
-                    )
-            })
-            .map(|v| v.vr)
-            .collect()
+        fmu_export::harness::real_output_vrs::<Plant>()
     }
 
     fn check(set: &Set) -> Result<bool, TestCaseError> {

@@ -18,19 +18,7 @@ fn settable<M>(v: &Variable<M>) -> bool {
     matches!(v.causality, Causality::Parameter | Causality::Input)
 }
 
-fn real_outputs<M: FmuModel>() -> Vec<u32> {
-    M::variables()
-        .iter()
-        .filter(|v| {
-            matches!(v.access, Access::Real { .. })
-                && matches!(
-                    v.causality,
-                    Causality::Output | Causality::CalculatedParameter
-                )
-        })
-        .map(|v| v.vr)
-        .collect()
-}
+use fmu_export::harness::real_output_vrs as real_outputs;
 
 /// A Real input with a start value, to witness that a refused call changed nothing.
 fn witness<M: FmuModel>() -> (u32, f64) {
