@@ -70,31 +70,26 @@ pub struct fmi2CallbackFunctions {
     pub componentEnvironment: fmi2ComponentEnvironment,
 }
 
-/// Our boxes start with a tag so that a pointer from another FMU (or a state of the
-/// other model type) is refused. The tag is derived from the GUID.
-///
-/// It is recomputed on every call (there is no per-model static to cache it in), so it
-/// is a cheap hash: the GUID eight bytes at a time, one multiply and xor-shift per word
-/// (SplitMix64's mixing constants), a few ns for a 38-byte GUID. The byte-wise 128-bit
-/// FNV-1a it replaces (38 dependent 128-bit multiplies) cost about 30 ns per call,
-/// more than the rest of a typical fmi2GetReal or fmi2SetReal.
-fn tag(guid: &str) -> u64 {
-    let bytes = guid.as_bytes();
-    let mut h = 0x9E37_79B9_7F4A_7C15_u64 ^ bytes.len() as u64;
-    let mut mix = |w: u64| {
-        h = (h ^ w).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        h ^= h >> 31;
-    };
-    let mut words = bytes.chunks_exact(8);
-    for w in &mut words {
-        mix(u64::from_le_bytes(w.try_into().unwrap_or_default()));
+/// What the C functions know about their model: its GUID and the tag derived from it.
+/// Built once per library by [`crate::export_fmu!`] (and once per test harness), so no
+/// call hashes anything.
+#[derive(Debug, Clone, Copy)]
+pub struct Fmu {
+    /// The GUID of the model description.
+    pub guid: &'static str,
+    /// Our boxes start with this tag, so that a pointer from another FMU (or a state
+    /// of the other model type) is refused.
+    pub tag: u64,
+}
+
+impl Fmu {
+    /// The GUID and its tag.
+    pub fn new(guid: &'static str) -> Self {
+        Self {
+            guid,
+            tag: model_description::fnv1a_128(guid.as_bytes()) as u64,
+        }
     }
-    // The last 0–7 bytes assembled in a register (a copy into a buffer would be a
-    // memcpy call and a stalled load).
-    let last =
-        (words.remainder().iter().enumerate()).fold(0u64, |w, (i, &b)| w | u64::from(b) << (8 * i));
-    mix(last);
-    h
 }
 
 /// What `fmi2Component` points at. `repr(C)` puts the tag first whatever `M` is, so
@@ -177,7 +172,7 @@ fn status(r: Result<(), Status>) -> fmi2Status {
 unsafe fn with_instance<M: FmuModel>(
     c: fmi2Component,
     func: &'static str,
-    guid: &'static str,
+    fmu: Fmu,
     f: impl FnOnce(&mut Instance<M>) -> fmi2Status,
 ) -> fmi2Status {
     if c.is_null() {
@@ -187,7 +182,7 @@ unsafe fn with_instance<M: FmuModel>(
     let comp = c.cast::<Component<M>>();
     // SAFETY: module contract: `c` came from fmi2Instantiate of this library and is
     // not used concurrently, so reading its tag is sound.
-    if unsafe { (*comp).tag } != tag(guid) {
+    if unsafe { (*comp).tag } != fmu.tag {
         return Status::Error as fmi2Status;
     }
     // SAFETY: as above; the exclusive borrow ends with the closure.
@@ -256,7 +251,7 @@ pub fn get_version() -> *const c_char {
 /// outlives the instance (module contract).
 #[allow(clippy::too_many_arguments)] // the signature of fmi2Instantiate, plus the GUID
 pub unsafe fn instantiate<M: FmuModel>(
-    guid: &'static str,
+    fmu: Fmu,
     instance_name: fmi2String,
     fmu_type: fmi2Type,
     fmu_guid: fmi2String,
@@ -301,13 +296,13 @@ pub unsafe fn instantiate<M: FmuModel>(
             ));
         }
         match string(fmu_guid) {
-            Some(g) if g == guid => {}
-            Some(g) => return refuse(format!("GUID {g} does not match this FMU's {guid}")),
+            Some(g) if g == fmu.guid => {}
+            Some(g) => return refuse(format!("GUID {g} does not match this FMU's {}", fmu.guid)),
             None => return refuse("fmuGUID is NULL".into()),
         }
         let instance = Instance::<M>::new(&name, Box::new(clog), logging_on != 0);
         let comp = Box::new(Component {
-            tag: tag(guid),
+            tag: fmu.tag,
             instance,
         });
         Box::into_raw(comp).cast()
@@ -319,13 +314,13 @@ pub unsafe fn instantiate<M: FmuModel>(
 ///
 /// # Safety
 /// `c` is NULL or a live component (module contract); it is dangling afterwards.
-pub unsafe fn free_instance<M: FmuModel>(guid: &'static str, c: fmi2Component) {
+pub unsafe fn free_instance<M: FmuModel>(fmu: Fmu, c: fmi2Component) {
     if c.is_null() {
         return;
     }
     let comp = c.cast::<Component<M>>();
     // SAFETY: module contract.
-    if unsafe { (*comp).tag } != tag(guid) {
+    if unsafe { (*comp).tag } != fmu.tag {
         return;
     }
     // SAFETY: the box was created by `instantiate` and the master frees it once.
@@ -342,7 +337,7 @@ pub unsafe fn free_instance<M: FmuModel>(guid: &'static str, c: fmi2Component) {
 /// # Safety
 /// Module contract; `categories` valid for `n` strings.
 pub unsafe fn set_debug_logging<M: FmuModel>(
-    guid: &'static str,
+    fmu: Fmu,
     c: fmi2Component,
     logging_on: fmi2Boolean,
     n: usize,
@@ -351,7 +346,7 @@ pub unsafe fn set_debug_logging<M: FmuModel>(
     const F: &str = "fmi2SetDebugLogging";
     // SAFETY: module contract.
     unsafe {
-        with_instance::<M>(c, F, guid, |inst| {
+        with_instance::<M>(c, F, fmu, |inst| {
             let Some(cats) = slice(categories, n) else {
                 return null_arg(inst, F, "categories");
             };
@@ -373,7 +368,7 @@ pub unsafe fn set_debug_logging<M: FmuModel>(
 /// # Safety
 /// Module contract.
 pub unsafe fn setup_experiment<M: FmuModel>(
-    guid: &'static str,
+    fmu: Fmu,
     c: fmi2Component,
     _tolerance_defined: fmi2Boolean,
     _tolerance: fmi2Real,
@@ -383,7 +378,7 @@ pub unsafe fn setup_experiment<M: FmuModel>(
 ) -> fmi2Status {
     // SAFETY: module contract.
     unsafe {
-        with_instance::<M>(c, "fmi2SetupExperiment", guid, |inst| {
+        with_instance::<M>(c, "fmi2SetupExperiment", fmu, |inst| {
             status(inst.setup_experiment(start_time, (stop_time_defined != 0).then_some(stop_time)))
         })
     }
@@ -394,14 +389,10 @@ pub unsafe fn setup_experiment<M: FmuModel>(
 ///
 /// # Safety
 /// Module contract.
-pub unsafe fn simple<M: FmuModel>(
-    guid: &'static str,
-    c: fmi2Component,
-    call: SimpleCall,
-) -> fmi2Status {
+pub unsafe fn simple<M: FmuModel>(fmu: Fmu, c: fmi2Component, call: SimpleCall) -> fmi2Status {
     // SAFETY: module contract.
     unsafe {
-        with_instance::<M>(c, call.name(), guid, |inst| match call {
+        with_instance::<M>(c, call.name(), fmu, |inst| match call {
             SimpleCall::EnterInitializationMode => status(inst.enter_initialization_mode()),
             SimpleCall::ExitInitializationMode => status(inst.exit_initialization_mode()),
             SimpleCall::Terminate => status(inst.terminate()),
@@ -441,7 +432,7 @@ impl SimpleCall {
 /// # Safety
 /// Module contract.
 pub unsafe fn get_real<M: FmuModel>(
-    guid: &'static str,
+    fmu: Fmu,
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
@@ -450,7 +441,7 @@ pub unsafe fn get_real<M: FmuModel>(
     const F: &str = "fmi2GetReal";
     // SAFETY: module contract.
     unsafe {
-        with_instance::<M>(c, F, guid, |inst| {
+        with_instance::<M>(c, F, fmu, |inst| {
             match (slice(vr, nvr), slice_mut(value, nvr)) {
                 (Some(vrs), Some(out)) => status(inst.get_real(vrs, out)),
                 _ => null_arg(inst, F, "vr or value"),
@@ -464,7 +455,7 @@ pub unsafe fn get_real<M: FmuModel>(
 /// # Safety
 /// Module contract.
 pub unsafe fn get_integer<M: FmuModel>(
-    guid: &'static str,
+    fmu: Fmu,
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
@@ -473,7 +464,7 @@ pub unsafe fn get_integer<M: FmuModel>(
     const F: &str = "fmi2GetInteger";
     // SAFETY: module contract.
     unsafe {
-        with_instance::<M>(c, F, guid, |inst| {
+        with_instance::<M>(c, F, fmu, |inst| {
             match (slice(vr, nvr), slice_mut(value, nvr)) {
                 (Some(vrs), Some(out)) => status(inst.get_integer(vrs, out)),
                 _ => null_arg(inst, F, "vr or value"),
@@ -487,7 +478,7 @@ pub unsafe fn get_integer<M: FmuModel>(
 /// # Safety
 /// Module contract.
 pub unsafe fn get_boolean<M: FmuModel>(
-    guid: &'static str,
+    fmu: Fmu,
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
@@ -496,7 +487,7 @@ pub unsafe fn get_boolean<M: FmuModel>(
     const F: &str = "fmi2GetBoolean";
     // SAFETY: module contract.
     unsafe {
-        with_instance::<M>(c, F, guid, |inst| {
+        with_instance::<M>(c, F, fmu, |inst| {
             let (Some(vrs), Some(out)) = (slice(vr, nvr), slice_mut(value, nvr)) else {
                 return null_arg(inst, F, "vr or value");
             };
@@ -517,7 +508,7 @@ pub unsafe fn get_boolean<M: FmuModel>(
 /// # Safety
 /// Module contract.
 pub unsafe fn get_string<M: FmuModel>(
-    guid: &'static str,
+    fmu: Fmu,
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
@@ -526,7 +517,7 @@ pub unsafe fn get_string<M: FmuModel>(
     const F: &str = "fmi2GetString";
     // SAFETY: module contract.
     unsafe {
-        with_instance::<M>(c, F, guid, |inst| {
+        with_instance::<M>(c, F, fmu, |inst| {
             match (slice(vr, nvr), slice_mut(value, nvr)) {
                 (Some(vrs), Some(_)) => status(inst.get_string(vrs)),
                 _ => null_arg(inst, F, "vr or value"),
@@ -540,7 +531,7 @@ pub unsafe fn get_string<M: FmuModel>(
 /// # Safety
 /// Module contract.
 pub unsafe fn set_real<M: FmuModel>(
-    guid: &'static str,
+    fmu: Fmu,
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
@@ -549,7 +540,7 @@ pub unsafe fn set_real<M: FmuModel>(
     const F: &str = "fmi2SetReal";
     // SAFETY: module contract.
     unsafe {
-        with_instance::<M>(c, F, guid, |inst| {
+        with_instance::<M>(c, F, fmu, |inst| {
             match (slice(vr, nvr), slice(value, nvr)) {
                 (Some(vrs), Some(values)) => status(inst.set_real(vrs, values)),
                 _ => null_arg(inst, F, "vr or value"),
@@ -563,7 +554,7 @@ pub unsafe fn set_real<M: FmuModel>(
 /// # Safety
 /// Module contract.
 pub unsafe fn set_integer<M: FmuModel>(
-    guid: &'static str,
+    fmu: Fmu,
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
@@ -572,7 +563,7 @@ pub unsafe fn set_integer<M: FmuModel>(
     const F: &str = "fmi2SetInteger";
     // SAFETY: module contract.
     unsafe {
-        with_instance::<M>(c, F, guid, |inst| {
+        with_instance::<M>(c, F, fmu, |inst| {
             match (slice(vr, nvr), slice(value, nvr)) {
                 (Some(vrs), Some(values)) => status(inst.set_integer(vrs, values)),
                 _ => null_arg(inst, F, "vr or value"),
@@ -586,7 +577,7 @@ pub unsafe fn set_integer<M: FmuModel>(
 /// # Safety
 /// Module contract.
 pub unsafe fn set_boolean<M: FmuModel>(
-    guid: &'static str,
+    fmu: Fmu,
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
@@ -595,7 +586,7 @@ pub unsafe fn set_boolean<M: FmuModel>(
     const F: &str = "fmi2SetBoolean";
     // SAFETY: module contract.
     unsafe {
-        with_instance::<M>(c, F, guid, |inst| {
+        with_instance::<M>(c, F, fmu, |inst| {
             match (slice(vr, nvr), slice(value, nvr)) {
                 (Some(vrs), Some(values)) => {
                     let values: Vec<bool> = values.iter().map(|&b| b != 0).collect();
@@ -612,7 +603,7 @@ pub unsafe fn set_boolean<M: FmuModel>(
 /// # Safety
 /// Module contract.
 pub unsafe fn set_string<M: FmuModel>(
-    guid: &'static str,
+    fmu: Fmu,
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
@@ -621,7 +612,7 @@ pub unsafe fn set_string<M: FmuModel>(
     const F: &str = "fmi2SetString";
     // SAFETY: module contract.
     unsafe {
-        with_instance::<M>(c, F, guid, |inst| {
+        with_instance::<M>(c, F, fmu, |inst| {
             match (slice(vr, nvr), slice(value, nvr)) {
                 (Some(vrs), Some(_)) => status(inst.set_string(vrs)),
                 _ => null_arg(inst, F, "vr or value"),
@@ -638,30 +629,27 @@ pub unsafe fn set_string<M: FmuModel>(
 /// # Safety
 /// `state` is NULL or a pointer returned by this library's state functions and not
 /// yet freed (module contract).
-unsafe fn state_box<'a, M: FmuModel>(
-    guid: &str,
-    state: fmi2FMUstate,
-) -> Option<&'a mut StateBox<M>> {
+unsafe fn state_box<'a, M: FmuModel>(fmu: Fmu, state: fmi2FMUstate) -> Option<&'a mut StateBox<M>> {
     if state.is_null() {
         return None;
     }
     let b = state.cast::<StateBox<M>>();
     // SAFETY: module contract.
-    (unsafe { (*b).tag } == tag(guid)).then(|| unsafe { &mut *b })
+    (unsafe { (*b).tag } == fmu.tag).then(|| unsafe { &mut *b })
 }
 
 /// Store `snapshot` into `*out`: reuse the box there if it is ours, else a new one.
 ///
 /// # Safety
 /// `out` is valid for writing; `*out` is NULL or one of our state boxes.
-unsafe fn store_state<M: FmuModel>(guid: &str, out: *mut fmi2FMUstate, snapshot: Snapshot<M>) {
+unsafe fn store_state<M: FmuModel>(fmu: Fmu, out: *mut fmi2FMUstate, snapshot: Snapshot<M>) {
     // SAFETY: module contract.
     unsafe {
-        match state_box::<M>(guid, *out) {
+        match state_box::<M>(fmu, *out) {
             Some(b) => b.snapshot = snapshot,
             None => {
                 let b = Box::new(StateBox {
-                    tag: tag(guid),
+                    tag: fmu.tag,
                     snapshot,
                 });
                 *out = Box::into_raw(b).cast();
@@ -675,20 +663,20 @@ unsafe fn store_state<M: FmuModel>(guid: &str, out: *mut fmi2FMUstate, snapshot:
 /// # Safety
 /// Module contract.
 pub unsafe fn get_fmu_state<M: FmuModel>(
-    guid: &'static str,
+    fmu: Fmu,
     c: fmi2Component,
     out: *mut fmi2FMUstate,
 ) -> fmi2Status {
     const F: &str = "fmi2GetFMUstate";
     // SAFETY: module contract.
     unsafe {
-        with_instance::<M>(c, F, guid, |inst| {
+        with_instance::<M>(c, F, fmu, |inst| {
             if out.is_null() {
                 return null_arg(inst, F, "FMUstate");
             }
             match inst.get_state() {
                 Ok(s) => {
-                    store_state(guid, out, s);
+                    store_state(fmu, out, s);
                     Status::Ok as fmi2Status
                 }
                 Err(s) => s as fmi2Status,
@@ -702,14 +690,14 @@ pub unsafe fn get_fmu_state<M: FmuModel>(
 /// # Safety
 /// Module contract.
 pub unsafe fn set_fmu_state<M: FmuModel>(
-    guid: &'static str,
+    fmu: Fmu,
     c: fmi2Component,
     state: fmi2FMUstate,
 ) -> fmi2Status {
     const F: &str = "fmi2SetFMUstate";
     // SAFETY: module contract.
     unsafe {
-        with_instance::<M>(c, F, guid, |inst| match state_box::<M>(guid, state) {
+        with_instance::<M>(c, F, fmu, |inst| match state_box::<M>(fmu, state) {
             Some(b) => status(inst.set_state(&b.snapshot)),
             None => inst.fail(F, "FMUstate is NULL or not a state of this FMU") as fmi2Status,
         })
@@ -721,21 +709,21 @@ pub unsafe fn set_fmu_state<M: FmuModel>(
 /// # Safety
 /// Module contract.
 pub unsafe fn free_fmu_state<M: FmuModel>(
-    guid: &'static str,
+    fmu: Fmu,
     c: fmi2Component,
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
     const F: &str = "fmi2FreeFMUstate";
     // SAFETY: module contract.
     unsafe {
-        with_instance::<M>(c, F, guid, |inst| {
+        with_instance::<M>(c, F, fmu, |inst| {
             if let Err(s) = inst.check(Call::FreeFmuState, F) {
                 return s as fmi2Status;
             }
             if state.is_null() || (*state).is_null() {
                 return Status::Ok as fmi2Status;
             }
-            match state_box::<M>(guid, *state) {
+            match state_box::<M>(fmu, *state) {
                 Some(b) => {
                     b.tag = 0;
                     drop(Box::from_raw(b as *mut StateBox<M>));
@@ -753,7 +741,7 @@ pub unsafe fn free_fmu_state<M: FmuModel>(
 /// # Safety
 /// Module contract.
 pub unsafe fn serialized_fmu_state_size<M: FmuModel>(
-    guid: &'static str,
+    fmu: Fmu,
     c: fmi2Component,
     state: fmi2FMUstate,
     size: *mut usize,
@@ -761,13 +749,13 @@ pub unsafe fn serialized_fmu_state_size<M: FmuModel>(
     const F: &str = "fmi2SerializedFMUstateSize";
     // SAFETY: module contract.
     unsafe {
-        with_instance::<M>(c, F, guid, |inst| {
+        with_instance::<M>(c, F, fmu, |inst| {
             if let Err(s) = inst.check(Call::SerializeFmuState, F) {
                 return s as fmi2Status;
             }
-            match (state_box::<M>(guid, state), size.is_null()) {
+            match (state_box::<M>(fmu, state), size.is_null()) {
                 (Some(b), false) => {
-                    *size = codec::encode(guid, &b.snapshot).len();
+                    *size = codec::encode(fmu.guid, &b.snapshot).len();
                     Status::Ok as fmi2Status
                 }
                 _ => inst.fail(F, "FMUstate is not a state of this FMU, or size is NULL")
@@ -782,7 +770,7 @@ pub unsafe fn serialized_fmu_state_size<M: FmuModel>(
 /// # Safety
 /// Module contract; `bytes` valid for `size` bytes.
 pub unsafe fn serialize_fmu_state<M: FmuModel>(
-    guid: &'static str,
+    fmu: Fmu,
     c: fmi2Component,
     state: fmi2FMUstate,
     bytes: *mut fmi2Byte,
@@ -791,14 +779,14 @@ pub unsafe fn serialize_fmu_state<M: FmuModel>(
     const F: &str = "fmi2SerializeFMUstate";
     // SAFETY: module contract.
     unsafe {
-        with_instance::<M>(c, F, guid, |inst| {
+        with_instance::<M>(c, F, fmu, |inst| {
             if let Err(s) = inst.check(Call::SerializeFmuState, F) {
                 return s as fmi2Status;
             }
-            let Some(b) = state_box::<M>(guid, state) else {
+            let Some(b) = state_box::<M>(fmu, state) else {
                 return inst.fail(F, "FMUstate is not a state of this FMU") as fmi2Status;
             };
-            let data = codec::encode(guid, &b.snapshot);
+            let data = codec::encode(fmu.guid, &b.snapshot);
             if size < data.len() || bytes.is_null() {
                 let n = data.len();
                 return inst.fail(F, &format!("buffer of {size} bytes, the state needs {n}"))
@@ -815,7 +803,7 @@ pub unsafe fn serialize_fmu_state<M: FmuModel>(
 /// # Safety
 /// Module contract; `bytes` valid for `size` bytes.
 pub unsafe fn deserialize_fmu_state<M: FmuModel>(
-    guid: &'static str,
+    fmu: Fmu,
     c: fmi2Component,
     bytes: *const fmi2Byte,
     size: usize,
@@ -824,16 +812,16 @@ pub unsafe fn deserialize_fmu_state<M: FmuModel>(
     const F: &str = "fmi2DeSerializeFMUstate";
     // SAFETY: module contract.
     unsafe {
-        with_instance::<M>(c, F, guid, |inst| {
+        with_instance::<M>(c, F, fmu, |inst| {
             if let Err(s) = inst.check(Call::DeserializeFmuState, F) {
                 return s as fmi2Status;
             }
             let (Some(data), false) = (slice(bytes.cast::<u8>(), size), out.is_null()) else {
                 return null_arg(inst, F, "serializedState or FMUstate");
             };
-            match codec::decode::<M>(guid, data) {
+            match codec::decode::<M>(fmu.guid, data) {
                 Ok(s) => {
-                    store_state(guid, out, s);
+                    store_state(fmu, out, s);
                     Status::Ok as fmi2Status
                 }
                 Err(why) => inst.fail(F, &format!("refused: {why}")) as fmi2Status,
@@ -851,7 +839,7 @@ pub unsafe fn deserialize_fmu_state<M: FmuModel>(
 /// # Safety
 /// Module contract.
 pub unsafe fn not_provided<M: FmuModel>(
-    guid: &'static str,
+    fmu: Fmu,
     c: fmi2Component,
     call: Call,
     why: &'static str,
@@ -859,7 +847,7 @@ pub unsafe fn not_provided<M: FmuModel>(
     let func = call.name("");
     // SAFETY: module contract.
     unsafe {
-        with_instance::<M>(c, func, guid, |inst| {
+        with_instance::<M>(c, func, fmu, |inst| {
             if let Err(s) = inst.check(call, func) {
                 return s as fmi2Status;
             }
@@ -876,7 +864,7 @@ pub unsafe fn not_provided<M: FmuModel>(
 /// # Safety
 /// Module contract.
 pub unsafe fn do_step<M: FmuModel>(
-    guid: &'static str,
+    fmu: Fmu,
     c: fmi2Component,
     current: fmi2Real,
     h: fmi2Real,
@@ -884,7 +872,7 @@ pub unsafe fn do_step<M: FmuModel>(
 ) -> fmi2Status {
     // SAFETY: module contract.
     unsafe {
-        with_instance::<M>(c, "fmi2DoStep", guid, |inst| {
+        with_instance::<M>(c, "fmi2DoStep", fmu, |inst| {
             match inst.do_step(current, h) {
                 Ok(s) | Err(s) => s as fmi2Status,
             }
@@ -898,7 +886,7 @@ pub unsafe fn do_step<M: FmuModel>(
 /// # Safety
 /// Module contract; `value` valid for one element of the kind's type.
 pub unsafe fn get_status<M: FmuModel>(
-    guid: &'static str,
+    fmu: Fmu,
     c: fmi2Component,
     func: &'static str,
     kind: fmi2StatusKind,
@@ -906,7 +894,7 @@ pub unsafe fn get_status<M: FmuModel>(
 ) -> fmi2Status {
     // SAFETY: module contract.
     unsafe {
-        with_instance::<M>(c, func, guid, |inst| {
+        with_instance::<M>(c, func, fmu, |inst| {
             if let Err(s) = inst.check(Call::GetStatus, func) {
                 return s as fmi2Status;
             }

@@ -95,7 +95,7 @@ pub struct StateHandle(fmi2FMUstate);
 /// One FMU instance driven through the C functions.
 pub struct Harness<M: FmuModel> {
     c: fmi2Component,
-    guid: &'static str,
+    fmu: Fmu,
     log: Arc<Sink>,
     // Boxed so their addresses stay fixed while the instance holds them.
     _env: Box<HarnessEnv>,
@@ -143,7 +143,7 @@ impl<M: FmuModel> Harness<M> {
         // struct, which outlives the instance (it is dropped after fmi2FreeInstance).
         let c = unsafe {
             ffi::instantiate::<M>(
-                real_guid,
+                Fmu::new(real_guid),
                 if name.is_empty() {
                     std::ptr::null()
                 } else {
@@ -162,7 +162,7 @@ impl<M: FmuModel> Harness<M> {
         }
         Ok(Self {
             c,
-            guid: real_guid,
+            fmu: Fmu::new(real_guid),
             log,
             _env: env,
             _callbacks: callbacks,
@@ -199,7 +199,7 @@ impl<M: FmuModel> Harness<M> {
         // SAFETY: `self.c` is live until drop.
         unsafe {
             ffi::setup_experiment::<M>(
-                self.guid,
+                self.fmu,
                 self.c,
                 0,
                 0.0,
@@ -212,7 +212,7 @@ impl<M: FmuModel> Harness<M> {
 
     fn simple(&mut self, call: SimpleCall) -> fmi2Status {
         // SAFETY: `self.c` is live until drop.
-        unsafe { ffi::simple::<M>(self.guid, self.c, call) }
+        unsafe { ffi::simple::<M>(self.fmu, self.c, call) }
     }
 
     /// `fmi2EnterInitializationMode`.
@@ -249,7 +249,7 @@ impl<M: FmuModel> Harness<M> {
     /// `fmi2DoStep`.
     pub fn do_step(&mut self, t: f64, h: f64) -> fmi2Status {
         // SAFETY: `self.c` is live until drop.
-        unsafe { ffi::do_step::<M>(self.guid, self.c, t, h, 0) }
+        unsafe { ffi::do_step::<M>(self.fmu, self.c, t, h, 0) }
     }
 
     /// `fmi2GetReal`.
@@ -257,7 +257,7 @@ impl<M: FmuModel> Harness<M> {
         let mut out = vec![0.0; vrs.len()];
         // SAFETY: both arrays hold `vrs.len()` elements.
         let s = unsafe {
-            ffi::get_real::<M>(self.guid, self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
+            ffi::get_real::<M>(self.fmu, self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
         };
         (s, out)
     }
@@ -267,7 +267,7 @@ impl<M: FmuModel> Harness<M> {
     pub fn get_real_into(&mut self, vrs: &[u32], out: &mut [f64]) -> fmi2Status {
         assert_eq!(vrs.len(), out.len());
         // SAFETY: both arrays hold `vrs.len()` elements.
-        unsafe { ffi::get_real::<M>(self.guid, self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) }
+        unsafe { ffi::get_real::<M>(self.fmu, self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) }
     }
 
     /// `fmi2GetInteger` into `out`, without allocating (see [`Harness::get_real_into`]).
@@ -275,7 +275,7 @@ impl<M: FmuModel> Harness<M> {
         assert_eq!(vrs.len(), out.len());
         // SAFETY: both arrays hold `vrs.len()` elements.
         unsafe {
-            ffi::get_integer::<M>(self.guid, self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
+            ffi::get_integer::<M>(self.fmu, self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
         }
     }
 
@@ -284,7 +284,7 @@ impl<M: FmuModel> Harness<M> {
         let mut out = vec![0; vrs.len()];
         // SAFETY: both arrays hold `vrs.len()` elements.
         let s = unsafe {
-            ffi::get_integer::<M>(self.guid, self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
+            ffi::get_integer::<M>(self.fmu, self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
         };
         (s, out)
     }
@@ -294,7 +294,7 @@ impl<M: FmuModel> Harness<M> {
         let mut out = vec![0; vrs.len()];
         // SAFETY: both arrays hold `vrs.len()` elements.
         let s = unsafe {
-            ffi::get_boolean::<M>(self.guid, self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
+            ffi::get_boolean::<M>(self.fmu, self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
         };
         (s, out.into_iter().map(|b| b != 0).collect())
     }
@@ -303,25 +303,21 @@ impl<M: FmuModel> Harness<M> {
     pub fn get_string(&mut self, vrs: &[u32]) -> fmi2Status {
         let mut out = vec![std::ptr::null(); vrs.len()];
         // SAFETY: both arrays hold `vrs.len()` elements.
-        unsafe {
-            ffi::get_string::<M>(self.guid, self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
-        }
+        unsafe { ffi::get_string::<M>(self.fmu, self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) }
     }
 
     /// `fmi2SetReal`.
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> fmi2Status {
         assert_eq!(vrs.len(), values.len());
         // SAFETY: both arrays hold `vrs.len()` elements.
-        unsafe { ffi::set_real::<M>(self.guid, self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
+        unsafe { ffi::set_real::<M>(self.fmu, self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
     }
 
     /// `fmi2SetInteger`.
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> fmi2Status {
         assert_eq!(vrs.len(), values.len());
         // SAFETY: both arrays hold `vrs.len()` elements.
-        unsafe {
-            ffi::set_integer::<M>(self.guid, self.c, vrs.as_ptr(), vrs.len(), values.as_ptr())
-        }
+        unsafe { ffi::set_integer::<M>(self.fmu, self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
     }
 
     /// `fmi2SetBoolean`.
@@ -329,14 +325,14 @@ impl<M: FmuModel> Harness<M> {
         assert_eq!(vrs.len(), values.len());
         let v: Vec<c_int> = values.iter().map(|&b| c_int::from(b)).collect();
         // SAFETY: both arrays hold `vrs.len()` elements.
-        unsafe { ffi::set_boolean::<M>(self.guid, self.c, vrs.as_ptr(), vrs.len(), v.as_ptr()) }
+        unsafe { ffi::set_boolean::<M>(self.fmu, self.c, vrs.as_ptr(), vrs.len(), v.as_ptr()) }
     }
 
     /// `fmi2SetString` with empty strings.
     pub fn set_string(&mut self, vrs: &[u32]) -> fmi2Status {
         let v = vec![c"".as_ptr(); vrs.len()];
         // SAFETY: both arrays hold `vrs.len()` elements.
-        unsafe { ffi::set_string::<M>(self.guid, self.c, vrs.as_ptr(), vrs.len(), v.as_ptr()) }
+        unsafe { ffi::set_string::<M>(self.fmu, self.c, vrs.as_ptr(), vrs.len(), v.as_ptr()) }
     }
 
     /// `fmi2SetDebugLogging`.
@@ -349,7 +345,7 @@ impl<M: FmuModel> Harness<M> {
         // SAFETY: `ptrs` holds `categories.len()` valid strings.
         unsafe {
             ffi::set_debug_logging::<M>(
-                self.guid,
+                self.fmu,
                 self.c,
                 c_int::from(on),
                 ptrs.len(),
@@ -362,7 +358,7 @@ impl<M: FmuModel> Harness<M> {
     pub fn get_state(&mut self) -> (fmi2Status, Option<StateHandle>) {
         let mut s: fmi2FMUstate = std::ptr::null_mut();
         // SAFETY: `s` is a valid out-pointer holding NULL.
-        let st = unsafe { ffi::get_fmu_state::<M>(self.guid, self.c, &mut s) };
+        let st = unsafe { ffi::get_fmu_state::<M>(self.fmu, self.c, &mut s) };
         if s.is_null() {
             (st, None)
         } else {
@@ -375,13 +371,13 @@ impl<M: FmuModel> Harness<M> {
     pub fn update_state(&mut self, state: &StateHandle) -> fmi2Status {
         let mut s = state.0;
         // SAFETY: `s` is a live state of this harness.
-        unsafe { ffi::get_fmu_state::<M>(self.guid, self.c, &mut s) }
+        unsafe { ffi::get_fmu_state::<M>(self.fmu, self.c, &mut s) }
     }
 
     /// `fmi2SetFMUstate`.
     pub fn set_state(&mut self, state: &StateHandle) -> fmi2Status {
         // SAFETY: a live state of this harness.
-        unsafe { ffi::set_fmu_state::<M>(self.guid, self.c, state.0) }
+        unsafe { ffi::set_fmu_state::<M>(self.fmu, self.c, state.0) }
     }
 
     /// `fmi2FreeFMUstate`.
@@ -389,21 +385,21 @@ impl<M: FmuModel> Harness<M> {
         let mut s = state.0;
         self.states.retain(|&p| p != s);
         // SAFETY: a live state of this harness, freed once.
-        unsafe { ffi::free_fmu_state::<M>(self.guid, self.c, &mut s) }
+        unsafe { ffi::free_fmu_state::<M>(self.fmu, self.c, &mut s) }
     }
 
     /// `fmi2SerializedFMUstateSize` + `fmi2SerializeFMUstate`.
     pub fn serialize(&mut self, state: &StateHandle) -> (fmi2Status, Vec<u8>) {
         let mut n = 0usize;
         // SAFETY: a live state; `n` is a valid out-pointer.
-        let s = unsafe { ffi::serialized_fmu_state_size::<M>(self.guid, self.c, state.0, &mut n) };
+        let s = unsafe { ffi::serialized_fmu_state_size::<M>(self.fmu, self.c, state.0, &mut n) };
         if s != 0 {
             return (s, Vec::new());
         }
         let mut buf = vec![0u8; n];
         // SAFETY: `buf` holds `n` bytes.
         let s = unsafe {
-            ffi::serialize_fmu_state::<M>(self.guid, self.c, state.0, buf.as_mut_ptr().cast(), n)
+            ffi::serialize_fmu_state::<M>(self.fmu, self.c, state.0, buf.as_mut_ptr().cast(), n)
         };
         (s, buf)
     }
@@ -414,7 +410,7 @@ impl<M: FmuModel> Harness<M> {
         // SAFETY: `bytes` is valid for its length; `s` a valid out-pointer.
         let st = unsafe {
             ffi::deserialize_fmu_state::<M>(
-                self.guid,
+                self.fmu,
                 self.c,
                 bytes.as_ptr().cast(),
                 bytes.len(),
@@ -435,7 +431,7 @@ impl<M: FmuModel> Harness<M> {
         // SAFETY: `t` is a valid out-pointer.
         let s = unsafe {
             ffi::get_status::<M>(
-                self.guid,
+                self.fmu,
                 self.c,
                 "fmi2GetRealStatus",
                 FMI2_LAST_SUCCESSFUL_TIME,
@@ -451,7 +447,7 @@ impl<M: FmuModel> Harness<M> {
         // SAFETY: `b` is a valid out-pointer.
         let s = unsafe {
             ffi::get_status::<M>(
-                self.guid,
+                self.fmu,
                 self.c,
                 "fmi2GetBooleanStatus",
                 FMI2_TERMINATED,
@@ -465,7 +461,7 @@ impl<M: FmuModel> Harness<M> {
     /// or output derivatives, cancel step).
     pub fn not_provided(&mut self, call: Call) -> fmi2Status {
         // SAFETY: `self.c` is live until drop.
-        unsafe { ffi::not_provided::<M>(self.guid, self.c, call, "not provided") }
+        unsafe { ffi::not_provided::<M>(self.fmu, self.c, call, "not provided") }
     }
 }
 
@@ -473,10 +469,10 @@ impl<M: FmuModel> Drop for Harness<M> {
     fn drop(&mut self) {
         for mut s in std::mem::take(&mut self.states) {
             // SAFETY: states still owned by this harness, freed once.
-            unsafe { ffi::free_fmu_state::<M>(self.guid, self.c, &mut s) };
+            unsafe { ffi::free_fmu_state::<M>(self.fmu, self.c, &mut s) };
         }
         // SAFETY: the component was created by this harness and is freed once.
-        unsafe { ffi::free_instance::<M>(self.guid, self.c) };
+        unsafe { ffi::free_instance::<M>(self.fmu, self.c) };
     }
 }
 

@@ -17,25 +17,26 @@ macro_rules! export_fmu {
             use $crate::instance::Call;
             use ::std::ffi::c_char;
 
-            /// This model's GUID, derived once from its description. Kept in a
-            /// fixed buffer, not a `String`: the heap block of a static would leak
-            /// each time a master unloads the library (no destructor runs then).
-            fn guid() -> &'static str {
+            /// This model's GUID and tag, derived once from its description. The
+            /// GUID is kept in a fixed buffer, not a `String`: the heap block of a
+            /// static would leak each time a master unloads the library (no
+            /// destructor runs then).
+            fn fmu() -> Fmu {
                 static GUID: ::std::sync::OnceLock<([u8; 64], usize)> =
                     ::std::sync::OnceLock::new();
-                let (bytes, len) = GUID.get_or_init(|| {
-                    // "{8-4-4-4-12}": 38 ASCII bytes (never truncated in practice; a
-                    // truncated one would only make fmi2Instantiate refuse, not panic).
-                    let g = $crate::description::guid::<$model>();
-                    let n = g.len().min(64);
-                    let mut buf = [0u8; 64];
-                    buf[..n].copy_from_slice(&g.as_bytes()[..n]);
-                    (buf, n)
-                });
-                // Validated once: every fmi2 call starts here, and a UTF-8 check of
-                // the 38 bytes each time cost about 7 ns.
-                static TEXT: ::std::sync::OnceLock<&'static str> = ::std::sync::OnceLock::new();
-                TEXT.get_or_init(|| ::std::str::from_utf8(&bytes[..*len]).unwrap_or_default())
+                static FMU: ::std::sync::OnceLock<Fmu> = ::std::sync::OnceLock::new();
+                *FMU.get_or_init(|| {
+                    let (bytes, len) = GUID.get_or_init(|| {
+                        // "{8-4-4-4-12}": 38 ASCII bytes (never truncated in practice;
+                        // a truncated one would only make fmi2Instantiate refuse).
+                        let g = $crate::description::guid::<$model>();
+                        let n = g.len().min(64);
+                        let mut buf = [0u8; 64];
+                        buf[..n].copy_from_slice(&g.as_bytes()[..n]);
+                        (buf, n)
+                    });
+                    Fmu::new(::std::str::from_utf8(&bytes[..*len]).unwrap_or_default())
+                })
             }
 
             // SAFETY (every function below): the arguments come from an FMI 2.0 master
@@ -54,119 +55,119 @@ macro_rules! export_fmu {
             pub unsafe extern "C" fn fmi2SetDebugLogging(
                 c: fmi2Component, on: fmi2Boolean, n: usize, cats: *const fmi2String,
             ) -> fmi2Status {
-                unsafe { set_debug_logging::<$model>(guid(), c, on, n, cats) }
+                unsafe { set_debug_logging::<$model>(fmu(), c, on, n, cats) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2Instantiate(
                 name: fmi2String, ty: fmi2Type, g: fmi2String, res: fmi2String,
                 f: *const fmi2CallbackFunctions, visible: fmi2Boolean, logging: fmi2Boolean,
             ) -> fmi2Component {
-                unsafe { instantiate::<$model>(guid(), name, ty, g, res, f, visible, logging) }
+                unsafe { instantiate::<$model>(fmu(), name, ty, g, res, f, visible, logging) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
-                unsafe { free_instance::<$model>(guid(), c) }
+                unsafe { free_instance::<$model>(fmu(), c) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetupExperiment(
                 c: fmi2Component, tol_def: fmi2Boolean, tol: fmi2Real, start: fmi2Real,
                 stop_def: fmi2Boolean, stop: fmi2Real,
             ) -> fmi2Status {
-                unsafe { setup_experiment::<$model>(guid(), c, tol_def, tol, start, stop_def, stop) }
+                unsafe { setup_experiment::<$model>(fmu(), c, tol_def, tol, start, stop_def, stop) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
-                unsafe { simple::<$model>(guid(), c, SimpleCall::EnterInitializationMode) }
+                unsafe { simple::<$model>(fmu(), c, SimpleCall::EnterInitializationMode) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
-                unsafe { simple::<$model>(guid(), c, SimpleCall::ExitInitializationMode) }
+                unsafe { simple::<$model>(fmu(), c, SimpleCall::ExitInitializationMode) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
-                unsafe { simple::<$model>(guid(), c, SimpleCall::Terminate) }
+                unsafe { simple::<$model>(fmu(), c, SimpleCall::Terminate) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
-                unsafe { simple::<$model>(guid(), c, SimpleCall::Reset) }
+                unsafe { simple::<$model>(fmu(), c, SimpleCall::Reset) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetReal(
                 c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *mut fmi2Real,
             ) -> fmi2Status {
-                unsafe { get_real::<$model>(guid(), c, vr, n, v) }
+                unsafe { get_real::<$model>(fmu(), c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetInteger(
                 c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *mut fmi2Integer,
             ) -> fmi2Status {
-                unsafe { get_integer::<$model>(guid(), c, vr, n, v) }
+                unsafe { get_integer::<$model>(fmu(), c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetBoolean(
                 c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *mut fmi2Boolean,
             ) -> fmi2Status {
-                unsafe { get_boolean::<$model>(guid(), c, vr, n, v) }
+                unsafe { get_boolean::<$model>(fmu(), c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetString(
                 c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *mut fmi2String,
             ) -> fmi2Status {
-                unsafe { get_string::<$model>(guid(), c, vr, n, v) }
+                unsafe { get_string::<$model>(fmu(), c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetReal(
                 c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2Real,
             ) -> fmi2Status {
-                unsafe { set_real::<$model>(guid(), c, vr, n, v) }
+                unsafe { set_real::<$model>(fmu(), c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetInteger(
                 c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2Integer,
             ) -> fmi2Status {
-                unsafe { set_integer::<$model>(guid(), c, vr, n, v) }
+                unsafe { set_integer::<$model>(fmu(), c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetBoolean(
                 c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2Boolean,
             ) -> fmi2Status {
-                unsafe { set_boolean::<$model>(guid(), c, vr, n, v) }
+                unsafe { set_boolean::<$model>(fmu(), c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetString(
                 c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2String,
             ) -> fmi2Status {
-                unsafe { set_string::<$model>(guid(), c, vr, n, v) }
+                unsafe { set_string::<$model>(fmu(), c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, s: *mut fmi2FMUstate) -> fmi2Status {
-                unsafe { get_fmu_state::<$model>(guid(), c, s) }
+                unsafe { get_fmu_state::<$model>(fmu(), c, s) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, s: fmi2FMUstate) -> fmi2Status {
-                unsafe { set_fmu_state::<$model>(guid(), c, s) }
+                unsafe { set_fmu_state::<$model>(fmu(), c, s) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, s: *mut fmi2FMUstate) -> fmi2Status {
-                unsafe { free_fmu_state::<$model>(guid(), c, s) }
+                unsafe { free_fmu_state::<$model>(fmu(), c, s) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
                 c: fmi2Component, s: fmi2FMUstate, size: *mut usize,
             ) -> fmi2Status {
-                unsafe { serialized_fmu_state_size::<$model>(guid(), c, s, size) }
+                unsafe { serialized_fmu_state_size::<$model>(fmu(), c, s, size) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SerializeFMUstate(
                 c: fmi2Component, s: fmi2FMUstate, bytes: *mut fmi2Byte, size: usize,
             ) -> fmi2Status {
-                unsafe { serialize_fmu_state::<$model>(guid(), c, s, bytes, size) }
+                unsafe { serialize_fmu_state::<$model>(fmu(), c, s, bytes, size) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
                 c: fmi2Component, bytes: *const fmi2Byte, size: usize, s: *mut fmi2FMUstate,
             ) -> fmi2Status {
-                unsafe { deserialize_fmu_state::<$model>(guid(), c, bytes, size, s) }
+                unsafe { deserialize_fmu_state::<$model>(fmu(), c, bytes, size, s) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
@@ -174,7 +175,7 @@ macro_rules! export_fmu {
                 _z: *const fmi2ValueReference, _nz: usize, _dv: *const fmi2Real, _dz: *mut fmi2Real,
             ) -> fmi2Status {
                 unsafe {
-                    not_provided::<$model>(guid(), c, Call::GetDirectionalDerivative,
+                    not_provided::<$model>(fmu(), c, Call::GetDirectionalDerivative,
                         "directional derivatives are not provided (providesDirectionalDerivative=\"false\")")
                 }
             }
@@ -184,7 +185,7 @@ macro_rules! export_fmu {
                 _order: *const fmi2Integer, _v: *const fmi2Real,
             ) -> fmi2Status {
                 unsafe {
-                    not_provided::<$model>(guid(), c, Call::SetRealInputDerivatives,
+                    not_provided::<$model>(fmu(), c, Call::SetRealInputDerivatives,
                         "input derivatives are not used (canInterpolateInputs=\"false\")")
                 }
             }
@@ -194,7 +195,7 @@ macro_rules! export_fmu {
                 _order: *const fmi2Integer, _v: *mut fmi2Real,
             ) -> fmi2Status {
                 unsafe {
-                    not_provided::<$model>(guid(), c, Call::GetRealOutputDerivatives,
+                    not_provided::<$model>(fmu(), c, Call::GetRealOutputDerivatives,
                         "output derivatives are not provided (maxOutputDerivativeOrder=\"0\")")
                 }
             }
@@ -202,12 +203,12 @@ macro_rules! export_fmu {
             pub unsafe extern "C" fn fmi2DoStep(
                 c: fmi2Component, t: fmi2Real, h: fmi2Real, no_prior: fmi2Boolean,
             ) -> fmi2Status {
-                unsafe { do_step::<$model>(guid(), c, t, h, no_prior) }
+                unsafe { do_step::<$model>(fmu(), c, t, h, no_prior) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
                 unsafe {
-                    not_provided::<$model>(guid(), c, Call::CancelStep,
+                    not_provided::<$model>(fmu(), c, Call::CancelStep,
                         "steps are synchronous, there is no step to cancel")
                 }
             }
@@ -215,31 +216,31 @@ macro_rules! export_fmu {
             pub unsafe extern "C" fn fmi2GetStatus(
                 c: fmi2Component, k: fmi2StatusKind, v: *mut fmi2Status,
             ) -> fmi2Status {
-                unsafe { get_status::<$model>(guid(), c, "fmi2GetStatus", k, StatusOut::Status(v)) }
+                unsafe { get_status::<$model>(fmu(), c, "fmi2GetStatus", k, StatusOut::Status(v)) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetRealStatus(
                 c: fmi2Component, k: fmi2StatusKind, v: *mut fmi2Real,
             ) -> fmi2Status {
-                unsafe { get_status::<$model>(guid(), c, "fmi2GetRealStatus", k, StatusOut::Real(v)) }
+                unsafe { get_status::<$model>(fmu(), c, "fmi2GetRealStatus", k, StatusOut::Real(v)) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetIntegerStatus(
                 c: fmi2Component, k: fmi2StatusKind, v: *mut fmi2Integer,
             ) -> fmi2Status {
-                unsafe { get_status::<$model>(guid(), c, "fmi2GetIntegerStatus", k, StatusOut::Integer(v)) }
+                unsafe { get_status::<$model>(fmu(), c, "fmi2GetIntegerStatus", k, StatusOut::Integer(v)) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetBooleanStatus(
                 c: fmi2Component, k: fmi2StatusKind, v: *mut fmi2Boolean,
             ) -> fmi2Status {
-                unsafe { get_status::<$model>(guid(), c, "fmi2GetBooleanStatus", k, StatusOut::Boolean(v)) }
+                unsafe { get_status::<$model>(fmu(), c, "fmi2GetBooleanStatus", k, StatusOut::Boolean(v)) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetStringStatus(
                 c: fmi2Component, k: fmi2StatusKind, v: *mut fmi2String,
             ) -> fmi2Status {
-                unsafe { get_status::<$model>(guid(), c, "fmi2GetStringStatus", k, StatusOut::String(v)) }
+                unsafe { get_status::<$model>(fmu(), c, "fmi2GetStringStatus", k, StatusOut::String(v)) }
             }
         }
     };

@@ -155,7 +155,9 @@ fn examples_from_fmi_md_item_14() {
     // ...but reset works from any state, and freeing NULL is harmless.
     assert_eq!(h.reset(), OK);
     // SAFETY: NULL is explicitly allowed by the standard.
-    unsafe { fmu_export::ffi::free_instance::<Toy>("", std::ptr::null_mut()) };
+    unsafe {
+        fmu_export::ffi::free_instance::<Toy>(fmu_export::ffi::Fmu::new(""), std::ptr::null_mut())
+    };
 }
 
 #[test]
