@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="BpvController" guid="{06d3250b-fd05-c7c5-d15b-e6bd763d6ce5}" description="Dual-mode tilt controller of a bio-photovoltaic tube array: sampled PID on the tilt with irradiance-triggered defocusing (hysteresis), anti-windup, slew-rate limit and rigid dead zone" author="BPV FMU project" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="BpvController" guid="{15617492-6378-e569-50ca-d3f5fc576a93}" description="Dual-mode tilt controller of a bio-photovoltaic tube array: sampled PID on the tilt with irradiance-triggered defocusing (hysteresis), anti-windup, slew-rate limit and rigid dead zone" author="BPV FMU project" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="BpvController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -24,14 +24,6 @@
       <BaseUnit s="1"/>
     </Unit>
   </UnitDefinitions>
-  <TypeDefinitions>
-    <SimpleType name="Strategy">
-      <Enumeration>
-        <Item name="dual_mode" value="1" description="track the sun below I_sat, defocus above it (paper 2.3)"/>
-        <Item name="tracking" value="2" description="continuous sun tracking (Baseline B)"/>
-      </Enumeration>
-    </SimpleType>
-  </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Mode switches, limits reached, initialisation"/>
     <Category name="logStatusWarning" description="Messages with status fmi2Warning"/>
@@ -50,8 +42,8 @@
     <ScalarVariable name="sun_zenith" valueReference="3" description="Solar zenith angle, the Mode I target" causality="input" variability="continuous">
       <Real unit="deg" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="strategy" valueReference="100" description="1 dual_mode (defocus above I_sat), 2 tracking (Baseline B, always Mode I)" causality="parameter" variability="fixed" initial="exact">
-      <Enumeration declaredType="Strategy" start="1"/>
+    <ScalarVariable name="strategy" valueReference="100" description="Control law. 1 = dual_mode: track the sun below I_sat, defocus above it (paper 2.3); 2 = tracking: continuous sun tracking (Baseline B)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="2" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="I_sat" valueReference="101" description="Saturation irradiance: the defocusing setpoint (must be &gt; 0)" causality="parameter" variability="tunable" initial="exact">
       <Real unit="W/m2" min="0" start="450"/>

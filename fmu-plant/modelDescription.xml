@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="BpvPlant" guid="{9d4a7831-145e-c44c-ec07-aa5105ec7a2f}" description="Bio-photovoltaic tube array on a tilt tracker: sun position, clear-sky DNI, canyon factor, Steele biology, linkage limits, velocity servo with Stribeck friction (RK4 at mech.h), energy accounting" author="BPV FMU project" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="BpvPlant" guid="{8aaed883-a6a2-a64b-9ae5-8d3f031237d8}" description="Bio-photovoltaic tube array on a tilt tracker: sun position, clear-sky DNI, canyon factor, Steele biology, linkage limits, velocity servo with Stribeck friction (RK4 at mech.h), energy accounting" author="BPV FMU project" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="BpvPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -43,20 +43,6 @@
       <BaseUnit kg="1" m="2"/>
     </Unit>
   </UnitDefinitions>
-  <TypeDefinitions>
-    <SimpleType name="SkySource">
-      <Enumeration>
-        <Item name="clear_sky" value="1" description="clear-sky Meinel DNI, normalised to sky.I_peak at solar noon"/>
-        <Item name="input" value="2" description="DNI from the dni_in input (measured or TMY data)"/>
-      </Enumeration>
-    </SimpleType>
-    <SimpleType name="MountType">
-      <Enumeration>
-        <Item name="tracker" value="1" description="tilt tracker on the linkage, azimuth following the sun"/>
-        <Item name="fixed" value="2" description="fixed plane (Baseline A): no dynamics, no actuator losses"/>
-      </Enumeration>
-    </SimpleType>
-  </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Mode switches, limits reached, initialisation"/>
     <Category name="logStatusWarning" description="Messages with status fmi2Warning"/>
@@ -69,7 +55,7 @@
     <ScalarVariable name="u_cmd" valueReference="1" description="Commanded tilt rate (velocity-servo set point)" causality="input" variability="continuous">
       <Real unit="deg/s" min="-1000" max="1000" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="dni_in" valueReference="2" description="External DNI, used when sky.source = input; a negative value reads as 0" causality="input" variability="continuous">
+    <ScalarVariable name="dni_in" valueReference="2" description="External DNI, used when sky.source = 2 (input); a negative value reads as 0" causality="input" variability="continuous">
       <Real unit="W/m2" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="tau_ext" valueReference="3" description="External torque on the tilt axis (wind, imbalance)" causality="input" variability="continuous">
@@ -77,6 +63,9 @@
     </ScalarVariable>
     <ScalarVariable name="bio_scale" valueReference="4" description="Multiplier on the biological power (from a thermal or electrochemical model)" causality="input" variability="continuous">
       <Real unit="1" min="0" max="1000" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="dhi_in" valueReference="5" description="Diffuse horizontal irradiance for the isotropic-sky term of MODEL.md section 3 (declared; this version does not use it yet)" causality="input" variability="continuous">
+      <Real unit="W/m2" min="0" max="10000" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="site.latitude" valueReference="100" description="Latitude, north positive" causality="parameter" variability="fixed" initial="exact">
       <Real unit="deg" min="-90" max="90" start="23.5"/>
@@ -90,8 +79,8 @@
     <ScalarVariable name="site.day_of_year" valueReference="103" description="Day of year at t = 0 (later days follow for runs past midnight)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="366" start="172"/>
     </ScalarVariable>
-    <ScalarVariable name="sky.source" valueReference="110" description="Where the DNI comes from" causality="parameter" variability="fixed" initial="exact">
-      <Enumeration declaredType="SkySource" start="1"/>
+    <ScalarVariable name="sky.source" valueReference="110" description="Where the DNI comes from. 1 = clear_sky: clear-sky Meinel DNI, normalised to sky.I_peak at solar noon; 2 = input: DNI from the dni_in input (measured or TMY data)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="2" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="sky.I_peak" valueReference="111" description="DNI at solar noon; &lt;= 0 selects raw Meinel (sky.I_sc times transmittance)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="W/m2" max="10000" start="1000"/>
@@ -123,10 +112,10 @@
     <ScalarVariable name="linkage.beta_hw" valueReference="134" description="Rigid hardware tilt limit (0 &lt; beta_hw &lt;= 90)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="deg" min="0" max="90" start="70"/>
     </ScalarVariable>
-    <ScalarVariable name="mount.type" valueReference="140" description="Tracker or fixed plane (Baseline A)" causality="parameter" variability="fixed" initial="exact">
-      <Enumeration declaredType="MountType" start="1"/>
+    <ScalarVariable name="mount.type" valueReference="140" description="Tracker or fixed plane (Baseline A). 1 = tracker: tilt tracker on the linkage, azimuth following the sun; 2 = fixed: fixed plane (Baseline A): no dynamics, no actuator losses" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="2" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="mount.fixed_tilt" valueReference="141" description="Tilt of the fixed plane (mount.type = fixed)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="mount.fixed_tilt" valueReference="141" description="Tilt of the fixed plane (mount.type = 2, fixed)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="deg" min="0" max="90" start="23.5"/>
     </ScalarVariable>
     <ScalarVariable name="mount.fixed_azimuth" valueReference="142" description="Facing of the fixed plane, clockwise from north (180 = south)" causality="parameter" variability="fixed" initial="exact">
@@ -261,7 +250,6 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="43" dependencies=""/>
       <Unknown index="44" dependencies=""/>
       <Unknown index="45" dependencies=""/>
       <Unknown index="46" dependencies=""/>
@@ -283,9 +271,9 @@
       <Unknown index="62" dependencies=""/>
       <Unknown index="63" dependencies=""/>
       <Unknown index="64" dependencies=""/>
+      <Unknown index="65" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="41"/>
       <Unknown index="42"/>
       <Unknown index="43"/>
       <Unknown index="44"/>
@@ -309,6 +297,7 @@
       <Unknown index="62"/>
       <Unknown index="63"/>
       <Unknown index="64"/>
+      <Unknown index="65"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -55,66 +55,13 @@ impl Mode {
     }
 }
 
-/// Parameters. `i_sat`, `di_hys`, `k_p`, `k_i`, `k_d` and `omega_max` are tunable: they
-/// are read at every sample, so a change takes effect at the next one.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct ControllerParams {
-    /// `strategy`.
-    pub strategy: Strategy,
-    /// `I_sat`, W/m²: saturation irradiance, the defocusing setpoint.
-    pub i_sat: f64,
-    /// `dI_hys`, W/m²: hysteresis half-band.
-    pub di_hys: f64,
-    /// `K_p`, 1/s.
-    pub k_p: f64,
-    /// `K_i`, 1/s².
-    pub k_i: f64,
-    /// `K_d`, dimensionless.
-    pub k_d: f64,
-    /// `Ts`, s: sample period.
-    pub ts: f64,
-    /// `tau_f`, s: first-order filter time constant on I_av (0: no filter).
-    pub tau_f: f64,
-    /// `omega_max`, deg/s: slew-rate limit.
-    pub omega_max: f64,
-    /// `beta_min`, deg: lower clamp on β_ref.
-    pub beta_min: f64,
-    /// `beta_max`, deg: upper clamp on β_ref.
-    pub beta_max: f64,
-    /// `beta_hw`, deg: rigid dead zone ±β_hw.
-    pub beta_hw: f64,
-}
+pub use crate::fmu::{ControllerInputs, ControllerParams};
 
-impl Default for ControllerParams {
-    /// The INTERFACE.md defaults (the paper's values).
-    fn default() -> Self {
-        Self {
-            strategy: Strategy::DualMode,
-            i_sat: 450.0,
-            di_hys: 20.0,
-            k_p: 1.25,
-            k_i: 0.05,
-            k_d: 0.10,
-            ts: 1.0,
-            tau_f: 15.0,
-            omega_max: 1.4,
-            // The plant's linkage limits at L = 300 mm, stroke = 280 mm (MODEL.md §5).
-            beta_min: -55.636,
-            beta_max: 55.636,
-            beta_hw: 70.0,
-        }
+impl ControllerParams {
+    /// The control law; an invalid value reads as dual mode (validation reports it).
+    pub fn strategy(&self) -> Strategy {
+        Strategy::from_value(self.strategy).unwrap_or(Strategy::DualMode)
     }
-}
-
-/// Inputs, read at each sample (held between samples by the master).
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct ControllerInputs {
-    /// `I_av`, W/m²: reference-sensor irradiance.
-    pub i_av: f64,
-    /// `beta`, deg: encoder tilt.
-    pub beta: f64,
-    /// `sun_zenith`, deg.
-    pub sun_zenith: f64,
 }
 
 /// Everything that evolves from sample to sample, plus the held outputs.
@@ -199,9 +146,6 @@ pub struct Controller {
     /// Filter coefficient a = exp(−Ts/τ_f), computed once by [`Controller::initialize`]
     /// (Ts and τ_f are fixed) so a sample costs no `exp`.
     filter_a: f64,
-    /// A `strategy` value that is not an enumeration item, kept so that
-    /// [`Controller::validate`] can name it instead of the setter silently dropping it.
-    rejected_strategy: Option<i32>,
 }
 
 impl Default for Controller {
@@ -211,7 +155,6 @@ impl Default for Controller {
             inputs: ControllerInputs::default(),
             state: ControllerState::default(),
             filter_a: 0.0,
-            rejected_strategy: None,
         };
         c.initialize(0.0);
         c
@@ -246,24 +189,6 @@ impl Controller {
         c
     }
 
-    /// Set `strategy` from its FMI value; a value that is not an item is remembered and
-    /// reported by [`Controller::validate`].
-    pub fn set_strategy_value(&mut self, value: i32) {
-        match Strategy::from_value(value) {
-            Some(s) => {
-                self.params.strategy = s;
-                self.rejected_strategy = None;
-            }
-            None => self.rejected_strategy = Some(value),
-        }
-    }
-
-    /// The `strategy` value as last set (also an invalid one).
-    pub fn strategy_value(&self) -> i32 {
-        self.rejected_strategy
-            .unwrap_or_else(|| self.params.strategy.value())
-    }
-
     /// Every problem with the parameter set, each naming the FMI variable and its value.
     ///
     /// Beyond the obvious signs, `beta_min`/`beta_max` must lie inside ±`beta_hw`: a
@@ -271,41 +196,12 @@ impl Controller {
     /// sit at the anti-windup bound for as long as it is commanded.
     pub fn validate(&self) -> Vec<Problem> {
         let p = &self.params;
-        let mut out = Vec::new();
-        if let Some(v) = self.rejected_strategy {
-            out.push(Problem::new(
-                "strategy",
-                v,
-                "must be 1 (dual_mode) or 2 (tracking)",
-            ));
-        }
-        let mut positive = |name: &'static str, v: f64| {
-            if !(v.is_finite() && v > 0.0) {
-                out.push(Problem::new(name, v, "must be finite and > 0"));
-            }
-        };
-        positive("Ts", p.ts);
-        positive("I_sat", p.i_sat);
-        positive("omega_max", p.omega_max);
-        let mut non_negative = |name: &'static str, v: f64| {
-            if !(v.is_finite() && v >= 0.0) {
-                out.push(Problem::new(name, v, "must be finite and >= 0"));
-            }
-        };
-        non_negative("tau_f", p.tau_f);
-        non_negative("dI_hys", p.di_hys);
-        non_negative("K_p", p.k_p);
-        non_negative("K_i", p.k_i);
-        non_negative("K_d", p.k_d);
+        // Each variable's own range and choices come from its declaration.
+        let mut out = fmu_export::declared_problems(self);
 
         let hw_ok = p.beta_hw.is_finite() && p.beta_hw > 0.0 && p.beta_hw <= 90.0;
-        if !hw_ok {
-            out.push(Problem::new("beta_hw", p.beta_hw, "must be in (0, 90] deg"));
-        }
         for (name, v) in [("beta_min", p.beta_min), ("beta_max", p.beta_max)] {
-            if !v.is_finite() {
-                out.push(Problem::new(name, v, "must be finite"));
-            } else if hw_ok && v.abs() > p.beta_hw {
+            if v.is_finite() && hw_ok && v.abs() > p.beta_hw {
                 out.push(Problem::new(
                     name,
                     v,
@@ -422,7 +318,7 @@ impl Controller {
         let i_f = s.i_f;
 
         // 3. Mode, with hysteresis. Tracking (Baseline B) never leaves Mode I.
-        let new_mode = match (p.strategy, s.mode) {
+        let new_mode = match (p.strategy(), s.mode) {
             (Strategy::Tracking, _) => Mode::Tracking,
             (Strategy::DualMode, Mode::Tracking) if i_f > p.i_sat + p.di_hys => Mode::Defocusing,
             (Strategy::DualMode, Mode::Defocusing) if i_f < p.i_sat - p.di_hys => Mode::Tracking,

@@ -94,11 +94,17 @@ fn exit_initialization_reports_every_invalid_parameter() {
     let mut fmu = Harness::<Controller>::new("ctrl");
     assert_eq!(fmu.setup(T0, None), OK);
     assert_eq!(fmu.enter_init(), OK);
-    // Each value passes its declared min/max; only the set as a whole is wrong.
+    // A value its own declaration refuses (Ts must exceed 0) is refused at once.
+    assert_eq!(fmu.set_real(&[vr::TS], &[0.0]), ERROR);
+    assert!(fmu.log().iter().any(|r| r.message.contains("Ts = 0")));
+    fmu.reset();
+    assert_eq!(fmu.setup(T0, None), OK);
+    assert_eq!(fmu.enter_init(), OK);
+    // Each value passes its declaration; only the set as a whole is wrong.
     assert_eq!(
         fmu.set_real(
-            &[vr::TS, vr::OMEGA_MAX, vr::BETA_MAX, vr::BETA_HW],
-            &[0.0, 0.0, 80.0, 70.0]
+            &[vr::BETA_MIN, vr::BETA_MAX, vr::BETA_HW],
+            &[75.0, 80.0, 70.0]
         ),
         OK
     );
@@ -109,7 +115,7 @@ fn exit_initialization_reports_every_invalid_parameter() {
         .map(|r| r.message.clone())
         .collect::<Vec<_>>()
         .join("\n");
-    for needle in ["Ts = 0", "omega_max = 0", "beta_max = 80"] {
+    for needle in ["beta_min = 75", "beta_max = 80"] {
         assert!(log.contains(needle), "{needle:?} not in\n{log}");
     }
 }

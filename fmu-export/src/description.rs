@@ -16,7 +16,7 @@ pub fn model_description<M: FmuModel>() -> md::ModelDescription {
         .map(|v| md::ScalarVariable {
             name: v.name.into(),
             value_reference: v.vr,
-            description: v.description.into(),
+            description: description(v.description, v.ty),
             causality: causality(v.causality),
             variability: variability(v.variability),
             initial: v.initial.map(initial),
@@ -164,6 +164,29 @@ fn unit(u: &crate::model::UnitDef) -> md::Unit {
     }
 }
 
+/// The description as written, and for a choice its values with their meanings:
+/// `"Where the DNI comes from. 1 = clear_sky: …; 2 = input: …"`.
+fn description(text: &str, ty: VarType) -> String {
+    match ty {
+        VarType::Integer {
+            choices: Some(list),
+            ..
+        } => {
+            let items: Vec<String> = list
+                .iter()
+                .map(|(value, name, meaning)| format!("{value} = {name}: {meaning}"))
+                .collect();
+            let sep = if text.is_empty() || text.ends_with('.') {
+                " "
+            } else {
+                ". "
+            };
+            format!("{text}{sep}{}", items.join("; ")).trim().into()
+        }
+        _ => text.into(),
+    }
+}
+
 fn causality(c: Causality) -> &'static str {
     match c {
         Causality::Parameter => "parameter",
@@ -200,6 +223,7 @@ fn type_element(ty: VarType) -> md::TypeElement {
             min,
             max,
             start,
+            ..
         } => md::TypeElement::Real(md::RealAttrs {
             unit: unit.map(Into::into),
             display_unit: display_unit.map(Into::into),
@@ -207,9 +231,9 @@ fn type_element(ty: VarType) -> md::TypeElement {
             max: max.map(md::Num),
             start: start.map(md::Num),
         }),
-        VarType::Integer { min, max, start } => {
-            md::TypeElement::Integer(md::IntegerAttrs { min, max, start })
-        }
+        VarType::Integer {
+            min, max, start, ..
+        } => md::TypeElement::Integer(md::IntegerAttrs { min, max, start }),
         VarType::Boolean { start } => md::TypeElement::Boolean(md::BooleanAttrs { start }),
         VarType::Enumeration {
             declared_type,

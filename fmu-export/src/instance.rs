@@ -759,55 +759,16 @@ impl<M: FmuModel> Instance<M> {
     }
 }
 
-fn check_real<M>(v: &Variable<M>, x: f64) -> Result<(), String> {
-    if !x.is_finite() {
-        return Err("the value is not finite".into());
-    }
-    match v.ty {
-        VarType::Real { min, max, .. } => check_bounds(x, min, max),
-        _ => Err("it is not a Real variable".into()),
-    }
+fn check_real<M: FmuModel>(v: &Variable<M>, x: f64) -> Result<(), String> {
+    v.check_real(x)
 }
 
 fn check_integer<M: FmuModel>(v: &Variable<M>, x: i32) -> Result<(), String> {
-    match v.ty {
-        VarType::Integer { min, max, .. } => {
-            check_bounds(f64::from(x), min.map(f64::from), max.map(f64::from))
-        }
-        VarType::Enumeration { declared_type, .. } => {
-            let items = M::info()
-                .enumerations
-                .iter()
-                .find(|e| e.name == declared_type)
-                .map_or(&[][..], |e| e.items);
-            if items.iter().any(|&(_, value, _)| value == x) {
-                Ok(())
-            } else {
-                let legal: Vec<String> =
-                    items.iter().map(|(n, v, _)| format!("{v} ({n})")).collect();
-                Err(format!(
-                    "not an item of {declared_type}: {}",
-                    legal.join(", ")
-                ))
-            }
-        }
-        _ => Err("it is not an Integer or Enumeration variable".into()),
-    }
+    v.check_integer(x)
 }
 
-fn check_boolean<M>(v: &Variable<M>, _x: bool) -> Result<(), String> {
-    match v.ty {
-        VarType::Boolean { .. } => Ok(()),
-        _ => Err("it is not a Boolean variable".into()),
-    }
-}
-
-fn check_bounds(x: f64, min: Option<f64>, max: Option<f64>) -> Result<(), String> {
-    match (min, max) {
-        (Some(lo), _) if x < lo => Err(format!("below the minimum {lo}")),
-        (_, Some(hi)) if x > hi => Err(format!("above the maximum {hi}")),
-        _ => Ok(()),
-    }
+fn check_boolean<M: FmuModel>(v: &Variable<M>, x: bool) -> Result<(), String> {
+    v.check_boolean(x)
 }
 
 /// Apply every start value of the table (instantiate and reset).

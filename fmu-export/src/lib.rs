@@ -9,6 +9,7 @@
 #![deny(unsafe_op_in_unsafe_fn)]
 
 pub mod codec;
+mod declare;
 pub mod description;
 pub mod ffi;
 #[cfg(feature = "harness")]

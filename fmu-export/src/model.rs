@@ -54,10 +54,13 @@ pub enum VarType {
         unit: Option<&'static str>,
         /// Display unit, e.g. `"kJ"` for a `J` variable.
         display_unit: Option<&'static str>,
-        /// Lower bound (inclusive), checked by `fmi2SetReal`.
+        /// Lower bound, checked by `fmi2SetReal` (inclusive unless `min_exclusive`).
         min: Option<f64>,
         /// Upper bound (inclusive), checked by `fmi2SetReal`.
         max: Option<f64>,
+        /// The lower bound itself is refused (a physical quantity that must be > 0).
+        /// FMI has no exclusive bound, so the description still says `min`.
+        min_exclusive: bool,
         /// Start value (`None` for calculated variables).
         start: Option<f64>,
     },
@@ -67,6 +70,10 @@ pub enum VarType {
         min: Option<i32>,
         /// Upper bound (inclusive).
         max: Option<i32>,
+        /// A choice: the only legal values, with their names and meanings. Rendered
+        /// into the description, refused when set otherwise. A choice is an Integer, not
+        /// an FMI Enumeration, because OSP libcosim and Ecos ignore Enumerations.
+        choices: Option<&'static [Choice]>,
         /// Start value.
         start: Option<i32>,
     },
@@ -83,6 +90,9 @@ pub enum VarType {
         start: Option<i32>,
     },
 }
+
+/// One legal value of a choice parameter: value, name, meaning.
+pub type Choice = (i32, &'static str, &'static str);
 
 /// How the export layer reads and writes one variable on the model.
 ///
@@ -315,6 +325,7 @@ impl<M> Variable<M> {
             display_unit: None,
             min: None,
             max: None,
+            min_exclusive: false,
             start: None,
         };
         Self::base(vr, name, ty, Access::Real { get, set: None })
@@ -325,6 +336,7 @@ impl<M> Variable<M> {
         let ty = VarType::Integer {
             min: None,
             max: None,
+            choices: None,
             start: None,
         };
         let mut v = Self::base(vr, name, ty, Access::Integer { get, set: None });
@@ -356,9 +368,10 @@ impl<M> Variable<M> {
         v
     }
 
-    /// Set the description.
+    /// Set the description (surrounding white space dropped: a description built from
+    /// doc comments starts with their space).
     pub const fn describe(mut self, description: &'static str) -> Self {
-        self.description = description;
+        self.description = description.trim_ascii();
         self
     }
 
@@ -389,6 +402,43 @@ impl<M> Variable<M> {
                 *max = if hi.is_finite() { Some(hi) } else { None };
             }
             _ => panic!("range() on a non-Real variable"),
+        }
+        self
+    }
+
+    /// Make the lower bound of a Real exclusive: the value must exceed it.
+    pub const fn above(mut self, lo: f64) -> Self {
+        match &mut self.ty {
+            VarType::Real {
+                min, min_exclusive, ..
+            } => {
+                *min = Some(lo);
+                *min_exclusive = true;
+            }
+            _ => panic!("above() on a non-Real variable"),
+        }
+        self
+    }
+
+    /// Make an Integer a choice among `choices` (its bounds become their range).
+    pub const fn choices(mut self, list: &'static [Choice]) -> Self {
+        match &mut self.ty {
+            VarType::Integer {
+                min, max, choices, ..
+            } => {
+                assert!(!list.is_empty(), "choices() needs at least one value");
+                let (mut lo, mut hi) = (list[0].0, list[0].0);
+                let mut i = 1;
+                while i < list.len() {
+                    lo = if list[i].0 < lo { list[i].0 } else { lo };
+                    hi = if list[i].0 > hi { list[i].0 } else { hi };
+                    i += 1;
+                }
+                *min = Some(lo);
+                *max = Some(hi);
+                *choices = Some(list);
+            }
+            _ => panic!("choices() on a non-Integer variable"),
         }
         self
     }
@@ -494,6 +544,7 @@ impl<M> Variable<M> {
 
     /// A calculated parameter (computed during initialisation, read-only).
     pub const fn calculated_parameter(mut self) -> Self {
+        self = self.read_only();
         self.causality = Causality::CalculatedParameter;
         self.variability = Variability::Fixed;
         self.initial = Some(Initial::Calculated);
@@ -506,10 +557,28 @@ impl<M> Variable<M> {
         self
     }
 
+    /// Discrete variability: the value changes only at instants (a sampled output).
+    pub const fn discrete(mut self) -> Self {
+        self.variability = Variability::Discrete;
+        self
+    }
+
     /// An output (`initial="calculated"`).
     pub const fn output(mut self) -> Self {
+        self = self.read_only();
         self.causality = Causality::Output;
         self.initial = Some(Initial::Calculated);
+        self
+    }
+
+    /// Drop the setter: [`crate::declare_variables!`] gives every field one, and
+    /// outputs and calculated parameters are not for the master to write.
+    const fn read_only(mut self) -> Self {
+        self.access = match self.access {
+            Access::Real { get, .. } => Access::Real { get, set: None },
+            Access::Integer { get, .. } => Access::Integer { get, set: None },
+            Access::Boolean { get, .. } => Access::Boolean { get, set: None },
+        };
         self
     }
 
@@ -518,5 +587,287 @@ impl<M> Variable<M> {
     pub const fn depends_on(mut self, vrs: &'static [u32]) -> Self {
         self.dependencies = Some(vrs);
         self
+    }
+}
+
+// ---------------------------------------------------------------------------------
+// The single-variable checks a declaration implies: `fmi2Set*` runs them on every
+// value it is given, and [`declared_problems`] on a whole model (a parameter set built
+// in Rust, or restored from a state), so neither a model's `validate` nor a test
+// repeats them.
+
+impl<M: FmuModel> Variable<M> {
+    /// May `x` be given to this Real variable? `Err(reason)` if not.
+    pub fn check_real(&self, x: f64) -> Result<(), String> {
+        if !x.is_finite() {
+            return Err("the value is not finite".into());
+        }
+        match self.ty {
+            VarType::Real {
+                min,
+                max,
+                min_exclusive,
+                ..
+            } => match min {
+                Some(lo) if min_exclusive && x <= lo => Err(format!("must exceed {lo}")),
+                _ => check_bounds(x, min, max),
+            },
+            _ => Err("it is not a Real variable".into()),
+        }
+    }
+
+    /// May `x` be given to this Integer (or Enumeration) variable? `Err(reason)` if not.
+    pub fn check_integer(&self, x: i32) -> Result<(), String> {
+        match self.ty {
+            VarType::Integer {
+                choices: Some(list),
+                ..
+            } => {
+                if list.iter().any(|&(value, _, _)| value == x) {
+                    Ok(())
+                } else {
+                    Err(format!("allowed values: {}", choice_list(list)))
+                }
+            }
+            VarType::Integer { min, max, .. } => {
+                check_bounds(f64::from(x), min.map(f64::from), max.map(f64::from))
+            }
+            VarType::Enumeration { declared_type, .. } => {
+                let items = M::info()
+                    .enumerations
+                    .iter()
+                    .find(|e| e.name == declared_type)
+                    .map_or(&[][..], |e| e.items);
+                if items.iter().any(|&(_, value, _)| value == x) {
+                    Ok(())
+                } else {
+                    let legal: Vec<String> =
+                        items.iter().map(|(n, v, _)| format!("{v} ({n})")).collect();
+                    Err(format!(
+                        "not an item of {declared_type}: {}",
+                        legal.join(", ")
+                    ))
+                }
+            }
+            _ => Err("it is not an Integer or Enumeration variable".into()),
+        }
+    }
+
+    /// May `x` be given to this Boolean variable? `Err(reason)` if not.
+    pub fn check_boolean(&self, _x: bool) -> Result<(), String> {
+        match self.ty {
+            VarType::Boolean { .. } => Ok(()),
+            _ => Err("it is not a Boolean variable".into()),
+        }
+    }
+}
+
+/// `1 (clear_sky), 2 (input)`: the legal values of a choice, for messages.
+pub fn choice_list(list: &[Choice]) -> String {
+    let items: Vec<String> = list.iter().map(|(v, n, _)| format!("{v} ({n})")).collect();
+    items.join(", ")
+}
+
+fn check_bounds(x: f64, min: Option<f64>, max: Option<f64>) -> Result<(), String> {
+    match (min, max) {
+        (Some(lo), _) if x < lo => Err(format!("below the minimum {lo}")),
+        (_, Some(hi)) if x > hi => Err(format!("above the maximum {hi}")),
+        _ => Ok(()),
+    }
+}
+
+/// Every settable variable (parameter or input) of `model` whose current value its own
+/// declaration refuses: out of range, not finite, not one of its choices. A model's
+/// `validate` starts with this and adds the rules that relate several variables.
+pub fn declared_problems<M: FmuModel>(model: &M) -> Vec<Problem> {
+    let mut problems = Vec::new();
+    for v in M::variables() {
+        if !matches!(v.causality, Causality::Parameter | Causality::Input) {
+            continue;
+        }
+        let (value, verdict) = match v.access {
+            Access::Real { get, .. } => {
+                let x = get(model);
+                (x.to_string(), v.check_real(x))
+            }
+            Access::Integer { get, .. } => {
+                let x = get(model);
+                (x.to_string(), v.check_integer(x))
+            }
+            Access::Boolean { get, .. } => {
+                let x = get(model);
+                (x.to_string(), v.check_boolean(x))
+            }
+        };
+        if let Err(reason) = verdict {
+            problems.push(Problem {
+                variable: v.name,
+                value,
+                reason,
+            });
+        }
+    }
+    problems
+}
+
+/// The checks every variable table must pass, whatever the model: what the lint of the
+/// rendered description cannot see (getters, setters, defaults) and what it can, in
+/// the terms of the table. Each model's tests run this once; an empty list is a pass.
+pub fn check_table<M: FmuModel>() -> Vec<String> {
+    let mut bad = Vec::new();
+    let vars = M::variables();
+    let info = M::info();
+    if !vars.windows(2).all(|w| w[0].vr < w[1].vr) {
+        bad.push("value references are not strictly increasing".to_owned());
+    }
+    let mut names: Vec<&str> = vars.iter().map(|v| v.name).collect();
+    names.sort_unstable();
+    if let Some(w) = names.windows(2).find(|w| w[0] == w[1]) {
+        bad.push(format!("{} is declared twice", w[0]));
+    }
+    let unit_declared = |u: &str| info.units.iter().any(|d| d.name == u);
+    let display_declared = |u: &str| {
+        info.units
+            .iter()
+            .any(|d| d.display_units.iter().any(|&(n, _, _)| n == u))
+    };
+    // A default model, and one whose every settable value was changed, then given the
+    // start values: every getter must agree (the defaults are the start values).
+    let reference = M::default();
+    let mut applied = M::default();
+    scramble(&mut applied);
+    for v in vars {
+        if v.description.is_empty() {
+            bad.push(format!("{} has no description", v.name));
+        }
+        if let VarType::Real {
+            unit, display_unit, ..
+        } = v.ty
+        {
+            match unit {
+                Some(u) if !unit_declared(u) => {
+                    bad.push(format!("{}: unit {u} undeclared", v.name))
+                }
+                None => bad.push(format!("{} has no unit", v.name)),
+                _ => {}
+            }
+            if let Some(u) = display_unit.filter(|u| !display_declared(u)) {
+                bad.push(format!("{}: display unit {u} undeclared", v.name));
+            }
+        }
+        if let VarType::Integer {
+            choices: Some(list),
+            ..
+        } = v.ty
+        {
+            let mut values: Vec<i32> = list.iter().map(|c| c.0).collect();
+            values.sort_unstable();
+            values.dedup();
+            if values.len() != list.len() {
+                bad.push(format!("{}: a choice value is listed twice", v.name));
+            }
+        }
+        let settable = matches!(v.causality, Causality::Parameter | Causality::Input);
+        let has_setter = match v.access {
+            Access::Real { set, .. } => set.is_some(),
+            Access::Integer { set, .. } => set.is_some(),
+            Access::Boolean { set, .. } => set.is_some(),
+        };
+        if settable != has_setter {
+            bad.push(format!(
+                "{}: a {:?} {} a setter",
+                v.name,
+                v.causality,
+                if has_setter { "with" } else { "without" }
+            ));
+        }
+        let start = match (v.ty, v.access) {
+            (VarType::Real { start: Some(x), .. }, Access::Real { get, set }) => {
+                if let Some(set) = set {
+                    set(&mut applied, x);
+                }
+                Some((v.check_real(x), get(&reference).to_bits() == x.to_bits()))
+            }
+            (
+                VarType::Integer { start: Some(x), .. }
+                | VarType::Enumeration { start: Some(x), .. },
+                Access::Integer { get, set },
+            ) => {
+                if let Some(set) = set {
+                    set(&mut applied, x);
+                }
+                Some((v.check_integer(x), get(&reference) == x))
+            }
+            (VarType::Boolean { start: Some(x) }, Access::Boolean { get, set }) => {
+                if let Some(set) = set {
+                    set(&mut applied, x);
+                }
+                Some((v.check_boolean(x), get(&reference) == x))
+            }
+            _ => None,
+        };
+        match start {
+            None if settable => bad.push(format!("{} has no start value", v.name)),
+            Some(_) if !settable => bad.push(format!("{} must not have a start value", v.name)),
+            Some((Err(why), _)) => bad.push(format!("{}: start value refused: {why}", v.name)),
+            Some((Ok(()), false)) => bad.push(format!(
+                "{}: the model's default is not the start value",
+                v.name
+            )),
+            _ => {}
+        }
+    }
+    for v in vars.iter().filter(|v| v.causality != Causality::Output) {
+        if v.dependencies.is_some() {
+            bad.push(format!("{}: dependencies on a non-output", v.name));
+        }
+    }
+    for v in vars.iter().filter(|v| settable_now(v)) {
+        let same = match v.access {
+            Access::Real { get, .. } => get(&applied).to_bits() == get(&reference).to_bits(),
+            Access::Integer { get, .. } => get(&applied) == get(&reference),
+            Access::Boolean { get, .. } => get(&applied) == get(&reference),
+        };
+        if !same {
+            bad.push(format!(
+                "{}: the start value does not restore the default",
+                v.name
+            ));
+        }
+    }
+    bad
+}
+
+fn settable_now<M>(v: &Variable<M>) -> bool {
+    matches!(v.causality, Causality::Parameter | Causality::Input)
+}
+
+/// Change every settable value of `m` (so that restoring the start values is a test).
+fn scramble<M: FmuModel>(m: &mut M) {
+    for v in M::variables().iter().filter(|v| settable_now(v)) {
+        match v.access {
+            Access::Real {
+                get,
+                set: Some(set),
+            } => {
+                let x = get(m);
+                set(m, if x == 0.0 { 1.0 } else { -x });
+            }
+            Access::Integer {
+                get,
+                set: Some(set),
+            } => {
+                let x = get(m);
+                set(m, x.wrapping_add(1));
+            }
+            Access::Boolean {
+                get,
+                set: Some(set),
+            } => {
+                let x = get(m);
+                set(m, !x);
+            }
+            _ => {}
+        }
     }
 }

@@ -41,7 +41,7 @@ fn run(name: &str, params: PlantParams, dt: f64, command: impl Fn(f64, &PlantOut
         }
         let elapsed = t0.elapsed().as_secs_f64();
         best = best.min(elapsed);
-        e_net = black_box(p.outputs().E_net);
+        e_net = black_box(p.outputs().e_net);
     }
     let substeps = (stop - start) / 0.1;
     println!(
@@ -53,9 +53,10 @@ fn run(name: &str, params: PlantParams, dt: f64, command: impl Fn(f64, &PlantOut
 
 fn main() {
     let tracker = PlantParams::default();
-    let fixed = PlantParams {
-        mount_type: MountType::Fixed as i32,
-        ..PlantParams::default()
+    let fixed = {
+        let mut p = PlantParams::default();
+        p.mount.kind = MountType::Fixed as i32;
+        p
     };
     run(
         "tracker, P tracking, 1 s steps",

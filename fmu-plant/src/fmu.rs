@@ -1,211 +1,13 @@
-//! The FMI face of [`Plant`]: model facts, the variable table (INTERFACE.md, BpvPlant)
-//! and the [`FmuModel`] glue. Nothing but mapping; the physics is in [`crate::plant`].
-#![deny(unsafe_code)]
+//! The FMI face of [`Plant`]: every variable of INTERFACE.md's BpvPlant table declared
+//! once (field, default, value reference, table row, bounds, description), the model
+//! facts, and the [`FmuModel`] glue. Nothing but mapping; the physics is in
+//! [`crate::physics`] and [`crate::plant`].
 
-use fmu_export::{EnumDef, FmuModel, ModelInfo, Problem, StepError, UnitDef, Variable, units};
+use serde::{Deserialize, Serialize};
+
+use fmu_export::{Choice, FmuModel, ModelInfo, Problem, StepError, Variable, units};
 
 use crate::plant::Plant;
-
-/// Value references, grouped: inputs 1–9, parameters 100–199 (by group in tens),
-/// calculated parameters 200–209, outputs 300–399. Explicit, so reordering the table
-/// can never renumber a variable.
-pub mod vr {
-    /// `u_cmd` (input).
-    pub const U_CMD: u32 = 1;
-    /// `dni_in` (input).
-    pub const DNI_IN: u32 = 2;
-    /// `tau_ext` (input).
-    pub const TAU_EXT: u32 = 3;
-    /// `bio_scale` (input).
-    pub const BIO_SCALE: u32 = 4;
-
-    /// `site.latitude`.
-    pub const SITE_LATITUDE: u32 = 100;
-    /// `site.longitude`.
-    pub const SITE_LONGITUDE: u32 = 101;
-    /// `site.utc_offset`.
-    pub const SITE_UTC_OFFSET: u32 = 102;
-    /// `site.day_of_year`.
-    pub const SITE_DAY_OF_YEAR: u32 = 103;
-    /// `sky.source`.
-    pub const SKY_SOURCE: u32 = 110;
-    /// `sky.I_peak`.
-    pub const SKY_I_PEAK: u32 = 111;
-    /// `sky.I_sc`.
-    pub const SKY_I_SC: u32 = 112;
-    /// `array.D`.
-    pub const ARRAY_D: u32 = 120;
-    /// `array.P`.
-    pub const ARRAY_P: u32 = 121;
-    /// `array.area`.
-    pub const ARRAY_AREA: u32 = 122;
-    /// `linkage.L`.
-    pub const LINKAGE_L: u32 = 130;
-    /// `linkage.stroke`.
-    pub const LINKAGE_STROKE: u32 = 131;
-    /// `linkage.e`.
-    pub const LINKAGE_E: u32 = 132;
-    /// `linkage.beta_offset`.
-    pub const LINKAGE_BETA_OFFSET: u32 = 133;
-    /// `linkage.beta_hw`.
-    pub const LINKAGE_BETA_HW: u32 = 134;
-    /// `mount.type`.
-    pub const MOUNT_TYPE: u32 = 140;
-    /// `mount.fixed_tilt`.
-    pub const MOUNT_FIXED_TILT: u32 = 141;
-    /// `mount.fixed_azimuth`.
-    pub const MOUNT_FIXED_AZIMUTH: u32 = 142;
-    /// `bio.I_sat`.
-    pub const BIO_I_SAT: u32 = 150;
-    /// `bio.P_max`.
-    pub const BIO_P_MAX: u32 = 151;
-    /// `mech.J`.
-    pub const MECH_J: u32 = 160;
-    /// `mech.K_v`.
-    pub const MECH_K_V: u32 = 161;
-    /// `mech.tau_s`.
-    pub const MECH_TAU_S: u32 = 162;
-    /// `mech.tau_c`.
-    pub const MECH_TAU_C: u32 = 163;
-    /// `mech.omega_s`.
-    pub const MECH_OMEGA_S: u32 = 164;
-    /// `mech.b`.
-    pub const MECH_B: u32 = 165;
-    /// `mech.eta_drive`.
-    pub const MECH_ETA_DRIVE: u32 = 166;
-    /// `mech.P_standby`.
-    pub const MECH_P_STANDBY: u32 = 167;
-    /// `mech.h`.
-    pub const MECH_H: u32 = 168;
-    /// `mech.start_aligned`.
-    pub const MECH_START_ALIGNED: u32 = 169;
-    /// `mech.beta_start`.
-    pub const MECH_BETA_START: u32 = 170;
-    /// `sensor.noise_sigma`.
-    pub const SENSOR_NOISE_SIGMA: u32 = 180;
-    /// `sensor.noise_seed`.
-    pub const SENSOR_NOISE_SEED: u32 = 181;
-    /// `sensor.noise_start`.
-    pub const SENSOR_NOISE_START: u32 = 182;
-    /// `sensor.noise_stop`.
-    pub const SENSOR_NOISE_STOP: u32 = 183;
-    /// `sensor.noise_period`.
-    pub const SENSOR_NOISE_PERIOD: u32 = 184;
-
-    /// `linkage.beta_min` (calculated parameter).
-    pub const LINKAGE_BETA_MIN: u32 = 200;
-    /// `linkage.beta_max` (calculated parameter).
-    pub const LINKAGE_BETA_MAX: u32 = 201;
-
-    /// `beta`.
-    pub const BETA: u32 = 300;
-    /// `omega`.
-    pub const OMEGA: u32 = 301;
-    /// `s_actuator`.
-    pub const S_ACTUATOR: u32 = 302;
-    /// `at_limit`.
-    pub const AT_LIMIT: u32 = 303;
-    /// `sun_zenith`.
-    pub const SUN_ZENITH: u32 = 310;
-    /// `sun_azimuth`.
-    pub const SUN_AZIMUTH: u32 = 311;
-    /// `sun_altitude`.
-    pub const SUN_ALTITUDE: u32 = 312;
-    /// `dni`.
-    pub const DNI: u32 = 320;
-    /// `xi`.
-    pub const XI: u32 = 321;
-    /// `I_av`.
-    pub const I_AV: u32 = 322;
-    /// `I_eff`.
-    pub const I_EFF: u32 = 323;
-    /// `f_bio`.
-    pub const F_BIO: u32 = 324;
-    /// `P_bio`.
-    pub const P_BIO: u32 = 330;
-    /// `P_drive`.
-    pub const P_DRIVE: u32 = 331;
-    /// `P_standby`.
-    pub const P_STANDBY: u32 = 332;
-    /// `P_net`.
-    pub const P_NET: u32 = 333;
-    /// `E_bio`.
-    pub const E_BIO: u32 = 340;
-    /// `E_drive`.
-    pub const E_DRIVE: u32 = 341;
-    /// `E_standby`.
-    pub const E_STANDBY: u32 = 342;
-    /// `E_net`.
-    pub const E_NET: u32 = 343;
-    /// `t_over`.
-    pub const T_OVER: u32 = 350;
-    /// `t_moving`.
-    pub const T_MOVING: u32 = 351;
-}
-
-static UNITS: [UnitDef; 13] = [
-    units::ONE,
-    units::DEG_ANGLE,
-    units::DEG_PER_S,
-    units::W_PER_M2,
-    units::W,
-    units::J,
-    units::S,
-    units::H,
-    units::MM,
-    units::M2,
-    units::N_M,
-    units::N_M_S_PER_DEG,
-    units::KG_M2,
-];
-
-static ENUMS: [EnumDef; 2] = [
-    EnumDef {
-        name: "SkySource",
-        items: &[
-            (
-                "clear_sky",
-                1,
-                "clear-sky Meinel DNI, normalised to sky.I_peak at solar noon",
-            ),
-            (
-                "input",
-                2,
-                "DNI from the dni_in input (measured or TMY data)",
-            ),
-        ],
-    },
-    EnumDef {
-        name: "MountType",
-        items: &[
-            (
-                "tracker",
-                1,
-                "tilt tracker on the linkage, azimuth following the sun",
-            ),
-            (
-                "fixed",
-                2,
-                "fixed plane (Baseline A): no dynamics, no actuator losses",
-            ),
-        ],
-    },
-];
-
-static INFO: ModelInfo = ModelInfo {
-    model_name: "BpvPlant",
-    model_identifier: "BpvPlant",
-    description: "Bio-photovoltaic tube array on a tilt tracker: sun position, clear-sky DNI, \
-                  canyon factor, Steele biology, linkage limits, velocity servo with Stribeck \
-                  friction (RK4 at mech.h), energy accounting",
-    author: "BPV FMU project",
-    version: env!("CARGO_PKG_VERSION"),
-    default_experiment: (28800.0, 64800.0, 0.1),
-    units: &UNITS,
-    enumerations: &ENUMS,
-};
-
-type V = Variable<Plant>;
 
 const INF: f64 = f64::INFINITY;
 /// Ceiling for irradiances and areal power densities (W/m²): seven times the solar
@@ -216,480 +18,307 @@ const MAX_IRRADIANCE: f64 = 1e4;
 /// Ceiling for inertia, servo stiffness, friction torques and viscous coefficient.
 const MAX_MECH: f64 = 1e9;
 
-/// A fixed Real parameter with unit, bounds and start value.
-const fn param(
-    vr: u32,
-    name: &'static str,
-    unit: &'static str,
-    (lo, hi): (f64, f64),
-    start: f64,
-    get: fn(&Plant) -> f64,
-    set: fn(&mut Plant, f64),
-) -> V {
-    V::real(vr, name, get)
-        .unit(unit)
-        .range(lo, hi)
-        .start(start)
-        .set_real(set)
-        .parameter()
-}
-
-/// A Real output, cached at the end of each step: no direct dependency on any input.
-const fn output(vr: u32, name: &'static str, unit: &'static str, get: fn(&Plant) -> f64) -> V {
-    V::real(vr, name, get).unit(unit).output().depends_on(&[])
-}
-
-/// An energy output in J, shown in kJ.
-const fn energy(vr: u32, name: &'static str, get: fn(&Plant) -> f64) -> V {
-    output(vr, name, "J", get).display_unit("kJ")
-}
-
-static VARIABLES: [V; 64] = [
-    // Inputs.
-    V::real(vr::U_CMD, "u_cmd", |m| m.inputs.u_cmd)
-        .describe("Commanded tilt rate (velocity-servo set point)")
-        .unit("deg/s")
-        // Generous: no drive comes near; bounds keep K_v·u finite.
-        .range(-1000.0, 1000.0)
-        .start(0.0)
-        .set_real(|m, v| m.inputs.u_cmd = v)
-        .input(),
-    V::real(vr::DNI_IN, "dni_in", |m| m.inputs.dni_in)
-        .describe("External DNI, used when sky.source = input; a negative value reads as 0")
-        .unit("W/m2")
-        .start(0.0)
-        .set_real(|m, v| m.inputs.dni_in = v)
-        .input(),
-    V::real(vr::TAU_EXT, "tau_ext", |m| m.inputs.tau_ext)
-        .describe("External torque on the tilt axis (wind, imbalance)")
-        .unit("N.m")
-        .range(-1e6, 1e6)
-        .start(0.0)
-        .set_real(|m, v| m.inputs.tau_ext = v)
-        .input(),
-    V::real(vr::BIO_SCALE, "bio_scale", |m| m.inputs.bio_scale)
-        .describe("Multiplier on the biological power (from a thermal or electrochemical model)")
-        .unit("1")
-        .range(0.0, 1000.0)
-        .start(1.0)
-        .set_real(|m, v| m.inputs.bio_scale = v)
-        .input(),
-    // Site.
-    param(
-        vr::SITE_LATITUDE,
-        "site.latitude",
-        "deg",
-        (-90.0, 90.0),
-        23.5,
-        |m| m.params.site_latitude,
-        |m, v| m.params.site_latitude = v,
-    )
-    .describe("Latitude, north positive"),
-    param(
-        vr::SITE_LONGITUDE,
-        "site.longitude",
-        "deg",
-        (-180.0, 180.0),
-        120.0,
-        |m| m.params.site_longitude,
-        |m, v| m.params.site_longitude = v,
-    )
-    .describe("Longitude, east positive"),
-    param(
-        vr::SITE_UTC_OFFSET,
-        "site.utc_offset",
-        "h",
-        (-14.0, 14.0),
-        8.0,
-        |m| m.params.site_utc_offset,
-        |m, v| m.params.site_utc_offset = v,
-    )
-    .describe("UTC offset of the clock that simulation time counts (s since local midnight)"),
-    V::integer(vr::SITE_DAY_OF_YEAR, "site.day_of_year", |m| {
-        m.params.site_day_of_year
-    })
-    .describe("Day of year at t = 0 (later days follow for runs past midnight)")
-    .int_range(1, 366)
-    .start_int(172)
-    .set_int(|m, v| m.params.site_day_of_year = v)
-    .parameter(),
-    // Sky.
-    V::enumeration(vr::SKY_SOURCE, "sky.source", "SkySource", |m| {
-        m.params.sky_source
-    })
-    .describe("Where the DNI comes from")
-    .start_int(1)
-    .set_int(|m, v| m.params.sky_source = v)
-    .parameter(),
-    param(
-        vr::SKY_I_PEAK,
-        "sky.I_peak",
-        "W/m2",
-        (-INF, MAX_IRRADIANCE),
-        1000.0,
-        |m| m.params.sky_I_peak,
-        |m, v| m.params.sky_I_peak = v,
-    )
-    .describe("DNI at solar noon; <= 0 selects raw Meinel (sky.I_sc times transmittance)"),
-    param(
-        vr::SKY_I_SC,
-        "sky.I_sc",
-        "W/m2",
-        (0.0, MAX_IRRADIANCE),
-        1353.0,
-        |m| m.params.sky_I_sc,
-        |m, v| m.params.sky_I_sc = v,
-    )
-    .describe("Solar constant for raw Meinel (> 0)"),
-    // Array.
-    param(
-        vr::ARRAY_D,
-        "array.D",
-        "mm",
-        (0.0, INF),
-        50.0,
-        |m| m.params.array_D,
-        |m, v| m.params.array_D = v,
-    )
-    .describe("Tube outer diameter (> 0)"),
-    param(
-        vr::ARRAY_P,
-        "array.P",
-        "mm",
-        (0.0, INF),
-        69.0,
-        |m| m.params.array_P,
-        |m, v| m.params.array_P = v,
-    )
-    .describe("Tube centre-to-centre pitch (must exceed array.D)"),
-    param(
-        vr::ARRAY_AREA,
-        "array.area",
-        "m2",
-        (0.0, 1e6),
-        8.0,
-        |m| m.params.array_area,
-        |m, v| m.params.array_area = v,
-    )
-    .describe("Aperture area A (> 0)"),
-    // Linkage.
-    param(
-        vr::LINKAGE_L,
-        "linkage.L",
-        "mm",
-        (0.0, INF),
-        300.0,
-        |m| m.params.linkage_L,
-        |m, v| m.params.linkage_L = v,
-    )
-    .describe("Link length (> 0)"),
-    param(
-        vr::LINKAGE_STROKE,
-        "linkage.stroke",
-        "mm",
-        (0.0, INF),
-        280.0,
-        |m| m.params.linkage_stroke,
-        |m, v| m.params.linkage_stroke = v,
-    )
-    .describe("Actuator stroke each way (0 < stroke <= 2 linkage.L)"),
-    param(
-        vr::LINKAGE_E,
-        "linkage.e",
-        "mm",
-        (-INF, INF),
-        0.0,
-        |m| m.params.linkage_e,
-        |m, v| m.params.linkage_e = v,
-    )
-    .describe("Eccentricity (stroke + |e| <= 2 linkage.L)"),
-    param(
-        vr::LINKAGE_BETA_OFFSET,
-        "linkage.beta_offset",
-        "deg",
-        (-90.0, 90.0),
-        0.0,
-        |m| m.params.linkage_beta_offset,
-        |m, v| m.params.linkage_beta_offset = v,
-    )
-    .describe("Mounting angle added to the linkage tilt"),
-    param(
-        vr::LINKAGE_BETA_HW,
-        "linkage.beta_hw",
-        "deg",
-        (0.0, 90.0),
-        70.0,
-        |m| m.params.linkage_beta_hw,
-        |m, v| m.params.linkage_beta_hw = v,
-    )
-    .describe("Rigid hardware tilt limit (0 < beta_hw <= 90)"),
-    // Mount.
-    V::enumeration(vr::MOUNT_TYPE, "mount.type", "MountType", |m| {
-        m.params.mount_type
-    })
-    .describe("Tracker or fixed plane (Baseline A)")
-    .start_int(1)
-    .set_int(|m, v| m.params.mount_type = v)
-    .parameter(),
-    param(
-        vr::MOUNT_FIXED_TILT,
-        "mount.fixed_tilt",
-        "deg",
-        (0.0, 90.0),
-        23.5,
-        |m| m.params.mount_fixed_tilt,
-        |m, v| m.params.mount_fixed_tilt = v,
-    )
-    .describe("Tilt of the fixed plane (mount.type = fixed)"),
-    param(
-        vr::MOUNT_FIXED_AZIMUTH,
-        "mount.fixed_azimuth",
-        "deg",
-        (0.0, 360.0),
-        180.0,
-        |m| m.params.mount_fixed_azimuth,
-        |m, v| m.params.mount_fixed_azimuth = v,
-    )
-    .describe("Facing of the fixed plane, clockwise from north (180 = south)"),
-    // Biology.
-    param(
-        vr::BIO_I_SAT,
-        "bio.I_sat",
-        "W/m2",
-        (0.0, INF),
-        450.0,
-        |m| m.params.bio_I_sat,
-        |m, v| m.params.bio_I_sat = v,
-    )
-    .describe("Saturation irradiance of the Steele response (> 0)"),
-    param(
-        vr::BIO_P_MAX,
-        "bio.P_max",
-        "W/m2",
-        (0.0, MAX_IRRADIANCE),
-        7.7,
-        |m| m.params.bio_P_max,
-        |m, v| m.params.bio_P_max = v,
-    )
-    .describe("Peak areal electrical power density of the biofilm"),
-    // Mechanics.
-    param(
-        vr::MECH_J,
-        "mech.J",
-        "kg.m2",
-        (0.0, MAX_MECH),
-        770.0,
-        |m| m.params.mech_J,
-        |m, v| m.params.mech_J = v,
-    )
-    .describe("Inertia of the tilting array (> 0)"),
-    param(
-        vr::MECH_K_V,
-        "mech.K_v",
-        "N.m.s/deg",
-        (0.0, MAX_MECH),
-        100.0,
-        |m| m.params.mech_K_v,
-        |m, v| m.params.mech_K_v = v,
-    )
-    .describe("Velocity-servo stiffness, tau_drive = K_v (u_cmd - omega) (> 0)"),
-    param(
-        vr::MECH_TAU_S,
-        "mech.tau_s",
-        "N.m",
-        (0.0, MAX_MECH),
-        65.0,
-        |m| m.params.mech_tau_s,
-        |m, v| m.params.mech_tau_s = v,
-    )
-    .describe("Static (break-away) friction torque (>= mech.tau_c)"),
-    param(
-        vr::MECH_TAU_C,
-        "mech.tau_c",
-        "N.m",
-        (0.0, MAX_MECH),
-        40.0,
-        |m| m.params.mech_tau_c,
-        |m, v| m.params.mech_tau_c = v,
-    )
-    .describe("Coulomb friction torque"),
-    param(
-        vr::MECH_OMEGA_S,
-        "mech.omega_s",
-        "deg/s",
-        (0.0, INF),
-        0.1,
-        |m| m.params.mech_omega_s,
-        |m, v| m.params.mech_omega_s = v,
-    )
-    .describe("Stribeck velocity (> 0)"),
-    param(
-        vr::MECH_B,
-        "mech.b",
-        "N.m.s/deg",
-        (0.0, MAX_MECH),
-        5.0,
-        |m| m.params.mech_b,
-        |m, v| m.params.mech_b = v,
-    )
-    .describe("Viscous friction coefficient"),
-    param(
-        vr::MECH_ETA_DRIVE,
-        "mech.eta_drive",
-        "1",
-        (0.0, 1.0),
-        0.6,
-        |m| m.params.mech_eta_drive,
-        |m, v| m.params.mech_eta_drive = v,
-    )
-    .describe("Drive-chain efficiency (0 < eta <= 1)"),
-    param(
-        vr::MECH_P_STANDBY,
-        "mech.P_standby",
-        "W",
-        (0.0, 1e6),
-        3.5,
-        |m| m.params.mech_P_standby,
-        |m, v| m.params.mech_P_standby = v,
-    )
-    .describe("Standby power of the tracker electronics (tracker only)"),
-    param(
-        vr::MECH_H,
-        "mech.h",
-        "s",
-        (0.0, INF),
-        0.1,
-        |m| m.params.mech_h,
-        |m, v| m.params.mech_h = v,
-    )
-    .describe("RK4 substep, aligned to startTime + k h (> 0, within RK4's stability limit)"),
-    V::boolean(vr::MECH_START_ALIGNED, "mech.start_aligned", |m| {
-        m.params.mech_start_aligned
-    })
-    .describe(
-        "Start with the tilt aligned to the sun (clamped to the limits), else mech.beta_start",
-    )
-    .start_bool(true)
-    .set_bool(|m, v| m.params.mech_start_aligned = v)
-    .parameter(),
-    param(
-        vr::MECH_BETA_START,
-        "mech.beta_start",
-        "deg",
-        (-90.0, 90.0),
-        0.0,
-        |m| m.params.mech_beta_start,
-        |m, v| m.params.mech_beta_start = v,
-    )
-    .describe("Start tilt when mech.start_aligned = false (within the linkage limits)"),
-    // Sensor noise.
-    param(
-        vr::SENSOR_NOISE_SIGMA,
-        "sensor.noise_sigma",
-        "W/m2",
-        (0.0, INF),
-        0.0,
-        |m| m.params.sensor_noise_sigma,
-        |m, v| m.params.sensor_noise_sigma = v,
-    )
-    .describe("Standard deviation of the Gaussian noise on I_av (0: none)"),
-    V::integer(vr::SENSOR_NOISE_SEED, "sensor.noise_seed", |m| {
-        m.params.sensor_noise_seed
-    })
-    .describe("Seed of the counter-based noise generator")
-    .start_int(7)
-    .set_int(|m, v| m.params.sensor_noise_seed = v)
-    .parameter(),
-    param(
-        vr::SENSOR_NOISE_START,
-        "sensor.noise_start",
-        "s",
-        (-INF, INF),
-        43200.0,
-        |m| m.params.sensor_noise_start,
-        |m, v| m.params.sensor_noise_start = v,
-    )
-    .describe("Start of the noise window"),
-    param(
-        vr::SENSOR_NOISE_STOP,
-        "sensor.noise_stop",
-        "s",
-        (-INF, INF),
-        45000.0,
-        |m| m.params.sensor_noise_stop,
-        |m, v| m.params.sensor_noise_stop = v,
-    )
-    .describe("End of the noise window (exclusive, >= sensor.noise_start)"),
-    param(
-        vr::SENSOR_NOISE_PERIOD,
-        "sensor.noise_period",
-        "s",
-        (0.0, INF),
-        1.0,
-        |m| m.params.sensor_noise_period,
-        |m, v| m.params.sensor_noise_period = v,
-    )
-    .describe("Hold period of a noise draw (> 0)"),
-    // Calculated parameters.
-    V::real(vr::LINKAGE_BETA_MIN, "linkage.beta_min", |m| {
-        m.outputs().beta_min
-    })
-    .describe("Lower tilt limit g(-stroke), clamped to -beta_hw")
-    .unit("deg")
-    .calculated_parameter(),
-    V::real(vr::LINKAGE_BETA_MAX, "linkage.beta_max", |m| {
-        m.outputs().beta_max
-    })
-    .describe("Upper tilt limit g(+stroke), clamped to +beta_hw")
-    .unit("deg")
-    .calculated_parameter(),
-    // Outputs.
-    output(vr::BETA, "beta", "deg", |m| m.outputs().beta).describe("Tilt (encoder)"),
-    output(vr::OMEGA, "omega", "deg/s", |m| m.outputs().omega).describe("Tilt rate"),
-    output(vr::S_ACTUATOR, "s_actuator", "mm", |m| {
-        m.outputs().s_actuator
-    })
-    .describe("Actuator displacement for the current tilt (inverse of the linkage)"),
-    V::boolean(vr::AT_LIMIT, "at_limit", |m| m.outputs().at_limit)
-        .describe("The tracker sits on a linkage limit")
-        .output()
-        .depends_on(&[]),
-    output(vr::SUN_ZENITH, "sun_zenith", "deg", |m| {
-        m.outputs().sun_zenith
-    })
-    .describe("Solar zenith angle"),
-    output(vr::SUN_AZIMUTH, "sun_azimuth", "deg", |m| {
-        m.outputs().sun_azimuth
-    })
-    .describe("Solar azimuth, clockwise from north"),
-    output(vr::SUN_ALTITUDE, "sun_altitude", "deg", |m| {
-        m.outputs().sun_altitude
-    })
-    .describe("Solar altitude (negative at night)"),
-    output(vr::DNI, "dni", "W/m2", |m| m.outputs().dni).describe("Direct normal irradiance"),
-    output(vr::XI, "xi", "1", |m| m.outputs().xi)
-        .describe("Canyon-effect factor of the tube array"),
-    output(vr::I_AV, "I_av", "W/m2", |m| m.outputs().I_av)
-        .describe("Reference-sensor irradiance xi DNI plus sensor noise (the switching signal)"),
-    output(vr::I_EFF, "I_eff", "W/m2", |m| m.outputs().I_eff)
-        .describe("Effective irradiance on the array"),
-    output(vr::F_BIO, "f_bio", "1", |m| m.outputs().f_bio).describe("Steele response f_bio(I_eff)"),
-    output(vr::P_BIO, "P_bio", "W", |m| m.outputs().P_bio).describe("Biological electrical power"),
-    output(vr::P_DRIVE, "P_drive", "W", |m| m.outputs().P_drive).describe("Drive electrical power"),
-    output(vr::P_STANDBY, "P_standby", "W", |m| m.outputs().P_standby)
-        .describe("Standby power (tracker only)"),
-    output(vr::P_NET, "P_net", "W", |m| m.outputs().P_net).describe("P_bio - P_drive - P_standby"),
-    energy(vr::E_BIO, "E_bio", |m| m.outputs().E_bio).describe("Biological energy since startTime"),
-    energy(vr::E_DRIVE, "E_drive", |m| m.outputs().E_drive)
-        .describe("Drive energy since startTime"),
-    energy(vr::E_STANDBY, "E_standby", |m| m.outputs().E_standby)
-        .describe("Standby energy since startTime"),
-    energy(vr::E_NET, "E_net", |m| m.outputs().E_net).describe("E_bio - E_drive - E_standby"),
-    output(vr::T_OVER, "t_over", "s", |m| m.outputs().t_over)
-        .describe("Time with I_eff > bio.I_sat"),
-    output(vr::T_MOVING, "t_moving", "s", |m| m.outputs().t_moving)
-        .describe("Time the tilt axis moved"),
+/// `sky.source`: where the DNI comes from.
+pub const SKY_SOURCES: &[Choice] = &[
+    (
+        1,
+        "clear_sky",
+        "clear-sky Meinel DNI, normalised to sky.I_peak at solar noon",
+    ),
+    (
+        2,
+        "input",
+        "DNI from the dni_in input (measured or TMY data)",
+    ),
 ];
+
+/// `mount.type`: what carries the array.
+pub const MOUNT_TYPES: &[Choice] = &[
+    (
+        1,
+        "tracker",
+        "tilt tracker on the linkage, azimuth following the sun",
+    ),
+    (
+        2,
+        "fixed",
+        "fixed plane (Baseline A): no dynamics, no actuator losses",
+    ),
+];
+
+// Value references: inputs 1–9, parameters 100–199 (by group in tens), calculated
+// parameters 200–209, outputs 300–399.
+fmu_export::declare_variables! {
+    model Plant;
+
+    /// The inputs, held over a communication step.
+    #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+    pub struct PlantInputs at (inputs) {
+        /// Commanded tilt rate (velocity-servo set point)
+        // Generous: no drive comes near; bounds keep K_v·u finite.
+        U_CMD = 1 => u_cmd: f64 = 0.0, "u_cmd"
+            .unit("deg/s").range(-1000.0, 1000.0).input();
+        /// External DNI, used when sky.source = 2 (input); a negative value reads as 0
+        DNI_IN = 2 => dni_in: f64 = 0.0, "dni_in" .unit("W/m2").input();
+        /// External torque on the tilt axis (wind, imbalance)
+        TAU_EXT = 3 => tau_ext: f64 = 0.0, "tau_ext" .unit("N.m").range(-1e6, 1e6).input();
+        /// Multiplier on the biological power (from a thermal or electrochemical model)
+        BIO_SCALE = 4 => bio_scale: f64 = 1.0, "bio_scale"
+            .unit("1").range(0.0, 1000.0).input();
+        /// Diffuse horizontal irradiance for the isotropic-sky term of MODEL.md section 3
+        /// (declared; this version does not use it yet)
+        DHI_IN = 5 => dhi_in: f64 = 0.0, "dhi_in"
+            .unit("W/m2").range(0.0, MAX_IRRADIANCE).input();
+    }
+
+    /// Where the array stands and how its clock counts (`site.*`).
+    #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+    pub struct SiteParams at (params.site) {
+        /// Latitude, north positive
+        SITE_LATITUDE = 100 => latitude: f64 = 23.5, "site.latitude"
+            .unit("deg").range(-90.0, 90.0).parameter();
+        /// Longitude, east positive
+        SITE_LONGITUDE = 101 => longitude: f64 = 120.0, "site.longitude"
+            .unit("deg").range(-180.0, 180.0).parameter();
+        /// UTC offset of the clock that simulation time counts (s since local midnight)
+        SITE_UTC_OFFSET = 102 => utc_offset: f64 = 8.0, "site.utc_offset"
+            .unit("h").range(-14.0, 14.0).parameter();
+        /// Day of year at t = 0 (later days follow for runs past midnight)
+        SITE_DAY_OF_YEAR = 103 => day_of_year: i32 = 172, "site.day_of_year"
+            .int_range(1, 366).parameter();
+    }
+
+    /// The sky model (`sky.*`).
+    #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+    pub struct SkyParams at (params.sky) {
+        /// Where the DNI comes from
+        SKY_SOURCE = 110 => source: i32 = 1, "sky.source" .choices(SKY_SOURCES).parameter();
+        /// DNI at solar noon; <= 0 selects raw Meinel (sky.I_sc times transmittance)
+        SKY_I_PEAK = 111 => i_peak: f64 = 1000.0, "sky.I_peak"
+            .unit("W/m2").range(-INF, MAX_IRRADIANCE).parameter();
+        /// Solar constant for raw Meinel (> 0)
+        SKY_I_SC = 112 => i_sc: f64 = 1353.0, "sky.I_sc"
+            .unit("W/m2").range(0.0, MAX_IRRADIANCE).above(0.0).parameter();
+    }
+
+    /// The tube array (`array.*`).
+    #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+    pub struct ArrayParams at (params.array) {
+        /// Tube outer diameter (> 0)
+        ARRAY_D = 120 => d: f64 = 50.0, "array.D" .unit("mm").above(0.0).parameter();
+        /// Tube centre-to-centre pitch (must exceed array.D)
+        ARRAY_P = 121 => p: f64 = 69.0, "array.P" .unit("mm").above(0.0).parameter();
+        /// Aperture area A (> 0)
+        ARRAY_AREA = 122 => area: f64 = 8.0, "array.area"
+            .unit("m2").range(0.0, 1e6).above(0.0).parameter();
+    }
+
+    /// The tilt linkage (`linkage.*`).
+    #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+    pub struct LinkageParams at (params.linkage) {
+        /// Link length (> 0)
+        LINKAGE_L = 130 => l: f64 = 300.0, "linkage.L" .unit("mm").above(0.0).parameter();
+        /// Actuator stroke each way (0 < stroke <= 2 linkage.L)
+        LINKAGE_STROKE = 131 => stroke: f64 = 280.0, "linkage.stroke"
+            .unit("mm").above(0.0).parameter();
+        /// Eccentricity (stroke + |e| <= 2 linkage.L)
+        LINKAGE_E = 132 => e: f64 = 0.0, "linkage.e" .unit("mm").parameter();
+        /// Mounting angle added to the linkage tilt
+        LINKAGE_BETA_OFFSET = 133 => beta_offset: f64 = 0.0, "linkage.beta_offset"
+            .unit("deg").range(-90.0, 90.0).parameter();
+        /// Rigid hardware tilt limit (0 < beta_hw <= 90)
+        LINKAGE_BETA_HW = 134 => beta_hw: f64 = 70.0, "linkage.beta_hw"
+            .unit("deg").range(0.0, 90.0).above(0.0).parameter();
+    }
+
+    /// What carries the array (`mount.*`).
+    #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+    pub struct MountParams at (params.mount) {
+        /// Tracker or fixed plane (Baseline A)
+        MOUNT_TYPE = 140 => kind: i32 = 1, "mount.type" .choices(MOUNT_TYPES).parameter();
+        /// Tilt of the fixed plane (mount.type = 2, fixed)
+        MOUNT_FIXED_TILT = 141 => fixed_tilt: f64 = 23.5, "mount.fixed_tilt"
+            .unit("deg").range(0.0, 90.0).parameter();
+        /// Facing of the fixed plane, clockwise from north (180 = south)
+        MOUNT_FIXED_AZIMUTH = 142 => fixed_azimuth: f64 = 180.0, "mount.fixed_azimuth"
+            .unit("deg").range(0.0, 360.0).parameter();
+    }
+
+    /// The culture (`bio.*`).
+    #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+    pub struct BioParams at (params.bio) {
+        /// Saturation irradiance of the Steele response (> 0)
+        BIO_I_SAT = 150 => i_sat: f64 = 450.0, "bio.I_sat" .unit("W/m2").above(0.0).parameter();
+        /// Peak areal electrical power density of the biofilm
+        BIO_P_MAX = 151 => p_max: f64 = 7.7, "bio.P_max"
+            .unit("W/m2").range(0.0, MAX_IRRADIANCE).parameter();
+    }
+
+    /// The tilt axis and its drive (`mech.*`).
+    #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+    pub struct MechParams at (params.mech) {
+        /// Inertia of the tilting array (> 0)
+        MECH_J = 160 => j: f64 = 770.0, "mech.J"
+            .unit("kg.m2").range(0.0, MAX_MECH).above(0.0).parameter();
+        /// Velocity-servo stiffness, tau_drive = K_v (u_cmd - omega) (> 0)
+        MECH_K_V = 161 => k_v: f64 = 100.0, "mech.K_v"
+            .unit("N.m.s/deg").range(0.0, MAX_MECH).above(0.0).parameter();
+        /// Static (break-away) friction torque (>= mech.tau_c)
+        MECH_TAU_S = 162 => tau_s: f64 = 65.0, "mech.tau_s"
+            .unit("N.m").range(0.0, MAX_MECH).parameter();
+        /// Coulomb friction torque
+        MECH_TAU_C = 163 => tau_c: f64 = 40.0, "mech.tau_c"
+            .unit("N.m").range(0.0, MAX_MECH).parameter();
+        /// Stribeck velocity (> 0)
+        MECH_OMEGA_S = 164 => omega_s: f64 = 0.1, "mech.omega_s"
+            .unit("deg/s").above(0.0).parameter();
+        /// Viscous friction coefficient
+        MECH_B = 165 => b: f64 = 5.0, "mech.b" .unit("N.m.s/deg").range(0.0, MAX_MECH).parameter();
+        /// Drive-chain efficiency (0 < eta <= 1)
+        MECH_ETA_DRIVE = 166 => eta_drive: f64 = 0.6, "mech.eta_drive"
+            .unit("1").range(0.0, 1.0).above(0.0).parameter();
+        /// Standby power of the tracker electronics (tracker only)
+        MECH_P_STANDBY = 167 => p_standby: f64 = 3.5, "mech.P_standby"
+            .unit("W").range(0.0, 1e6).parameter();
+        /// RK4 substep, aligned to startTime + k h (> 0, within RK4's stability limit)
+        MECH_H = 168 => h: f64 = 0.1, "mech.h" .unit("s").above(0.0).parameter();
+        /// Start with the tilt aligned to the sun (clamped to the limits), else mech.beta_start
+        MECH_START_ALIGNED = 169 => start_aligned: bool = true, "mech.start_aligned"
+            .parameter();
+        /// Start tilt when mech.start_aligned = false (within the linkage limits)
+        MECH_BETA_START = 170 => beta_start: f64 = 0.0, "mech.beta_start"
+            .unit("deg").range(-90.0, 90.0).parameter();
+    }
+
+    /// Noise on the reference sensor (`sensor.*`).
+    #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+    pub struct SensorParams at (params.sensor) {
+        /// Standard deviation of the Gaussian noise on I_av (0: none)
+        SENSOR_NOISE_SIGMA = 180 => noise_sigma: f64 = 0.0, "sensor.noise_sigma"
+            .unit("W/m2").range(0.0, INF).parameter();
+        /// Seed of the counter-based noise generator
+        SENSOR_NOISE_SEED = 181 => noise_seed: i32 = 7, "sensor.noise_seed" .parameter();
+        /// Start of the noise window
+        SENSOR_NOISE_START = 182 => noise_start: f64 = 43200.0, "sensor.noise_start"
+            .unit("s").parameter();
+        /// End of the noise window (exclusive, >= sensor.noise_start)
+        SENSOR_NOISE_STOP = 183 => noise_stop: f64 = 45000.0, "sensor.noise_stop"
+            .unit("s").parameter();
+        /// Hold period of a noise draw (> 0)
+        SENSOR_NOISE_PERIOD = 184 => noise_period: f64 = 1.0, "sensor.noise_period"
+            .unit("s").above(0.0).parameter();
+    }
+
+    /// Every output of INTERFACE.md's BpvPlant table at the current time, and the
+    /// calculated parameters. Always finite. Outputs change only in `fmi2DoStep`: no
+    /// direct dependency on any input.
+    #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+    pub struct PlantOutputs at (outputs) {
+        /// Lower tilt limit g(-stroke), clamped to -beta_hw
+        LINKAGE_BETA_MIN = 200 => beta_min: f64, "linkage.beta_min"
+            .unit("deg").calculated_parameter();
+        /// Upper tilt limit g(+stroke), clamped to +beta_hw
+        LINKAGE_BETA_MAX = 201 => beta_max: f64, "linkage.beta_max"
+            .unit("deg").calculated_parameter();
+        /// Tilt (encoder)
+        BETA = 300 => beta: f64, "beta" .unit("deg").output().depends_on(&[]);
+        /// Tilt rate
+        OMEGA = 301 => omega: f64, "omega" .unit("deg/s").output().depends_on(&[]);
+        /// Actuator displacement for the current tilt (inverse of the linkage)
+        S_ACTUATOR = 302 => s_actuator: f64, "s_actuator" .unit("mm").output().depends_on(&[]);
+        /// The tracker sits on a linkage limit
+        AT_LIMIT = 303 => at_limit: bool, "at_limit" .output().depends_on(&[]);
+        /// Solar zenith angle
+        SUN_ZENITH = 310 => sun_zenith: f64, "sun_zenith" .unit("deg").output().depends_on(&[]);
+        /// Solar azimuth, clockwise from north
+        SUN_AZIMUTH = 311 => sun_azimuth: f64, "sun_azimuth"
+            .unit("deg").output().depends_on(&[]);
+        /// Solar altitude (negative at night)
+        SUN_ALTITUDE = 312 => sun_altitude: f64, "sun_altitude"
+            .unit("deg").output().depends_on(&[]);
+        /// Direct normal irradiance
+        DNI = 320 => dni: f64, "dni" .unit("W/m2").output().depends_on(&[]);
+        /// Canyon-effect factor of the tube array
+        XI = 321 => xi: f64, "xi" .unit("1").output().depends_on(&[]);
+        /// Reference-sensor irradiance xi DNI plus sensor noise (the switching signal)
+        I_AV = 322 => i_av: f64, "I_av" .unit("W/m2").output().depends_on(&[]);
+        /// Effective irradiance on the array
+        I_EFF = 323 => i_eff: f64, "I_eff" .unit("W/m2").output().depends_on(&[]);
+        /// Steele response f_bio(I_eff)
+        F_BIO = 324 => f_bio: f64, "f_bio" .unit("1").output().depends_on(&[]);
+        /// Biological electrical power
+        P_BIO = 330 => p_bio: f64, "P_bio" .unit("W").output().depends_on(&[]);
+        /// Drive electrical power
+        P_DRIVE = 331 => p_drive: f64, "P_drive" .unit("W").output().depends_on(&[]);
+        /// Standby power (tracker only)
+        P_STANDBY = 332 => p_standby: f64, "P_standby" .unit("W").output().depends_on(&[]);
+        /// P_bio - P_drive - P_standby
+        P_NET = 333 => p_net: f64, "P_net" .unit("W").output().depends_on(&[]);
+        /// Biological energy since startTime
+        E_BIO = 340 => e_bio: f64, "E_bio" .unit("J").display_unit("kJ").output().depends_on(&[]);
+        /// Drive energy since startTime
+        E_DRIVE = 341 => e_drive: f64, "E_drive"
+            .unit("J").display_unit("kJ").output().depends_on(&[]);
+        /// Standby energy since startTime
+        E_STANDBY = 342 => e_standby: f64, "E_standby"
+            .unit("J").display_unit("kJ").output().depends_on(&[]);
+        /// E_bio - E_drive - E_standby
+        E_NET = 343 => e_net: f64, "E_net" .unit("J").display_unit("kJ").output().depends_on(&[]);
+        /// Time with I_eff > bio.I_sat
+        T_OVER = 350 => t_over: f64, "t_over" .unit("s").output().depends_on(&[]);
+        /// Time the tilt axis moved
+        T_MOVING = 351 => t_moving: f64, "t_moving" .unit("s").output().depends_on(&[]);
+    }
+}
+
+/// Every parameter of INTERFACE.md's BpvPlant table, by group (`site.latitude` is
+/// `params.site.latitude`). Units as in the interface (degrees, mm, …).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct PlantParams {
+    /// `site.*`.
+    pub site: SiteParams,
+    /// `sky.*`.
+    pub sky: SkyParams,
+    /// `array.*`.
+    pub array: ArrayParams,
+    /// `linkage.*`.
+    pub linkage: LinkageParams,
+    /// `mount.*`.
+    pub mount: MountParams,
+    /// `bio.*`.
+    pub bio: BioParams,
+    /// `mech.*`.
+    pub mech: MechParams,
+    /// `sensor.*`.
+    pub sensor: SensorParams,
+}
+
+static INFO: ModelInfo = ModelInfo {
+    model_name: "BpvPlant",
+    model_identifier: "BpvPlant",
+    description: "Bio-photovoltaic tube array on a tilt tracker: sun position, clear-sky DNI, \
+                  canyon factor, Steele biology, linkage limits, velocity servo with Stribeck \
+                  friction (RK4 at mech.h), energy accounting",
+    author: "BPV FMU project",
+    version: env!("CARGO_PKG_VERSION"),
+    default_experiment: (28800.0, 64800.0, 0.1),
+    units: &[
+        units::ONE,
+        units::DEG_ANGLE,
+        units::DEG_PER_S,
+        units::W_PER_M2,
+        units::W,
+        units::J,
+        units::S,
+        units::H,
+        units::MM,
+        units::M2,
+        units::N_M,
+        units::N_M_S_PER_DEG,
+        units::KG_M2,
+    ],
+    enumerations: &[],
+};
 
 impl FmuModel for Plant {
     fn info() -> &'static ModelInfo {
@@ -697,7 +326,7 @@ impl FmuModel for Plant {
     }
 
     fn variables() -> &'static [Variable<Self>] {
-        &VARIABLES
+        VARIABLES
     }
 
     fn validate(&self) -> Vec<Problem> {

@@ -9,9 +9,7 @@
 //! - [`fmu`]: the variable table and the [`fmu_export::FmuModel`] implementation
 //!   (nothing but mapping).
 #![deny(missing_docs)]
-// No `unsafe` in this crate's own code: `physics`, `plant` and `fmu` each deny it. The
-// crate root cannot forbid it because `export_fmu!` expands the C symbols here; their
-// `unsafe` lives in fmu-export.
+#![forbid(unsafe_code)]
 
 pub mod fmu;
 pub mod physics;
@@ -19,6 +17,7 @@ pub mod plant;
 
 pub use plant::{MountType, Plant, PlantInputs, PlantOutputs, PlantParams, SkySource};
 
-// The 34 FMI 2.0 C symbols, only when the packager builds the cdylib.
+// The 34 FMI 2.0 C symbols, only when the packager builds the cdylib; their `unsafe`
+// lives in fmu-export.
 #[cfg(feature = "export")]
 fmu_export::export_fmu!(Plant);

@@ -84,7 +84,7 @@ fn initialize_resets_everything_and_is_idempotent() {
 #[test]
 fn invalid_parameters_never_panic_and_stay_finite() {
     let bad = ControllerParams {
-        strategy: Strategy::DualMode,
+        strategy: Strategy::DualMode as i32,
         i_sat: -10.0,
         di_hys: -5.0,
         k_p: -1.0,
@@ -235,7 +235,7 @@ fn filtered_noise_around_a_clear_crossing_switches_once() {
 #[test]
 fn tracking_strategy_never_switches() {
     let mut c = controller(ControllerParams {
-        strategy: Strategy::Tracking,
+        strategy: Strategy::Tracking as i32,
         ..unfiltered()
     });
     for i in 0..=200 {
@@ -406,9 +406,9 @@ fn output_bounded_by_slew_rate_and_dead_zone_property() {
         let lo = rng.range(-beta_hw, beta_hw);
         let params = ControllerParams {
             strategy: if rng.unit() < 0.5 {
-                Strategy::DualMode
+                Strategy::DualMode as i32
             } else {
-                Strategy::Tracking
+                Strategy::Tracking as i32
             },
             i_sat: rng.range(50.0, 900.0),
             di_hys: rng.range(0.0, 60.0),
@@ -615,7 +615,7 @@ fn a_copy_continues_identically() {
 fn defaults_are_valid() {
     assert!(Controller::default().validate().is_empty());
     let p = ControllerParams::default();
-    assert_eq!(p.strategy, Strategy::DualMode);
+    assert_eq!(p.strategy(), Strategy::DualMode);
     assert_eq!(
         (p.i_sat, p.di_hys, p.k_p, p.k_i, p.k_d),
         (450.0, 20.0, 1.25, 0.05, 0.10)
@@ -626,8 +626,8 @@ fn defaults_are_valid() {
 
 #[test]
 fn validation_reports_every_problem_with_name_and_value() {
-    let mut c = controller(ControllerParams {
-        strategy: Strategy::DualMode,
+    let c = controller(ControllerParams {
+        strategy: 3,
         i_sat: 0.0,
         di_hys: -1.0,
         k_p: -0.5,
@@ -640,7 +640,6 @@ fn validation_reports_every_problem_with_name_and_value() {
         beta_max: 5.0,
         beta_hw: 95.0,
     });
-    c.set_strategy_value(3);
     let problems = c.validate();
     let found: Vec<(&str, &str)> = problems
         .iter()
@@ -685,13 +684,12 @@ fn target_clamp_must_lie_inside_the_dead_zone() {
             .any(|p| p.variable == "beta_max" && p.value == "55.636")
     );
     assert!(problems[0].reason.contains("beta_hw = ±50"));
-    // A valid strategy value clears a rejected one.
+    // An invalid strategy is one problem; a valid one clears it.
     let mut c = Controller::default();
-    c.set_strategy_value(0);
-    assert_eq!(c.strategy_value(), 0);
+    c.params.strategy = 0;
     assert_eq!(c.validate().len(), 1);
-    c.set_strategy_value(2);
-    assert_eq!(c.params.strategy, Strategy::Tracking);
+    c.params.strategy = 2;
+    assert_eq!(c.params.strategy(), Strategy::Tracking);
     assert!(c.validate().is_empty());
 }
 

@@ -366,19 +366,13 @@ fn set_verdict<M: FmuModel>(s: State, items: &[SetItem]) -> bool {
         {
             return false;
         }
+        // The declaration decides (range, exclusive minimum, choices, items).
         match (v.ty, real, int, boolean) {
-            (VarType::Real { min, max, .. }, Some(x), None, None) => {
-                x.is_finite() && min.is_none_or(|lo| x >= lo) && max.is_none_or(|hi| x <= hi)
+            (VarType::Real { .. }, Some(x), None, None) => v.check_real(x).is_ok(),
+            (VarType::Integer { .. } | VarType::Enumeration { .. }, None, Some(x), None) => {
+                v.check_integer(x).is_ok()
             }
-            (VarType::Integer { min, max, .. }, None, Some(x), None) => {
-                min.is_none_or(|lo| x >= lo) && max.is_none_or(|hi| x <= hi)
-            }
-            (VarType::Enumeration { declared_type, .. }, None, Some(x), None) => M::info()
-                .enumerations
-                .iter()
-                .find(|e| e.name == declared_type)
-                .is_some_and(|e| e.items.iter().any(|i| i.1 == x)),
-            (VarType::Boolean { .. }, None, None, Some(_)) => true,
+            (VarType::Boolean { .. }, None, None, Some(x)) => v.check_boolean(x).is_ok(),
             _ => false,
         }
     })

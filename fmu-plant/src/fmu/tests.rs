@@ -4,108 +4,62 @@
 use std::collections::HashSet;
 
 use fmu_export::harness::Harness;
-use fmu_export::{Access, Causality, FmuModel, VarType};
+use fmu_export::{Causality, FmuModel};
 
 use super::vr;
 use crate::plant::{MountType, Plant, PlantParams};
 
-/// Every name of INTERFACE.md's BpvPlant table.
-const INTERFACE: &[&str] = &[
-    "u_cmd",
-    "dni_in",
-    "tau_ext",
-    "bio_scale",
-    "site.latitude",
-    "site.longitude",
-    "site.utc_offset",
-    "site.day_of_year",
-    "sky.source",
-    "sky.I_peak",
-    "sky.I_sc",
-    "array.D",
-    "array.P",
-    "array.area",
-    "linkage.L",
-    "linkage.stroke",
-    "linkage.e",
-    "linkage.beta_offset",
-    "linkage.beta_hw",
-    "linkage.beta_min",
-    "linkage.beta_max",
-    "mount.type",
-    "mount.fixed_tilt",
-    "mount.fixed_azimuth",
-    "bio.I_sat",
-    "bio.P_max",
-    "mech.J",
-    "mech.K_v",
-    "mech.tau_s",
-    "mech.tau_c",
-    "mech.omega_s",
-    "mech.b",
-    "mech.eta_drive",
-    "mech.P_standby",
-    "mech.h",
-    "mech.start_aligned",
-    "mech.beta_start",
-    "sensor.noise_sigma",
-    "sensor.noise_seed",
-    "sensor.noise_start",
-    "sensor.noise_stop",
-    "sensor.noise_period",
-    "beta",
-    "omega",
-    "s_actuator",
-    "at_limit",
-    "sun_zenith",
-    "sun_azimuth",
-    "sun_altitude",
-    "dni",
-    "xi",
-    "I_av",
-    "I_eff",
-    "f_bio",
-    "P_bio",
-    "P_drive",
-    "P_standby",
-    "P_net",
-    "E_bio",
-    "E_drive",
-    "E_standby",
-    "E_net",
-    "t_over",
-    "t_moving",
+/// The names of INTERFACE.md's BpvPlant table, read from the shared specification
+/// beside the repository; `None` where that file is not there.
+fn interface_names() -> Option<Vec<String>> {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../shared/spec/INTERFACE.md"
+    );
+    let text = std::fs::read_to_string(path).ok()?;
+    let section = text.split("\n## ").find(|s| s.starts_with("BpvPlant"))?;
+    let mut names = Vec::new();
+    for row in section.lines().filter(|l| l.starts_with("| `")) {
+        let first = row.split('|').nth(1).unwrap_or_default();
+        names.extend(first.split('`').skip(1).step_by(2).map(str::to_owned));
+    }
+    Some(names)
+}
+
+/// Variables INTERFACE.md names that this version does not declare yet.
+const NOT_YET: &[&str] = &[
+    "sky.diffuse_factor",
+    "array.glass_transmittance",
+    "bio.eta_ext",
+    "bio.exposure_band",
+    "mech.standby_mode",
+    "mech.stiction",
+    "I_dif_av",
+    "t_over_band",
+    "H_over",
 ];
 
 #[test]
-fn table_matches_interface() {
-    let vars = Plant::variables();
-    let names: Vec<&str> = vars.iter().map(|v| v.name).collect();
-    for n in INTERFACE {
-        assert!(names.contains(n), "missing {n}");
-    }
-    assert_eq!(
-        vars.len(),
-        INTERFACE.len(),
-        "variables beyond INTERFACE.md: update the list"
-    );
-    assert!(
-        vars.windows(2).all(|w| w[0].vr < w[1].vr),
-        "not sorted by value reference"
-    );
-    let unique: HashSet<&str> = names.iter().copied().collect();
-    assert_eq!(unique.len(), names.len());
-    assert!(vars.iter().all(|v| !v.description.is_empty()));
+fn table_has_every_name_of_the_interface() {
+    let Some(spec) = interface_names() else {
+        eprintln!("skipped: ../shared/spec/INTERFACE.md is not beside the repository");
+        return;
+    };
+    assert!(spec.len() > 60, "INTERFACE.md parsed badly: {spec:?}");
+    let declared: HashSet<&str> = Plant::variables().iter().map(|v| v.name).collect();
+    let missing: Vec<&str> = spec
+        .iter()
+        .map(String::as_str)
+        .filter(|n| !declared.contains(n))
+        .collect();
+    assert_eq!(missing, NOT_YET, "declared vs INTERFACE.md");
 }
 
 #[test]
-fn units_are_declared_and_outputs_have_no_direct_dependencies() {
-    let declared: HashSet<&str> = Plant::info().units.iter().map(|u| u.name).collect();
+fn table_passes_the_generic_checks() {
+    assert_eq!(fmu_export::check_table::<Plant>(), Vec::<String>::new());
+    // Outputs are cached at the end of each step: no direct dependency on any input.
     for v in Plant::variables() {
-        if let VarType::Real { unit, .. } = v.ty {
-            let u = unit.unwrap_or_else(|| panic!("{} has no unit", v.name));
-            assert!(declared.contains(u), "{}: unit {u} not declared", v.name);
-        }
         if v.causality == Causality::Output {
             assert_eq!(v.dependencies, Some(&[][..]), "{}", v.name);
         }
@@ -119,73 +73,13 @@ fn units_are_declared_and_outputs_have_no_direct_dependencies() {
 }
 
 #[test]
-fn start_values_are_the_defaults() {
-    // The export layer applies the table's start values on instantiate and reset;
-    // they must leave a default plant unchanged.
-    let reference = Plant::default();
-    let mut applied = Plant::default();
-    applied.params = PlantParams {
-        site_latitude: -1.0,
-        sky_source: 2,
-        mech_start_aligned: false,
-        sensor_noise_seed: 0,
-        ..PlantParams::default()
-    };
-    applied.inputs.bio_scale = 0.0;
-    for v in Plant::variables() {
-        match (v.ty, v.access) {
-            (
-                VarType::Real { start: Some(x), .. },
-                Access::Real {
-                    set: Some(set),
-                    get,
-                },
-            ) => {
-                set(&mut applied, x);
-                assert_eq!(get(&reference), x, "{}", v.name);
-            }
-            (
-                VarType::Integer { start: Some(x), .. }
-                | VarType::Enumeration { start: Some(x), .. },
-                Access::Integer {
-                    set: Some(set),
-                    get,
-                },
-            ) => {
-                set(&mut applied, x);
-                assert_eq!(get(&reference), x, "{}", v.name);
-            }
-            (
-                VarType::Boolean { start: Some(x) },
-                Access::Boolean {
-                    set: Some(set),
-                    get,
-                },
-            ) => {
-                set(&mut applied, x);
-                assert_eq!(get(&reference), x, "{}", v.name);
-            }
-            _ => assert!(
-                matches!(
-                    v.causality,
-                    Causality::Output | Causality::CalculatedParameter
-                ),
-                "{} has no start value or setter",
-                v.name
-            ),
-        }
-    }
-    assert_eq!(applied.params, reference.params);
-    assert_eq!(applied.inputs, reference.inputs);
-}
-
-#[test]
 fn model_description_renders() {
     let xml = fmu_export::model_description::<Plant>().to_xml();
     for n in [
         "BpvPlant",
         "site.latitude",
-        "MountType",
+        "mount.type",
+        "2 = fixed: fixed plane",
         "kJ",
         "linkage.beta_max",
     ] {
@@ -201,9 +95,10 @@ fn baseline_a_through_the_c_boundary_matches_the_plant() {
         0
     );
     h.init(28_800.0, Some(64_800.0));
-    let mut direct = Plant::new(PlantParams {
-        mount_type: MountType::Fixed as i32,
-        ..PlantParams::default()
+    let mut direct = Plant::new({
+        let mut p = PlantParams::default();
+        p.mount.kind = MountType::Fixed as i32;
+        p
     });
     direct.initialize(28_800.0);
     for i in 0..600 {
@@ -214,7 +109,7 @@ fn baseline_a_through_the_c_boundary_matches_the_plant() {
     let (s, v) = h.get_real(&[vr::E_NET, vr::BETA, vr::I_EFF, vr::LINKAGE_BETA_MAX]);
     assert_eq!(s, 0);
     let o = direct.outputs();
-    assert_eq!(v, vec![o.E_net, o.beta, o.I_eff, o.beta_max]);
+    assert_eq!(v, vec![o.e_net, o.beta, o.i_eff, o.beta_max]);
     assert_eq!(v[1], 23.5);
     assert!(v[0] > 0.0);
 }
@@ -222,10 +117,19 @@ fn baseline_a_through_the_c_boundary_matches_the_plant() {
 #[test]
 fn invalid_parameters_are_all_reported() {
     let mut h = Harness::<Plant>::new("plant");
+    // A value its own declaration refuses is refused at once, naming it.
+    assert_ne!(h.set_real(&[vr::MECH_ETA_DRIVE], &[0.0]), 0);
+    assert!(
+        h.log()
+            .iter()
+            .any(|r| r.message.contains("mech.eta_drive = 0"))
+    );
+    h.reset();
+    // Values that are fine one by one but not together: every problem at exit.
     assert_eq!(
         h.set_real(
-            &[vr::ARRAY_P, vr::MECH_ETA_DRIVE, vr::LINKAGE_L],
-            &[40.0, 0.0, 100.0]
+            &[vr::ARRAY_P, vr::LINKAGE_L, vr::SENSOR_NOISE_STOP],
+            &[40.0, 100.0, 0.0]
         ),
         0
     );
@@ -237,7 +141,11 @@ fn invalid_parameters_are_all_reported() {
     assert!(v.iter().all(|x| x.is_finite()), "{v:?}");
     assert_ne!(h.exit_init(), 0);
     let log: Vec<String> = h.log().into_iter().map(|r| r.message).collect();
-    for name in ["array.P = 40", "mech.eta_drive = 0", "linkage.stroke = 280"] {
+    for name in [
+        "array.P = 40",
+        "linkage.stroke = 280",
+        "sensor.noise_stop = 0",
+    ] {
         assert!(
             log.iter().any(|m| m.contains(name)),
             "{name} not reported: {log:#?}"

@@ -17,6 +17,32 @@ pub fn p_bio(bio_scale: f64, p_max: f64, area: f64, f_bio: f64) -> f64 {
     bio_scale * p_max * area * f_bio
 }
 
+/// The culture on its aperture: what turns effective irradiance into electrical power
+/// (MODEL.md §4), as [`crate::physics::dynamics::Mechanics`] is the tilt axis.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Biology {
+    /// Saturation irradiance I_sat, W/m².
+    pub i_sat: f64,
+    /// Peak areal power density P_max, W/m².
+    pub p_max: f64,
+    /// Aperture A, m².
+    pub area: f64,
+}
+
+impl Biology {
+    /// The Steele response [`f_bio`] at this culture's I_sat.
+    #[inline]
+    pub fn response(&self, i: f64) -> f64 {
+        f_bio(i, self.i_sat)
+    }
+
+    /// The power [`p_bio`] of the array at response `f_bio` and multiplier `bio_scale`.
+    #[inline]
+    pub fn power(&self, bio_scale: f64, f_bio: f64) -> f64 {
+        p_bio(bio_scale, self.p_max, self.area, f_bio)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -23,20 +23,32 @@ pub fn air_mass_with_cos(zenith: f64, cos_zenith: f64) -> f64 {
 }
 
 /// Meinel clear-sky beam transmittance `M(θ_z) = 0.7^(AM^0.678)`; 0 for θ_z ≥ 90°.
+///
+/// The paper's form. What runs per RK4 stage is [`meinel_fast`] and [`meinel_many`],
+/// the same expression rewritten as a chain of `ln` and `exp`; a test pins them to
+/// this one.
 pub fn meinel(zenith: f64) -> f64 {
     if zenith >= 90.0 || zenith.is_nan() {
         return 0.0;
     }
-    meinel_with_cos(zenith, zenith.to_radians().cos())
+    0.7f64.powf(air_mass(zenith).powf(0.678))
 }
 
-/// [`meinel`] when cos θ_z is already known.
+/// [`meinel`] in the form that runs (see [`meinel_many`]).
+pub fn meinel_fast(zenith: f64) -> f64 {
+    if zenith >= 90.0 || zenith.is_nan() {
+        return 0.0;
+    }
+    meinel_fast_with_cos(zenith, zenith.to_radians().cos())
+}
+
+/// [`meinel_fast`] when cos θ_z is already known.
 #[inline]
-pub fn meinel_with_cos(zenith: f64, cos_zenith: f64) -> f64 {
+pub fn meinel_fast_with_cos(zenith: f64, cos_zenith: f64) -> f64 {
     meinel_each([zenith], [cos_zenith])[0]
 }
 
-/// [`meinel_with_cos`] for several zeniths at once, lane by lane (bit-identical per
+/// [`meinel_fast_with_cos`] for several zeniths at once, lane by lane (bit-identical per
 /// lane): the call chains are independent and interleaving them overlaps their latency.
 ///
 /// Evaluated as `exp(ln 0.7 · exp(0.678 · ln AM))` with
@@ -94,7 +106,7 @@ pub fn noon_zenith(latitude: f64, declination: f64) -> f64 {
 /// Constant over a day, so computed once per day.
 pub fn dni_scale(i_peak: f64, i_sc: f64, theta_noon: f64) -> f64 {
     if i_peak > 0.0 {
-        let m_noon = meinel(theta_noon);
+        let m_noon = meinel_fast(theta_noon);
         // M(θ) ≥ M(90⁻) ≈ 0.015 above the horizon, so the ratio is finite.
         if m_noon > 0.0 { i_peak / m_noon } else { 0.0 }
     } else {
@@ -104,7 +116,7 @@ pub fn dni_scale(i_peak: f64, i_sc: f64, theta_noon: f64) -> f64 {
 
 /// Clear-sky DNI `k · M(θ_z)` with `k` from [`dni_scale`].
 pub fn clear_sky_dni(scale: f64, zenith: f64, cos_zenith: f64) -> f64 {
-    scale * meinel_with_cos(zenith, cos_zenith)
+    scale * meinel_fast_with_cos(zenith, cos_zenith)
 }
 
 /// External DNI from the `dni_in` input (`sky.source = 2`). A negative or non-finite
@@ -217,8 +229,9 @@ mod tests {
     fn meinel_fast_form_equals_the_formula() {
         for i in 0..900 {
             let z = f64::from(i) * 0.1;
-            let direct = 0.7f64.powf(air_mass(z).powf(0.678));
-            assert!((meinel(z) - direct).abs() <= 1e-14 * direct, "θ_z = {z}");
+            let paper = meinel(z);
+            let fast = meinel_fast(z);
+            assert!((fast - paper).abs() <= 1e-14 * paper, "θ_z = {z}");
         }
     }
 
@@ -229,7 +242,11 @@ mod tests {
         let mut many = [0.0; 10];
         meinel_many(&z, &c, &mut many);
         for ((z, c), m) in z.iter().zip(&c).zip(many) {
-            assert_eq!(meinel_with_cos(*z, *c).to_bits(), m.to_bits(), "zenith {z}");
+            assert_eq!(
+                meinel_fast_with_cos(*z, *c).to_bits(),
+                m.to_bits(),
+                "zenith {z}"
+            );
         }
     }
 

@@ -1,7 +1,6 @@
 //! The plant's physics as plain Rust, free of FMI types, one module per section of
 //! MODEL.md. Angles are degrees at every function boundary (as in the paper), SI
 //! otherwise, tube and linkage geometry in mm.
-#![deny(unsafe_code)]
 
 pub mod biology;
 pub mod dynamics;

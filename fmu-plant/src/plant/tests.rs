@@ -1,12 +1,15 @@
 //! Tests of the composed plant: the paper's Baseline A, energy bookkeeping, time
 //! slicing, robustness by day and night, validation.
 
+use super::cache::Dark;
+use super::step::floor_i64;
 use super::*;
 
 fn fixed() -> Plant {
-    let mut p = Plant::new(PlantParams {
-        mount_type: MountType::Fixed as i32,
-        ..PlantParams::default()
+    let mut p = Plant::new({
+        let mut p = PlantParams::default();
+        p.mount.kind = MountType::Fixed as i32;
+        p
     });
     p.initialize(28_800.0);
     p
@@ -33,11 +36,11 @@ fn baseline_a_design_day() {
     let mut p = fixed();
     run_to(&mut p, 64_800.0, 0.1);
     let o = p.outputs();
-    let e_net_kj = o.E_net / 1000.0;
+    let e_net_kj = o.e_net / 1000.0;
     let t_over_h = o.t_over / 3600.0;
     eprintln!(
         "Baseline A: E_net = {e_net_kj:.2} kJ ({:?} J), t_over = {t_over_h:.4} h ({} s)",
-        o.E_net, o.t_over
+        o.e_net, o.t_over
     );
     assert!(
         (e_net_kj - 1393.7).abs() <= 0.005 * 1393.7,
@@ -82,34 +85,29 @@ fn run_controlled(p: &mut Plant, stop: f64, dt: f64, ts: f64, mut each: impl FnM
     }
 }
 
-/// Every output as a list, for comparisons.
+/// Every output and calculated parameter as a list, for comparisons; read through the
+/// variable table, so a new output is compared without being listed here.
 fn fields(o: &PlantOutputs) -> Vec<(&'static str, f64)> {
-    vec![
-        ("beta", o.beta),
-        ("omega", o.omega),
-        ("s_actuator", o.s_actuator),
-        ("at_limit", f64::from(u8::from(o.at_limit))),
-        ("sun_zenith", o.sun_zenith),
-        ("sun_azimuth", o.sun_azimuth),
-        ("sun_altitude", o.sun_altitude),
-        ("dni", o.dni),
-        ("xi", o.xi),
-        ("I_av", o.I_av),
-        ("I_eff", o.I_eff),
-        ("f_bio", o.f_bio),
-        ("P_bio", o.P_bio),
-        ("P_drive", o.P_drive),
-        ("P_standby", o.P_standby),
-        ("P_net", o.P_net),
-        ("E_bio", o.E_bio),
-        ("E_drive", o.E_drive),
-        ("E_standby", o.E_standby),
-        ("E_net", o.E_net),
-        ("t_over", o.t_over),
-        ("t_moving", o.t_moving),
-        ("beta_min", o.beta_min),
-        ("beta_max", o.beta_max),
-    ]
+    use fmu_export::{Access, Causality, FmuModel};
+    thread_local! {
+        static TEMPLATE: Plant = Plant::default();
+    }
+    let mut p = TEMPLATE.with(Plant::clone);
+    p.outputs = o.clone();
+    Plant::variables()
+        .iter()
+        .filter(|v| {
+            matches!(
+                v.causality,
+                Causality::Output | Causality::CalculatedParameter
+            )
+        })
+        .map(|v| match v.access {
+            Access::Real { get, .. } => (v.name, get(&p)),
+            Access::Integer { get, .. } => (v.name, f64::from(get(&p))),
+            Access::Boolean { get, .. } => (v.name, f64::from(u8::from(get(&p)))),
+        })
+        .collect()
 }
 
 fn assert_all_finite(p: &Plant) {
@@ -134,10 +132,10 @@ fn standby_energy_over_ten_hours() {
     let mut p = tracker();
     run_to(&mut p, 64_800.0, 1.0);
     let o = p.outputs();
-    assert!((o.E_standby - 126_000.0).abs() < 1e-6, "{}", o.E_standby);
-    assert_eq!((o.E_drive, o.t_moving, o.P_standby), (0.0, 0.0, 3.5));
-    assert!((o.E_net - (o.E_bio - 126_000.0)).abs() < 1e-6);
-    assert!((o.P_net - (o.P_bio - 3.5)).abs() < 1e-12);
+    assert!((o.e_standby - 126_000.0).abs() < 1e-6, "{}", o.e_standby);
+    assert_eq!((o.e_drive, o.t_moving, o.p_standby), (0.0, 0.0, 3.5));
+    assert!((o.e_net - (o.e_bio - 126_000.0)).abs() < 1e-6);
+    assert!((o.p_net - (o.p_bio - 3.5)).abs() < 1e-12);
 }
 
 #[test]
@@ -150,10 +148,10 @@ fn fixed_mount_has_no_actuator() {
     // s(23.5°) = 2 · 300 · sin(11.75°) = 122.18 mm: where the actuator would stand.
     assert!((o.s_actuator - 122.18).abs() < 0.01, "{}", o.s_actuator);
     assert_eq!(
-        (o.P_drive, o.P_standby, o.E_drive, o.E_standby, o.t_moving),
+        (o.p_drive, o.p_standby, o.e_drive, o.e_standby, o.t_moving),
         (0.0, 0.0, 0.0, 0.0, 0.0)
     );
-    assert!(o.E_bio > 0.0 && o.E_net == o.E_bio);
+    assert!(o.e_bio > 0.0 && o.e_net == o.e_bio);
 }
 
 #[test]
@@ -165,7 +163,7 @@ fn below_breakaway_the_tracker_stays_put() {
     run_to(&mut p, 29_400.0, 0.1);
     let o = p.outputs();
     assert_eq!(
-        (o.beta, o.omega, o.t_moving, o.E_drive),
+        (o.beta, o.omega, o.t_moving, o.e_drive),
         (beta, 0.0, 0.0, 0.0)
     );
     // 0.7 → 70 N·m > 65 N·m: it moves.
@@ -181,13 +179,13 @@ fn hard_stop_holds_in_the_plant() {
     run_to(&mut p, 28_800.0 + 300.0, 0.1);
     let o = p.outputs().clone();
     assert!(o.at_limit);
-    assert_eq!((o.beta, o.omega, o.P_drive), (o.beta_max, 0.0, 0.0));
+    assert_eq!((o.beta, o.omega, o.p_drive), (o.beta_max, 0.0, 0.0));
     assert!((o.s_actuator - 280.0).abs() < 1e-9, "{}", o.s_actuator);
     // Pushing on: nothing moves and no drive energy is spent.
     run_to(&mut p, 28_800.0 + 600.0, 0.1);
     assert_eq!(
-        (p.outputs().beta, p.outputs().E_drive),
-        (o.beta_max, o.E_drive)
+        (p.outputs().beta, p.outputs().e_drive),
+        (o.beta_max, o.e_drive)
     );
     // A command back in releases it.
     p.inputs.u_cmd = -1.4;
@@ -209,11 +207,11 @@ fn aligned_tracker_sees_xi_dni() {
         );
         assert!((o.beta - o.sun_zenith).abs() < 1e-12);
         assert!(
-            (o.I_eff - o.xi * o.dni).abs() < 1e-9 * o.I_eff.max(1.0),
+            (o.i_eff - o.xi * o.dni).abs() < 1e-9 * o.i_eff.max(1.0),
             "{clock}"
         );
-        assert!((o.I_av - o.I_eff).abs() < 1e-9 * o.I_eff.max(1.0));
-        assert!(o.I_eff > 0.0);
+        assert!((o.i_av - o.i_eff).abs() < 1e-9 * o.i_eff.max(1.0));
+        assert!(o.i_eff > 0.0);
     }
     // 07:30: θ_z ≈ 61.6° is beyond the limit; the aligned start clamps to β_max and
     // the incidence is θ_z − β_max. (At 08:00, θ_z = 54.9° is just inside.)
@@ -222,20 +220,21 @@ fn aligned_tracker_sees_xi_dni() {
     let o = p.outputs();
     assert!(o.sun_zenith > o.beta_max && o.beta == o.beta_max && o.at_limit);
     let expect = o.xi * o.dni * (o.sun_zenith - o.beta_max).to_radians().cos();
-    assert!((o.I_eff - expect).abs() < 1e-9);
+    assert!((o.i_eff - expect).abs() < 1e-9);
 }
 
 #[test]
 fn not_aligned_start_uses_beta_start() {
-    let mut p = Plant::new(PlantParams {
-        mech_start_aligned: false,
-        mech_beta_start: -12.5,
-        ..PlantParams::default()
+    let mut p = Plant::new({
+        let mut p = PlantParams::default();
+        p.mech.start_aligned = false;
+        p.mech.beta_start = -12.5;
+        p
     });
     p.initialize(28_800.0);
     assert_eq!(p.outputs().beta, -12.5);
     assert!(p.validate().is_empty());
-    p.params.mech_beta_start = 60.0;
+    p.params.mech.beta_start = 60.0;
     let problems = p.validate();
     assert_eq!(problems.len(), 1);
     assert_eq!(problems[0].variable, "mech.beta_start");
@@ -270,12 +269,12 @@ fn step_size_invariance_0p1_vs_1s() {
     let o = coarse.outputs();
     // The run did stick and slip, and met the over-saturation condition.
     assert!(
-        o.t_moving > 10.0 && o.E_drive > 0.0 && o.t_over > 0.0,
+        o.t_moving > 10.0 && o.e_drive > 0.0 && o.t_over > 0.0,
         "{o:?}"
     );
     eprintln!(
         "2 h tracking: t_moving = {} s, E_drive = {} J",
-        o.t_moving, o.E_drive
+        o.t_moving, o.e_drive
     );
 }
 
@@ -332,8 +331,8 @@ fn odd_step_0p37s_works() {
             oa.beta,
             ob.beta
         );
-        assert!((oa.E_drive - ob.E_drive).abs() < 1e-4 + 1e-6 * oa.E_drive.abs());
-        assert!((oa.E_net - ob.E_net).abs() < 1e-4 + 1e-9 * oa.E_net.abs());
+        assert!((oa.e_drive - ob.e_drive).abs() < 1e-4 + 1e-6 * oa.e_drive.abs());
+        assert!((oa.e_net - ob.e_net).abs() < 1e-4 + 1e-9 * oa.e_net.abs());
         assert!((oa.t_moving - ob.t_moving).abs() < 0.1 + 1e-9);
         assert_eq!(oa.at_limit, ob.at_limit);
     }
@@ -345,10 +344,10 @@ fn odd_step_0p37s_works() {
     run_controlled(&mut d, 64_800.0, 1.0, 1.0, |_| {});
     let (oc, od) = (c.outputs(), d.outputs());
     assert!(
-        (oc.E_bio - od.E_bio).abs() < 0.01 * od.E_bio,
+        (oc.e_bio - od.e_bio).abs() < 0.01 * od.e_bio,
         "{} vs {}",
-        oc.E_bio,
-        od.E_bio
+        oc.e_bio,
+        od.e_bio
     );
     assert!((c.time() - 64_800.0).abs() < 1e-6);
 }
@@ -365,26 +364,27 @@ fn full_day_and_three_days_are_finite() {
         let o = p.outputs();
         if o.sun_altitude < 0.0 {
             night_seen = true;
-            assert_eq!((o.dni, o.xi, o.I_eff, o.P_bio), (0.0, 0.0, 0.0, 0.0));
+            assert_eq!((o.dni, o.xi, o.i_eff, o.p_bio), (0.0, 0.0, 0.0, 0.0));
         }
         assert!(o.beta >= o.beta_min && o.beta <= o.beta_max);
     });
     assert!(night_seen);
-    assert!((p.outputs().E_standby - 3.5 * 86_400.0).abs() < 1e-6);
+    assert!((p.outputs().e_standby - 3.5 * 86_400.0).abs() < 1e-6);
 
-    let mut q = Plant::new(PlantParams {
-        sensor_noise_sigma: 50.0,
-        ..PlantParams::default()
+    let mut q = Plant::new({
+        let mut p = PlantParams::default();
+        p.sensor.noise_sigma = 50.0;
+        p
     });
     q.initialize(0.0);
     let mut e_prev = 0.0;
     run_controlled(&mut q, 3.0 * 86_400.0, 5.0, 5.0, |p| {
         assert_all_finite(p);
-        assert!(p.outputs().E_bio >= e_prev);
-        e_prev = p.outputs().E_bio;
+        assert!(p.outputs().e_bio >= e_prev);
+        e_prev = p.outputs().e_bio;
     });
     // Three similar days: E_bio close to 3 × one day's.
-    let ratio = q.outputs().E_bio / p.outputs().E_bio;
+    let ratio = q.outputs().e_bio / p.outputs().e_bio;
     assert!((ratio - 3.0).abs() < 0.1, "{ratio}");
 }
 
@@ -393,15 +393,16 @@ fn multi_day_rollover_matches_the_next_day() {
     // Day 172 at t = 86 400 + 36 000 is day 173 at 10:00.
     let mut a = Plant::default();
     a.initialize(86_400.0 + 36_000.0);
-    let mut b = Plant::new(PlantParams {
-        site_day_of_year: 173,
-        ..PlantParams::default()
+    let mut b = Plant::new({
+        let mut p = PlantParams::default();
+        p.site.day_of_year = 173;
+        p
     });
     b.initialize(36_000.0);
     let (oa, ob) = (a.outputs(), b.outputs());
     assert_eq!(
-        (oa.sun_zenith, oa.sun_azimuth, oa.dni, oa.I_eff),
-        (ob.sun_zenith, ob.sun_azimuth, ob.dni, ob.I_eff)
+        (oa.sun_zenith, oa.sun_azimuth, oa.dni, oa.i_eff),
+        (ob.sun_zenith, ob.sun_azimuth, ob.dni, ob.i_eff)
     );
     // And stepping across midnight picks the new day up.
     let mut c = Plant::default();
@@ -409,9 +410,10 @@ fn multi_day_rollover_matches_the_next_day() {
     run_to(&mut c, 86_400.0 + 36_000.0, 10.0);
     assert_eq!(c.outputs().sun_zenith, oa.sun_zenith);
     // Day 366 → 367 (no wrap; the formulas are periodic): finite.
-    let mut d = Plant::new(PlantParams {
-        site_day_of_year: 366,
-        ..PlantParams::default()
+    let mut d = Plant::new({
+        let mut p = PlantParams::default();
+        p.site.day_of_year = 366;
+        p
     });
     d.initialize(86_400.0 + 43_200.0);
     assert_all_finite(&d);
@@ -419,9 +421,10 @@ fn multi_day_rollover_matches_the_next_day() {
 
 #[test]
 fn sensor_noise_only_in_its_window_and_slicing_independent() {
-    let params = PlantParams {
-        sensor_noise_sigma: 50.0,
-        ..PlantParams::default()
+    let params = {
+        let mut p = PlantParams::default();
+        p.sensor.noise_sigma = 50.0;
+        p
     };
     let mut fine = Plant::new(params.clone());
     fine.initialize(43_000.0);
@@ -436,14 +439,14 @@ fn sensor_noise_only_in_its_window_and_slicing_independent() {
         }
         coarse.do_step(t, 1.0);
         let (of, oc) = (fine.outputs(), coarse.outputs());
-        assert_eq!(of.I_av, oc.I_av);
+        assert_eq!(of.i_av, oc.i_av);
         let clean = oc.xi * oc.dni;
         let t1 = t + 1.0;
         if (43_200.0..45_000.0).contains(&t1) {
-            noisy += usize::from(oc.I_av != clean);
-            assert!((oc.I_av - clean).abs() < 6.0 * 50.0);
+            noisy += usize::from(oc.i_av != clean);
+            assert!((oc.i_av - clean).abs() < 6.0 * 50.0);
         } else {
-            assert_eq!(oc.I_av, clean, "noise outside the window at {t1}");
+            assert_eq!(oc.i_av, clean, "noise outside the window at {t1}");
         }
     }
     assert!(noisy > 1_790, "{noisy}");
@@ -451,28 +454,29 @@ fn sensor_noise_only_in_its_window_and_slicing_independent() {
     let mut clean = Plant::default();
     clean.initialize(43_000.0);
     run_to(&mut clean, 45_400.0, 1.0);
-    assert_eq!(clean.outputs().E_bio, coarse.outputs().E_bio);
+    assert_eq!(clean.outputs().e_bio, coarse.outputs().e_bio);
 }
 
 #[test]
 fn external_dni_input() {
-    let mut p = Plant::new(PlantParams {
-        sky_source: SkySource::Input as i32,
-        ..PlantParams::default()
+    let mut p = Plant::new({
+        let mut p = PlantParams::default();
+        p.sky.source = SkySource::Input as i32;
+        p
     });
     p.inputs.dni_in = 800.0;
     p.initialize(43_200.0);
     assert_eq!(p.outputs().dni, 800.0);
-    assert!((p.outputs().I_av - p.outputs().xi * 800.0).abs() < 1e-9);
+    assert!((p.outputs().i_av - p.outputs().xi * 800.0).abs() < 1e-9);
     p.inputs.dni_in = -5.0; // treated as 0
     p.do_step(43_200.0, 1.0);
     let o = p.outputs();
-    assert_eq!((o.dni, o.I_av, o.I_eff, o.P_bio), (0.0, 0.0, 0.0, 0.0));
+    assert_eq!((o.dni, o.i_av, o.i_eff, o.p_bio), (0.0, 0.0, 0.0, 0.0));
     // The new input holds over the whole step, including its first stage.
-    let e = o.E_bio;
+    let e = o.e_bio;
     p.inputs.dni_in = 0.0;
     p.do_step(43_201.0, 1.0);
-    assert_eq!(p.outputs().E_bio, e);
+    assert_eq!(p.outputs().e_bio, e);
 }
 
 #[test]
@@ -482,7 +486,7 @@ fn bio_scale_scales_biology_only() {
     b.inputs.bio_scale = 0.5;
     run_to(&mut a, 36_000.0, 1.0);
     run_to(&mut b, 36_000.0, 1.0);
-    assert!((b.outputs().E_bio - 0.5 * a.outputs().E_bio).abs() < 1e-9 * a.outputs().E_bio);
+    assert!((b.outputs().e_bio - 0.5 * a.outputs().e_bio).abs() < 1e-9 * a.outputs().e_bio);
     assert_eq!(a.outputs().t_over, b.outputs().t_over);
 }
 
@@ -522,19 +526,20 @@ fn defaults_validate() {
 
 #[test]
 fn validation_reports_every_problem() {
-    let p = Plant::new(PlantParams {
-        site_latitude: 95.0,
-        site_day_of_year: 400,
-        sky_source: 3,
-        array_P: 40.0,
-        linkage_L: 100.0,
-        mount_type: 0,
-        mech_tau_s: 30.0,
-        mech_eta_drive: 0.0,
-        mech_h: 0.0,
-        sensor_noise_period: 0.0,
-        sensor_noise_stop: 40_000.0,
-        ..PlantParams::default()
+    let p = Plant::new({
+        let mut p = PlantParams::default();
+        p.site.latitude = 95.0;
+        p.site.day_of_year = 400;
+        p.sky.source = 3;
+        p.array.p = 40.0;
+        p.linkage.l = 100.0;
+        p.mount.kind = 0;
+        p.mech.tau_s = 30.0;
+        p.mech.eta_drive = 0.0;
+        p.mech.h = 0.0;
+        p.sensor.noise_period = 0.0;
+        p.sensor.noise_stop = 40_000.0;
+        p
     });
     let problems = p.validate();
     let names: Vec<&str> = problems.iter().map(|q| q.variable).collect();
@@ -557,75 +562,89 @@ fn validation_reports_every_problem() {
     assert_eq!(p_problem.value, "40");
     assert!(p_problem.reason.contains("array.D = 50"));
     // A linkage that the eccentricity makes undefined, a NaN, an RK4-unstable h.
-    let q = PlantParams {
-        linkage_e: 30.0,
-        linkage_stroke: 590.0,
-        bio_I_sat: f64::NAN,
-        mech_h: 0.5,
-        ..PlantParams::default()
+    let q = {
+        let mut p = PlantParams::default();
+        p.linkage.e = 30.0;
+        p.linkage.stroke = 590.0;
+        p.bio.i_sat = f64::NAN;
+        p.mech.h = 0.5;
+        p
     };
-    let names: Vec<&str> = validate(&q).iter().map(|q| q.variable).collect();
-    assert_eq!(names, vec!["linkage.e", "bio.I_sat", "mech.h"]);
+    let problems = Plant::new(q).validate();
+    let names: Vec<&str> = problems.iter().map(|q| q.variable).collect();
+    assert_eq!(names, vec!["bio.I_sat", "linkage.e", "mech.h"]);
 }
 
 #[test]
 fn invalid_parameters_still_initialize_finite() {
     let bad = [
-        PlantParams {
-            array_P: 0.0,
-            array_D: 0.0,
-            ..PlantParams::default()
+        {
+            let mut p = PlantParams::default();
+            p.array.p = 0.0;
+            p.array.d = 0.0;
+            p
         },
-        PlantParams {
-            linkage_L: 0.0,
-            ..PlantParams::default()
+        {
+            let mut p = PlantParams::default();
+            p.linkage.l = 0.0;
+            p
         },
-        PlantParams {
-            linkage_L: -5.0,
-            linkage_beta_hw: -10.0,
-            ..PlantParams::default()
+        {
+            let mut p = PlantParams::default();
+            p.linkage.l = -5.0;
+            p.linkage.beta_hw = -10.0;
+            p
         },
-        PlantParams {
-            mech_J: 0.0,
-            mech_h: 0.0,
-            ..PlantParams::default()
+        {
+            let mut p = PlantParams::default();
+            p.mech.j = 0.0;
+            p.mech.h = 0.0;
+            p
         },
-        PlantParams {
-            bio_I_sat: 0.0,
-            ..PlantParams::default()
+        {
+            let mut p = PlantParams::default();
+            p.bio.i_sat = 0.0;
+            p
         },
-        PlantParams {
-            site_latitude: f64::NAN,
-            ..PlantParams::default()
+        {
+            let mut p = PlantParams::default();
+            p.site.latitude = f64::NAN;
+            p
         },
-        PlantParams {
-            sky_I_peak: f64::INFINITY,
-            ..PlantParams::default()
+        {
+            let mut p = PlantParams::default();
+            p.sky.i_peak = f64::INFINITY;
+            p
         },
-        PlantParams {
-            mech_eta_drive: 0.0,
-            mech_omega_s: 0.0,
-            ..PlantParams::default()
+        {
+            let mut p = PlantParams::default();
+            p.mech.eta_drive = 0.0;
+            p.mech.omega_s = 0.0;
+            p
         },
-        PlantParams {
-            mount_type: 7,
-            sky_source: -1,
-            ..PlantParams::default()
+        {
+            let mut p = PlantParams::default();
+            p.mount.kind = 7;
+            p.sky.source = -1;
+            p
         },
-        PlantParams {
-            mount_type: MountType::Fixed as i32,
-            mount_fixed_tilt: f64::NAN,
-            ..PlantParams::default()
+        {
+            let mut p = PlantParams::default();
+            p.mount.kind = MountType::Fixed as i32;
+            p.mount.fixed_tilt = f64::NAN;
+            p
         },
-        PlantParams {
-            mech_start_aligned: false,
-            mech_beta_start: f64::NAN,
-            ..PlantParams::default()
+        {
+            let mut p = PlantParams::default();
+            p.mech.start_aligned = false;
+            p.mech.beta_start = f64::NAN;
+            p
         },
-        PlantParams {
-            sensor_noise_sigma: 50.0,
-            sensor_noise_period: 0.0,
-            ..PlantParams::default()
+        {
+            let mut p = PlantParams::default();
+            p.sensor.noise_sigma = 50.0;
+            p.sensor.noise_period = 0.0;
+            p
         },
     ];
     for (i, params) in bad.into_iter().enumerate() {
@@ -659,7 +678,7 @@ fn tiny_and_off_grid_steps_integrate_everything() {
     b.initialize(43_200.0);
     b.do_step(43_200.0, 1.0);
     assert!((a.time() - 43_201.0).abs() < 1e-9);
-    let (ea, eb) = (a.outputs().E_bio, b.outputs().E_bio);
+    let (ea, eb) = (a.outputs().e_bio, b.outputs().e_bio);
     assert!((ea - eb).abs() < 1e-9 * eb, "{ea} vs {eb}");
     assert!((a.outputs().t_over - b.outputs().t_over).abs() < 1e-9);
 }
@@ -713,7 +732,6 @@ fn fast_equals_plain(
     let mut fast = Plant::new(params);
     fast.initialize(start);
     let mut plain = fast.clone();
-    plain.plain = true;
     let bits = |p: &Plant| -> Vec<u64> {
         let s = &p.state;
         fields(p.outputs())
@@ -739,7 +757,7 @@ fn fast_equals_plain(
         fast.inputs = u.clone();
         plain.inputs = u;
         fast.do_step(t, t1 - t);
-        plain.do_step(t, t1 - t);
+        plain.do_step_plain(t, t1 - t);
         if bits(&fast) != bits(&plain) {
             let diff: Vec<_> = fields(fast.outputs())
                 .into_iter()
@@ -835,9 +853,10 @@ fn fast_paths_equal_plain_over_day_and_night() {
 fn fast_paths_equal_plain_in_other_configurations() {
     let d = PlantParams::default;
     let hours = |h: f64| h * 3600.0;
-    let fixed = PlantParams {
-        mount_type: MountType::Fixed as i32,
-        ..d()
+    let fixed = {
+        let mut p = d();
+        p.mount.kind = MountType::Fixed as i32;
+        p
     };
     let seen = fast_equals_plain(
         "fixed mount, 10 s",
@@ -852,9 +871,10 @@ fn fast_paths_equal_plain_in_other_configurations() {
         "{seen:?}"
     );
     // Measured DNI: zero at night and in a cloudy half hour (dark whatever the sun).
-    let external = PlantParams {
-        sky_source: SkySource::Input as i32,
-        ..d()
+    let external = {
+        let mut p = d();
+        p.sky.source = SkySource::Input as i32;
+        p
     };
     let seen = fast_equals_plain(
         "external DNI, 2 s",
@@ -904,9 +924,10 @@ fn fast_paths_equal_plain_in_other_configurations() {
         // Solar noon at midnight: the lit interval spans the day boundary.
         (
             "clock 12 h off its meridian",
-            PlantParams {
-                site_utc_offset: -4.0,
-                ..d()
+            {
+                let mut p = d();
+                p.site.utc_offset = -4.0;
+                p
             },
             23.5,
             24.5,
@@ -914,10 +935,11 @@ fn fast_paths_equal_plain_in_other_configurations() {
         // The sun never clears the cut-off: dark all day.
         (
             "62 N in December",
-            PlantParams {
-                site_latitude: 62.0,
-                site_day_of_year: 355,
-                ..d()
+            {
+                let mut p = d();
+                p.site.latitude = 62.0;
+                p.site.day_of_year = 355;
+                p
             },
             11.0,
             13.0,
@@ -925,9 +947,10 @@ fn fast_paths_equal_plain_in_other_configurations() {
         // A sun circling at constant altitude.
         (
             "89.9 N in June",
-            PlantParams {
-                site_latitude: 89.9,
-                ..d()
+            {
+                let mut p = d();
+                p.site.latitude = 89.9;
+                p
             },
             11.0,
             12.0,
@@ -935,9 +958,10 @@ fn fast_paths_equal_plain_in_other_configurations() {
         // Polar night with a normalised DNI: scale 0.
         (
             "80 S in June",
-            PlantParams {
-                site_latitude: -80.0,
-                ..d()
+            {
+                let mut p = d();
+                p.site.latitude = -80.0;
+                p
             },
             11.0,
             13.0,
@@ -945,12 +969,13 @@ fn fast_paths_equal_plain_in_other_configurations() {
         // Year end: day 365 to 366 in the dark, noise on.
         (
             "day 365 to 366, noise on",
-            PlantParams {
-                site_day_of_year: 365,
-                sensor_noise_sigma: 50.0,
-                sensor_noise_start: 0.0,
-                sensor_noise_stop: 3.0 * 86_400.0,
-                ..d()
+            {
+                let mut p = d();
+                p.site.day_of_year = 365;
+                p.sensor.noise_sigma = 50.0;
+                p.sensor.noise_start = 0.0;
+                p.sensor.noise_stop = 3.0 * 86_400.0;
+                p
             },
             23.5,
             24.5,
@@ -958,10 +983,11 @@ fn fast_paths_equal_plain_in_other_configurations() {
         // Raw Meinel and a wide pitch (low cut-off altitude, 14 deg).
         (
             "raw Meinel, P = 200 mm",
-            PlantParams {
-                sky_I_peak: 0.0,
-                array_P: 200.0,
-                ..d()
+            {
+                let mut p = d();
+                p.sky.i_peak = 0.0;
+                p.array.p = 200.0;
+                p
             },
             17.0,
             18.5,
@@ -1001,4 +1027,95 @@ fn dark_window_bounds() {
     assert!(p.day.dark(noon + half, 86_399.9) && !p.day.dark(noon + half - 0.01, 86_399.9));
     // Never across midnight: the next day's sun applies at t = 86 400.
     assert!(!p.day.dark(86_000.0, 86_400.0));
+}
+
+// ---------------------------------------------------------------- caches and inputs
+
+/// Every output and state value of `p`, as bits.
+fn state_bits(p: &Plant) -> Vec<u64> {
+    let s = &p.state;
+    fields(p.outputs())
+        .into_iter()
+        .map(|(_, x)| x)
+        .chain([
+            s.time, s.beta, s.omega, s.e_bio, s.e_drive, s.t_over, s.t_moving,
+        ])
+        .map(f64::to_bits)
+        .collect()
+}
+
+/// For every input of the variable table: change it at every communication step
+/// (between its start value and another legal value) and check that a plant whose
+/// caches are warm steps exactly like a copy whose caches were just cleared. A cache
+/// whose key misses an input that feeds the cached quantity fails this.
+#[test]
+fn warm_caches_equal_cold_caches_whatever_input_changes() {
+    use fmu_export::{Access, Causality, FmuModel, VarType};
+    let inputs: Vec<_> = Plant::variables()
+        .iter()
+        .filter(|v| v.causality == Causality::Input)
+        .collect();
+    assert!(
+        inputs.iter().any(|v| v.name == "dhi_in"),
+        "dhi_in is an input"
+    );
+    for source in [SkySource::ClearSky, SkySource::Input] {
+        for v in &inputs {
+            let (Access::Real { set: Some(set), .. }, VarType::Real { start, max, .. }) =
+                (v.access, v.ty)
+            else {
+                panic!("{}: inputs are Real", v.name);
+            };
+            let a = start.unwrap();
+            let b = match v.name {
+                "u_cmd" => 0.8,
+                "tau_ext" => 90.0,
+                _ => (a + 300.0).min(max.unwrap_or(f64::INFINITY)),
+            };
+            let mut p = Plant::new({
+                let mut p = PlantParams::default();
+                p.sky.source = source as i32;
+                p
+            });
+            // 06:10–06:12 (sunrise, the dark window's edge) and 10:00–10:02 (lit).
+            for start_time in [22_200.0, 36_000.0] {
+                p.initialize(start_time);
+                p.inputs = PlantInputs::default();
+                p.inputs.dni_in = 700.0;
+                let mut t = start_time;
+                for k in 0..120 {
+                    set(&mut p, if k % 2 == 0 { b } else { a });
+                    let mut cold = p.clone();
+                    cold.clear_caches();
+                    p.do_step(t, 1.0);
+                    cold.do_step(t, 1.0);
+                    assert_eq!(
+                        state_bits(&p),
+                        state_bits(&cold),
+                        "{} changing at t = {t} ({source:?}): a cache missed it",
+                        v.name
+                    );
+                    t += 1.0;
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn dhi_in_is_declared_and_changes_nothing_yet() {
+    // Declared for the diffuse term of MODEL.md section 3, which this version does not
+    // implement: a day with diffuse light gives the same bits as one without.
+    let run = |dhi: f64| {
+        let mut p = Plant::default();
+        p.initialize(28_800.0);
+        p.inputs.dhi_in = dhi;
+        let mut t = 28_800.0;
+        while t < 64_800.0 {
+            p.do_step(t, 60.0);
+            t += 60.0;
+        }
+        state_bits(&p)
+    };
+    assert_eq!(run(0.0), run(250.0));
 }

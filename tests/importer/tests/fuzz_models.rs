@@ -133,7 +133,12 @@ mod parameter_sets {
                 let s = if v.vr == vr::MECH_H {
                     (0.01..0.5f64).boxed()
                 } else {
+                    // Within the declaration (an exclusive minimum refuses the edge).
                     value(start, min, max)
+                        .prop_filter("refused by its declaration", move |x| {
+                            v.check_real(*x).is_ok()
+                        })
+                        .boxed()
                 };
                 // Each parameter keeps its default most of the time.
                 reals.push(prop::option::weighted(0.12, (Just(v.vr), s)).boxed());

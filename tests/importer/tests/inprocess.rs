@@ -307,7 +307,6 @@ fn plant_reports_every_inconsistent_parameter() {
             (pvr::ARRAY_P, 40.0),         // < array.D
             (pvr::LINKAGE_STROKE, 700.0), // > 2 linkage.L
             (pvr::MECH_TAU_S, 10.0),      // < mech.tau_c
-            (pvr::MECH_ETA_DRIVE, 0.0),   // in [0, 1], not in (0, 1]
             (pvr::MECH_H, 50.0),          // beyond RK4's stability limit
             (pvr::SENSOR_NOISE_STOP, 0.0),
             (pvr::MECH_BETA_START, 80.0), // outside the linkage limits
@@ -317,31 +316,23 @@ fn plant_reports_every_inconsistent_parameter() {
             "array.P",
             "linkage.stroke",
             "mech.tau_s",
-            "mech.eta_drive",
             "mech.h",
             "sensor.noise_stop",
             "mech.beta_start",
         ],
     );
-    inconsistent::<Plant>(
-        &[(pvr::LINKAGE_E, 400.0), (pvr::SENSOR_NOISE_PERIOD, 0.0)],
-        &[],
-        &["linkage.e", "sensor.noise_period"],
-    );
+    inconsistent::<Plant>(&[(pvr::LINKAGE_E, 400.0)], &[], &["linkage.e"]);
 }
 
 #[test]
 fn controller_reports_every_inconsistent_parameter() {
     inconsistent::<Controller>(
         &[
-            (cvr::TS, 0.0),
-            (cvr::OMEGA_MAX, 0.0),
-            (cvr::I_SAT, 0.0),
             (cvr::BETA_MIN, 20.0),
             (cvr::BETA_MAX, 80.0), // beyond beta_hw = 70
         ],
         &[],
-        &["Ts", "omega_max", "I_sat", "beta_max"],
+        &["beta_max"],
     );
     inconsistent::<Controller>(
         &[(cvr::BETA_MIN, 10.0), (cvr::BETA_MAX, -10.0)],

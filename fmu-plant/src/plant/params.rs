@@ -1,0 +1,172 @@
+//! Typed views of the declared parameters (the physics modules' structs) and the
+//! constants derived from them once per initialisation.
+
+use serde::{Deserialize, Serialize};
+
+use crate::physics::biology::Biology;
+use crate::physics::dynamics::Mechanics;
+use crate::physics::linkage::Linkage;
+use crate::physics::noise::SensorNoise;
+use crate::physics::sun::Site;
+
+use super::PlantParams;
+
+/// Where the DNI comes from (`sky.source`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum SkySource {
+    /// Clear-sky Meinel model (§3).
+    ClearSky = 1,
+    /// The `dni_in` input (measured or TMY data).
+    Input = 2,
+}
+
+impl SkySource {
+    /// The item with FMI enumeration value `v`.
+    pub fn from_i32(v: i32) -> Option<Self> {
+        match v {
+            1 => Some(Self::ClearSky),
+            2 => Some(Self::Input),
+            _ => None,
+        }
+    }
+}
+
+/// What carries the array (`mount.type`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum MountType {
+    /// Single-axis tilt tracker with the linkage and servo (the azimuth follows the sun).
+    Tracker = 1,
+    /// Fixed plane (Baseline A): no dynamics, no actuator losses.
+    Fixed = 2,
+}
+
+impl MountType {
+    /// The item with FMI enumeration value `v`.
+    pub fn from_i32(v: i32) -> Option<Self> {
+        match v {
+            1 => Some(Self::Tracker),
+            2 => Some(Self::Fixed),
+            _ => None,
+        }
+    }
+}
+
+impl PlantParams {
+    /// The site of the sun calculation.
+    pub fn site(&self) -> Site {
+        Site {
+            latitude: self.site.latitude,
+            longitude: self.site.longitude,
+            utc_offset: self.site.utc_offset,
+            day_of_year: self.site.day_of_year,
+        }
+    }
+
+    /// The linkage geometry.
+    pub fn linkage(&self) -> Linkage {
+        Linkage {
+            l: self.linkage.l,
+            stroke: self.linkage.stroke,
+            e: self.linkage.e,
+            beta_offset: self.linkage.beta_offset,
+            beta_hw: self.linkage.beta_hw,
+        }
+    }
+
+    /// The mechanical parameters of the tilt axis.
+    pub fn mechanics(&self) -> Mechanics {
+        Mechanics {
+            j: self.mech.j,
+            k_v: self.mech.k_v,
+            tau_s: self.mech.tau_s,
+            tau_c: self.mech.tau_c,
+            omega_s: self.mech.omega_s,
+            b: self.mech.b,
+            eta_drive: self.mech.eta_drive,
+        }
+    }
+
+    /// The culture on the aperture.
+    pub fn biology(&self) -> Biology {
+        Biology {
+            i_sat: self.bio.i_sat,
+            p_max: self.bio.p_max,
+            area: self.array.area,
+        }
+    }
+
+    /// The sensor-noise parameters.
+    pub fn noise(&self) -> SensorNoise {
+        SensorNoise {
+            sigma: self.sensor.noise_sigma,
+            seed: self.sensor.noise_seed,
+            start: self.sensor.noise_start,
+            stop: self.sensor.noise_stop,
+            period: self.sensor.noise_period,
+        }
+    }
+
+    /// The mount; an invalid value reads as the tracker (validation reports it).
+    pub fn mount(&self) -> MountType {
+        MountType::from_i32(self.mount.kind).unwrap_or(MountType::Tracker)
+    }
+
+    /// The DNI source; an invalid value reads as clear sky (validation reports it).
+    pub fn source(&self) -> SkySource {
+        SkySource::from_i32(self.sky.source).unwrap_or(SkySource::ClearSky)
+    }
+}
+
+/// Constants derived from the parameters once, in [`Plant::initialize`].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub(super) struct Derived {
+    pub(super) start_time: f64,
+    pub(super) h: f64,
+    /// 1/h, for substep-index estimates.
+    pub(super) inv_h: f64,
+    pub(super) mount: MountType,
+    pub(super) source: SkySource,
+    pub(super) site: Site,
+    pub(super) linkage: Linkage,
+    pub(super) mech: Mechanics,
+    pub(super) noise: SensorNoise,
+    pub(super) beta_min: f64,
+    pub(super) beta_max: f64,
+    /// D/P of the canyon factor.
+    pub(super) d_over_p: f64,
+    pub(super) bio: Biology,
+    pub(super) p_standby: f64,
+    /// sin, cos of the fixed plane's tilt β_f and azimuth γ_f.
+    pub(super) sin_cos_tilt: (f64, f64),
+    pub(super) sin_cos_gamma: (f64, f64),
+}
+
+impl Derived {
+    pub(super) fn new(p: &PlantParams, start_time: f64) -> Self {
+        let linkage = p.linkage();
+        let mount = p.mount();
+        Self {
+            start_time,
+            h: p.mech.h,
+            inv_h: 1.0 / p.mech.h,
+            mount,
+            source: p.source(),
+            site: p.site(),
+            linkage,
+            mech: p.mechanics(),
+            noise: p.noise(),
+            beta_min: linkage.beta_min(),
+            beta_max: linkage.beta_max(),
+            d_over_p: p.array.d / p.array.p,
+            bio: p.biology(),
+            // §7: the fixed mount has no actuator losses at all.
+            sin_cos_tilt: p.mount.fixed_tilt.to_radians().sin_cos(),
+            sin_cos_gamma: p.mount.fixed_azimuth.to_radians().sin_cos(),
+            p_standby: if mount == MountType::Tracker {
+                p.mech.p_standby
+            } else {
+                0.0
+            },
+        }
+    }
+}

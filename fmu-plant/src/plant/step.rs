@@ -1,0 +1,373 @@
+//! Time slicing into RK4 substeps aligned to `startTime + k·h` (MODEL.md §6) and the
+//! substep itself: blocks of substeps whose optics are computed together, the rest
+//! block, the dark substep, and the plain path the tests hold them to.
+
+use nalgebra::Vector4;
+use serde::{Deserialize, Serialize};
+
+use crate::physics::dynamics::{self, Augmented, E_BIO, E_DRIVE, Stage, SubstepInput};
+use crate::physics::irradiance::external_dni;
+
+use super::cache::{DarkFixedPoint, Optics, bio_response};
+use super::{MountType, Plant, SkySource};
+
+/// The integrated state (everything that determines the future besides parameters
+/// and inputs).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub(super) struct State {
+    /// Current time, s.
+    pub(super) time: f64,
+    pub(super) beta: f64,
+    pub(super) omega: f64,
+    pub(super) e_bio: f64,
+    pub(super) e_drive: f64,
+    pub(super) t_over: f64,
+    pub(super) t_moving: f64,
+}
+
+impl State {
+    /// Equal bit for bit (unlike `==`, which equates ±0 and never NaN).
+    pub(super) fn same_bits(&self, o: &Self) -> bool {
+        let bits = |s: &Self| {
+            [
+                s.time, s.beta, s.omega, s.e_bio, s.e_drive, s.t_over, s.t_moving,
+            ]
+            .map(f64::to_bits)
+        };
+        // OR of the XORs rather than `==` on the arrays, which is a memcmp call.
+        let (a, b) = (bits(self), bits(o));
+        a.iter().zip(&b).fold(0, |acc, (x, y)| acc | (x ^ y)) == 0
+    }
+}
+
+/// Relative tolerance, in units of h, within which a time counts as a substep grid
+/// point `startTime + k·h` (round-off of a master's time arithmetic).
+pub(super) const GRID_SNAP: f64 = 1e-6;
+
+/// `floor(x)` as an integer without a libm call (baseline x86-64 has no rounding
+/// instruction, and this runs on every step); saturates, NaN gives 0.
+#[inline]
+pub(super) fn floor_i64(x: f64) -> i64 {
+    let k = x as i64; // truncates toward zero
+    if (k as f64) > x { k - 1 } else { k }
+}
+
+/// Substeps per block of [`Plant::run_block`]: 10 stage times at once is where the
+/// overlap of their libm calls stops paying, and 1 s communication steps (10
+/// substeps) split into two whole blocks.
+pub(super) const BLOCK: usize = 5;
+
+/// How [`Plant::step_along`] computes: the production path, or the plain one the tests
+/// hold it to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Path {
+    /// Blocks of substeps with their optics computed together, rest blocks, the dark
+    /// window.
+    Fast,
+    /// One substep at a time with its own stage optics.
+    #[cfg_attr(not(test), allow(dead_code))]
+    Plain,
+}
+
+impl Plant {
+    /// Advance from `t` to `t + dt` with the inputs held; on return the outputs are
+    /// those of `t + dt`.
+    ///
+    /// Substep boundaries are the grid `startTime + k·h` (computed from k, never by
+    /// accumulating) plus the communication points: a step that ends off the grid ends
+    /// with one shorter substep, and the next step starts by completing it. Steps that
+    /// are multiples of h therefore give bit-identical trajectories however the master
+    /// slices time.
+    pub fn do_step(&mut self, t: f64, dt: f64) {
+        self.step_along(t, dt, Path::Fast);
+    }
+
+    /// [`Plant::do_step`] along the plain path: one substep at a time, each with its own
+    /// three stage optics, no dark window. The fast path must give its bits.
+    #[cfg(test)]
+    pub(crate) fn do_step_plain(&mut self, t: f64, dt: f64) {
+        self.step_along(t, dt, Path::Plain);
+    }
+
+    fn step_along(&mut self, t: f64, dt: f64, path: Path) {
+        let sane = dt > 0.0 && t.is_finite() && dt.is_finite();
+        if !sane {
+            return;
+        }
+        // The inputs may have changed since the last step.
+        self.dark_fixed_point = None;
+        let (start, h) = (self.derived.start_time, self.derived.h);
+        let valid_h = h > 0.0 && h.is_finite();
+        if !valid_h {
+            // Only reachable with a parameter set validation rejects: one substep.
+            self.run_block(&[t, t + dt], path);
+            self.state.time = t + dt;
+            self.update_outputs();
+            return;
+        }
+        let grid = |k: i64| start + k as f64 * h;
+        let tol = GRID_SNAP * h + 8.0 * f64::EPSILON * (t + dt).abs().max(start.abs());
+        // The index estimates multiply by 1/h (no division on every step); the grid
+        // values themselves always come from `grid(k)`, and k is corrected below.
+        let inv_h = self.derived.inv_h;
+        // A time within `tol` of a grid point is that grid point (round-off of the
+        // master's time arithmetic must not create sliver substeps).
+        let near_grid = |x: f64| {
+            let k = floor_i64((x - start) * inv_h + 0.5);
+            ((x - grid(k)).abs() <= tol).then_some(k)
+        };
+        let end = match near_grid(t + dt) {
+            Some(k) => grid(k),
+            None => t + dt,
+        };
+        // cur, and k: the last grid point at or before cur.
+        let (mut cur, mut k) = match near_grid(t) {
+            Some(k) => (grid(k), k),
+            None => {
+                let mut k = floor_i64((t - start) * inv_h);
+                if grid(k) > t {
+                    k = k.saturating_sub(1);
+                } else if grid(k.saturating_add(1)) <= t {
+                    k = k.saturating_add(1);
+                }
+                (t, k)
+            }
+        };
+
+        // The substep boundaries go into blocks of up to `block` substeps; each block
+        // computes the optics of all its stage times together (see `run_block`).
+        let block = if path == Path::Plain { 1 } else { BLOCK };
+        let mut bounds = [0.0; BLOCK + 1];
+        bounds[0] = cur;
+        let mut n = 0;
+        while cur < end {
+            let next = grid(k.saturating_add(1));
+            let mut t1 = if next <= end {
+                k = k.saturating_add(1);
+                next
+            } else {
+                end
+            };
+            if t1 <= cur {
+                // h below the time's round-off: no grid progress possible.
+                t1 = end;
+            }
+            n += 1;
+            bounds[n] = t1;
+            cur = t1;
+            if n == block {
+                self.run_block(&bounds[..=n], path);
+                bounds[0] = cur;
+                n = 0;
+            }
+        }
+        if n > 0 {
+            self.run_block(&bounds[..=n], path);
+        }
+        self.state.time = cur;
+        self.update_outputs();
+    }
+
+    /// The consecutive substeps `[b[0], b[1]], [b[1], b[2]], …` (at most [`BLOCK`]).
+    ///
+    /// The optics are a function of time alone, so those of every stage time of the
+    /// block (each substep's midpoint and end; its start is the previous end) are
+    /// computed first, lane by lane, which lets the CPU overlap their libm calls
+    /// ([`SunPosition::at_many`]); then the substeps run in order. Inside the day's
+    /// certified dark window ([`Day::dark`]) no optics are computed at all. Both give
+    /// the bits of the plain path, substep by substep with its three stage optics
+    /// (`plain = true`, which the tests compare against).
+    fn run_block(&mut self, b: &[f64], path: Path) {
+        let n = b.len() - 1;
+        let dni_ext =
+            (self.derived.source == SkySource::Input).then(|| external_dni(self.inputs.dni_in));
+        if path == Path::Fast {
+            self.day_clock(b[0]);
+            // DNI = 0 from the input, or the whole block in the dark window.
+            if dni_ext == Some(0.0) || self.day.dark(b[0], b[n]) {
+                for i in 0..n {
+                    self.dark_substep(b[i], b[i + 1]);
+                }
+                self.end_optics = None;
+                return;
+            }
+        }
+        // stage = [start of the block, mid 0, end 0, mid 1, end 1, …]: substep i reads
+        // its start, midpoint and end optics at stage[2i..2i + 3], in place.
+        let mut times = [0.0; 2 * BLOCK];
+        for i in 0..n {
+            let (t0, t1) = (b[i], b[i + 1]);
+            // The same midpoint as the plain path computes.
+            times[2 * i] = t0 + 0.5 * (t1 - t0);
+            times[2 * i + 1] = t1;
+        }
+        let mut stage = [Optics::ZERO; 2 * BLOCK + 1];
+        stage[0] = match self.end_optics {
+            Some(o) if o.t == b[0] => o,
+            _ => self.optics(b[0]),
+        };
+        self.optics_many(&times[..2 * n], &mut stage[1..]);
+        let d = &self.derived;
+        let at_rest = path == Path::Fast
+            && match d.mount {
+                MountType::Fixed => true,
+                MountType::Tracker => {
+                    let input = self.substep_input();
+                    dynamics::stuck_at(&d.mech, self.state.beta, self.state.omega, &input)
+                }
+            };
+        if at_rest {
+            self.rest_block(b, &stage[..=2 * n], dni_ext);
+        } else {
+            for i in 0..n {
+                self.substep_with(b[i], b[i + 1], Some(&stage[2 * i..2 * i + 3]));
+            }
+        }
+        self.end_optics = Some(stage[2 * n]);
+    }
+
+    /// The substeps of a block in which the axis does not move: stuck at the block's
+    /// start (and so, with held inputs, throughout: a stuck substep leaves β and ω), or
+    /// the fixed mount. Only E_bio integrates, P_bio at the stage times and the one tilt
+    /// β, so the stage values are computed first, lane by lane like the optics (their
+    /// exponentials overlap), then the RK4 sums in order with
+    /// [`dynamics::rk4_at_rest`], which is the plain path's stuck RK4 written out.
+    fn rest_block(&mut self, b: &[f64], stage: &[Optics], dni_ext: Option<f64>) {
+        let n = b.len() - 1;
+        let d = &self.derived;
+        let tracker = d.mount == MountType::Tracker;
+        // The plain path's tilt after a stuck substep is β + 0, which is β up to the
+        // sign of a zero, and that sign cannot change I_eff where there is a beam
+        // (sin α > 0 there, so sin α cos β + cos α sin β = sin α for β = ±0).
+        let beta = self.state.beta;
+        let (mut i_eff, mut f) = ([0.0; 2 * BLOCK + 1], [0.0; 2 * BLOCK + 1]);
+        // The block's start is the previous end: usually in the memo.
+        let o = &stage[0];
+        (i_eff[0], f[0]) = self
+            .memo
+            .eval(o, o.beam(dni_ext), beta, tracker, d.bio.i_sat);
+        for (i, o) in i_eff.iter_mut().zip(stage).skip(1) {
+            *i = self.memo.irradiance(o, o.beam(dni_ext), beta, tracker);
+        }
+        for (f, &i) in f.iter_mut().zip(&i_eff).take(stage.len()).skip(1) {
+            *f = bio_response(i, d.bio.i_sat);
+        }
+        let p = f.map(|f| d.bio.power(self.inputs.bio_scale, f));
+        let s = &mut self.state;
+        let mut y: Augmented = Vector4::new(s.beta, s.omega, s.e_bio, s.e_drive);
+        for i in 0..n {
+            let hs = b[i + 1] - b[i];
+            y = dynamics::rk4_at_rest(&y, hs, [p[2 * i], p[2 * i + 1], p[2 * i + 2]]);
+            // §7: over-saturated when the condition holds at the substep's start.
+            if i_eff[2 * i] > d.bio.i_sat {
+                s.t_over += hs;
+            }
+        }
+        (s.beta, s.omega, s.e_bio, s.e_drive) =
+            (y[dynamics::BETA], y[dynamics::OMEGA], y[E_BIO], y[E_DRIVE]);
+        // The end stage, as the plain path leaves it, for the outputs and the next block.
+        let o = &stage[2 * n];
+        self.memo
+            .remember((o.t, o.beam(dni_ext), beta), i_eff[2 * n], f[2 * n]);
+    }
+
+    /// The held inputs and limits of a substep of the tracker.
+    fn substep_input(&self) -> SubstepInput {
+        SubstepInput {
+            u: self.inputs.u_cmd,
+            tau_ext: self.inputs.tau_ext,
+            beta_min: self.derived.beta_min,
+            beta_max: self.derived.beta_max,
+        }
+    }
+
+    /// A substep in the certified dark (no optics). Such a substep is a pure function
+    /// of the state, the held inputs and its length; once one has mapped the state onto
+    /// itself bit for bit (a stuck axis: ω = 0, β held, the energies gain +0), the next
+    /// one of the same length would do the same, so it is skipped: a night at rest then
+    /// costs nothing per substep.
+    fn dark_substep(&mut self, t0: f64, t1: f64) {
+        let hs = (t1 - t0).to_bits();
+        let known = (self.dark_fixed_point.as_ref()).filter(|f| f.state.same_bits(&self.state));
+        if known.is_some_and(|f| f.lengths.contains(&hs)) {
+            return;
+        }
+        let same_state = known.is_some();
+        let before = self.state.clone();
+        self.substep_with(t0, t1, None);
+        if !before.same_bits(&self.state) {
+            self.dark_fixed_point = None;
+        } else if let (true, Some(f)) = (same_state, self.dark_fixed_point.as_mut()) {
+            // Another length of the grid (t1 − t0 varies in its last bits along it).
+            f.lengths[f.next] = hs;
+            f.next = (f.next + 1) % f.lengths.len();
+        } else {
+            self.dark_fixed_point = Some(DarkFixedPoint {
+                state: before,
+                lengths: [hs; 4],
+                next: 1,
+            });
+        }
+    }
+
+    /// One substep from `t0` to `t1` (§6, §7), with the optics at its start, midpoint
+    /// and end, or `None` where they are certainly dark (every stage then has
+    /// I_eff = 0 and f_bio = 0, which is what the optics would give).
+    fn substep_with(&mut self, t0: f64, t1: f64, optics: Option<&[Optics]>) {
+        let hs = t1 - t0;
+        let d = &self.derived;
+        let inputs = &self.inputs;
+        let memo = &mut self.memo;
+        let dni_ext = (d.source == SkySource::Input).then(|| external_dni(inputs.dni_in));
+        let tracker = d.mount == MountType::Tracker;
+
+        let mut i_eff_start = 0.0;
+        let p_bio_at = |stage: Stage, beta: f64| -> f64 {
+            let (i, f) = match optics {
+                Some(stages) => {
+                    let o = &stages[stage as usize];
+                    memo.eval(o, o.beam(dni_ext), beta, tracker, d.bio.i_sat)
+                }
+                None => (0.0, 0.0),
+            };
+            if stage == Stage::Start {
+                i_eff_start = i;
+            }
+            d.bio.power(inputs.bio_scale, f)
+        };
+
+        let y0: Augmented = Vector4::new(
+            self.state.beta,
+            self.state.omega,
+            self.state.e_bio,
+            self.state.e_drive,
+        );
+        let (y, moving) = if tracker {
+            let input = SubstepInput {
+                u: inputs.u_cmd,
+                tau_ext: inputs.tau_ext,
+                beta_min: d.beta_min,
+                beta_max: d.beta_max,
+            };
+            let out = dynamics::substep(&d.mech, &y0, hs, &input, p_bio_at);
+            (out.y, out.moving)
+        } else {
+            // Fixed mount: no dynamics, only the biological energy integrates.
+            (dynamics::energies_only(&y0, hs, p_bio_at), false)
+        };
+
+        let i_sat = d.bio.i_sat;
+        let s = &mut self.state;
+        s.beta = y[dynamics::BETA];
+        s.omega = y[dynamics::OMEGA];
+        s.e_bio = y[E_BIO];
+        s.e_drive = y[E_DRIVE];
+        // §7: a substep counts as over-saturated when the condition holds at its start.
+        if i_eff_start > i_sat {
+            s.t_over += hs;
+        }
+        if moving {
+            s.t_moving += hs;
+        }
+    }
+}
