@@ -1,0 +1,362 @@
+//! The weather as a function of time: hourly rows placed at their midpoints and
+//! interpolated periodically over the year (TMY3, EPW), or rows at given times
+//! interpolated within their range (plain CSV). Both look a time up in O(1).
+
+use serde::{Deserialize, Serialize};
+
+/// Hours in a TMY year (365 days, no 29 February).
+pub const HOURS: usize = 8760;
+/// Length of the periodic year, s.
+pub const YEAR: f64 = HOURS as f64 * 3600.0;
+
+/// The weather at one instant.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Sample {
+    /// Direct normal irradiance, W/m².
+    pub dni: f64,
+    /// Diffuse horizontal irradiance, W/m².
+    pub dhi: f64,
+    /// Global horizontal irradiance, W/m².
+    pub ghi: f64,
+    /// Dry-bulb temperature, °C.
+    pub t_amb: f64,
+    /// Wind speed, m/s.
+    pub wind_speed: f64,
+    /// Wind direction, degrees clockwise from north, in [0, 360].
+    pub wind_dir: f64,
+}
+
+impl Sample {
+    /// Linear interpolation from `a` (w = 0) to `b` (w = 1); w = 0 gives `a` exactly.
+    /// The wind direction goes the short way round the circle (see [`lerp_angle`]).
+    pub fn lerp(a: &Self, b: &Self, w: f64) -> Self {
+        let l = |x: f64, y: f64| x + w * (y - x);
+        Self {
+            dni: l(a.dni, b.dni),
+            dhi: l(a.dhi, b.dhi),
+            ghi: l(a.ghi, b.ghi),
+            t_amb: l(a.t_amb, b.t_amb),
+            wind_speed: l(a.wind_speed, b.wind_speed),
+            wind_dir: lerp_angle(a.wind_dir, b.wind_dir, w),
+        }
+    }
+}
+
+/// Interpolate between two directions in degrees along the shorter arc (from 350° to
+/// 10° through 0°, not back through 180°), at constant angular rate; exactly opposite
+/// directions turn clockwise. The result lies in [0, 360]: w = 0 gives `a` unchanged
+/// (so 360 stays 360, as EPW writes north), and only a value that crosses north is
+/// wrapped, so north itself reads 360 when reached clockwise and 0 counterclockwise.
+///
+/// Interpolating the angle itself would swing a wind that veers through north by
+/// almost a full turn; interpolating the unit vector would not keep w = 0 exact.
+pub fn lerp_angle(a: f64, b: f64, w: f64) -> f64 {
+    let d = (b - a + 180.0).rem_euclid(360.0) - 180.0;
+    // rem_euclid gives [0, 360), so d ∈ [−180, 180); −180 means opposite: go clockwise.
+    let d = if d == -180.0 { 180.0 } else { d };
+    let x = a + w * d;
+    if (0.0..=360.0).contains(&x) {
+        x
+    } else {
+        x.rem_euclid(360.0)
+    }
+}
+
+/// The rows and how to look a time up.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Series {
+    /// 8760 hour-ending averages; row k (0-based) sits at (k + 0.5)·3600 s, periodic.
+    Hourly(Vec<Sample>),
+    /// Rows at strictly increasing times (plain CSV), linear within their range.
+    Table(Table),
+}
+
+/// Rows at strictly increasing times with a bucket index for O(1) look-up.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Table {
+    times: Vec<f64>,
+    rows: Vec<Sample>,
+    /// `first[b]`: the last row at or before the start of bucket b; the buckets split
+    /// [t_0, t_last] into `rows − 1` equal parts, so evenly spaced rows (the usual
+    /// case) need no search and uneven ones a short one.
+    first: Vec<usize>,
+    inv_width: f64,
+}
+
+impl Table {
+    /// A table of `rows` at `times`; the caller guarantees at least two rows, finite,
+    /// strictly increasing times (the reader checks and reports them).
+    pub fn new(times: Vec<f64>, rows: Vec<Sample>) -> Self {
+        let n = times.len();
+        let (t0, t1) = (times[0], times[n - 1]);
+        let buckets = n - 1;
+        let width = (t1 - t0) / buckets as f64;
+        let mut first = Vec::with_capacity(buckets + 1);
+        let mut i = 0;
+        for b in 0..=buckets {
+            let start = t0 + b as f64 * width;
+            while i + 1 < n && times[i + 1] <= start {
+                i += 1;
+            }
+            first.push(i);
+        }
+        Self {
+            times,
+            rows,
+            first,
+            inv_width: 1.0 / width,
+        }
+    }
+
+    /// First and last time, s.
+    pub fn range(&self) -> (f64, f64) {
+        (self.times[0], self.times[self.times.len() - 1])
+    }
+
+    /// The rows.
+    pub fn rows(&self) -> &[Sample] {
+        &self.rows
+    }
+
+    /// The rows' times, s.
+    pub fn times(&self) -> &[f64] {
+        &self.times
+    }
+
+    /// The interpolated sample at `t`, which must lie in [`Table::range`].
+    fn at(&self, t: f64) -> Sample {
+        let n = self.times.len();
+        let (t0, _) = self.range();
+        let b = ((t - t0) * self.inv_width).max(0.0) as usize;
+        let mut i = self.first[b.min(n - 2)];
+        // The bucket is a starting point; these loops make the result exact whatever
+        // the round-off in the bucket arithmetic.
+        while i + 1 < n && self.times[i + 1] <= t {
+            i += 1;
+        }
+        while i > 0 && self.times[i] > t {
+            i -= 1;
+        }
+        if i + 1 == n {
+            return self.rows[i];
+        }
+        let (ta, tb) = (self.times[i], self.times[i + 1]);
+        Sample::lerp(&self.rows[i], &self.rows[i + 1], (t - ta) / (tb - ta))
+    }
+}
+
+/// Why [`Series::at`] has no value.
+#[derive(Clone, Debug, PartialEq)]
+pub enum OutOfRange {
+    /// The time is NaN or infinite.
+    NotFinite(f64),
+    /// Outside a table's [first, last] time.
+    Outside {
+        /// The time asked for, s.
+        t: f64,
+        /// The table's first and last time, s.
+        range: (f64, f64),
+    },
+}
+
+impl Series {
+    /// The interpolated sample at time `t` (s since 1 January 00:00 local standard
+    /// time).
+    ///
+    /// Hourly: periodic, `t` taken modulo the 8760-hour year. Table: `t` within the
+    /// first and last time; a time beyond them by no more than 1e-9 of the range's
+    /// magnitude (round-off of a master's time arithmetic) reads as the end row.
+    pub fn at(&self, t: f64) -> Result<Sample, OutOfRange> {
+        if !t.is_finite() {
+            return Err(OutOfRange::NotFinite(t));
+        }
+        match self {
+            Self::Hourly(rows) => Ok(hourly_at(rows, t)),
+            Self::Table(table) => {
+                let (t0, t1) = table.range();
+                let tol = 1e-9 * t0.abs().max(t1.abs()).max(1.0);
+                if t < t0 - tol || t > t1 + tol {
+                    return Err(OutOfRange::Outside { t, range: (t0, t1) });
+                }
+                Ok(table.at(t.clamp(t0, t1)))
+            }
+        }
+    }
+}
+
+/// Periodic midpoint interpolation over [`HOURS`] rows.
+fn hourly_at(rows: &[Sample], t: f64) -> Sample {
+    let n = rows.len();
+    // Row k's midpoint is (k + 0.5) h: u is the position in rows, w the fraction past
+    // row i. Midpoints are multiples of 1800 s, so there u is integral and w = 0
+    // exactly.
+    let u = t.rem_euclid(YEAR) / 3600.0 - 0.5;
+    let (i, w) = if u < 0.0 {
+        // Before the first midpoint: between the last row and the first.
+        (n - 1, u + 1.0)
+    } else {
+        let f = u.floor();
+        // rem_euclid may round up to YEAR itself: u = 8759.5, the same place.
+        ((f as usize).min(n - 1), u - f)
+    };
+    let j = if i + 1 == n { 0 } else { i + 1 };
+    Sample::lerp(&rows[i], &rows[j], w)
+}
+
+/// Fill the values flagged by `missing` in a periodic column by linear interpolation
+/// between the nearest valid neighbours (wrapping round the year), along the shorter
+/// arc for an `angle` in degrees. Returns how many were filled, or `None` if no value
+/// is valid.
+pub fn fill_missing(
+    values: &mut [f64],
+    missing: impl Fn(f64) -> bool,
+    angle: bool,
+) -> Option<usize> {
+    let n = values.len();
+    let valid: Vec<usize> = (0..n).filter(|&i| !missing(values[i])).collect();
+    if valid.is_empty() {
+        return None;
+    }
+    let filled = n - valid.len();
+    if filled == 0 {
+        return Some(0);
+    }
+    // Each gap lies after one valid index and before the next (cyclically).
+    for (m, &a) in valid.iter().enumerate() {
+        let b = valid[(m + 1) % valid.len()];
+        let gap = (b + n - a) % n; // distance to the next valid one; n if only one
+        let gap = if gap == 0 { n } else { gap };
+        let (va, vb) = (values[a], values[b]);
+        for s in 1..gap {
+            let w = s as f64 / gap as f64;
+            values[(a + s) % n] = if angle {
+                lerp_angle(va, vb, w)
+            } else {
+                va + w * (vb - va)
+            };
+        }
+    }
+    Some(filled)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(x: f64) -> Sample {
+        Sample {
+            dni: x,
+            dhi: 2.0 * x,
+            ghi: 3.0 * x,
+            t_amb: x - 10.0,
+            wind_speed: 0.5 * x,
+            wind_dir: (10.0 * x) % 360.0,
+        }
+    }
+
+    #[test]
+    fn angles_take_the_short_way() {
+        // Reaching north exactly: 360 turning clockwise, 0 the other way (both north).
+        assert_eq!(lerp_angle(350.0, 10.0, 0.5), 360.0);
+        assert_eq!(lerp_angle(10.0, 350.0, 0.5), 0.0);
+        assert_eq!(lerp_angle(350.0, 10.0, 0.75), 5.0);
+        assert_eq!(lerp_angle(350.0, 10.0, 0.25), 355.0);
+        assert_eq!(lerp_angle(10.0, 350.0, 0.75), 355.0);
+        assert_eq!(lerp_angle(10.0, 350.0, 0.25), 5.0);
+        assert_eq!(lerp_angle(90.0, 180.0, 0.5), 135.0);
+        // Opposite: clockwise either way round.
+        assert_eq!(lerp_angle(0.0, 180.0, 0.5), 90.0);
+        assert_eq!(lerp_angle(180.0, 0.0, 0.5), 270.0);
+        // w = 0 keeps the value as given, 360 included.
+        assert_eq!(lerp_angle(360.0, 20.0, 0.0), 360.0);
+        assert_eq!(lerp_angle(360.0, 20.0, 0.5), 10.0);
+        for (a, b) in [(0.0, 359.0), (359.0, 0.0), (123.0, 303.0), (360.0, 0.0)] {
+            for k in 0..=20 {
+                let x = lerp_angle(a, b, f64::from(k) / 20.0);
+                assert!((0.0..=360.0).contains(&x), "{a} {b} {k}: {x}");
+            }
+        }
+    }
+
+    #[test]
+    fn hourly_midpoints_are_the_rows_and_between_is_linear() {
+        let rows: Vec<Sample> = (0..HOURS).map(|k| row((k % 97) as f64)).collect();
+        let s = Series::Hourly(rows.clone());
+        for k in [0, 1, 500, 4321, HOURS - 1] {
+            assert_eq!(s.at((k as f64 + 0.5) * 3600.0).unwrap(), rows[k]);
+            // A quarter of the way to the next midpoint.
+            let got = s.at((k as f64 + 0.75) * 3600.0).unwrap();
+            let next = rows[(k + 1) % HOURS];
+            let want = rows[k].dni + 0.25 * (next.dni - rows[k].dni);
+            assert!((got.dni - want).abs() < 1e-12, "{k}: {} vs {want}", got.dni);
+        }
+        // Periodic: t = 0 lies halfway between the last row and the first.
+        let (last, first) = (rows[HOURS - 1], rows[0]);
+        let at0 = s.at(0.0).unwrap();
+        assert!((at0.t_amb - 0.5 * (last.t_amb + first.t_amb)).abs() < 1e-12);
+        // Years repeat, before and after.
+        for t in [0.0, 1000.0, 1800.0, 7.25e6] {
+            let a = s.at(t).unwrap();
+            for y in [-1.0, 1.0, 3.0] {
+                let b = s.at(t + y * YEAR).unwrap();
+                assert!((a.dni - b.dni).abs() < 1e-9, "{t} + {y} years");
+            }
+        }
+    }
+
+    #[test]
+    fn non_finite_time_is_refused() {
+        let s = Series::Hourly(vec![row(1.0); HOURS]);
+        assert!(matches!(s.at(f64::NAN), Err(OutOfRange::NotFinite(_))));
+        assert!(matches!(s.at(f64::INFINITY), Err(OutOfRange::NotFinite(_))));
+    }
+
+    #[test]
+    fn table_is_linear_within_and_refuses_outside() {
+        // Uneven spacing exercises the bucket search.
+        let times = vec![0.0, 1.0, 1.5, 10.0, 10.25, 100.0];
+        let rows: Vec<Sample> = (0..times.len()).map(|k| row(k as f64 * 7.0)).collect();
+        let s = Series::Table(Table::new(times.clone(), rows.clone()));
+        for (t, r) in times.iter().zip(&rows) {
+            assert_eq!(s.at(*t).unwrap(), *r);
+        }
+        for t in [0.3, 1.2, 5.0, 10.1, 50.0, 99.9] {
+            let i = times.iter().rposition(|&x| x <= t).unwrap();
+            let w = (t - times[i]) / (times[i + 1] - times[i]);
+            let want = rows[i].ghi + w * (rows[i + 1].ghi - rows[i].ghi);
+            assert!((s.at(t).unwrap().ghi - want).abs() < 1e-12, "{t}");
+        }
+        assert_eq!(
+            s.at(-0.5),
+            Err(OutOfRange::Outside {
+                t: -0.5,
+                range: (0.0, 100.0)
+            })
+        );
+        assert!(s.at(100.001).is_err());
+        // Round-off at the end reads as the end.
+        assert_eq!(s.at(100.0 + 1e-12).unwrap(), rows[5]);
+    }
+
+    #[test]
+    fn gaps_fill_linearly_and_wrap() {
+        let m = -9900.0;
+        let mut v = vec![m, 1.0, m, m, 4.0, 5.0, m];
+        let n = fill_missing(&mut v, |x| x <= -9900.0, false).unwrap();
+        assert_eq!(n, 4);
+        // 1 → 4 over three steps; the wrap gap from 5 (index 5) to 1 (index 1) spans
+        // indices 6 and 0: 5 + (1 − 5)/3, 5 + 2(1 − 5)/3.
+        let want = [5.0 - 8.0 / 3.0, 1.0, 2.0, 3.0, 4.0, 5.0, 5.0 - 4.0 / 3.0];
+        for (g, w) in v.iter().zip(want) {
+            assert!((g - w).abs() < 1e-12, "{v:?}");
+        }
+        let mut one = vec![m, 7.0, m];
+        assert_eq!(fill_missing(&mut one, |x| x <= -9900.0, false), Some(2));
+        assert_eq!(one, vec![7.0; 3]);
+        let mut none = vec![m; 3];
+        assert_eq!(fill_missing(&mut none, |x| x <= -9900.0, false), None);
+        let mut dirs = vec![350.0, 999.0, 10.0];
+        assert_eq!(fill_missing(&mut dirs, |x| x >= 999.0, true), Some(1));
+        assert_eq!(dirs[1], 360.0);
+    }
+}
