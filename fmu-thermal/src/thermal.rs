@@ -1,0 +1,620 @@
+//! The BpvThermal model: parameters, inputs, state and outputs around the heat
+//! balance of [`crate::physics`]. No FMI types except [`fmu_export::Problem`].
+//!
+//! One communication step is cut into RK4 substeps aligned to `startTime + k·h`, as
+//! the plant does: a step that ends off the grid ends with one shorter substep and the
+//! next step completes it, so steps that are multiples of h give bit-identical
+//! trajectories however the master slices time.
+// Field names mirror the FMI names (`cool.T_set` → `cool_T_set`, `I_eff`).
+#![allow(non_snake_case)]
+
+use fmu_export::Problem;
+use serde::{Deserialize, Serialize};
+
+use crate::physics::{Cooling, Drive, HeatBalance, RK4_STABLE, SIGMA, f_t, surface_area};
+
+/// Physical range of the input `I_eff`, W/m² (the plant's I_eff is at most a few
+/// hundred; ten suns leaves room for any concentrator).
+pub const I_EFF_RANGE: (f64, f64) = (0.0, 1.0e4);
+/// Physical range of the input `t_amb`, °C (the records are −89 °C and 57 °C).
+pub const T_AMB_RANGE: (f64, f64) = (-100.0, 100.0);
+/// Physical range of the input `wind_speed`, m/s (above any sustained wind recorded).
+pub const WIND_RANGE: (f64, f64) = (0.0, 100.0);
+/// Range of every temperature parameter, °C: a liquid culture, with margin.
+pub const T_PARAM_RANGE: (f64, f64) = (-100.0, 150.0);
+/// Range of the substep `h`, s: the lower bound bounds a step's work (at most
+/// 1000 substeps per simulated second), the upper is a day.
+pub const H_RANGE: (f64, f64) = (1e-3, 86_400.0);
+/// Culture temperature at which validation bounds the RK4 substep's radiative
+/// stiffness, K (100 °C: beyond it the culture boils and the model does not apply;
+/// a hotter state is checked at run time, see [`Thermal::do_step`]).
+pub const T_STIFF_REF: f64 = 373.15;
+
+/// Every parameter of INTERFACE.md's BpvThermal table, named after the FMI variable
+/// (`.` → `_`), units as there (°C, mm, m, …).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ThermalParams {
+    /// `T_start`, initial culture temperature when not `start_at_ambient`, °C.
+    pub T_start: f64,
+    /// `start_at_ambient`: start at the input `t_amb`.
+    pub start_at_ambient: bool,
+    /// `C`, heat capacity, J/K.
+    pub C: f64,
+    /// `absorptance` α.
+    pub absorptance: f64,
+    /// `emissivity` ε.
+    pub emissivity: f64,
+    /// `F_sky`, view factor to the sky.
+    pub F_sky: f64,
+    /// `area`, aperture A, m².
+    pub area: f64,
+    /// `tubes`, N.
+    pub tubes: i32,
+    /// `D`, tube outer diameter, mm.
+    pub D: f64,
+    /// `L_tube`, tube length, m.
+    pub L_tube: f64,
+    /// `T_min`, °C.
+    pub T_min: f64,
+    /// `T_opt`, °C.
+    pub T_opt: f64,
+    /// `T_max`, °C.
+    pub T_max: f64,
+    /// `cool.enabled`.
+    pub cool_enabled: bool,
+    /// `cool.T_set`, °C.
+    pub cool_T_set: f64,
+    /// `cool.K`, W/K.
+    pub cool_K: f64,
+    /// `cool.Q_max`, W.
+    pub cool_Q_max: f64,
+    /// `cool.COP`.
+    pub cool_COP: f64,
+    /// `h`, RK4 substep, s.
+    pub h: f64,
+}
+
+impl Default for ThermalParams {
+    /// The INTERFACE.md defaults.
+    fn default() -> Self {
+        Self {
+            T_start: 25.0,
+            start_at_ambient: true,
+            C: 1.0e6,
+            absorptance: 0.80,
+            emissivity: 0.90,
+            F_sky: 0.5,
+            area: 8.0,
+            tubes: 77,
+            D: 50.0,
+            L_tube: 1.5,
+            T_min: 5.0,
+            T_opt: 30.0,
+            T_max: 42.0,
+            cool_enabled: false,
+            cool_T_set: 32.0,
+            cool_K: 2000.0,
+            cool_Q_max: 5000.0,
+            cool_COP: 3.0,
+            h: 1.0,
+        }
+    }
+}
+
+impl ThermalParams {
+    /// Outer tube surface A_s, m².
+    pub fn surface(&self) -> f64 {
+        surface_area(self.tubes, self.D, self.L_tube)
+    }
+
+    /// The heat-balance constants.
+    pub fn heat_balance(&self) -> HeatBalance {
+        let a_s = self.surface();
+        HeatBalance {
+            c: self.C,
+            alpha_area: self.absorptance * self.area,
+            a_s,
+            rad: self.emissivity * SIGMA * self.F_sky * a_s,
+            cooling: self.cool_enabled.then_some(Cooling {
+                t_set: self.cool_T_set,
+                k: self.cool_K,
+                q_max: self.cool_Q_max,
+                cop: self.cool_COP,
+            }),
+        }
+    }
+
+    /// The longest substep for which RK4 is stable at every admissible input and
+    /// culture temperatures up to [`T_STIFF_REF`]: `2.78 / λ` with λ =
+    /// [`HeatBalance::stiffness`] at the highest wind speed ([`WIND_RANGE`]), s.
+    pub fn h_stable(&self) -> f64 {
+        let hb = self.heat_balance();
+        let d = hb.drive(0.0, 0.0, WIND_RANGE.1);
+        RK4_STABLE / hb.stiffness(T_STIFF_REF - crate::physics::KELVIN, &d)
+    }
+}
+
+/// The inputs, held over a communication step.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ThermalInputs {
+    /// `I_eff`, effective irradiance from the plant, W/m².
+    pub I_eff: f64,
+    /// `t_amb`, ambient (dry-bulb) temperature, °C.
+    pub t_amb: f64,
+    /// `wind_speed`, m/s.
+    pub wind_speed: f64,
+}
+
+impl Default for ThermalInputs {
+    fn default() -> Self {
+        Self {
+            I_eff: 0.0,
+            t_amb: 25.0,
+            wind_speed: 1.0,
+        }
+    }
+}
+
+impl ThermalInputs {
+    /// Every input outside its physical range ([`I_EFF_RANGE`], [`T_AMB_RANGE`],
+    /// [`WIND_RANGE`]; NaN is outside), naming the variable and value.
+    pub fn check(&self) -> Vec<Problem> {
+        let mut v = Vec::new();
+        for (name, x, (lo, hi), unit) in [
+            ("I_eff", self.I_eff, I_EFF_RANGE, "W/m2"),
+            ("t_amb", self.t_amb, T_AMB_RANGE, "degC"),
+            ("wind_speed", self.wind_speed, WIND_RANGE, "m/s"),
+        ] {
+            if !(lo..=hi).contains(&x) {
+                v.push(Problem::new(
+                    name,
+                    x,
+                    format!("must lie in [{lo}, {hi}] {unit}"),
+                ));
+            }
+        }
+        v
+    }
+}
+
+/// Every output of INTERFACE.md's BpvThermal table.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct ThermalOutputs {
+    /// Culture temperature T, °C.
+    pub T: f64,
+    /// Temperature factor f_T(T) → plant `bio_scale`.
+    pub f_T: f64,
+    /// Absorbed sunlight, W.
+    pub Q_sun: f64,
+    /// Convection to the air, W.
+    pub Q_conv: f64,
+    /// Long-wave exchange with the sky, W.
+    pub Q_rad: f64,
+    /// Heat removed by cooling, W.
+    pub Q_cool: f64,
+    /// Cooling electricity, W.
+    pub P_cool: f64,
+    /// Cooling electricity since startTime, J.
+    pub E_cool: f64,
+    /// Highest T so far (at substep boundaries), °C.
+    pub T_peak: f64,
+    /// Time with T ≥ T_max (at substep starts), s.
+    pub t_above_T_max: f64,
+}
+
+/// The integrated state.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+struct State {
+    time: f64,
+    T: f64,
+    E_cool: f64,
+    T_peak: f64,
+    t_above: f64,
+}
+
+/// Why a step stopped early. The state is that of `last_successful_time`.
+#[derive(Clone, Debug, PartialEq)]
+pub enum StepFailure {
+    /// An input outside its range; nothing was integrated.
+    Input(Vec<Problem>),
+    /// RK4 would be unstable with this h at the state reached (or the state turned
+    /// non-finite); the master may retry with other inputs or stop.
+    Numerical {
+        /// What happened, with the values.
+        message: String,
+        /// The time up to which the step succeeded, s.
+        last_successful_time: f64,
+    },
+}
+
+impl std::fmt::Display for StepFailure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Input(p) => {
+                let all: Vec<String> = p.iter().map(Problem::to_string).collect();
+                write!(f, "{}", all.join("; "))
+            }
+            Self::Numerical { message, .. } => f.write_str(message),
+        }
+    }
+}
+
+/// Relative tolerance, in units of h, within which a time counts as a grid point
+/// `startTime + k·h` (round-off of a master's time arithmetic), as in the plant.
+const GRID_SNAP: f64 = 1e-6;
+
+/// The BpvThermal model.
+///
+/// Use: set `params` and `inputs`; [`Thermal::validate`]; [`Thermal::initialize`] at
+/// the start time (reads `inputs.t_amb` when `start_at_ambient`); then, per
+/// communication step, set `inputs` and call [`Thermal::do_step`]; read
+/// [`Thermal::outputs`] at any time.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Thermal {
+    /// Parameters (fixed after initialisation).
+    pub params: ThermalParams,
+    /// Inputs, held over each communication step.
+    pub inputs: ThermalInputs,
+    hb: HeatBalance,
+    start_time: f64,
+    state: State,
+}
+
+impl Default for Thermal {
+    /// The INTERFACE defaults, initialised at the default experiment's start (08:00).
+    fn default() -> Self {
+        Self::new(ThermalParams::default())
+    }
+}
+
+impl Thermal {
+    /// Start time of the DefaultExperiment (08:00), used by [`Thermal::new`].
+    pub const DEFAULT_START: f64 = 28_800.0;
+
+    /// A model with `params`, default inputs, initialised at [`Thermal::DEFAULT_START`].
+    pub fn new(params: ThermalParams) -> Self {
+        let hb = params.heat_balance();
+        let mut m = Self {
+            params,
+            inputs: ThermalInputs::default(),
+            hb,
+            start_time: Self::DEFAULT_START,
+            state: State {
+                time: Self::DEFAULT_START,
+                T: 0.0,
+                E_cool: 0.0,
+                T_peak: 0.0,
+                t_above: 0.0,
+            },
+        };
+        m.initialize(Self::DEFAULT_START);
+        m
+    }
+
+    /// Check the whole parameter set; every problem, each naming the variable and value.
+    pub fn validate(&self) -> Vec<Problem> {
+        validate(&self.params)
+    }
+
+    /// The initial state at `start_time`: T = `t_amb` (input) when
+    /// `start_at_ambient`, else `T_start`; E_cool = 0, T_peak = T, t_above_T_max = 0.
+    /// Idempotent; never panics, whatever the parameters.
+    pub fn initialize(&mut self, start_time: f64) {
+        self.hb = self.params.heat_balance();
+        self.start_time = start_time;
+        let t0 = if self.params.start_at_ambient {
+            self.inputs.t_amb
+        } else {
+            self.params.T_start
+        };
+        self.state = State {
+            time: start_time,
+            T: t0,
+            E_cool: 0.0,
+            T_peak: t0,
+            t_above: 0.0,
+        };
+    }
+
+    /// The current time, s.
+    pub fn time(&self) -> f64 {
+        self.state.time
+    }
+
+    /// The start time given to [`Thermal::initialize`], s.
+    pub fn start_time(&self) -> f64 {
+        self.start_time
+    }
+
+    /// The outputs at the current time: the state's T, E_cool, T_peak and
+    /// t_above_T_max, and f_T and the heat flows at that T with the current inputs (so
+    /// Q_sun, Q_conv and Q_rad follow an input set after the last step; Q_cool,
+    /// P_cool and f_T depend on T alone).
+    pub fn outputs(&self) -> ThermalOutputs {
+        let s = &self.state;
+        let p = &self.params;
+        let d = self.drive();
+        let f = self.hb.flows(s.T, &d);
+        ThermalOutputs {
+            T: s.T,
+            f_T: f_t(s.T, p.T_min, p.T_opt, p.T_max),
+            Q_sun: f.q_sun,
+            Q_conv: f.q_conv,
+            Q_rad: f.q_rad,
+            Q_cool: f.q_cool,
+            P_cool: f.p_cool,
+            E_cool: s.E_cool,
+            T_peak: s.T_peak,
+            t_above_T_max: s.t_above,
+        }
+    }
+
+    fn drive(&self) -> Drive {
+        let i = &self.inputs;
+        self.hb.drive(i.I_eff, i.t_amb, i.wind_speed)
+    }
+
+    /// Advance from `t` to `t + dt` with the inputs held.
+    ///
+    /// Substeps end on the grid `startTime + k·h` (computed from k, never
+    /// accumulated) and at `t + dt`. Each substep checks, at its start, that h·λ ≤ 2.78
+    /// for the stiffness λ at the current T (validation guarantees it up to
+    /// [`T_STIFF_REF`]); t_above_T_max gains the substep's length when T ≥ T_max at its
+    /// start, T_peak is the highest T at substep ends. Inputs outside their ranges
+    /// are refused before anything moves.
+    pub fn do_step(&mut self, t: f64, dt: f64) -> Result<(), StepFailure> {
+        let problems = self.inputs.check();
+        if !problems.is_empty() {
+            return Err(StepFailure::Input(problems));
+        }
+        if !(dt > 0.0 && t.is_finite() && dt.is_finite()) {
+            return Ok(());
+        }
+        let (start, h) = (self.start_time, self.params.h);
+        let d = self.drive();
+        if !(H_RANGE.0..=H_RANGE.1).contains(&h) {
+            // Only with a parameter set validation rejects: one substep, so that the
+            // work stays bounded whatever h is.
+            self.substep(t, t + dt, &d)?;
+            self.state.time = t + dt;
+            return Ok(());
+        }
+        let grid = |k: i64| start + k as f64 * h;
+        let tol = GRID_SNAP * h + 8.0 * f64::EPSILON * (t + dt).abs().max(start.abs());
+        let near_grid = |x: f64| {
+            let k = ((x - start) / h).round() as i64;
+            ((x - grid(k)).abs() <= tol).then_some(k)
+        };
+        let end = near_grid(t + dt).map_or(t + dt, grid);
+        // cur, and k: the last grid point at or before cur.
+        let (mut cur, mut k) = match near_grid(t) {
+            Some(k) => (grid(k), k),
+            None => {
+                let mut k = ((t - start) / h).floor() as i64;
+                if grid(k) > t {
+                    k = k.saturating_sub(1);
+                } else if grid(k.saturating_add(1)) <= t {
+                    k = k.saturating_add(1);
+                }
+                (t, k)
+            }
+        };
+        while cur < end {
+            let next = grid(k.saturating_add(1));
+            let mut t1 = if next <= end {
+                k = k.saturating_add(1);
+                next
+            } else {
+                end
+            };
+            if t1 <= cur {
+                // h below the time's round-off: no grid progress possible.
+                t1 = end;
+            }
+            self.substep(cur, t1, &d)?;
+            cur = t1;
+            self.state.time = cur;
+        }
+        self.state.time = cur;
+        Ok(())
+    }
+
+    /// One RK4 substep from `t0` to `t1`; on failure the state is left at `t0`.
+    fn substep(&mut self, t0: f64, t1: f64, d: &Drive) -> Result<(), StepFailure> {
+        let hs = t1 - t0;
+        let s = &mut self.state;
+        let lambda = self.hb.stiffness(s.T, d);
+        let fail = |message: String| StepFailure::Numerical {
+            message,
+            last_successful_time: t0,
+        };
+        // NaN (a non-finite state) fails this too.
+        let stable = hs * lambda <= RK4_STABLE;
+        if !stable {
+            return Err(fail(format!(
+                "h = {hs} s is too long for RK4 at T = {} degC with wind_speed = {} m/s \
+                 (stiffness {lambda:e} 1/s: h must be <= {} s); reduce h",
+                s.T,
+                self.inputs.wind_speed,
+                RK4_STABLE / lambda
+            )));
+        }
+        let (t_new, e_new) = self.hb.rk4(s.T, s.E_cool, hs, d);
+        if !(t_new.is_finite() && e_new.is_finite()) {
+            return Err(fail(format!(
+                "the heat balance gave T = {t_new}, E_cool = {e_new} from T = {} degC",
+                s.T
+            )));
+        }
+        if s.T >= self.params.T_max {
+            s.t_above += hs;
+        }
+        s.T = t_new;
+        s.E_cool = e_new;
+        s.T_peak = s.T_peak.max(t_new);
+        Ok(())
+    }
+}
+
+/// Check a parameter set: every problem, each naming the FMI variable and its value.
+/// Conditions are written so that NaN fails them; the upper bounds keep every
+/// quantity far from overflow (Q_sun ≤ 10⁹ W, dT/dt ≤ 10⁹ K/s).
+pub fn validate(p: &ThermalParams) -> Vec<Problem> {
+    let mut v = Vec::new();
+    let within = |x: f64, lo: f64, hi: f64| (lo..=hi).contains(&x);
+    let (tlo, thi) = T_PARAM_RANGE;
+    for (name, x) in [
+        ("T_start", p.T_start),
+        ("T_min", p.T_min),
+        ("T_opt", p.T_opt),
+        ("T_max", p.T_max),
+        ("cool.T_set", p.cool_T_set),
+    ] {
+        check(
+            &mut v,
+            within(x, tlo, thi),
+            name,
+            x,
+            format!("must lie in [{tlo}, {thi}] degC"),
+        );
+    }
+    check(
+        &mut v,
+        within(p.C, 1.0, 1e12),
+        "C",
+        p.C,
+        "must lie in [1, 1e12] J/K".into(),
+    );
+    check(
+        &mut v,
+        p.absorptance > 0.0 && p.absorptance <= 1.0,
+        "absorptance",
+        p.absorptance,
+        "must lie in (0, 1]".into(),
+    );
+    check(
+        &mut v,
+        p.emissivity > 0.0 && p.emissivity <= 1.0,
+        "emissivity",
+        p.emissivity,
+        "must lie in (0, 1]".into(),
+    );
+    check(
+        &mut v,
+        within(p.F_sky, 0.0, 1.0),
+        "F_sky",
+        p.F_sky,
+        "must lie in [0, 1]".into(),
+    );
+    check(
+        &mut v,
+        p.area > 0.0 && p.area <= 1e5,
+        "area",
+        p.area,
+        "must lie in (0, 1e5] m2".into(),
+    );
+    check(
+        &mut v,
+        (1..=1_000_000).contains(&p.tubes),
+        "tubes",
+        f64::from(p.tubes),
+        "must lie in 1..1000000".into(),
+    );
+    check(
+        &mut v,
+        p.D > 0.0 && p.D <= 1e4,
+        "D",
+        p.D,
+        "must lie in (0, 1e4] mm".into(),
+    );
+    check(
+        &mut v,
+        p.L_tube > 0.0 && p.L_tube <= 1e4,
+        "L_tube",
+        p.L_tube,
+        "must lie in (0, 1e4] m".into(),
+    );
+    if p.T_min.is_finite() && p.T_opt.is_finite() && p.T_max.is_finite() {
+        check(
+            &mut v,
+            p.T_min < p.T_opt,
+            "T_opt",
+            p.T_opt,
+            format!("must exceed T_min = {} degC", p.T_min),
+        );
+        check(
+            &mut v,
+            p.T_opt < p.T_max,
+            "T_opt",
+            p.T_opt,
+            format!("must be below T_max = {} degC", p.T_max),
+        );
+        let mid = 0.5 * (p.T_min + p.T_max);
+        check(
+            &mut v,
+            !(p.T_min < p.T_opt && p.T_opt < p.T_max) || p.T_opt >= mid,
+            "T_opt",
+            p.T_opt,
+            format!(
+                "must be >= (T_min + T_max)/2 = {mid} degC: below it the cardinal temperature \
+                 model's denominator vanishes between T_min and T_opt (f_T has a pole)"
+            ),
+        );
+    }
+    check(
+        &mut v,
+        within(p.cool_K, 0.0, 1e9),
+        "cool.K",
+        p.cool_K,
+        "must lie in [0, 1e9] W/K".into(),
+    );
+    check(
+        &mut v,
+        within(p.cool_Q_max, 0.0, 1e9),
+        "cool.Q_max",
+        p.cool_Q_max,
+        "must lie in [0, 1e9] W".into(),
+    );
+    check(
+        &mut v,
+        p.cool_COP > 0.0 && p.cool_COP <= 100.0,
+        "cool.COP",
+        p.cool_COP,
+        "must lie in (0, 100]".into(),
+    );
+    let h_ok = within(p.h, H_RANGE.0, H_RANGE.1);
+    check(
+        &mut v,
+        h_ok,
+        "h",
+        p.h,
+        format!(
+            "must lie in [{}, {}] s (the lower bound bounds a step's work)",
+            H_RANGE.0, H_RANGE.1
+        ),
+    );
+    // The stability bound needs the rest of the set to be meaningful.
+    let rest_ok = v.is_empty();
+    if h_ok && rest_ok {
+        let h_max = p.h_stable();
+        check(
+            &mut v,
+            p.h <= h_max,
+            "h",
+            p.h,
+            format!(
+                "RK4 is unstable beyond h = 2.78 C / ((5.7 + 3.8 wind_max) A_s + 4 eps sigma \
+                 F_sky A_s T_ref^3 + cool.K) = {h_max:.4} s (wind_max = {} m/s, T_ref = {} K)",
+                WIND_RANGE.1, T_STIFF_REF
+            ),
+        );
+    }
+    v
+}
+
+/// Record a problem unless `ok`.
+fn check(v: &mut Vec<Problem>, ok: bool, name: &'static str, value: f64, reason: String) {
+    if !ok {
+        v.push(Problem::new(name, value, reason));
+    }
+}
