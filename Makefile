@@ -6,7 +6,7 @@ SHELL   := /bin/bash
 VENV    := .venv
 PY      := $(VENV)/bin/python
 CARGO   ?= cargo
-APT_PKGS := libclang-dev valgrind
+APT_PKGS := libclang-dev valgrind libtbb12
 FMUS    := target/fmu/BpvPlant.fmu target/fmu/BpvController.fmu
 SUDO    := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
