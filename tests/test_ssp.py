@@ -1,4 +1,6 @@
-"""The SSP 1.0 system description of the coupled pair (FMI.md item 27, issue 5)."""
+"""The SSP 1.0 system description of the coupled pair (FMI.md items 27 and 33): schema,
+connections, step sizes for FMPy and for libcosim (OSP annotation), the controller's
+ParameterBindings, and FMPy's own SSP master."""
 
 from __future__ import annotations
 
@@ -17,9 +19,13 @@ from experiments.master import Options, run
 
 ROOT = Path(__file__).resolve().parents[1]
 SSP = ROOT / "target" / "fmu" / "BpvSystem.ssp"
-SCHEMA = Path(fmpy.ssp.__file__).parent / "schema" / "SystemStructureDescription.xsd"
+# The SSP 1.0 schemas that FMPy ships (and validates with).
+SCHEMAS = Path(fmpy.ssp.__file__).parent / "schema"
+SCHEMA = SCHEMAS / "SystemStructureDescription.xsd"
 NS = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
-      "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon"}
+      "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon",
+      "ssv": "http://ssp-standard.org/SSP1/SystemStructureParameterValues",
+      "osp": "http://opensimulationplatform.com/SSP/OSPAnnotations"}
 
 
 @pytest.fixture(scope="module")
@@ -35,6 +41,59 @@ def test_valid_against_the_ssp_schema(ssd_tree):
     schema = etree.XMLSchema(etree.parse(str(SCHEMA)))
     assert schema.validate(ssd_tree), schema.error_log
     read_ssd(str(SSP), validate=True)  # FMPy's own reader and validation
+
+
+def test_inline_parameter_set_valid_against_the_ssv_schema(ssd_tree):
+    # The SSD schema takes ParameterValues' content laxly (XML Schema 1.0 cannot name
+    # ssv:ParameterSet there), so the set is validated against its own schema.
+    schema = etree.XMLSchema(etree.parse(str(SCHEMAS / "SystemStructureParameterValues.xsd")))
+    sets = ssd_tree.findall(".//ssd:ParameterBinding/ssd:ParameterValues/ssv:ParameterSet", NS)
+    assert len(sets) == 1
+    assert schema.validate(etree.ElementTree(sets[0])), schema.error_log
+
+
+def test_osp_step_size_for_libcosim(ssd_tree):
+    """libcosim's SSP loader reads the step only from this annotation (type and
+    element names as it parses them); without it, it crashes."""
+    algorithms = ssd_tree.findall(
+        "ssd:DefaultExperiment/ssd:Annotations/ssc:Annotation[@type='com.opensimulationplatform']"
+        "/osp:Algorithm/*", NS)
+    assert [a.tag for a in algorithms] == [f"{{{NS['osp']}}}FixedStepAlgorithm"]
+    assert float(algorithms[0].get("baseStepSize")) == 1.0
+    # libcosim's parser iterates the children of osp:Algorithm and would take an
+    # attribute there (e.g. a namespace declaration) for an unknown algorithm.
+    assert not algorithms[0].getparent().attrib
+    experiment = ssd_tree.find("ssd:DefaultExperiment", NS)
+    assert (float(experiment.get("startTime")), float(experiment.get("stopTime"))) == (28800, 64800)
+
+
+def test_controller_limits_bound_to_the_plants_linkage(ssd_tree, fmu_files):
+    """README: copy the plant's calculated linkage.beta_min/beta_max into the controller.
+    The SSD's binding holds exactly what the plant FMU computes at its defaults."""
+    bindings = {c.get("name"): c.findall("ssd:ParameterBindings/ssd:ParameterBinding", NS)
+                for c in ssd_tree.iterfind(".//ssd:Component", NS)}
+    assert len(bindings["plant"]) == 0 and len(bindings["controller"]) == 1
+    pset = bindings["controller"][0].find("ssd:ParameterValues/ssv:ParameterSet", NS)
+    assert pset.get("name") == "linkage_limits"      # the name Ecos's init() is given
+    values = {p.get("name"): (float(p.find("ssv:Real", NS).get("value")),
+                              p.find("ssv:Real", NS).get("unit"))
+              for p in pset.iterfind("ssv:Parameters/ssv:Parameter", NS)}
+    plant = fmu_files.plant
+    fmu = plant.instantiate("limits")
+    try:
+        fmu.setupExperiment(startTime=28800.0)
+        fmu.enterInitializationMode()
+        fmu.exitInitializationMode()
+        lo, hi = fmu.getReal([plant.vr("linkage.beta_min"), plant.vr("linkage.beta_max")])
+    finally:
+        fmu.terminate()
+        fmu.freeInstance()
+    assert values == {"beta_min": (lo, "deg"), "beta_max": (hi, "deg")}
+    assert hi == pytest.approx(55.636, abs=1e-3)
+    # The names exist in the controller, as parameters that may be set.
+    controller = fmu_files.controller.vars
+    for name in values:
+        assert controller[name].causality == "parameter" and controller[name].unit == "deg"
 
 
 def test_the_four_connections_and_step_hints(ssd_tree):
