@@ -65,6 +65,47 @@ fn columns(v: &ScalarVariable, enums: &[(String, Vec<(i32, String)>)]) -> [Strin
     }
 }
 
+/// How to run a window of the day (the design day by default) in the masters people
+/// use: the FMU's clock is the master's time, so a master that starts at 0 simulates
+/// from midnight, which silently changes the totals.
+fn window_section(start: f64, stop: f64) -> String {
+    format!(
+        r#"<h2>Running a window of the day</h2>
+<p>Simulation time is the local clock in seconds since midnight, and the FMU's day
+begins at the master's start time (<code>fmi2SetupExperiment</code>'s
+<code>startTime</code>): the design day is <code>startTime = {start}</code>,
+<code>stopTime = {stop}</code>, 1 s communication steps. A master that starts at
+t = 0 simulates from midnight: the plant's totals (<code>E_bio</code>,
+<code>E_standby</code>, <code>E_net</code>, ...) then include the night, e.g. the
+tracker's standby power, and are not those of the design day. Either start the master
+at <code>{start}</code>, or, where it cannot, run from 0 and take the differences of
+the totals (and of the controller's <code>switches</code>) read at {start} s and
+{stop} s. Every <code>fmi2DoStep</code> must start at the FMU's current time; a
+master whose clock differs gets <code>fmi2Error</code>.</p>
+<ul>
+<li>FMPy: <code>fmpy.ssp.simulation.simulate_ssp("BpvSystem.ssp", start_time={start},
+stop_time={stop}, step_size=1.0)</code> (it starts at 0 unless told, whatever the
+SSD says).</li>
+<li>OSP libcosim (libcosimpy): <code>CosimExecution.from_ssp_file("BpvSystem.ssp")</code>
+starts at the SSD's DefaultExperiment and takes its 1 s step from the SSD's OSP
+annotation; then <code>simulate_until(int({stop}e9))</code> (times in ns). An execution
+built with <code>CosimExecution.from_step_size</code> always starts at 0: use the
+differences.</li>
+<li>Ecos (ecospy 0.7.2): <code>EcosSimulation(ssp_path="BpvSystem.ssp", step_size=1.0)</code>,
+<code>init(parameter_set="{set}")</code> at 0 (a start time given to
+<code>init</code> reaches the FMUs but not Ecos's clock, so every step fails), then
+<code>step({start_steps})</code> and <code>step({window_steps})</code> and the
+differences (<code>step_until</code> stops one step short).</li>
+</ul>
+<p>libcosim and Ecos set only Real, Integer, Boolean and String variables; they ignore
+FMI Enumerations.</p>
+"#,
+        set = crate::ssp::PARAMETER_SET,
+        start_steps = start as i64,
+        window_steps = (stop - start) as i64,
+    )
+}
+
 /// The complete page.
 pub fn index_html(fmu: &Fmu) -> String {
     let md = &fmu.description;
@@ -125,6 +166,7 @@ code, pre {{ background: #f4f4f4; }}
 Default experiment: start {start} s, stop {stop} s, step {step} s.
 Simulation time is local clock seconds since midnight of the day of year.</p>
 {model}
+{window}
 <h2>Variables</h2>
 <p>Every variable with its value reference, causality (and variability for
 parameters), type, unit, default (start), range and meaning. Values outside
@@ -145,5 +187,31 @@ consistency between parameters is checked by
         stop = de.stop_time.0,
         step = de.step_size.0,
         model = fmu.documentation,
+        window = window_section(de.start_time.0, de.stop_time.0),
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn both_pages_say_how_to_run_the_design_day() {
+        for fmu in [Fmu::plant(), Fmu::controller()] {
+            let html = index_html(&fmu);
+            for needle in [
+                "<h2>Running a window of the day</h2>",
+                "start_time=28800,\nstop_time=64800",
+                "simulate_until(int(64800e9))",
+                "<code>step(28800)</code> and <code>step(36000)</code>",
+                r#"init(parameter_set="linkage_limits")"#,
+            ] {
+                assert!(
+                    html.contains(needle),
+                    "{}: {needle:?} missing",
+                    fmu.model_identifier()
+                );
+            }
+        }
+    }
 }
