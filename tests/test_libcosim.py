@@ -84,6 +84,10 @@ def hand_built(controller: bool = True) -> Run:
         for name in COUPLED:
             ex.connect_real_variables(p, run.vr("plant", name), c, run.vr("controller", name))
         ex.connect_real_variables(c, run.vr("controller", "u_cmd"), p, run.vr("plant", "u_cmd"))
+        # The plant's calculated limits, copied as the README says (libcosim cannot
+        # read them before the run, so they come from the FMPy run of the plant).
+        for name, value in zip(("beta_min", "beta_max"), fmpy_reference("dual").limits):
+            assert ex.real_initial_value(c, run.vr("controller", name), value)
     return run
 
 
