@@ -111,6 +111,25 @@ def test_the_four_connections_and_step_hints(ssd_tree):
                        "controller": "resources/BpvController.fmu"}
 
 
+def test_fmpy_ssp_starts_at_0_unless_told():
+    """fmpy.ssp ignores the SSD's DefaultExperiment: without start_time it simulates
+    from midnight (the sun below the horizon), hence the README's explicit window."""
+    r = simulate_ssp(str(SSP), stop_time=2.0, step_size=1.0)
+    assert r["time"][0] == 0.0
+    assert r["plant.sun_altitude"][-1] < 0
+
+
+def test_fmpy_ssp_design_day_with_the_documented_call(fmu_files):
+    """The README's call gives the design day: within 0.05 % of the Gauss-Seidel
+    master in E_net (fmpy.ssp is a Jacobi master), exactly 2 switches."""
+    r = simulate_ssp(str(SSP), start_time=28800, stop_time=64800, step_size=1.0)
+    assert r["time"][0] == 28800.0 and len(r) == 36000
+    gs = run(fmu_files, "dual", None, Options(record=False))
+    # The row at t holds the outputs after the step from t: the last is the day's end.
+    assert r["plant.E_net"][-1] == pytest.approx(gs.E_net, rel=5e-4)
+    assert r["controller.switches"][-1] == 2
+
+
 def test_simulated_by_fmpy_ssp_close_to_the_gauss_seidel_master(fmu_files):
     """fmpy.ssp steps the components Jacobi-style, with connectors starting at 0: the
     controller sees the plant one step late and a zero first sample, so agreement is
