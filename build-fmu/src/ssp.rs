@@ -42,8 +42,9 @@ pub fn linkage_limits() -> (f64, f64) {
 
 /// The controller's ParameterBindings: its tilt clamps equal to the plant's limits
 /// (README: "copy beta_min/beta_max into the controller"). No attributes on
-/// `ParameterBindings` and `Parameters`: libcosim's parser iterates their children
-/// and would take an attribute for one.
+/// `ssv:Parameters` (nor on `osp:Algorithm` below, hence the namespace declared at
+/// the root): libcosim's parser iterates their children and takes an attribute for
+/// one, then fails.
 fn controller_bindings(fmus: [&Fmu; 2]) -> String {
     let (lo, hi) = linkage_limits();
     format!(
