@@ -15,7 +15,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from .common import START, STOP
+from . import interface
 from .master import Options, load_scenario, merge, parse_set
 
 
@@ -23,8 +23,9 @@ def _common_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--set", action="append", default=[], metavar="FMU.NAME=VALUE",
                    help="override a parameter, e.g. plant.array.P=75 or controller.K_p=1.0 (repeatable)")
     p.add_argument("--scenario", metavar="FILE", help="JSON or TOML scenario file (see master.load_scenario)")
-    p.add_argument("--start", type=float, help=f"start time, s since local midnight (default {START:g})")
-    p.add_argument("--stop", type=float, help=f"stop time (default {STOP:g})")
+    p.add_argument("--start", type=float,
+                   help="start time, s since local midnight (default: the plant FMU's DefaultExperiment)")
+    p.add_argument("--stop", type=float, help="stop time (default: the plant FMU's DefaultExperiment)")
     p.add_argument("--backend", choices=("fmu", "reference"), default="fmu",
                    help="simulate with the FMUs (default) or the Python reference model")
     p.add_argument("--workers", type=int, default=2, help="worker processes (default 2)")
@@ -33,8 +34,9 @@ def _common_args(p: argparse.ArgumentParser) -> None:
 def _overrides_and_window(args) -> tuple[dict, float, float]:
     scenario, window = load_scenario(args.scenario) if args.scenario else ({}, {})
     overrides = merge(scenario, parse_set(args.set))   # command line beats scenario file
-    start = args.start if args.start is not None else window.get("start", START)
-    stop = args.stop if args.stop is not None else window.get("stop", STOP)
+    start0, stop0, _ = interface.experiment("plant")
+    start = args.start if args.start is not None else window.get("start", start0)
+    stop = args.stop if args.stop is not None else window.get("stop", stop0)
     return overrides, start, stop
 
 
@@ -44,8 +46,9 @@ def main(argv: list[str] | None = None) -> int:
     sub = parser.add_subparsers(dest="command", required=True)
     p_run = sub.add_parser("run", help="co-simulate the design day for the three configurations")
     _common_args(p_run)
-    p_run.add_argument("--plant-step", type=float, default=0.1,
-                       help="plant doStep size inside each 1 s controller step (default 0.1)")
+    p_run.add_argument("--plant-step", type=float,
+                       help="plant doStep size inside each controller step (default: the "
+                            "plant's DefaultExperiment step)")
     p_paper = sub.add_parser("paper", help="reproduce MODEL.md section 10 into results/paper/")
     _common_args(p_paper)
     p_paper.add_argument("--out", metavar="DIR", help="output directory (default results/paper)")
@@ -65,10 +68,13 @@ def main(argv: list[str] | None = None) -> int:
     overrides, start, stop = _overrides_and_window(args)
     if args.command == "run":
         from . import design_day
-        n_sub = round(1.0 / args.plant_step)
-        if abs(n_sub * args.plant_step - 1.0) > 1e-12:
-            parser.error("--plant-step must divide 1 s")
-        design_day.main(overrides, Options(start, stop, 1.0, n_sub, True), args.backend,
+        # The controller's natural step is the communication step; the plant may take smaller ones.
+        comm = interface.experiment("controller")[2]
+        plant_step = args.plant_step if args.plant_step is not None else interface.experiment("plant")[2]
+        n_sub = round(comm / plant_step)
+        if n_sub < 1 or abs(n_sub * plant_step - comm) > 1e-12 * comm:
+            parser.error(f"--plant-step must divide the communication step {comm:g} s")
+        design_day.main(overrides, Options(start, stop, comm, n_sub, True), args.backend,
                         workers=args.workers)
         return 0
     from . import paper

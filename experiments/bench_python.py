@@ -1,7 +1,7 @@
 """``python -m experiments bench``: the Python reference vs the FMUs on the design day.
 
-Times the dual-mode design day (36,000 controller samples, 360,000 plant substeps)
-several ways in one run, checks that they agree, and prints the ratios:
+Times the dual-mode design day (one controller sample per second, plant RK4 substeps
+of mech.h) several ways in one run, checks that they agree, and prints the ratios:
 
 * the Python reference model (``experiments.reference``), the way the paper's authors
   worked: one Python loop over 0.1 s RK4 substeps;
@@ -36,7 +36,8 @@ import time
 from pathlib import Path
 
 from . import reference
-from .common import REPO, START, STOP
+from . import interface
+from .common import REPO
 from .master import FmuFiles, Options, instance, run
 
 #: Where the Rust benchmark writes its figures (``make bench``).
@@ -169,7 +170,8 @@ def main(rel_tol: float = 1e-3, json_path: str | None = None, rust_json: str | N
         t_fmu, e_fmu = time_fmu_design_day(files, "dual", repeat)
         t_over = time_fmpy_call_overhead(files, repeat)
         t_ref_a, e_ref_a = time_reference_design_day("A")
-        whole_day = Options(comm_step=STOP - START, record=False)
+        whole_day = Options(record=False)
+        whole_day.comm_step = whole_day.stop - whole_day.start
         t_fmu_a, e_fmu_a = time_fmu_design_day(files, "A", repeat, opt=whole_day)
     finally:
         files.cleanup()
@@ -190,15 +192,19 @@ def main(rel_tol: float = 1e-3, json_path: str | None = None, rust_json: str | N
         ("Baseline A, plant FMU, one doStep per day", t_fmu_a, e_fmu_a),
     ]
     print()
-    print("-- design day: 36,000 controller samples, 360,000 plant substeps --")
+    day = Options()
+    samples = round((day.stop - day.start) / day.comm_step)
+    substeps = round((day.stop - day.start) / interface.default("plant", "mech.h"))
+    calls = 6 * samples          # the master's FMI calls per communication step
+    print(f"-- design day: {samples:,} controller samples, {substeps:,} plant substeps --")
     for label, t, e in rows:
         print(f"  {label:<48s} {t * 1e3:10.1f} ms   E_net = {e / 1e3:9.3f} kJ")
 
     in_fmu = t_fmu - t_over
     print()
     print("-- where the FMPy coupled day goes --")
-    print(f"  FMPy/ctypes calls alone (216,000 no-op FMI calls)   {t_over * 1e3:8.1f} ms "
-          f"({100 * t_over / t_fmu:4.1f} %, {t_over / 216_000 * 1e9:.0f} ns per call)")
+    print(f"  FMPy/ctypes calls alone ({calls:,} no-op FMI calls)   {t_over * 1e3:8.1f} ms "
+          f"({100 * t_over / t_fmu:4.1f} %, {t_over / calls * 1e9:.0f} ns per call)")
     print(f"  the rest: inside the FMUs                           {in_fmu * 1e3:8.1f} ms "
           f"({100 * in_fmu / t_fmu:4.1f} %)")
     if rust:
@@ -244,7 +250,7 @@ def main(rel_tol: float = 1e-3, json_path: str | None = None, rust_json: str | N
     def mark(good: bool) -> str:
         return "met" if good else "NOT MET"
     print()
-    print("-- against the targets of issue 7 (Python side) --")
+    print("-- against the performance targets (Python side) --")
     if rust:
         print(f"  {'>= 100 x faster than the Python reference (Rust master):':<58} "
               f"{ratio_rust:7.1f} x   {mark(ratio_rust >= 100)}")

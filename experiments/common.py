@@ -13,29 +13,36 @@ FMU_DIR = REPO / "target" / "fmu"
 PLANT_FMU = FMU_DIR / "BpvPlant.fmu"
 CONTROLLER_FMU = FMU_DIR / "BpvController.fmu"
 
-#: Nominal design day: 21 June (day 172), 23.5 N, 120 E, UTC+8, 08:00-18:00 local clock.
+#: The reference model's own copy of part of the interface: reference.py imports these and
+#: stays independent of the FMUs on purpose.  The FMU side reads the same things from the
+#: model descriptions (experiments.interface); tests/test_interface.py checks they agree.
+#: Design day window (21 June, 08:00-18:00 local clock) and solar noon, s.
 START, STOP = 28800.0, 64800.0
 NOON = 43200.0
-
-#: Configurations (MODEL.md section 9): plant overrides, controller overrides (None = no
-#: controller).  These are applied on top of any user overrides.
 TRACKER, FIXED = 1, 2          # plant mount.type
 DUAL_MODE, TRACKING = 1, 2     # controller strategy
 CLEAR_SKY, EXTERNAL = 1, 2     # plant sky.source
-CONFIGS: dict[str, tuple[dict, dict | None]] = {
-    "A": ({"mount.type": FIXED}, None),
-    "B": ({"mount.type": TRACKER}, {"strategy": TRACKING}),
-    "dual": ({"mount.type": TRACKER}, {"strategy": DUAL_MODE}),
-}
-LABELS = {"A": "Baseline A (fixed 23.5° S)", "B": "Baseline B (tracking)", "dual": "Dual-mode"}
-
-#: Plant and controller outputs recorded in trajectories (INTERFACE.md names).
+#: Plant and controller outputs the reference model records.
 PLANT_OUTPUTS = ("beta", "omega", "s_actuator", "sun_zenith", "sun_azimuth", "sun_altitude",
                  "dni", "xi", "I_av", "I_eff", "f_bio", "P_bio", "P_drive", "P_standby",
                  "P_net", "E_bio", "E_drive", "E_standby", "E_net", "t_over", "t_moving")
-CONTROLLER_REAL_OUTPUTS = ("u_cmd", "beta_ref", "I_filt", "error")
-CONTROLLER_INT_OUTPUTS = ("mode", "switches")
-CONTROLLER_OUTPUTS = CONTROLLER_REAL_OUTPUTS + CONTROLLER_INT_OUTPUTS
+CONTROLLER_OUTPUTS = ("u_cmd", "beta_ref", "I_filt", "error", "mode", "switches")
+
+#: Configurations (MODEL.md section 9) by choice name: plant choices, controller choices
+#: (None = no controller), applied on top of any user overrides.  The FMU master looks the
+#: values up in the model descriptions; CONFIGS holds the reference model's values.
+CONFIGURATIONS: dict[str, tuple[dict[str, str], dict[str, str] | None]] = {
+    "A": ({"mount.type": "fixed"}, None),
+    "B": ({"mount.type": "tracker"}, {"strategy": "tracking"}),
+    "dual": ({"mount.type": "tracker"}, {"strategy": "dual_mode"}),
+}
+_REFERENCE_VALUES = {"tracker": TRACKER, "fixed": FIXED, "dual_mode": DUAL_MODE, "tracking": TRACKING}
+CONFIGS: dict[str, tuple[dict, dict | None]] = {
+    c: ({k: _REFERENCE_VALUES[v] for k, v in plant.items()},
+        None if ctrl is None else {k: _REFERENCE_VALUES[v] for k, v in ctrl.items()})
+    for c, (plant, ctrl) in CONFIGURATIONS.items()
+}
+LABELS = {"A": "Baseline A (fixed mount)", "B": "Baseline B (tracking)", "dual": "Dual-mode"}
 
 
 @dataclass

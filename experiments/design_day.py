@@ -10,10 +10,9 @@ from pathlib import Path
 
 import numpy as np
 
-from . import figures
-from .common import CONTROLLER_OUTPUTS, PAPER, PLANT_OUTPUTS, REPO, Result, gain_pct
+from . import figures, interface
+from .common import PAPER, REPO, Result, gain_pct
 from .master import Options
-from .reference import CONTROLLER_DEFAULTS, PLANT_DEFAULTS
 from .sweep import run_tasks, tasks_for_all
 
 OUT = REPO / "results" / "design_day"
@@ -29,11 +28,18 @@ def simulate_design_day(overrides: dict | None = None, opt: Options | None = Non
 
 def eta_drive(overrides: dict | None) -> float:
     """The drive efficiency in effect (to turn electrical P_drive into mechanical power)."""
-    return float((overrides or {}).get("plant", {}).get("mech.eta_drive", PLANT_DEFAULTS["mech.eta_drive"]))
+    return value(overrides, "plant", "mech.eta_drive")
 
 
 def i_sat(overrides: dict | None) -> float:
-    return float((overrides or {}).get("controller", {}).get("I_sat", CONTROLLER_DEFAULTS["I_sat"]))
+    """The controller's setpoint in effect."""
+    return value(overrides, "controller", "I_sat")
+
+
+def value(overrides: dict | None, fmu: str, name: str) -> float:
+    """A parameter as overridden, else the FMU's declared default."""
+    given = (overrides or {}).get(fmu, {}).get(name)
+    return float(interface.default(fmu, name) if given is None else given)
 
 
 def budget_rows(res: dict[str, Result], eta: float) -> list[tuple[str, str, str]]:
@@ -81,9 +87,9 @@ def write_trajectories(res: dict[str, Result], path: Path) -> Path:
         tr = res[c].traj
         if not np.array_equal(tr["time"], t):
             raise ValueError("configurations recorded on different time grids")
-        for k in PLANT_OUTPUTS + CONTROLLER_OUTPUTS:
-            if k in tr:
-                cols.append(tr[k])
+        for k, signal in tr.items():
+            if k != "time":
+                cols.append(signal)
                 names.append(f"{c}.{k}")
     path.parent.mkdir(parents=True, exist_ok=True)
     np.savetxt(path, np.column_stack(cols), delimiter=",", header=",".join(names), comments="", fmt="%.10g")

@@ -10,6 +10,7 @@ matplotlib.use("Agg")   # files only; no display on the build machine
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from . import interface  # noqa: E402
 from .common import LABELS, Result  # noqa: E402
 
 COLORS = {"A": "tab:gray", "B": "tab:blue", "dual": "tab:red"}
@@ -19,9 +20,18 @@ def _hours(t: np.ndarray) -> np.ndarray:
     return np.asarray(t) / 3600.0
 
 
+def label(config: str) -> str:
+    """Legend text of a configuration; Baseline A with its plane (the FMU defaults)."""
+    if config != "A":
+        return LABELS[config]
+    tilt, facing = (interface.default("plant", n) for n in ("mount.fixed_tilt", "mount.fixed_azimuth"))
+    compass = {0.0: "N", 90.0: "E", 180.0: "S", 270.0: "W"}.get(facing % 360.0, f"{facing:g}°")
+    return f"Baseline A (fixed {tilt:g}° {compass})"
+
+
 def _mode2_spans(traj: dict) -> list[tuple[float, float]]:
-    """(start, end) in hours of every interval with mode == 2."""
-    on = np.asarray(traj["mode"]) == 2
+    """(start, end) in hours of every interval in Mode II (defocusing)."""
+    on = np.asarray(traj["mode"]) == interface.choice("controller", "mode", "defocusing")
     t = _hours(traj["time"])
     edges = np.flatnonzero(np.diff(np.concatenate(([0], on.astype(int), [0]))))
     return [(t[a], t[min(b, len(t) - 1)]) for a, b in zip(edges[::2], edges[1::2])]
@@ -67,7 +77,7 @@ def fig8_irradiance(results: dict[str, Result], i_sat: float, path: Path) -> Pat
     _shade_mode2(ax, results["dual"].traj)
     for c in ("A", "B", "dual"):
         tr = results[c].traj
-        ax.plot(_hours(tr["time"]), tr["I_eff"], color=COLORS[c], lw=1.4, label=LABELS[c])
+        ax.plot(_hours(tr["time"]), tr["I_eff"], color=COLORS[c], lw=1.4, label=label(c))
     ax.axhline(i_sat, color="k", ls="--", lw=1, label=f"I_sat = {i_sat:.0f} W/m²")
     peak = results["dual"].I_eff_peak
     ax.annotate(f"dual-mode peak {peak:.0f} W/m²", xy=(12, peak), xytext=(13.2, peak + 80),
@@ -146,7 +156,7 @@ def fig11_budget(results: dict[str, Result], path: Path) -> Path:
         ax.text(xi, n / 2, f"net\n{n:.1f} kJ", ha="center", va="center", color="w", fontsize=9)
         # The driving loss is far too thin to see as a bar segment: print it.
         ax.text(xi, g + 15, f"gross {g:.1f}\n(drive {d:.2f})", ha="center", fontsize=8)
-    ax.set_xticks(x, [LABELS[c] for c in configs], fontsize=8)
+    ax.set_xticks(x, [label(c) for c in configs], fontsize=8)
     ax.set_ylabel("daily energy (kJ)")
     ax.set_ylim(0, 1.16 * (net + standby + drive).max())
     ax.set_title("Fig. 11 - daily energy budget (gross = net + standby + drive)")

@@ -17,16 +17,20 @@ a test that cannot fail.
 
 from __future__ import annotations
 
+import inspect
 from pathlib import Path
 
 import numpy as np
 
 from . import reference
-from .common import PLANT_OUTPUTS, REPO
+from .common import REPO
 
 OUT = REPO / "tests" / "reference" / "BpvPlant"
 START, STOP, STEP = 41400.0, 45000.0, 1.0
-INPUT_DEFAULTS = {"dni_in": 0.0, "tau_ext": 0.0, "bio_scale": 1.0}
+#: The plant inputs other than u_cmd as the reference model holds them: the defaults of
+#: its Plant.step (tests/test_interface.py checks they are the FMU's start values).
+INPUT_DEFAULTS = {k: p.default for k, p in inspect.signature(reference.Plant.step).parameters.items()
+                  if p.default is not inspect.Parameter.empty}
 
 
 def input_table(t: np.ndarray, u: np.ndarray) -> tuple[list[str], np.ndarray]:
@@ -62,7 +66,7 @@ def generate(out: Path = OUT) -> dict:
     out.mkdir(parents=True, exist_ok=True)
     in_names, in_data = input_table(tr["time"], u)
     write_csv(out / "BpvPlant_in.csv", in_names, in_data)
-    ref_names = ["time", *PLANT_OUTPUTS]
+    ref_names = ["time", *reference.PLANT_RECORD]
     write_csv(out / "BpvPlant_ref.csv", ref_names, np.column_stack([tr[k] for k in ref_names]))
     (out / "BpvPlant_ref.opt").write_text(
         f"StartTime, {START:g}\nStopTime, {STOP:g}\nStepSize, {STEP:g}\nRelTol, 1e-3\n")

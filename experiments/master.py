@@ -25,15 +25,16 @@ import math
 import shutil
 import tomllib
 from contextlib import contextmanager
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
-from .common import (CONFIGS, CONTROLLER_FMU, CONTROLLER_INT_OUTPUTS, CONTROLLER_REAL_OUTPUTS,
-                     PLANT_FMU, PLANT_OUTPUTS, START, STOP, Result)
+from . import interface
+from .common import CONFIGURATIONS, CONTROLLER_FMU, PLANT_FMU, Result
+from .interface import Interface
 
 #: Plant outputs wired to the controller's inputs of the same name, in this order.
 COUPLED = ("I_av", "beta", "sun_zenith")
@@ -48,23 +49,21 @@ class FmuError(RuntimeError):
 # --------------------------------------------------------------------------- FMU files
 
 class FmuFile:
-    """One FMU archive, extracted once, with its model description and variables by name."""
+    """One FMU archive, extracted once, with its interface (model description)."""
 
     def __init__(self, path: Path | str, unzipdir: Path | str | None = None):
         self.path = Path(path)
         if not self.path.is_file():
             raise FileNotFoundError(f"FMU not found: {self.path} (build it with the packager first)")
         self.md = read_model_description(str(self.path))
+        self.iface = Interface(self.md)
         self.dir = extract(str(self.path), unzipdir=unzipdir)
-        self.vars = {v.name: v for v in self.md.modelVariables}
-        self.identifier = self.md.coSimulation.modelIdentifier
+        self.vars = self.iface.vars
+        self.identifier = self.iface.identifier
 
     def vr(self, name: str) -> int:
         """Value reference of a variable, with a helpful error for a wrong name."""
-        try:
-            return self.vars[name].valueReference
-        except KeyError:
-            raise KeyError(f"{self.identifier} has no variable {name!r}") from None
+        return self.iface.vr(name)
 
     def instantiate(self, name: str) -> FMU2Slave:
         """A new, instantiated co-simulation slave (library loaded from the extracted dir)."""
@@ -94,8 +93,9 @@ class FmuFiles:
 
 # --------------------------------------------------------------------------- parameters
 
-def coerce(var, value):
-    """Convert a value (possibly a string from the command line) to the variable's type."""
+def coerce(var, value, choices: dict[str, int] | None = None):
+    """Convert a value (possibly a string from the command line) to the variable's type;
+    a choice parameter also takes the name of one of its ``choices``."""
     if var.type == "Boolean":
         if isinstance(value, str):
             if value.lower() not in ("true", "false", "1", "0"):
@@ -103,15 +103,10 @@ def coerce(var, value):
             return value.lower() in ("true", "1")
         return bool(value)
     if var.type in ("Integer", "Enumeration"):
-        if isinstance(value, str) and var.type == "Enumeration" and not value.lstrip("-").isdigit():
-            items = {it.name: it for it in var.declaredType.items}
-            if value not in items:
-                raise ValueError(f"{var.name}: {value!r} is not one of {list(items)}")
-            item = items[value]
-            # FMI 2.0 items carry their value; fall back to the 1-based position.
-            if getattr(item, "value", None) is not None:
-                return int(item.value)
-            return list(items).index(value) + 1
+        if isinstance(value, str) and not value.lstrip("-").isdigit() and choices:
+            if value not in choices:
+                raise ValueError(f"{var.name}: {value!r} is not one of {list(choices)}")
+            return choices[value]
         f = float(value)
         if f != int(f):
             raise ValueError(f"{var.name}: {value!r} is not an integer")
@@ -122,10 +117,8 @@ def coerce(var, value):
 def set_values(fmu: FMU2Slave, file: FmuFile, values: dict) -> None:
     """Set parameters/inputs by name, using the setter that matches each variable's type."""
     for name, value in values.items():
-        var = file.vars.get(name)
-        if var is None:
-            raise KeyError(f"{file.identifier} has no variable {name!r}")
-        v = coerce(var, value)
+        var = file.iface.var(name)
+        v = coerce(var, value, file.iface.choices(name) if file.iface.is_choice(name) else None)
         if var.type == "Real":
             fmu.setReal([var.valueReference], [v])
         elif var.type in ("Integer", "Enumeration"):
@@ -151,16 +144,27 @@ def parse_set(items: list[str]) -> dict[str, dict]:
     return out
 
 
-#: Scenario-file sections that map onto plant/controller variables: section -> (fmu, key map).
+#: Scenario-file sections that map onto plant/controller variables: section -> (fmu,
+#: the prefixes a short key may stand for).  A short key is the one variable of the FMU
+#: that one of the prefixes completes; a key with a dot is a full name.
 _SECTIONS = {
-    "site": ("plant", lambda k: f"site.{k}"),
-    "noise": ("plant", lambda k: k if "." in k else f"sensor.noise_{k}"),
-    "gains": ("controller", lambda k: k),
-    "geometry": ("plant", lambda k: k if "." in k else
-                 {"P": "array.P", "D": "array.D", "area": "array.area"}.get(k, f"linkage.{k}")),
-    "plant": ("plant", lambda k: k),
-    "controller": ("controller", lambda k: k),
+    "site": ("plant", ("site.",)),
+    "noise": ("plant", ("sensor.noise_",)),
+    "gains": ("controller", ("",)),
+    "geometry": ("plant", ("array.", "linkage.")),
+    "plant": ("plant", ("",)),
+    "controller": ("controller", ("",)),
 }
+
+
+def _qualify(fmu: str, prefixes: tuple[str, ...], key: str) -> str:
+    """The variable a scenario key names (checked against the FMU's description)."""
+    names = interface.of(fmu).vars
+    full = [key] if "." in key else [p + key for p in prefixes if p + key in names]
+    if len(full) != 1 or full[0] not in names:
+        raise ValueError(f"{interface.of(fmu).identifier} has no variable for scenario key "
+                         f"{key!r} (tried {[p + key for p in prefixes]})")
+    return full[0]
 
 
 def load_scenario(path: Path | str) -> tuple[dict[str, dict], dict[str, float]]:
@@ -186,9 +190,9 @@ def load_scenario(path: Path | str) -> tuple[dict[str, dict], dict[str, float]]:
             continue
         if section not in _SECTIONS:
             raise ValueError(f"{path}: unknown section [{section}]")
-        fmu, key = _SECTIONS[section]
+        fmu, prefixes = _SECTIONS[section]
         for k, v in content.items():
-            overrides[fmu][key(k)] = v
+            overrides[fmu][_qualify(fmu, prefixes, k)] = v
     return overrides, window
 
 
@@ -205,9 +209,10 @@ def merge(*overrides: dict | None) -> dict[str, dict]:
 
 @dataclass
 class Options:
-    """How to run: window, communication step, plant doSteps per step, recording."""
-    start: float = START
-    stop: float = STOP
+    """How to run: window (default: the plant's DefaultExperiment), communication step,
+    plant doSteps per step, recording."""
+    start: float = field(default_factory=lambda: interface.experiment("plant")[0])
+    stop: float = field(default_factory=lambda: interface.experiment("plant")[1])
     comm_step: float = 1.0
     plant_substeps: int = 1     # plant doSteps inside one communication step (10 -> 0.1 s)
     record: bool = True
@@ -221,6 +226,16 @@ def _initialise(fmu: FMU2Slave, file: FmuFile, values: dict, opt: Options, input
     if inputs:
         set_values(fmu, file, inputs)
     fmu.exitInitializationMode()
+
+
+def config_values(files: FmuFiles, config: str) -> tuple[dict, dict | None]:
+    """The plant and controller choice values of a configuration, looked up by choice
+    name in the FMUs' descriptions."""
+    plant, ctrl = CONFIGURATIONS[config]
+
+    def resolve(file: FmuFile, names: dict[str, str]) -> dict[str, int]:
+        return {k: file.iface.choice(k, item) for k, item in names.items()}
+    return resolve(files.plant, plant), None if ctrl is None else resolve(files.controller, ctrl)
 
 
 def _free(fmu: FMU2Slave | None) -> None:
@@ -239,7 +254,7 @@ def run(files: FmuFiles, config: str = "dual", overrides: dict | None = None,
     """Co-simulate one configuration ("A", "B", "dual") and return its :class:`Result`."""
     opt = opt or Options()
     overrides = overrides or {}
-    plant_cfg, ctrl_cfg = CONFIGS[config]
+    plant_cfg, ctrl_cfg = config_values(files, config)
     plant_values = {**overrides.get("plant", {}), **plant_cfg}
     plant = ctrl = None
     try:
@@ -322,19 +337,22 @@ class _Recorder:
         pf, cf = files.plant, files.controller
         self.plant, self.ctrl = plant, ctrl
         self.p_get, self.p_c = plant._functions["fmi2GetReal"], plant.component
-        self.vr_p = _arr(ctypes.c_uint, [pf.vr(n) for n in PLANT_OUTPUTS])
-        self.buf_p = (ctypes.c_double * len(PLANT_OUTPUTS))()
+        # Every Real output of the plant; the controller's Real and Integer outputs.
+        self.plant_names = pf.iface.outputs("Real")
+        self.ctrl_real, self.ctrl_int = cf.iface.outputs("Real"), cf.iface.outputs("Integer")
+        self.vr_p = _arr(ctypes.c_uint, [pf.vr(n) for n in self.plant_names])
+        self.buf_p = (ctypes.c_double * len(self.plant_names))()
         self.view_p = np.ctypeslib.as_array(self.buf_p)
-        self.plant_rows = np.empty((rows, len(PLANT_OUTPUTS)))
+        self.plant_rows = np.empty((rows, len(self.plant_names)))
         if ctrl is not None:
             self.c_get, self.c_geti, self.c_c = (ctrl._functions["fmi2GetReal"],
                                                  ctrl._functions["fmi2GetInteger"], ctrl.component)
-            self.vr_cr = _arr(ctypes.c_uint, [cf.vr(n) for n in CONTROLLER_REAL_OUTPUTS])
-            self.buf_cr = (ctypes.c_double * len(CONTROLLER_REAL_OUTPUTS))()
-            self.vr_ci = _arr(ctypes.c_uint, [cf.vr(n) for n in CONTROLLER_INT_OUTPUTS])
-            self.buf_ci = (ctypes.c_int * len(CONTROLLER_INT_OUTPUTS))()
-            self.n_cr = len(CONTROLLER_REAL_OUTPUTS)
-            self.ctrl_rows = np.empty((rows, self.n_cr + len(CONTROLLER_INT_OUTPUTS)))
+            self.vr_cr = _arr(ctypes.c_uint, [cf.vr(n) for n in self.ctrl_real])
+            self.buf_cr = (ctypes.c_double * len(self.ctrl_real))()
+            self.vr_ci = _arr(ctypes.c_uint, [cf.vr(n) for n in self.ctrl_int])
+            self.buf_ci = (ctypes.c_int * len(self.ctrl_int))()
+            self.n_cr = len(self.ctrl_real)
+            self.ctrl_rows = np.empty((rows, self.n_cr + len(self.ctrl_int)))
 
     def row(self, i: int) -> None:
         status = self.p_get(self.p_c, self.vr_p, len(self.buf_p), self.buf_p)
@@ -349,9 +367,9 @@ class _Recorder:
 
     def trajectories(self, start: float, dt: float) -> dict[str, np.ndarray]:
         traj = {"time": start + dt * np.arange(self.plant_rows.shape[0])}
-        traj.update({k: self.plant_rows[:, i] for i, k in enumerate(PLANT_OUTPUTS)})
+        traj.update({k: self.plant_rows[:, i] for i, k in enumerate(self.plant_names)})
         if self.ctrl is not None:
-            names = CONTROLLER_REAL_OUTPUTS + CONTROLLER_INT_OUTPUTS
+            names = self.ctrl_real + self.ctrl_int
             traj.update({k: self.ctrl_rows[:, i] for i, k in enumerate(names)})
         return traj
 
@@ -366,7 +384,8 @@ def _result(files: FmuFiles, plant: FMU2Slave, ctrl: FMU2Slave | None, config: s
     traj = recorder.trajectories(opt.start, opt.comm_step) if recorder is not None else {}
     if "mode" in traj:
         # mode[i] holds over the step [t_i, t_i + dt): count the steps, not the last point.
-        mode2_time = float(np.count_nonzero(traj["mode"][:-1] == 2) * opt.comm_step)
+        defocusing = cf.iface.choice("mode", "defocusing")
+        mode2_time = float(np.count_nonzero(traj["mode"][:-1] == defocusing) * opt.comm_step)
     else:
         mode2_time = 0.0 if ctrl is None else math.nan
     return Result(
@@ -380,7 +399,7 @@ def _result(files: FmuFiles, plant: FMU2Slave, ctrl: FMU2Slave | None, config: s
 
 def run_all(files: FmuFiles, overrides: dict | None = None, opt: Options | None = None) -> dict[str, Result]:
     """The three configurations with the same overrides."""
-    return {c: run(files, c, overrides, opt) for c in CONFIGS}
+    return {c: run(files, c, overrides, opt) for c in CONFIGURATIONS}
 
 
 def plant_only(files: FmuFiles, plant_values: dict, opt: Options | None = None) -> Result:
