@@ -6,6 +6,7 @@ import json
 
 import pytest
 
+from experiments import interface
 from experiments.__main__ import main
 from experiments.common import REPO
 from experiments.master import coerce, load_scenario, merge, parse_set
@@ -19,17 +20,20 @@ def test_parse_set():
             parse_set([bad])
 
 
-def test_example_scenario_toml():
+def test_example_scenario_toml(plant_fmu, controller_fmu):
+    """Every section maps onto real variables, and the example is the nominal case: each
+    value it sets is the FMU's default (so it cannot drift from them unnoticed)."""
     overrides, window = load_scenario(REPO / "experiments" / "scenarios" / "example.toml")
-    assert window == {"start": 28800.0, "stop": 64800.0}
+    assert (window["start"], window["stop"]) == interface.experiment("plant")[:2]
     p, c = overrides["plant"], overrides["controller"]
-    assert p["site.latitude"] == 23.5 and p["site.day_of_year"] == 172
-    assert p["array.P"] == 69 and p["linkage.L"] == 300
-    assert p["sensor.noise_sigma"] == 0 and p["sensor.noise_seed"] == 7
-    assert p["bio.I_sat"] == 450 and c["I_sat"] == 450 and c["K_p"] == 1.25
+    assert {"site.latitude", "array.P", "linkage.L", "sensor.noise_sigma", "bio.I_sat"} <= set(p)
+    assert {"K_p", "I_sat"} <= set(c)
+    for fmu, values in overrides.items():
+        for name, value in values.items():
+            assert value == interface.default(fmu, name), (fmu, name, value)
 
 
-def test_scenario_json_and_errors(tmp_path):
+def test_scenario_json_and_errors(tmp_path, plant_fmu):
     f = tmp_path / "s.json"
     f.write_text(json.dumps({"geometry": {"D": 48, "stroke": 250}, "window": {"start": 43200, "stop": 45000}}))
     overrides, window = load_scenario(f)
@@ -45,22 +49,31 @@ def test_merge_later_wins():
     assert m == {"plant": {"a": 1, "b": 3}, "controller": {"K_p": 1}}
 
 
-class _Var:
-    def __init__(self, type_, name="x", items=()):
-        self.type, self.name = type_, name
-        self.declaredType = type("T", (), {"items": [type("I", (), {"name": n}) for n in items]})
+def test_coerce_types(plant_fmu):
+    """Strings from the command line become the variable's type; a choice parameter
+    also takes the name of one of its values (Enumeration or Integer alike)."""
+    iface = interface.of("plant")
+
+    def c(name, value):
+        return coerce(iface.var(name), value, iface.choices(name) if iface.is_choice(name) else None)
+    assert c("array.P", "75") == 75.0
+    assert c("site.day_of_year", "172") == 172
+    assert c("mech.start_aligned", "false") is False and c("mech.start_aligned", "true") is True
+    fixed = iface.choice("mount.type", "fixed")
+    assert c("mount.type", "fixed") == fixed and c("mount.type", str(fixed)) == fixed
+    with pytest.raises(ValueError, match="not one of"):
+        c("mount.type", "gimbal")
+    with pytest.raises(ValueError):
+        c("site.day_of_year", "1.5")
+    with pytest.raises(ValueError):
+        c("mech.start_aligned", "maybe")
 
 
-def test_coerce_types():
-    assert coerce(_Var("Real"), "75") == 75.0
-    assert coerce(_Var("Integer"), "172") == 172
-    assert coerce(_Var("Boolean"), "false") is False and coerce(_Var("Boolean"), "true") is True
-    assert coerce(_Var("Enumeration", items=("tracker", "fixed")), "fixed") == 2
-    assert coerce(_Var("Enumeration", items=("tracker", "fixed")), "2") == 2
-    with pytest.raises(ValueError):
-        coerce(_Var("Integer"), "1.5")
-    with pytest.raises(ValueError):
-        coerce(_Var("Boolean"), "maybe")
+def test_scenario_keys_are_checked_against_the_description(tmp_path, plant_fmu):
+    f = tmp_path / "s.json"
+    f.write_text(json.dumps({"geometry": {"pitch": 70}}))
+    with pytest.raises(ValueError, match="no variable for scenario key 'pitch'"):
+        load_scenario(f)
 
 
 def test_run_rejects_bad_plant_step():

@@ -15,8 +15,8 @@ import pytest
 from fmpy import simulate_fmu
 from fmpy.util import read_csv, read_ref_opt_file
 
-from experiments import make_reference, reference
-from experiments.common import PLANT_OUTPUTS, REPO
+from experiments import interface, make_reference, reference
+from experiments.common import REPO
 
 REF_DIR = REPO / "tests" / "reference" / "BpvPlant"
 RTOL = 1e-3
@@ -46,11 +46,16 @@ def opts():
     return read_ref_opt_file(REF_DIR / "BpvPlant_ref.opt")
 
 
-def assert_within_band(result, ref, signals=PLANT_OUTPUTS):
+def signals(ref) -> list[str]:
+    """The signals the reference file holds (every column but time)."""
+    return [n for n in ref.dtype.names if n != "time"]
+
+
+def assert_within_band(result, ref):
     """Every signal within RTOL*|ref| + ATOL[signal] at every reference time."""
     np.testing.assert_allclose(result["time"], ref["time"], rtol=0, atol=1e-6)
     failures = []
-    for name in signals:
+    for name in signals(ref):
         got, want = np.asarray(result[name], float), np.asarray(ref[name], float)
         err = np.abs(got - want)
         band = RTOL * np.abs(want) + ATOL[name]
@@ -61,15 +66,19 @@ def assert_within_band(result, ref, signals=PLANT_OUTPUTS):
     assert not failures, "\n".join(failures)
 
 
-def test_reference_files_complete(ref, opts):
-    names = set(ref.dtype.names)
-    assert {"time", *PLANT_OUTPUTS} <= names
-    assert set(ATOL) == set(PLANT_OUTPUTS)
+def test_reference_files_complete(ref, opts, plant_fmu):
+    # Every signal the reference model records, each with its band, each a plant output.
+    assert set(signals(ref)) == set(reference.PLANT_RECORD) == set(ATOL)
+    assert set(signals(ref)) <= set(interface.outputs("plant", "Real"))
     assert ref["time"][0] == opts["StartTime"] and ref["time"][-1] == opts["StopTime"]
     inputs = read_csv(REF_DIR / "BpvPlant_in.csv")
-    assert {"time", "u_cmd", "dni_in", "tau_ext", "bio_scale"} <= set(inputs.dtype.names)
-    # The window must exercise the interesting behaviour, or the test proves little.
-    assert ref["beta"].min() <= -55.6 and np.ptp(ref["beta"]) > 50     # slew to the limit
+    # u_cmd and the other inputs as the reference model held them, each a plant input.
+    assert set(inputs.dtype.names) == {"time", "u_cmd", *make_reference.INPUT_DEFAULTS}
+    assert set(inputs.dtype.names) - {"time"} <= set(interface.inputs("plant"))
+    # The window must exercise the interesting behaviour, or the test proves little:
+    # the slew to the lower linkage limit (the controller's default clamp).
+    beta_min = interface.default("controller", "beta_min")
+    assert ref["beta"].min() <= beta_min + 0.05 and np.ptp(ref["beta"]) > 50
     assert ref["t_moving"][-1] > 10 and ref["E_drive"][-1] > 0
 
 
@@ -83,5 +92,5 @@ def test_reference_files_are_current(ref):
 def test_plant_fmu_against_reference(plant_fmu, ref, opts):
     inputs = read_csv(REF_DIR / "BpvPlant_in.csv")
     result = simulate_fmu(str(plant_fmu), start_time=opts["StartTime"], stop_time=opts["StopTime"],
-                          output_interval=opts["StepSize"], input=inputs, output=list(PLANT_OUTPUTS))
+                          output_interval=opts["StepSize"], input=inputs, output=signals(ref))
     assert_within_band(result, ref)

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import pytest
 
-from experiments import paper
+from experiments import interface, paper
 from experiments.common import PAPER
 from experiments.master import Options
 from experiments.sweep import run_tasks
@@ -104,9 +104,10 @@ def test_reduced_monte_carlo_all_positive(summary):
 def test_monte_carlo_factors():
     """I_sat of plant and controller move together; each factor within +-10 %."""
     sets = paper.monte_carlo_overrides(50, 42, paper.merge({}))
+    nominal = {n: interface.default("plant", n) for n in ("bio.I_sat", "mech.eta_drive", "array.P")}
+    lo, hi = 1 - paper.MC_SPREAD, 1 + paper.MC_SPREAD
     for o in sets:
         assert o["plant"]["bio.I_sat"] == o["controller"]["I_sat"]
-        assert 0.9 * 450 <= o["plant"]["bio.I_sat"] <= 1.1 * 450
-        assert 0.9 * 0.6 <= o["plant"]["mech.eta_drive"] <= 1.1 * 0.6
-        assert 0.9 * 69 <= o["plant"]["array.P"] <= 1.1 * 69
+        for name, x0 in nominal.items():
+            assert lo * x0 <= o["plant"][name] <= hi * x0, name
     assert sets == paper.monte_carlo_overrides(50, 42, paper.merge({}))   # reproducible

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from experiments.common import CONTROLLER_OUTPUTS, PLANT_OUTPUTS, START, STOP
+from experiments import interface
 from experiments.master import Options, instance, run
 
 #: Relative tolerance: the plant substeps on the same grid start + k*0.1 s whatever the
@@ -28,14 +28,17 @@ def test_plant_at_0_1_s_equals_plant_at_1_s(fmu_files, fmu_day, config):
     coarse = fmu_day[config]                       # plant stepped at 1 s
     assert fine.E_net == pytest.approx(coarse.E_net, rel=RTOL)
     assert fine.switches == coarse.switches
+    assert fine.traj.keys() == coarse.traj.keys()
     np.testing.assert_array_equal(fine.traj["time"], coarse.traj["time"])
-    for name in PLANT_OUTPUTS + CONTROLLER_OUTPUTS:
+    for name in fine.traj.keys() - {"time"}:
         assert_same(fine.traj[name], coarse.traj[name], name)
 
 
 def test_fixed_mount_one_step_per_day(fmu_files, fmu_day):
     """Baseline A in a single doStep (what the sweeps do) equals 1 s steps."""
-    one = run(fmu_files, "A", None, Options(comm_step=STOP - START, record=False))
+    whole = Options(record=False)
+    whole.comm_step = whole.stop - whole.start
+    one = run(fmu_files, "A", None, whole)
     ref = fmu_day["A"]
     for attr in ("E_bio", "E_net", "t_over"):
         assert getattr(one, attr) == pytest.approx(getattr(ref, attr), rel=RTOL), attr
@@ -47,29 +50,35 @@ BLOCK = 5.0                    # inputs change every 5 s: a multiple of 0.1, 1 a
 DURATION = 900.0
 
 
+def t0() -> float:
+    """The controller's DefaultExperiment start, where these runs begin."""
+    return interface.experiment("controller")[0]
+
+
 def controller_inputs(t: float) -> tuple[float, float, float]:
     """(I_av, beta, sun_zenith), constant over 5 s blocks: I_av ramps 300 -> 700 -> 300
     W/m2 (so the filter crosses both hysteresis thresholds), the tilt lags a moving
     zenith (PID, saturation and anti-windup all act)."""
-    k = math.floor((t - START) / BLOCK + 1e-9)
+    k = math.floor((t - t0()) / BLOCK + 1e-9)
     phase = k * BLOCK / DURATION
     i_av = 300.0 + 800.0 * min(phase, 1.0 - phase)
     return i_av, 10.0 + 0.02 * k, 30.0 - 0.05 * k
 
 
 def run_controller(fmu_files, dt: float) -> dict[str, np.ndarray]:
-    """The controller alone from START for DURATION at communication step dt; outputs
+    """The controller alone from t0() for DURATION at communication step dt; outputs
     recorded after every step, indexed by the step's end time."""
     cf = fmu_files.controller
     n = int(round(DURATION / dt))
-    names_r, names_i = ["u_cmd", "beta_ref", "I_filt", "error"], ["mode", "switches"]
+    names_r, names_i = cf.iface.outputs("Real"), cf.iface.outputs("Integer")
     vr_in = [cf.vr(v) for v in ("I_av", "beta", "sun_zenith")]
     vr_r, vr_i = [cf.vr(v) for v in names_r], [cf.vr(v) for v in names_i]
-    out = {k: np.empty(n) for k in ["time"] + names_r + names_i}
-    opt = Options(START, START + DURATION, comm_step=dt)
+    out = {k: np.empty(n) for k in ("time", *names_r, *names_i)}
+    start = t0()
+    opt = Options(start, start + DURATION, comm_step=dt)
     with instance(cf, f"ctrl_dt{dt}", {}, opt) as fmu:
         for i in range(n):
-            t = START + i * dt
+            t = start + i * dt
             fmu.setReal(vr_in, list(controller_inputs(t)))
             fmu.doStep(t, dt)
             out["time"][i] = t + dt
@@ -92,10 +101,11 @@ def at_times(run: dict, times: np.ndarray) -> dict:
 
 
 def test_controller_samples_do_not_depend_on_communication_step(controller_runs):
-    common = START + np.arange(BLOCK, DURATION + 1e-9, BLOCK)      # multiples of 5 s
+    common = t0() + np.arange(BLOCK, DURATION + 1e-9, BLOCK)      # multiples of 5 s
     ref = at_times(controller_runs[1.0], common)
     assert ref["switches"][-1] == 2, "the input pattern should cross both thresholds"
-    assert np.abs(ref["u_cmd"]).max() == pytest.approx(1.4), "saturation should be exercised"
+    omega_max = interface.default("controller", "omega_max")
+    assert np.abs(ref["u_cmd"]).max() == pytest.approx(omega_max), "saturation should be exercised"
     for dt in (0.1, 2.5):
         got = at_times(controller_runs[dt], common)
         for k in ref:
@@ -105,7 +115,7 @@ def test_controller_samples_do_not_depend_on_communication_step(controller_runs)
 def test_controller_holds_between_samples(controller_runs):
     """With 0.1 s steps the outputs change only in the step that contains a sample."""
     fine = controller_runs[0.1]
-    every_second = START + np.arange(1.0, DURATION + 1e-9, 1.0)
+    every_second = t0() + np.arange(1.0, DURATION + 1e-9, 1.0)
     one = at_times(controller_runs[1.0], every_second)
     got = at_times(fine, every_second)
     for k in one:
