@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import ctypes
 import re
 import subprocess
 import zipfile
@@ -80,15 +79,6 @@ def test_links_only_the_c_runtime(fmu):
     assert libs <= ALLOWED_LIBS, libs - ALLOWED_LIBS
 
 
-def test_inquiry_functions(fmu):
-    name, _, out = fmu
-    lib = ctypes.CDLL(str(out / "binaries" / "linux64" / f"{name}.so"))
-    for fn, expected in (("fmi2GetTypesPlatform", b"default"), ("fmi2GetVersion", b"2.0")):
-        f = getattr(lib, fn)
-        f.restype = ctypes.c_char_p
-        assert f() == expected
-
-
 def test_description_declares_what_fmi_md_asks(fmu):
     name, path, _ = fmu
     md = read_model_description(str(path))
@@ -121,40 +111,14 @@ def test_description_declares_what_fmi_md_asks(fmu):
     assert [u.variable for u in md.outputs] == outputs
 
 
-def test_guid_is_the_golden_one_and_checked_by_the_binary(fmu):
-    """The GUID is derived from the content: it equals the golden file's (two builds
-    from the same sources agree) and the binary refuses any other."""
-    name, path, out = fmu
+def test_guid_is_the_golden_one(fmu):
+    """The GUID is derived from the content: the archive's equals the golden file's (two
+    builds from the same sources agree).  That the binary refuses any other GUID is
+    checked from Rust (tests/importer/tests/c_abi.rs)."""
+    name, path, _ = fmu
     golden = (ROOT / FMUS[name] / "modelDescription.xml").read_text()
     md = read_model_description(str(path))
     assert re.search(r'guid="(\{[0-9a-f-]{36}\})"', golden).group(1) == md.guid
-    lib = ctypes.CDLL(str(out / "binaries" / "linux64" / f"{name}.so"))
-    from fmpy.fmi2 import fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2CallbackAllocateMemoryTYPE, \
-        fmi2CallbackFreeMemoryTYPE, fmi2StepFinishedTYPE
-    messages = []
-
-    def logger(env, instance, status, category, message):
-        messages.append(message.decode())
-
-    cb = fmi2CallbackFunctions()
-    cb.logger = fmi2CallbackLoggerTYPE(logger)
-    cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(0)
-    cb.freeMemory = fmi2CallbackFreeMemoryTYPE(0)
-    cb.stepFinished = fmi2StepFinishedTYPE(0)
-    # FMPy's C proxy formats the variadic message (ctypes cannot), as in FMPy itself.
-    from fmpy.logging import addLoggerProxy
-    addLoggerProxy(ctypes.byref(cb))
-    lib.fmi2Instantiate.restype = ctypes.c_void_p
-    lib.fmi2Instantiate.argtypes = [ctypes.c_char_p, ctypes.c_int, ctypes.c_char_p, ctypes.c_char_p,
-                                    ctypes.POINTER(fmi2CallbackFunctions), ctypes.c_int, ctypes.c_int]
-    wrong = lib.fmi2Instantiate(b"x", 1, b"{00000000-0000-0000-0000-000000000000}", None,
-                                ctypes.byref(cb), 0, 1)
-    assert wrong is None
-    assert any("does not match" in m for m in messages), messages
-    right = lib.fmi2Instantiate(b"x", 1, md.guid.encode(), None, ctypes.byref(cb), 0, 1)
-    assert right is not None
-    lib.fmi2FreeInstance.argtypes = [ctypes.c_void_p]
-    lib.fmi2FreeInstance(right)
 
 
 def test_documentation_lists_every_variable(fmu):
