@@ -1,5 +1,7 @@
-"""Things the reference model, the FMU master and the reports share: the result record,
-the design day, the three configurations, and the paper's numbers (MODEL.md section 10)."""
+"""Things the reference model, the FMU master and the reports share: the FMU paths, the
+result record, the three configurations, the paper's numbers (MODEL.md section 10), and
+the reference model's own copy of the interface constants it needs.  The FMU side reads
+the interface from the model descriptions (``experiments.interface``)."""
 
 from __future__ import annotations
 

@@ -209,11 +209,11 @@ def merge(*overrides: dict | None) -> dict[str, dict]:
 
 @dataclass
 class Options:
-    """How to run: window (default: the plant's DefaultExperiment), communication step,
-    plant doSteps per step, recording."""
+    """How to run: window (default: the plant's DefaultExperiment), communication step
+    (default: the controller's, its sample period), plant doSteps per step, recording."""
     start: float = field(default_factory=lambda: interface.experiment("plant")[0])
     stop: float = field(default_factory=lambda: interface.experiment("plant")[1])
-    comm_step: float = 1.0
+    comm_step: float = field(default_factory=lambda: interface.experiment("controller")[2])
     plant_substeps: int = 1     # plant doSteps inside one communication step (10 -> 0.1 s)
     record: bool = True
 

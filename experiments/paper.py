@@ -69,8 +69,8 @@ def monte_carlo_overrides(n: int, seed: int, base: dict) -> list[dict]:
 
 def build_tasks(base: dict, study: Study, window: Options) -> list:
     """Every simulation of the paper, long ones first so the two workers stay busy."""
-    sweep = Options(window.start, window.stop, comm_step=1.0, plant_substeps=1, record=False)
-    recorded = Options(window.start, window.stop, comm_step=1.0, plant_substeps=1, record=True)
+    sweep = Options(window.start, window.stop, window.comm_step, plant_substeps=1, record=False)
+    recorded = Options(window.start, window.stop, window.comm_step, plant_substeps=1, record=True)
     tasks = tasks_for_all("nominal", base, recorded)
     tasks += [(("grid", p, l), "dual", merge(base, {"plant": {"array.P": p, "linkage.L": l}}), sweep)
               for p in study.grid_p for l in study.grid_l]
@@ -267,8 +267,8 @@ def setting(base: dict, window: Options) -> str:
     return (f"{day.day} {day:%B}, {abs(lat):g}° {'N' if lat >= 0 else 'S'}, "
             f"{abs(lon):g}° {'E' if lon >= 0 else 'W'}, {clock(window.start)}–{clock(window.stop)} "
             f"UTC{v['site.utc_offset']:+g}, P = {v['array.P']:g} mm, L = {v['linkage.L']:g} mm unless "
-            f"stated. Sweeps use a 1 s communication step (the plant substeps internally at "
-            f"{v['mech.h']:g} s).")
+            f"stated. Sweeps use a {window.comm_step:g} s communication step (the plant substeps "
+            f"internally at {v['mech.h']:g} s).")
 
 
 def write_report(s: dict, out: Path, elapsed: float, n_sims: int, backend: str, nominal: str) -> Path:
