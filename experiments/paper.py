@@ -8,6 +8,7 @@ bound, on a pool of two workers, then writes ``results/paper/REPORT.md``,
 
 from __future__ import annotations
 
+import datetime
 import json
 import platform
 import time
@@ -18,9 +19,8 @@ import numpy as np
 
 from . import figures
 from .common import PAPER, REPO, gain_pct
-from .design_day import eta_drive, i_sat
+from .design_day import eta_drive, i_sat, value
 from .master import Options, merge
-from .reference import CONTROLLER_DEFAULTS, PLANT_DEFAULTS
 from .sweep import run_tasks, tasks_for_all
 
 OUT = REPO / "results" / "paper"
@@ -56,23 +56,21 @@ def monte_carlo_overrides(n: int, seed: int, base: dict) -> list[dict]:
     each scaled by an independent U(0.9, 1.1) factor."""
     rng = np.random.default_rng(seed)
     factors = rng.uniform(1 - MC_SPREAD, 1 + MC_SPREAD, size=(n, 3))
-    plant_b, ctrl_b = base.get("plant", {}), base.get("controller", {})
-    isat0 = float(plant_b.get("bio.I_sat", PLANT_DEFAULTS["bio.I_sat"]))
-    eta0 = float(plant_b.get("mech.eta_drive", PLANT_DEFAULTS["mech.eta_drive"]))
-    p0 = float(plant_b.get("array.P", PLANT_DEFAULTS["array.P"]))
+    isat0, eta0, p0 = (value(base, "plant", n) for n in ("bio.I_sat", "mech.eta_drive", "array.P"))
+    isat0_ctrl = value(base, "controller", "I_sat")
     out = []
     for f_isat, f_eta, f_p in factors:
         out.append(merge(base, {
             "plant": {"bio.I_sat": isat0 * f_isat, "mech.eta_drive": eta0 * f_eta, "array.P": p0 * f_p},
-            "controller": {"I_sat": float(ctrl_b.get("I_sat", CONTROLLER_DEFAULTS["I_sat"])) * f_isat},
+            "controller": {"I_sat": isat0_ctrl * f_isat},
         }))
     return out
 
 
 def build_tasks(base: dict, study: Study, window: Options) -> list:
     """Every simulation of the paper, long ones first so the two workers stay busy."""
-    sweep = Options(window.start, window.stop, comm_step=1.0, plant_substeps=1, record=False)
-    recorded = Options(window.start, window.stop, comm_step=1.0, plant_substeps=1, record=True)
+    sweep = Options(window.start, window.stop, window.comm_step, plant_substeps=1, record=False)
+    recorded = Options(window.start, window.stop, window.comm_step, plant_substeps=1, record=True)
     tasks = tasks_for_all("nominal", base, recorded)
     tasks += [(("grid", p, l), "dual", merge(base, {"plant": {"array.P": p, "linkage.L": l}}), sweep)
               for p in study.grid_p for l in study.grid_l]
@@ -81,7 +79,7 @@ def build_tasks(base: dict, study: Study, window: Options) -> list:
         tasks += [(("mc", i, c), c, o, sweep) for i, o in enumerate(mc)]
     tasks.append((("noise",), "dual", merge(base, {"plant": NOISE}), sweep))
     tasks += tasks_for_all("pmax", merge(base, {"plant": {"bio.P_max": PMAX_LOW}}), sweep)
-    k_v = float(base.get("plant", {}).get("mech.K_v", PLANT_DEFAULTS["mech.K_v"]))
+    k_v = value(base, "plant", "mech.K_v")
     tasks += [(("sens", eps), "dual", merge(base, {"plant": {"mech.K_v": k_v * (1 + eps)}}), recorded)
               for eps in SENSITIVITY_EPS]
     fig9 = Options(window.start, window.stop, comm_step=60.0, record=True)
@@ -218,7 +216,7 @@ def differences(s: dict, rows: list[tuple]) -> list[str]:
         f"{n['dual']['t_moving_s']:.0f} s) and {n['B']['duty_cycle_pct']:.2f} % (Baseline B), against the "
         f"paper's 0.21 %. The velocity servo with Stribeck stiction moves in short stick-slip bursts whenever "
         f"the PID command exceeds the breakaway torque (|K_v u| > τ_s, i.e. an error of about "
-        f"{65 / 100 / 1.25:.2f}°), and t_moving counts every substep with ω ≠ 0 — the paper does not say how "
+        f"{s['breakaway_error_deg']:.2f}°), and t_moving counts every substep with ω ≠ 0 — the paper does not say how "
         f"its duty cycle was measured. The driving energy is tiny either way.",
         f"**Peak driving power.** Ours is {s['P_mech_peak_W']:.2f} W mechanical "
         f"({n['dual']['P_drive_peak_W']:.2f} W electrical at η_drive = {s['eta_drive']:.2f}), sampled at the "
@@ -256,15 +254,30 @@ def differences(s: dict, rows: list[tuple]) -> list[str]:
     return out
 
 
-def write_report(s: dict, out: Path, elapsed: float, n_sims: int, backend: str) -> Path:
+def setting(base: dict, window: Options) -> str:
+    """The nominal case in words: date, site, window, geometry (from the FMU defaults
+    unless overridden)."""
+    v = {n: value(base, "plant", n) for n in ("site.day_of_year", "site.latitude", "site.longitude",
+                                              "site.utc_offset", "array.P", "linkage.L", "mech.h")}
+    day = datetime.date(2025, 1, 1) + datetime.timedelta(days=int(v["site.day_of_year"]) - 1)
+
+    def clock(t: float) -> str:
+        return f"{int(t // 3600) % 24:02d}:{int(t % 3600 // 60):02d}"
+    lat, lon = v["site.latitude"], v["site.longitude"]
+    return (f"{day.day} {day:%B}, {abs(lat):g}° {'N' if lat >= 0 else 'S'}, "
+            f"{abs(lon):g}° {'E' if lon >= 0 else 'W'}, {clock(window.start)}–{clock(window.stop)} "
+            f"UTC{v['site.utc_offset']:+g}, P = {v['array.P']:g} mm, L = {v['linkage.L']:g} mm unless "
+            f"stated. Sweeps use a {window.comm_step:g} s communication step (the plant substeps "
+            f"internally at {v['mech.h']:g} s).")
+
+
+def write_report(s: dict, out: Path, elapsed: float, n_sims: int, backend: str, nominal: str) -> Path:
     rows = report_rows(s)
     lines = [
         "# Reproduction of the paper's numbers (MODEL.md section 10)",
         "",
         f"Generated by `python -m experiments paper` (backend: {backend}; {n_sims} day simulations "
-        f"in {elapsed:.0f} s on {platform.machine()}). Energies per day, 21 June, 23.5° N, 120° E, "
-        "08:00–18:00 UTC+8, P = 69 mm, L = 300 mm unless stated. Sweeps use a 1 s communication step "
-        "(the plant substeps internally at 0.1 s).",
+        f"in {elapsed:.0f} s on {platform.machine()}). Energies per day, {nominal}",
         "",
         "| quantity | paper | ours | tolerance | within |",
         "|---|---|---|---|---|",
@@ -294,6 +307,9 @@ def main(base: dict | None = None, window: Options | None = None, backend: str =
     s = summarise(res, study)
     s["eta_drive"] = eta_drive(base)
     s["P_mech_peak_W"] = s["eta_drive"] * s["nominal"]["dual"]["P_drive_peak_W"]
+    # The tracking error at which the servo torque K_v K_p e breaks the static friction.
+    s["breakaway_error_deg"] = (value(base, "plant", "mech.tau_s") / value(base, "plant", "mech.K_v")
+                                / value(base, "controller", "K_p"))
     out.mkdir(parents=True, exist_ok=True)
     (out / "summary.json").write_text(json.dumps(s, indent=1))
     nominal = {c: res[("nominal", c)] for c in ("A", "B", "dual")}
@@ -301,12 +317,13 @@ def main(base: dict | None = None, window: Options | None = None, backend: str =
     figures.fig8_irradiance(nominal, i_sat(base), out / "fig8_irradiance.png")
     figures.fig9_canyon({p: res[("fig9", p)] for p in FIG9_P}, out / "fig9_canyon.png")
     e = np.array([[res[("grid", p, l)].E_net / 1e3 for l in study.grid_l] for p in study.grid_p])
-    figures.fig10_grid(list(study.grid_p), list(study.grid_l), e, (69.0, 300.0), out / "fig10_grid.png")
+    nominal_pl = (value(base, "plant", "array.P"), value(base, "plant", "linkage.L"))
+    figures.fig10_grid(list(study.grid_p), list(study.grid_l), e, nominal_pl, out / "fig10_grid.png")
     figures.fig11_budget(nominal, out / "fig11_energy_budget.png")
     mc = s["monte_carlo"]
     figures.fig12_monte_carlo(np.array(mc["gains_vs_A"]), np.array(mc["gains_vs_B"]), study.mc_seed,
                               out / "fig12_monte_carlo.png")
-    report = write_report(s, out, elapsed, len(tasks), backend)
+    report = write_report(s, out, elapsed, len(tasks), backend, setting(base, window))
     print(report.read_text())
     print(f"total {time.perf_counter() - t0:.1f} s")
     return s
