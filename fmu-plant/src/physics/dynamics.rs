@@ -1,23 +1,58 @@
-//! Tilt dynamics (MODEL.md §5–§7): velocity servo, Stribeck friction, the stick
-//! condition, classical RK4 on the augmented state `[β, ω, E_bio, E_drive]`, stiction
-//! capture and the hard stop at the linkage limits.
+//! Tilt dynamics (MODEL.md §5–§7): velocity servo, Stribeck friction, classical RK4 on
+//! the augmented state `[β, ω, E_bio, E_drive, H_over]`, the two stick-slip rules of
+//! `mech.stiction` and the hard stop at the linkage limits.
+//!
+//! - [`capture_substep`] is rule 1, end-of-substep capture (the model's first version):
+//!   one RK4 step per substep, an ω that changed sign is set to 0 afterwards.
+//! - [`event_located_substep`] is rule 2, the default: a substep is cut into at most
+//!   [`MAX_PIECES`] pieces at the instants the axis comes to rest, each slipping piece
+//!   integrated on the friction branch of its slip direction ([`Mechanics::branch_friction`]).
+//!
+//! Both take the substep's absolute start and end times and a rate callback
+//! `rates(t, β) -> Rates` (biological power and dose rate at time `t` and tilt β). A
+//! piece from `ta` to `tb` evaluates it at exactly `ta`, `ta + 0.5 * (tb - ta)`, `tb`
+//! (the midpoint twice), in that order, and only for pieces that are kept; the first
+//! call of every substep is at `(t0, β0)`.
+//!
+//! Drive power during a piece is the law of §7, `P_drive = max(0, τ_drive · ω · π/180) /
+//! η_drive`, evaluated at the RK4 stage states of that piece and integrated with it as
+//! the fourth component. A stuck piece spends none (ω = 0, and τ_drive · 0 = 0); a
+//! slipping piece that ends at a located stop integrates up to the stop only, so the
+//! overshoot past ω = 0 that a full step would have computed is never paid for.
 //!
 //! Tilt β in degrees, rate ω in deg/s, torques in N·m, J in kg·m².
 
-use nalgebra::Vector4;
+use nalgebra::{SVector, Vector2, Vector3, Vector4, Vector5};
 
-/// The augmented state `[β, ω, E_bio, E_drive]` (deg, deg/s, J, J) that one RK4
-/// substep advances; the energies ride along so they are integrated to the same order.
+/// The augmented state `[β, ω, E_bio, E_drive, H_over]` (deg, deg/s, J, J, J/m²) that
+/// one RK4 step advances; the energies and the dose ride along so they are integrated to
+/// the same order. Every operation on it is componentwise, so the first four components
+/// come out bit for bit as they would without the fifth.
+pub type Augmented5 = Vector5<f64>;
+
+/// The plant's current four-component state `[β, ω, E_bio, E_drive]`, i.e.
+/// [`Augmented5`] without the dose, for [`substep`], [`rk4_at_rest`] and
+/// [`energies_only`], which adapt the five-component functions to it.
 pub type Augmented = Vector4<f64>;
 
-/// Index of β in [`Augmented`].
+/// Index of β in [`Augmented5`] and [`Augmented`].
 pub const BETA: usize = 0;
-/// Index of ω in [`Augmented`].
+/// Index of ω in [`Augmented5`] and [`Augmented`].
 pub const OMEGA: usize = 1;
-/// Index of E_bio in [`Augmented`].
+/// Index of E_bio in [`Augmented5`] and [`Augmented`].
 pub const E_BIO: usize = 2;
-/// Index of E_drive in [`Augmented`].
+/// Index of E_drive in [`Augmented5`] and [`Augmented`].
 pub const E_DRIVE: usize = 3;
+/// Index of the exposure dose H_over in [`Augmented5`].
+pub const H_OVER: usize = 4;
+
+/// At most this many pieces per substep under rule 2 (§6); the last one runs to the
+/// end of the substep, and a stop inside it is applied at that end.
+pub const MAX_PIECES: usize = 4;
+/// Rule 2's bisection stops once its bracket on the step length is this short, s.
+pub const STOP_BRACKET: f64 = 1e-9;
+/// ... or after this many halvings.
+pub const STOP_HALVINGS: usize = 60;
 
 /// Degrees per radian: torque / J gives rad/s², the state is in deg/s².
 const DEG_PER_RAD: f64 = 180.0 / std::f64::consts::PI;
@@ -33,6 +68,14 @@ pub fn sgn(x: f64) -> f64 {
     } else {
         0.0
     }
+}
+
+/// The Stribeck shape on a slip branch (§6): `g(x) = exp(−x)` for x ≥ 0, `2 − exp(x)`
+/// for x < 0. Continuous with a continuous slope (−1) at 0, and bounded by 2 on the
+/// far side, so an RK4 stage that overshoots past ω = 0 sees a smooth, bounded friction.
+#[inline]
+pub fn stribeck_shape(x: f64) -> f64 {
+    if x >= 0.0 { (-x).exp() } else { 2.0 - x.exp() }
 }
 
 /// Mechanical parameters of the tilt axis and its drive.
@@ -73,11 +116,26 @@ impl Mechanics {
             + self.b * omega
     }
 
+    /// Friction on the slip branch `d` = ±1 (§6, rule 2):
+    /// `F_d(ω) = d · (τ_c + (τ_s − τ_c) · g(d·ω/ω_s)) + b · ω`, equal to [`Self::friction`]
+    /// (bit for bit) wherever `sgn ω = d`, and `d · τ_s` at ω = 0.
+    #[inline]
+    pub fn branch_friction(&self, d: f64, omega: f64) -> f64 {
+        d * (self.tau_c + (self.tau_s - self.tau_c) * stribeck_shape(d * omega / self.omega_s))
+            + self.b * omega
+    }
+
     /// Angular acceleration in deg/s² from the torque balance
     /// `J · dω/dt = τ_drive − F(ω) + τ_ext`.
     #[inline]
     pub fn acceleration(&self, tau_drive: f64, omega: f64, tau_ext: f64) -> f64 {
         (tau_drive - self.friction(omega) + tau_ext) / self.j * DEG_PER_RAD
+    }
+
+    /// [`Self::acceleration`] with the branch friction `F_d` in place of F.
+    #[inline]
+    pub fn branch_acceleration(&self, d: f64, tau_drive: f64, omega: f64, tau_ext: f64) -> f64 {
+        (tau_drive - self.branch_friction(d, omega) + tau_ext) / self.j * DEG_PER_RAD
     }
 
     /// Motor electrical power `P_drive = max(0, τ_drive · ω · π/180) / η_drive` in W
@@ -126,9 +184,10 @@ pub fn hard_stop(beta: f64, omega: f64, beta_min: f64, beta_max: f64) -> (f64, f
     }
 }
 
-/// Where in the substep an RK4 stage is evaluated: its start, its midpoint (stages 2
-/// and 3) or its end. The caller precomputes the sun and optics for these three times
-/// (`stage as usize` indexes them in that order).
+/// Where in a substep an RK4 stage is evaluated, for the four-component adapters
+/// ([`substep`], [`energies_only`]): its start, its midpoint (stages 2 and 3) or its
+/// end. The caller precomputes the sun and optics for these three times (`stage as
+/// usize` indexes them in that order).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Stage {
     /// `t`.
@@ -139,14 +198,56 @@ pub enum Stage {
     End = 2,
 }
 
-/// One classical RK4 step of length `h` on `y' = f(stage, y)`.
+/// The stages in the order [`rk4`] evaluates them.
+const STAGE_ORDER: [Stage; 4] = [Stage::Start, Stage::Mid, Stage::Mid, Stage::End];
+
+/// One classical RK4 step from `ta` to `tb` on `y' = f(t, y)`: step length
+/// `h = tb − ta`, stages at `ta`, `ta + 0.5 · (tb − ta)` (twice) and `tb`, in that order.
+/// Works on any dimension; the operations are componentwise, so a component's result
+/// does not depend on the others' except through `f`.
 #[inline]
-pub fn rk4(y0: &Augmented, h: f64, mut f: impl FnMut(Stage, &Augmented) -> Augmented) -> Augmented {
-    let k1 = f(Stage::Start, y0);
-    let k2 = f(Stage::Mid, &(y0 + k1 * (h / 2.0)));
-    let k3 = f(Stage::Mid, &(y0 + k2 * (h / 2.0)));
-    let k4 = f(Stage::End, &(y0 + k3 * h));
-    y0 + (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0)
+pub fn rk4<const D: usize>(
+    y0: &SVector<f64, D>,
+    ta: f64,
+    tb: f64,
+    f: impl FnMut(f64, &SVector<f64, D>) -> SVector<f64, D>,
+) -> SVector<f64, D> {
+    rk4_stages(y0, ta, tb, f).0
+}
+
+/// [`rk4`], also returning the four stage states it evaluated `f` at (k1's at `ta`, k2's
+/// and k3's at the midpoint, k4's at `tb`), so a caller can integrate further components
+/// that depend on them without repeating the derivative evaluations.
+#[inline]
+fn rk4_stages<const D: usize>(
+    y0: &SVector<f64, D>,
+    ta: f64,
+    tb: f64,
+    mut f: impl FnMut(f64, &SVector<f64, D>) -> SVector<f64, D>,
+) -> (SVector<f64, D>, [SVector<f64, D>; 4]) {
+    let h = tb - ta;
+    let tm = ta + 0.5 * (tb - ta);
+    let k1 = f(ta, y0);
+    let y2 = y0 + k1 * (h / 2.0);
+    let k2 = f(tm, &y2);
+    let y3 = y0 + k2 * (h / 2.0);
+    let k3 = f(tm, &y3);
+    let y4 = y0 + k3 * h;
+    let k4 = f(tb, &y4);
+    (
+        y0 + (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0),
+        [*y0, y2, y3, y4],
+    )
+}
+
+/// What the rate callback returns for one stage: the rates of the two integrated
+/// quantities that depend on the optics.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Rates {
+    /// Biological power P_bio, W (dE_bio/dt).
+    pub p_bio: f64,
+    /// Dose rate `max(0, I_eff − I_sat)`, W/m² (dH_over/dt, §7).
+    pub dose: f64,
 }
 
 /// The held inputs and limits one substep needs.
@@ -162,7 +263,357 @@ pub struct SubstepInput {
     pub beta_max: f64,
 }
 
+impl SubstepInput {
+    /// The drive torque at rate ω for an axis at β: 0 while the drive is blocked (§5).
+    #[inline]
+    fn drive(&self, mech: &Mechanics, blocked: bool, omega: f64) -> f64 {
+        if blocked {
+            0.0
+        } else {
+            mech.drive_torque(self.u, omega)
+        }
+    }
+
+    /// τ_a = K_v · u + τ_ext, the torque on the axis at rest at tilt β (§6, rule 2),
+    /// with the drive term 0 where the drive is blocked (§5): the drive applies no
+    /// torque there, as in rule 1's stick test ([`stuck_at`]).
+    #[inline]
+    pub fn torque_at_rest(&self, mech: &Mechanics, beta: f64) -> f64 {
+        let blocked = drive_blocked(beta, self.u, self.beta_min, self.beta_max);
+        self.drive(mech, blocked, 0.0) + self.tau_ext
+    }
+}
+
+/// The stick-slip rule, parameter `mech.stiction` (§6).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum Stiction {
+    /// End-of-substep capture, the model's first version ([`capture_substep`]).
+    Capture = 1,
+    /// Event-located stops, the default ([`event_located_substep`]).
+    EventLocated = 2,
+}
+
+impl Stiction {
+    /// The rule with parameter value `v`.
+    pub fn from_i32(v: i32) -> Option<Self> {
+        match v {
+            1 => Some(Self::Capture),
+            2 => Some(Self::EventLocated),
+            _ => None,
+        }
+    }
+
+    /// Whether a substep that starts from (β, ω) is stuck throughout under this rule
+    /// ([`stuck_at`] or [`held_at_rest`]). A stuck substep leaves β and ω as they are,
+    /// so with held inputs every following substep is stuck too.
+    #[inline]
+    pub fn stuck_at(self, mech: &Mechanics, beta: f64, omega: f64, input: &SubstepInput) -> bool {
+        match self {
+            Self::Capture => stuck_at(mech, beta, omega, input),
+            Self::EventLocated => held_at_rest(mech, beta, omega, input),
+        }
+    }
+
+    /// One substep from `t0` to `t1` under this rule.
+    #[inline]
+    pub fn substep(
+        self,
+        mech: &Mechanics,
+        y0: &Augmented5,
+        t0: f64,
+        t1: f64,
+        input: &SubstepInput,
+        rates: impl FnMut(f64, f64) -> Rates,
+    ) -> Outcome {
+        match self {
+            Self::Capture => capture_substep(mech, y0, t0, t1, input, rates),
+            Self::EventLocated => event_located_substep(mech, y0, t0, t1, input, rates),
+        }
+    }
+}
+
 /// What a substep did.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Outcome {
+    /// The state at the end of the substep.
+    pub y: Augmented5,
+    /// The substep ended in a stuck piece (rule 1: the whole substep was stuck): the end
+    /// state is at rest and, with the same inputs, the next substeps are stuck too.
+    pub stuck: bool,
+    /// Time the axis counted as moving, s (§7's t_moving): rule 2, the total length of
+    /// the slipping pieces; rule 1, the substep's length if ω ≠ 0 at either end of a
+    /// substep that was not stuck, else 0.
+    pub t_moving: f64,
+    /// Pieces the substep was cut into (1 under rule 1; 1 to [`MAX_PIECES`] under rule 2).
+    pub pieces: usize,
+}
+
+/// The stick test of rule 1 at the start of a substep from (β, ω) (§6), with the drive
+/// off if it starts on a limit pushing outwards. A stuck substep leaves β and ω as they
+/// are, so with held inputs every following substep is stuck too.
+#[inline]
+pub fn stuck_at(mech: &Mechanics, beta: f64, omega: f64, input: &SubstepInput) -> bool {
+    let blocked = drive_blocked(beta, input.u, input.beta_min, input.beta_max);
+    mech.is_stuck(omega, input.drive(mech, blocked, 0.0), input.tau_ext)
+}
+
+/// The rest rule of rule 2 (§6) for an axis at (β, ω): at rest, and either
+/// `|τ_a| ≤ τ_s` or on a linkage limit with τ_a pushing further out. Such an axis stays
+/// stuck for the rest of the substep, and, with held inputs, for every following one.
+#[inline]
+pub fn held_at_rest(mech: &Mechanics, beta: f64, omega: f64, input: &SubstepInput) -> bool {
+    omega == 0.0 && stays_at_rest(mech, beta, input.torque_at_rest(mech, beta), input)
+}
+
+/// Rule 2's rest rule for an axis at rest at β with torque τ_a.
+#[inline]
+fn stays_at_rest(mech: &Mechanics, beta: f64, tau_a: f64, input: &SubstepInput) -> bool {
+    tau_a.abs() <= mech.tau_s
+        || (beta >= input.beta_max && tau_a > 0.0)
+        || (beta <= input.beta_min && tau_a < 0.0)
+}
+
+/// RK4 from `ta` to `tb` of an axis that does not move: only E_bio and H_over
+/// integrate, with the rates at tilt β. Bit for bit what [`rest_rk4`] gives for the
+/// three stage rates.
+#[inline]
+fn rest_piece(
+    y0: &Augmented5,
+    ta: f64,
+    tb: f64,
+    beta: f64,
+    rates: &mut impl FnMut(f64, f64) -> Rates,
+) -> Augmented5 {
+    rk4(y0, ta, tb, |t, _| {
+        let r = rates(t, beta);
+        Vector5::new(0.0, 0.0, r.p_bio, 0.0, r.dose)
+    })
+}
+
+/// Rule 1, end-of-substep capture (§6), from `t0` to `t1`: stick test at the start, one
+/// RK4 step on `[β, ω, E_bio, E_drive, H_over]` with F(ω) (only the energies and the
+/// dose move when stuck), then stiction capture and the hard stop. The drive is off for
+/// the whole substep if it starts on a limit pushing outwards.
+pub fn capture_substep(
+    mech: &Mechanics,
+    y0: &Augmented5,
+    t0: f64,
+    t1: f64,
+    input: &SubstepInput,
+    mut rates: impl FnMut(f64, f64) -> Rates,
+) -> Outcome {
+    let (beta0, omega0) = (y0[BETA], y0[OMEGA]);
+    let blocked = drive_blocked(beta0, input.u, input.beta_min, input.beta_max);
+    let stuck = stuck_at(mech, beta0, omega0, input);
+
+    let mut y = if stuck {
+        // β and ω frozen, P_drive = 0 at ω = 0; the biology and the dose still integrate.
+        rest_piece(y0, t0, t1, beta0, &mut rates)
+    } else {
+        rk4(y0, t0, t1, |t, y| {
+            let (beta, omega) = (y[BETA], y[OMEGA]);
+            let tau = input.drive(mech, blocked, omega);
+            let r = rates(t, beta);
+            Vector5::new(
+                omega,
+                mech.acceleration(tau, omega, input.tau_ext),
+                r.p_bio,
+                mech.drive_power(tau, omega),
+                r.dose,
+            )
+        })
+    };
+
+    if !stuck {
+        y[OMEGA] = stiction_capture(omega0, y[OMEGA]);
+        (y[BETA], y[OMEGA]) = hard_stop(y[BETA], y[OMEGA], input.beta_min, input.beta_max);
+    }
+    let moving = !stuck && (omega0 != 0.0 || y[OMEGA] != 0.0);
+    Outcome {
+        y,
+        stuck,
+        t_moving: if moving { t1 - t0 } else { 0.0 },
+        pieces: 1,
+    }
+}
+
+/// Rule 2, event-located stick-slip (§6), from `t0` to `t1`.
+///
+/// Piece by piece from `ta = t0`: an axis at rest that satisfies the rest rule
+/// ([`held_at_rest`]) stays stuck to `t1`; otherwise it slips with direction
+/// `d = sgn(τ_a)` from rest, or `d = sgn(ω)`, integrated on the branch `F_d` by one RK4
+/// step to `t1`. If that step ends with `d · ω ≤ 0` the axis came to rest inside it: the
+/// length τ* at which it does is bisected on the length of that single step from the
+/// same start (β and ω only; the energies and the dose do not feed back, so the rate
+/// callback is not called), the piece ends at `ta + τ*` with ω = 0, and the rest rule
+/// decides the next piece. The hard stop applies at the end of every piece. The
+/// [`MAX_PIECES`]-th piece runs to `t1` whatever happens inside it; if it ends with
+/// `d · ω ≤ 0`, ω is set to 0 there and the rest rule runs at the next substep's start.
+///
+/// The drive is off for a piece that starts on a limit pushing outwards (§5).
+pub fn event_located_substep(
+    mech: &Mechanics,
+    y0: &Augmented5,
+    t0: f64,
+    t1: f64,
+    input: &SubstepInput,
+    mut rates: impl FnMut(f64, f64) -> Rates,
+) -> Outcome {
+    let mut y = *y0;
+    let mut ta = t0;
+    let mut t_moving = 0.0;
+    let mut pieces = 0;
+    while pieces < MAX_PIECES {
+        pieces += 1;
+        let (beta, omega) = (y[BETA], y[OMEGA]);
+        let blocked = drive_blocked(beta, input.u, input.beta_min, input.beta_max);
+        let d = if omega == 0.0 {
+            let tau_a = input.drive(mech, blocked, 0.0) + input.tau_ext;
+            if stays_at_rest(mech, beta, tau_a, input) {
+                y = rest_piece(&y, ta, t1, beta, &mut rates);
+                return Outcome {
+                    y,
+                    stuck: true,
+                    t_moving,
+                    pieces,
+                };
+            }
+            sgn(tau_a)
+        } else {
+            sgn(omega)
+        };
+
+        // β and ω on the branch d; their RK4 does not involve the rates.
+        let axis = |_: f64, s: &Vector2<f64>| {
+            let tau = input.drive(mech, blocked, s[1]);
+            Vector2::new(s[1], mech.branch_acceleration(d, tau, s[1], input.tau_ext))
+        };
+        let start = Vector2::new(beta, omega);
+        let (mut end, mut stages) = rk4_stages(&start, ta, t1, axis);
+        let mut tb = t1;
+        let stopped = d * end[1] <= 0.0;
+        if stopped && pieces < MAX_PIECES {
+            let tau = stop_length(&start, t1 - ta, d, axis);
+            if tau < t1 - ta {
+                tb = (ta + tau).min(t1);
+                (end, stages) = rk4_stages(&start, ta, tb, axis);
+            }
+        }
+
+        // The energies and the dose over the kept piece, from its stage states: the
+        // same sums as a five-component RK4 step, component by component.
+        let h = tb - ta;
+        let tm = ta + 0.5 * (tb - ta);
+        let times = [ta, tm, tm, tb];
+        let k: [Vector3<f64>; 4] = std::array::from_fn(|i| {
+            let (t, s) = (times[i], stages[i]);
+            let r = rates(t, s[0]);
+            let p_drive = mech.drive_power(input.drive(mech, blocked, s[1]), s[1]);
+            Vector3::new(r.p_bio, p_drive, r.dose)
+        });
+        let e0 = Vector3::new(y[E_BIO], y[E_DRIVE], y[H_OVER]);
+        let e = e0 + (k[0] + (k[1] + k[2]) * 2.0 + k[3]) * (h / 6.0);
+        let omega_end = if stopped { 0.0 } else { end[1] };
+        let (beta_end, omega_end) = hard_stop(end[0], omega_end, input.beta_min, input.beta_max);
+        y = Vector5::new(beta_end, omega_end, e[0], e[1], e[2]);
+        t_moving += h;
+        ta = tb;
+        if tb == t1 {
+            break;
+        }
+    }
+    Outcome {
+        y,
+        stuck: false,
+        t_moving,
+        pieces,
+    }
+}
+
+/// The length τ* ∈ (0, `len`] of the RK4 step on `axis` from `start` at which the axis
+/// comes to rest on branch `d`, by bisection: lower end lengths with `d · ω > 0`, upper
+/// end lengths with `d · ω ≤ 0` (the full `len` is one), until the bracket is at most
+/// [`STOP_BRACKET`] or after [`STOP_HALVINGS`] halvings; τ* is the upper end.
+fn stop_length(
+    start: &Vector2<f64>,
+    len: f64,
+    d: f64,
+    mut axis: impl FnMut(f64, &Vector2<f64>) -> Vector2<f64>,
+) -> f64 {
+    let (mut lo, mut hi) = (0.0, len);
+    for _ in 0..STOP_HALVINGS {
+        if hi - lo <= STOP_BRACKET {
+            break;
+        }
+        let mid = lo + 0.5 * (hi - lo);
+        // Times do not enter the axis' derivative; the step length is exactly `mid`.
+        if d * rk4(start, 0.0, mid, &mut axis)[1] > 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    hi
+}
+
+/// The state after a step of length `h` in which β and ω do not move (a stuck axis, or
+/// the fixed mount) and the rates at its start, midpoint and end are `[r0, rm, r1]`:
+/// exactly what [`rk4`] computes for the derivative `[0, 0, p_bio, 0, dose]` (the same
+/// operations in the same order, component by component), written out so a caller can
+/// compute many substeps' stage values first.
+#[inline]
+pub fn rest_rk4(y0: &Augmented5, h: f64, [r0, rm, r1]: [Rates; 3]) -> Augmented5 {
+    // k1 + (k2 + k3)·2 + k4 for k = [0, 0, p, 0, q], then times h/6 and added to y0.
+    let rest = (0.0 + (0.0 + 0.0) * 2.0 + 0.0) * (h / 6.0);
+    let bio = (r0.p_bio + (rm.p_bio + rm.p_bio) * 2.0 + r1.p_bio) * (h / 6.0);
+    let dose = (r0.dose + (rm.dose + rm.dose) * 2.0 + r1.dose) * (h / 6.0);
+    Vector5::new(
+        y0[BETA] + rest,
+        y0[OMEGA] + rest,
+        y0[E_BIO] + bio,
+        y0[E_DRIVE] + rest,
+        y0[H_OVER] + dose,
+    )
+}
+
+/// One RK4 step from `t0` to `t1` of a mount without dynamics (the fixed mount): β and ω
+/// stay put, only E_bio and H_over integrate `rates(t, β)`.
+pub fn held_rk4(
+    y0: &Augmented5,
+    t0: f64,
+    t1: f64,
+    mut rates: impl FnMut(f64, f64) -> Rates,
+) -> Augmented5 {
+    rest_piece(y0, t0, t1, y0[BETA], &mut rates)
+}
+
+/// The four-component state with a zero dose appended.
+#[inline]
+fn widen(y: &Augmented) -> Augmented5 {
+    Vector5::new(y[BETA], y[OMEGA], y[E_BIO], y[E_DRIVE], 0.0)
+}
+
+/// The first four components.
+#[inline]
+fn narrow(y: &Augmented5) -> Augmented {
+    Vector4::new(y[BETA], y[OMEGA], y[E_BIO], y[E_DRIVE])
+}
+
+/// A rate callback for the five-component functions from a four-component one that
+/// takes the stage instead of the time: the stages of a step come in [`STAGE_ORDER`].
+fn by_stage(mut p_bio: impl FnMut(Stage, f64) -> f64) -> impl FnMut(f64, f64) -> Rates {
+    let mut call = 0;
+    move |_, beta| {
+        let stage = STAGE_ORDER[call % 4];
+        call += 1;
+        Rates {
+            p_bio: p_bio(stage, beta),
+            dose: 0.0,
+        }
+    }
+}
+
+/// What a four-component substep did.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SubstepOutcome {
     /// The state at the end of the substep.
@@ -173,101 +624,38 @@ pub struct SubstepOutcome {
     pub moving: bool,
 }
 
-/// Advance the tracker's augmented state by one substep of length `h` (§6):
-/// stick test at the start, RK4 on `[β, ω, E_bio, E_drive]` (only the energies move
-/// when stuck), then stiction capture and the hard stop.
-///
-/// `p_bio(stage, β)` is the biological power at that stage's time and tilt; the
-/// drive is off for the whole substep if it starts on a limit pushing outwards.
+/// [`capture_substep`] on the four-component state, a substep of length `h` with
+/// `p_bio(stage, β)` the biological power at that stage's time and tilt.
 pub fn substep(
     mech: &Mechanics,
     y0: &Augmented,
     h: f64,
     input: &SubstepInput,
-    mut p_bio: impl FnMut(Stage, f64) -> f64,
+    p_bio: impl FnMut(Stage, f64) -> f64,
 ) -> SubstepOutcome {
-    let (beta0, omega0) = (y0[BETA], y0[OMEGA]);
-    let blocked = drive_blocked(beta0, input.u, input.beta_min, input.beta_max);
-    let drive = |omega: f64| {
-        if blocked {
-            0.0
-        } else {
-            mech.drive_torque(input.u, omega)
-        }
-    };
-    let stuck = stuck_at(mech, beta0, omega0, input);
-
-    let mut y = if stuck {
-        // β and ω frozen, P_drive = 0 at ω = 0; the biology still integrates.
-        rk4(y0, h, |stage, _| {
-            Vector4::new(0.0, 0.0, p_bio(stage, beta0), 0.0)
-        })
-    } else {
-        rk4(y0, h, |stage, y| {
-            let (beta, omega) = (y[BETA], y[OMEGA]);
-            let tau = drive(omega);
-            Vector4::new(
-                omega,
-                mech.acceleration(tau, omega, input.tau_ext),
-                p_bio(stage, beta),
-                mech.drive_power(tau, omega),
-            )
-        })
-    };
-
-    if !stuck {
-        y[OMEGA] = stiction_capture(omega0, y[OMEGA]);
-        let (beta, omega) = hard_stop(y[BETA], y[OMEGA], input.beta_min, input.beta_max);
-        y[BETA] = beta;
-        y[OMEGA] = omega;
+    let out = capture_substep(mech, &widen(y0), 0.0, h, input, by_stage(p_bio));
+    SubstepOutcome {
+        y: narrow(&out.y),
+        stuck: out.stuck,
+        moving: !out.stuck && (y0[OMEGA] != 0.0 || out.y[OMEGA] != 0.0),
     }
-    let moving = !stuck && (omega0 != 0.0 || y[OMEGA] != 0.0);
-    SubstepOutcome { y, stuck, moving }
 }
 
-/// The stick test at the start of a substep from (β, ω) (§6), with the drive off if
-/// it starts on a limit pushing outwards. A stuck substep leaves β and ω as they are,
-/// so with held inputs every following substep is stuck too.
+/// [`rest_rk4`] on the four-component state, with the biological power
+/// `p = [p0, pm, p1]` at the step's start, midpoint and end.
 #[inline]
-pub fn stuck_at(mech: &Mechanics, beta: f64, omega: f64, input: &SubstepInput) -> bool {
-    let blocked = drive_blocked(beta, input.u, input.beta_min, input.beta_max);
-    let tau_at_rest = if blocked {
-        0.0
-    } else {
-        mech.drive_torque(input.u, 0.0)
-    };
-    mech.is_stuck(omega, tau_at_rest, input.tau_ext)
+pub fn rk4_at_rest(y0: &Augmented, h: f64, p: [f64; 3]) -> Augmented {
+    narrow(&rest_rk4(
+        &widen(y0),
+        h,
+        p.map(|p_bio| Rates { p_bio, dose: 0.0 }),
+    ))
 }
 
-/// The state after a substep of length `h` in which β and ω do not move (a stuck
-/// axis, or the fixed mount) and the biological power at its start, midpoint and end
-/// is `p = [p0, pm, p1]`: exactly what [`rk4`] computes for the derivative
-/// `[0, 0, p(stage), 0]` (the same operations in the same order, component by
-/// component), written out so a caller can compute many substeps' stage values first.
-#[inline]
-pub fn rk4_at_rest(y0: &Augmented, h: f64, [p0, pm, p1]: [f64; 3]) -> Augmented {
-    // k1 + (k2 + k3)·2 + k4 for k = [0, 0, p, 0], then times h/6 and added to y0.
-    let rest = (0.0 + (0.0 + 0.0) * 2.0 + 0.0) * (h / 6.0);
-    let bio = (p0 + (pm + pm) * 2.0 + p1) * (h / 6.0);
-    Vector4::new(
-        y0[BETA] + rest,
-        y0[OMEGA] + rest,
-        y0[E_BIO] + bio,
-        y0[E_DRIVE] + rest,
-    )
-}
-
-/// One RK4 substep of a mount without dynamics (the fixed mount): β and ω stay put,
-/// only the biological energy integrates `p_bio(stage, β)`.
-pub fn energies_only(
-    y0: &Augmented,
-    h: f64,
-    mut p_bio: impl FnMut(Stage, f64) -> f64,
-) -> Augmented {
-    let beta = y0[BETA];
-    rk4(y0, h, |stage, _| {
-        Vector4::new(0.0, 0.0, p_bio(stage, beta), 0.0)
-    })
+/// [`held_rk4`] on the four-component state: one RK4 substep of length `h` of the
+/// fixed mount, only the biological energy integrates `p_bio(stage, β)`.
+pub fn energies_only(y0: &Augmented, h: f64, p_bio: impl FnMut(Stage, f64) -> f64) -> Augmented {
+    narrow(&held_rk4(&widen(y0), 0.0, h, by_stage(p_bio)))
 }
 
 #[cfg(test)]
@@ -342,7 +730,7 @@ mod tests {
     fn rk4_matches_its_taylor_polynomial() {
         // y' = −y, one step of h = 0.1: RK4 gives exactly 1 − h + h²/2 − h³/6 + h⁴/24.
         let y0 = Vector4::new(1.0, 0.0, 0.0, 0.0);
-        let y = rk4(&y0, 0.1, |_, y| Vector4::new(-y[0], 0.0, 0.0, 0.0));
+        let y = rk4(&y0, 0.0, 0.1, |_, y| Vector4::new(-y[0], 0.0, 0.0, 0.0));
         let h: f64 = 0.1;
         let expect = 1.0 - h + h * h / 2.0 - h.powi(3) / 6.0 + h.powi(4) / 24.0;
         assert!((y[0] - expect).abs() < 1e-15);
@@ -351,22 +739,48 @@ mod tests {
     #[test]
     fn rk4_at_rest_is_rk4_bit_for_bit() {
         let cases = [
-            (Vector4::new(12.5, 0.0, 1234.5, 6.0), [10.0, 11.5, 13.25]),
-            (Vector4::new(-0.0, -0.0, 0.0, 0.0), [-0.0, -0.0, -0.0]),
-            (Vector4::new(55.6, 0.0, 7.0e5, 3.0), [0.0, 0.0, 0.0]),
-            (Vector4::new(1.0, 0.0, 2.0, 3.0), [f64::NAN, 1.0, 2.0]),
+            (
+                Vector5::new(12.5, 0.0, 1234.5, 6.0, 7.5),
+                [10.0, 11.5, 13.25],
+            ),
+            (Vector5::new(-0.0, -0.0, 0.0, 0.0, -0.0), [-0.0, -0.0, -0.0]),
+            (Vector5::new(55.6, 0.0, 7.0e5, 3.0, 1.0e6), [0.0, 0.0, 0.0]),
+            (Vector5::new(1.0, 0.0, 2.0, 3.0, 4.0), [f64::NAN, 1.0, 2.0]),
         ];
         for (y0, p) in cases {
-            for h in [0.1, 0.099_999_999_991_268_85, 0.037, 1e-6] {
-                let by_rk4 = rk4(&y0, h, |stage, _| {
-                    Vector4::new(0.0, 0.0, p[stage as usize], 0.0)
+            // The dose rate differs from P_bio so a mix-up of the two would show.
+            let r = p.map(|p| Rates {
+                p_bio: p,
+                dose: 3.0 * p + 1.0,
+            });
+            for (t0, t1) in [
+                (0.0, 0.1),
+                (43_200.1, 43_200.2),
+                (0.0, 1e-6),
+                (28_800.0, 28_800.037),
+            ] {
+                let h = t1 - t0;
+                let tm = t0 + 0.5 * (t1 - t0);
+                let by_rk4 = rk4(&y0, t0, t1, |t, _| {
+                    let i = if t == t0 {
+                        0
+                    } else if t == tm {
+                        1
+                    } else {
+                        2
+                    };
+                    assert!(i < 2 || t == t1);
+                    Vector5::new(0.0, 0.0, r[i].p_bio, 0.0, r[i].dose)
                 });
-                let written_out = rk4_at_rest(&y0, h, p);
-                assert_eq!(
-                    by_rk4.map(f64::to_bits),
-                    written_out.map(f64::to_bits),
-                    "{y0:?} {p:?} {h}"
-                );
+                let bits = |y: Augmented5| y.map(f64::to_bits);
+                assert_eq!(bits(by_rk4), bits(rest_rk4(&y0, h, r)), "{y0:?} {p:?} {h}");
+                let by_callback = held_rk4(&y0, t0, t1, |t, _| {
+                    r[usize::from(t != t0) + usize::from(t == t1)]
+                });
+                assert_eq!(bits(by_rk4), bits(by_callback));
+                // The four-component adapter gives the same first four components.
+                let four = rk4_at_rest(&narrow(&y0), h, p);
+                assert_eq!(four.map(f64::to_bits), narrow(&by_rk4).map(f64::to_bits));
             }
         }
     }
@@ -496,5 +910,451 @@ mod tests {
         )
         .y;
         assert!((y[E_BIO] - 0.1f64.powi(3) / 3.0).abs() < 1e-15);
+    }
+
+    // ----------------------------------------------------------------- rule 2 and the dose
+
+    /// A xorshift generator for the randomised checks: uniform in [0, 1).
+    struct Rng(u64);
+
+    impl Rng {
+        fn next(&mut self) -> f64 {
+            self.0 ^= self.0 << 13;
+            self.0 ^= self.0 >> 7;
+            self.0 ^= self.0 << 17;
+            (self.0 >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    /// Biological power and dose rate that depend on time and tilt, distinct from each other.
+    fn some_rates(t: f64, beta: f64) -> Rates {
+        Rates {
+            p_bio: 50.0 + 0.01 * t.sin() + 0.2 * beta,
+            dose: (100.0 * t.cos() + beta).max(0.0),
+        }
+    }
+
+    fn at(beta: f64, omega: f64) -> Augmented5 {
+        Vector5::new(beta, omega, 0.0, 0.0, 0.0)
+    }
+
+    /// One rule-2 substep that records the (t, β) of every rate call.
+    fn located(
+        m: &Mechanics,
+        y: &Augmented5,
+        t0: f64,
+        t1: f64,
+        inp: &SubstepInput,
+    ) -> (Outcome, Vec<(f64, f64)>) {
+        let mut calls = Vec::new();
+        let out = event_located_substep(m, y, t0, t1, inp, |t, beta| {
+            calls.push((t, beta));
+            some_rates(t, beta)
+        });
+        assert_eq!(
+            calls.len(),
+            4 * out.pieces,
+            "four rate calls per kept piece"
+        );
+        (out, calls)
+    }
+
+    /// `R(z) = 1 + z + z²/2 + z³/6 + z⁴/24`, RK4's amplification factor for y' = λy, z = λh.
+    fn rk4_factor(z: f64) -> f64 {
+        1.0 + z + z * z / 2.0 + z.powi(3) / 6.0 + z.powi(4) / 24.0
+    }
+
+    #[test]
+    fn branch_friction_is_stribeck_on_its_side_and_smooth_at_rest() {
+        let m = mech();
+        assert_eq!(stribeck_shape(0.0), 1.0);
+        assert_eq!(stribeck_shape(-0.0), 1.0);
+        // Slope −1 from both sides; bounded by 2 far on the overshoot side.
+        for eps in [1e-4, 1e-6] {
+            let right = (stribeck_shape(eps) - 1.0) / eps;
+            let left = (1.0 - stribeck_shape(-eps)) / eps;
+            assert!(
+                (right + 1.0).abs() < eps && (left + 1.0).abs() < eps,
+                "{right} {left}"
+            );
+        }
+        assert!(stribeck_shape(-50.0) <= 2.0 && stribeck_shape(-50.0) > 2.0 - 1e-15);
+        for d in [1.0, -1.0] {
+            // F_d(0) = d · τ_s, continuous with slope −(τ_s − τ_c)/ω_s + b = −245 across 0.
+            assert_eq!(m.branch_friction(d, 0.0), d * 65.0);
+            let slope = -(65.0 - 40.0) / 0.1 + 5.0;
+            // One-sided differences are off by |F_d''| · ε/2 ≤ 2500 · ε/2 on either side.
+            for eps in [1e-6, 1e-8] {
+                let right = (m.branch_friction(d, eps) - m.branch_friction(d, 0.0)) / eps;
+                let left = (m.branch_friction(d, 0.0) - m.branch_friction(d, -eps)) / eps;
+                let tol = 1250.0 * eps + 1e-5;
+                assert!(
+                    (right - slope).abs() < tol && (left - slope).abs() < tol,
+                    "{right} {left}"
+                );
+            }
+            // Equal to F, bit for bit, wherever sgn ω = d.
+            for w in [1e-300, 1e-9, 0.003, 0.1, 0.57, 1.4, 30.0, 1e6] {
+                assert_eq!(
+                    m.branch_friction(d, d * w).to_bits(),
+                    m.friction(d * w).to_bits()
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn stop_is_located_where_the_rk4_step_crosses_zero() {
+        // τ_s = τ_c = 40 makes the branch-(+1) friction 40 + b·ω, so with u = 0.3
+        // (K_v · u = 30 ≤ τ_s: below break-away) the slip from ω0 = 0.5 obeys the linear
+        //   ω' = c · (K_v (u − ω) − τ_c − b ω) = −λ (ω − A),
+        //   c = (180/π)/J, λ = c (K_v + b), A = (K_v u − τ_c)/(K_v + b) = −10/105,
+        // so ω(t) = A + (ω0 − A) e^(−λt) reaches 0 at t* = ln((ω0 − A)/(−A)) / λ. RK4 on
+        // it maps ω − A by R(−λτ) per step of length τ; the step that stops the axis,
+        // from ω_s at its start, crosses zero where A + (ω_s − A) R(−λτ) = 0. J = 7700
+        // makes λh ≈ 0.078 and t* ≈ 2.35 s, 24 substeps.
+        let m = Mechanics {
+            j: 7700.0,
+            tau_s: 40.0,
+            ..mech()
+        };
+        let inp = input(0.3, 0.0);
+        let (c, a): (f64, f64) = (DEG_PER_RAD / m.j, (100.0 * 0.3 - 40.0) / 105.0);
+        let lambda = c * 105.0;
+        let omega0: f64 = 0.5;
+        let t_exact = ((omega0 - a) / -a).ln() / lambda;
+
+        let h = 0.1;
+        let mut y = at(3.0, omega0);
+        let mut n = 0;
+        let (omega_start, out) = loop {
+            let (t0, t1) = (n as f64 * h, (n + 1) as f64 * h);
+            let out = event_located_substep(&m, &y, t0, t1, &inp, some_rates);
+            if out.pieces > 1 {
+                break (y[OMEGA], out);
+            }
+            assert!(out.y[OMEGA] > 0.0 && out.t_moving == t1 - t0);
+            y = out.y;
+            n += 1;
+        };
+        // Stopped inside the substep, then stuck for its rest (30 ≤ 65 ... and ≤ 40).
+        assert_eq!((out.pieces, out.stuck, out.y[OMEGA]), (2, true, 0.0));
+        let tau = out.t_moving;
+        assert!(tau > 0.0 && tau < h);
+
+        // The step's own crossing: R(−λτ) = −A/(ω_s − A), Newton from the left (R is
+        // decreasing and convex there).
+        let q = -a / (omega_start - a);
+        let mut x: f64 = 0.0;
+        for _ in 0..50 {
+            let dr = -(1.0 - x + x * x / 2.0 - x.powi(3) / 6.0);
+            x -= (rk4_factor(-x) - q) / dr;
+        }
+        let tau_root = x / lambda;
+        // τ* is the upper end of a bracket of at most 1e-9 s around that crossing (plus
+        // the round-off of evaluating the step, far below 1e-12 s here).
+        assert!(
+            tau - tau_root >= -1e-12 && tau - tau_root <= 1e-9 + 1e-12,
+            "{tau} vs {tau_root}"
+        );
+
+        // Against the closed form: |e^(−z) − R(−z)| ≤ z⁵/120 (the alternating Taylor
+        // tail), so after n steps and the stopping step |ω_rk4 − ω_exact| ≤ δ =
+        // (ω0 − A) (n + 1) (λh)⁵/120 at the RK4 stop, and there |ω'_exact| ≥ λ (−A − δ).
+        let t_stop = n as f64 * h + tau;
+        let delta = (omega0 - a) * (n + 1) as f64 * (lambda * h).powi(5) / 120.0;
+        let bound = delta / (lambda * (-a - delta)) + 1e-9;
+        assert!(bound < 1e-5, "a meaningful bound: {bound}");
+        assert!(
+            (t_stop - t_exact).abs() <= bound,
+            "{t_stop} vs {t_exact} ± {bound}"
+        );
+
+        // It stays stuck afterwards: β held, only the energies and the dose integrate.
+        let next = event_located_substep(&m, &out.y, 20.0, 20.1, &inp, some_rates);
+        assert_eq!((next.pieces, next.stuck, next.t_moving), (1, true, 0.0));
+        assert_eq!(next.y[BETA], out.y[BETA]);
+        assert!(next.y[E_BIO] > out.y[E_BIO] && next.y[H_OVER] > out.y[H_OVER]);
+        assert_eq!(next.y[E_DRIVE], out.y[E_DRIVE]);
+    }
+
+    #[test]
+    fn break_away_follows_the_torque_at_rest() {
+        let m = mech();
+        // τ_a = K_v · u + τ_ext against τ_s = 65 N·m.
+        for (u, tau_ext, d) in [
+            (0.5, 20.0, 1.0),
+            (0.5, -120.0, -1.0),
+            (-0.5, -20.0, -1.0),
+            (-0.5, 120.0, 1.0),
+            (0.0, 70.0, 1.0),
+            (0.5, 10.0, 0.0),
+            (-0.5, -15.0, 0.0),
+            (0.3, -95.0, 0.0),
+        ] {
+            let inp = input(u, tau_ext);
+            let y0 = at(10.0, 0.0);
+            let (out, _) = located(&m, &y0, 100.0, 100.1, &inp);
+            assert_eq!(held_at_rest(&m, 10.0, 0.0, &inp), d == 0.0);
+            if d == 0.0 {
+                assert_eq!((out.pieces, out.stuck, out.t_moving), (1, true, 0.0));
+                assert_eq!((out.y[BETA], out.y[OMEGA]), (10.0, 0.0));
+                continue;
+            }
+            assert_eq!((out.pieces, out.stuck), (1, false), "{u} {tau_ext}");
+            assert_eq!(out.t_moving, 100.1 - 100.0);
+            assert_eq!(sgn(out.y[OMEGA]), d, "{u} {tau_ext}");
+            assert_eq!(sgn(out.y[BETA] - 10.0), d);
+            // The drive spends energy only where it pushes the way the axis goes.
+            assert_eq!(out.y[E_DRIVE] > 0.0, u * d > 0.0, "{u} {tau_ext}");
+        }
+    }
+
+    #[test]
+    fn a_fifth_piece_waits_for_the_next_substep() {
+        // A deliberately stiff axis (J = 50, linear branch as above): λ = (K_v + b) ·
+        // (180/π)/J ≈ 120 /s, λh ≈ 12, beyond RK4's stability bound. From rest with
+        // K_v · u = 100 > τ_s = 40 the step from rest gives ω(τ) = A (1 − R(−λτ)), which
+        // turns negative at λτ = x*, the real root of 1 − x/2 + x²/6 − x³/24 (≈ 2.785):
+        // each break-away stops again after τ* = x*/λ ≈ 0.023 s, so the substep would
+        // need ⌈0.1/τ*⌉ = 5 pieces. The fourth runs to its end and stops there.
+        let m = Mechanics {
+            j: 50.0,
+            tau_s: 40.0,
+            ..mech()
+        };
+        let lambda = 105.0 * DEG_PER_RAD / m.j;
+        let mut x: f64 = 2.8;
+        for _ in 0..50 {
+            let f = 24.0 - 12.0 * x + 4.0 * x * x - x.powi(3);
+            x -= f / (-12.0 + 8.0 * x - 3.0 * x * x);
+        }
+        let tau_star = x / lambda;
+        assert!(4.0 * tau_star < 0.1 && 3.0 * tau_star < 0.1);
+
+        let inp = input(1.0, 0.0);
+        let mut y = at(0.0, 0.0);
+        for k in 0..3 {
+            let t0 = 1.0 + 0.1 * k as f64;
+            let (out, calls) = located(&m, &y, t0, t0 + 0.1, &inp);
+            assert_eq!((out.pieces, out.stuck), (MAX_PIECES, false));
+            // Pieces 1–3 start at rest after located stops, the fourth one too.
+            for (i, &(t, _)) in calls.iter().step_by(4).enumerate() {
+                let expect = t0 + i as f64 * tau_star;
+                assert!((t - expect).abs() < 4e-9, "piece {i}: {t} vs {expect}");
+            }
+            // The stop the fifth piece would have located is applied at the end; every
+            // piece slipped.
+            assert_eq!(out.y[OMEGA], 0.0);
+            assert!((out.t_moving - 0.1).abs() < 1e-15);
+            assert!(out.y[BETA] > y[BETA]);
+            y = out.y;
+        }
+    }
+
+    #[test]
+    fn hard_stop_holds_on_every_piece() {
+        let m = mech();
+        let (lo, hi) = LIMITS;
+        // A slip toward the upper limit that stops inside the substep beyond it: the
+        // stopping piece ends on the limit, and the rest piece holds it there.
+        let (out, calls) = located(&m, &at(hi - 1e-4, 0.3), 0.0, 0.1, &input(0.0, 0.0));
+        assert_eq!((out.pieces, out.stuck), (2, true));
+        assert_eq!((calls[4].1, out.y[BETA], out.y[OMEGA]), (hi, hi, 0.0));
+        // Reaching the limit at the end of a full piece: ω = 0 there.
+        let (out, _) = located(&m, &at(hi - 0.01, 0.6), 0.0, 0.1, &input(1.0, 0.0));
+        assert_eq!((out.pieces, out.y[BETA], out.y[OMEGA]), (1, hi, 0.0));
+        // On the limit, τ_a pushing out beyond τ_s (drive inwards, not blocked, and
+        // τ_ext = 130 out): stuck by the limit clause, where rule 1 would slip.
+        let inp = input(-0.3, 130.0);
+        assert!(held_at_rest(&m, hi, 0.0, &inp) && !stuck_at(&m, hi, 0.0, &inp));
+        let (out, _) = located(&m, &at(hi, 0.0), 0.0, 0.1, &inp);
+        assert_eq!(
+            (out.pieces, out.stuck, out.y[BETA], out.y[E_DRIVE]),
+            (1, true, hi, 0.0)
+        );
+        // The command pushing out: the drive is blocked, τ_a = τ_ext. Zero: stuck; −100:
+        // breaks away inwards, with the drive off (no energy).
+        let (out, _) = located(&m, &at(lo, 0.0), 0.0, 0.1, &input(-1.4, 0.0));
+        assert!(out.stuck && out.y[BETA] == lo);
+        let (out, _) = located(&m, &at(hi, 0.0), 0.0, 0.1, &input(1.4, -100.0));
+        assert!(!out.stuck && out.y[OMEGA] < 0.0 && out.y[BETA] < hi);
+        assert_eq!(out.y[E_DRIVE], 0.0);
+
+        // Random inputs, nominal and stiff axes, started near the limits: every piece
+        // starts inside the limits, no substep ends outside them or moving outwards
+        // from one, and the bookkeeping is consistent.
+        let mut rng = Rng(0x2545_f491_4f6c_dd1d);
+        let stiff = Mechanics { j: 50.0, ..mech() };
+        for (case, m) in [mech(), stiff].iter().enumerate() {
+            let mut y = at(hi - 0.3, 0.0);
+            for k in 0..20_000 {
+                let u = (rng.next() - 0.5) * 3.2;
+                let tau_ext = if k % 3 == 0 {
+                    (rng.next() - 0.5) * 300.0
+                } else {
+                    0.0
+                };
+                let inp = input(u, tau_ext);
+                let t0 = 0.1 * k as f64;
+                let h = if k % 7 == 0 { 0.1 * rng.next() } else { 0.1 };
+                let (out, calls) = located(m, &y, t0, t0 + h, &inp);
+                assert!(out.pieces <= MAX_PIECES);
+                for &(_, beta) in calls.iter().step_by(4) {
+                    assert!((lo..=hi).contains(&beta), "case {case} step {k}: {beta}");
+                }
+                let (beta, omega) = (out.y[BETA], out.y[OMEGA]);
+                assert!((lo..=hi).contains(&beta), "case {case} step {k}: {beta}");
+                assert!(!((beta == hi && omega > 0.0) || (beta == lo && omega < 0.0)));
+                // Piece lengths add up to the substep's to round-off of t.
+                assert!(out.t_moving >= 0.0 && out.t_moving <= h + 1e-12);
+                if out.stuck {
+                    assert!(held_at_rest(m, beta, omega, &inp), "case {case} step {k}");
+                }
+                assert!(out.y[E_DRIVE] >= y[E_DRIVE] && out.y[H_OVER] >= y[H_OVER]);
+                y = out.y;
+                if k % 500 == 0 {
+                    y[BETA] = if k % 1000 == 0 { hi } else { lo };
+                    y[OMEGA] = 0.0;
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn rules_agree_while_the_axis_slips_one_way_and_while_it_is_stuck() {
+        // From ω0 = 0.3 toward the steady 0.5706 deg/s every stage has ω > 0, where
+        // F_d = F bit for bit: both rules integrate the same numbers.
+        let m = mech();
+        let inp = input(1.0, 0.0);
+        let (mut y1, mut y2) = (at(-40.0, 0.3), at(-40.0, 0.3));
+        for k in 0..300 {
+            let (t0, t1) = (28_800.0 + 0.1 * k as f64, 28_800.0 + 0.1 * (k + 1) as f64);
+            let a = capture_substep(&m, &y1, t0, t1, &inp, some_rates);
+            let b = event_located_substep(&m, &y2, t0, t1, &inp, some_rates);
+            assert_eq!(a.y.map(f64::to_bits), b.y.map(f64::to_bits), "substep {k}");
+            assert_eq!((a.t_moving, b.t_moving, b.pieces), (t1 - t0, t1 - t0, 1));
+            (y1, y2) = (a.y, b.y);
+        }
+        // Stuck: the same rest RK4, and the same as the written-out one from the three
+        // stage rates (the plant's block path relies on that).
+        let inp = input(0.2, 0.0);
+        let (t0, t1) = (43_200.1, 43_200.2);
+        let a = Stiction::Capture.substep(&m, &at(5.0, 0.0), t0, t1, &inp, some_rates);
+        let b = Stiction::EventLocated.substep(&m, &at(5.0, 0.0), t0, t1, &inp, some_rates);
+        let tm = t0 + 0.5 * (t1 - t0);
+        let c = rest_rk4(
+            &at(5.0, 0.0),
+            t1 - t0,
+            [t0, tm, t1].map(|t| some_rates(t, 5.0)),
+        );
+        assert!(a.stuck && b.stuck);
+        assert_eq!(a.y.map(f64::to_bits), b.y.map(f64::to_bits));
+        assert_eq!(a.y.map(f64::to_bits), c.map(f64::to_bits));
+        assert_eq!(Stiction::from_i32(1), Some(Stiction::Capture));
+        assert_eq!(Stiction::from_i32(2), Some(Stiction::EventLocated));
+        assert_eq!(Stiction::from_i32(0), None);
+    }
+
+    #[test]
+    fn rates_are_evaluated_at_the_piece_times() {
+        let m = mech();
+        let (t0, t1) = (43_200.1, 43_200.2);
+        let tm = t0 + 0.5 * (t1 - t0);
+        // Slipping, stuck and stopping-inside first pieces all start at (t0, β0).
+        for (y0, inp) in [
+            (at(5.0, 0.3), input(1.0, 0.0)),
+            (at(5.0, 0.0), input(0.2, 0.0)),
+            (at(5.0, 0.3), input(-0.2, 0.0)),
+        ] {
+            let (out, calls) = located(&m, &y0, t0, t1, &inp);
+            assert_eq!(calls[0], (t0, 5.0));
+            let times: Vec<f64> = calls.iter().map(|c| c.0).collect();
+            if out.pieces == 1 {
+                assert_eq!(times, [t0, tm, tm, t1]);
+            } else {
+                // A stop at tb: [t0, mid, mid, tb] then [tb, …, t1].
+                let tb = times[3];
+                assert!(tb > t0 && tb < t1);
+                assert_eq!(
+                    times[..4],
+                    [t0, t0 + 0.5 * (tb - t0), t0 + 0.5 * (tb - t0), tb]
+                );
+                assert_eq!(
+                    times[4..],
+                    [tb, tb + 0.5 * (t1 - tb), tb + 0.5 * (t1 - tb), t1]
+                );
+            }
+            let mut v1 = Vec::new();
+            capture_substep(&m, &y0, t0, t1, &inp, |t, b| {
+                v1.push(t);
+                some_rates(t, b)
+            });
+            assert_eq!(v1, [t0, tm, tm, t1]);
+        }
+    }
+
+    #[test]
+    fn the_dose_leaves_the_other_components_alone() {
+        // The same substeps with and without a dose rate: the first four components
+        // agree bit for bit under both rules, and the four-component adapter gives them.
+        let m = mech();
+        let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+        for rule in [Stiction::Capture, Stiction::EventLocated] {
+            let (mut y, mut z) = (at(10.0, 0.0), at(10.0, 0.0));
+            for k in 0..5_000 {
+                let inp = input((rng.next() - 0.5) * 3.0, 0.0);
+                let (t0, t1) = (0.1 * k as f64, 0.1 * (k + 1) as f64);
+                let with = rule.substep(&m, &y, t0, t1, &inp, some_rates);
+                let without = rule.substep(&m, &z, t0, t1, &inp, |t, b| Rates {
+                    dose: 0.0,
+                    ..some_rates(t, b)
+                });
+                assert_eq!(
+                    narrow(&with.y).map(f64::to_bits),
+                    narrow(&without.y).map(f64::to_bits)
+                );
+                assert_eq!(
+                    (with.stuck, with.t_moving),
+                    (without.stuck, without.t_moving)
+                );
+                assert_eq!(without.y[H_OVER], 0.0);
+                if rule == Stiction::Capture {
+                    let four = substep(&m, &narrow(&y), t1 - t0, &inp, |s, b| {
+                        some_rates([t0, t0 + 0.5 * (t1 - t0), t1][s as usize], b).p_bio
+                    });
+                    assert_eq!(four.y.map(f64::to_bits), narrow(&with.y).map(f64::to_bits));
+                }
+                (y, z) = (with.y, without.y);
+            }
+            assert!(y[H_OVER] > 0.0);
+        }
+    }
+
+    #[test]
+    fn dose_integrates_like_the_energies() {
+        // A constant 100 W/m² above I_sat for 1 s while stuck: exactly 100 J/m²; while
+        // slipping too, and on the fixed mount.
+        let dose = |_: f64, _: f64| Rates {
+            p_bio: 0.0,
+            dose: 100.0,
+        };
+        for rule in [Stiction::Capture, Stiction::EventLocated] {
+            for (y0, u) in [(at(0.0, 0.0), 0.0), (at(0.0, 0.3), 1.0)] {
+                let mut y = y0;
+                for k in 0..10 {
+                    let t0 = 0.1 * k as f64;
+                    y = rule
+                        .substep(&mech(), &y, t0, t0 + 0.1, &input(u, 0.0), dose)
+                        .y;
+                }
+                assert!((y[H_OVER] - 100.0).abs() < 1e-12, "{rule:?} {u}");
+            }
+        }
+        let y = (0..10).fold(at(23.5, 0.0), |y, k| {
+            held_rk4(&y, 0.1 * k as f64, 0.1 * (k + 1) as f64, dose)
+        });
+        assert!((y[H_OVER] - 100.0).abs() < 1e-12);
+        assert_eq!(y[BETA], 23.5);
     }
 }
