@@ -22,6 +22,8 @@ vectorised sun-position helper.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
+
 import numpy as np
 
 from .common import (CONFIGS, CONTROLLER_OUTPUTS, DUAL_MODE, EXTERNAL, PLANT_OUTPUTS, START, STOP,
@@ -52,6 +54,7 @@ PLANT_DEFAULTS: dict[str, float | int | bool] = {
     "mount.fixed_azimuth": 180.0,
     "bio.I_sat": 450.0,
     "bio.P_max": 7.7,
+    "bio.exposure_band": 20.0,
     "mech.J": 770.0,
     "mech.K_v": 100.0,
     "mech.tau_s": 65.0,
@@ -61,6 +64,7 @@ PLANT_DEFAULTS: dict[str, float | int | bool] = {
     "mech.eta_drive": 0.6,
     "mech.P_standby": 3.5,
     "mech.h": 0.1,
+    "mech.stiction": 2,
     "mech.start_aligned": True,
     "mech.beta_start": 0.0,
     "sensor.noise_sigma": 0.0,
@@ -93,6 +97,15 @@ GRID_EPS = 1e-9
 #: A time within GRID_SNAP substeps of a grid point start + k*h is that grid point.
 GRID_SNAP = 1e-6
 
+#: mech.stiction (MODEL.md section 6): 1 end-of-substep capture, 2 event-located stops.
+CAPTURE, EVENT_LOCATED = 1, 2
+#: Event-located rule: pieces per substep, bisection bracket (s) and halvings.
+MAX_PIECES = 4
+STOP_BRACKET = 1e-9
+STOP_HALVINGS = 60
+#: Days in the model's year (section 1): multi-year runs repeat it.
+YEAR_DAYS = 365
+
 
 def sgn(x: float) -> float:
     """Sign with sgn(0) = 0 (MODEL.md section 6)."""
@@ -102,9 +115,10 @@ def sgn(x: float) -> float:
 # --------------------------------------------------------------------------- sun (section 1, 2)
 
 def day_and_clock(t: float, day_of_year: int) -> tuple[int, float]:
-    """Day of year and clock seconds for simulation time t (section 1)."""
+    """Day of year and clock seconds for simulation time t (section 1): the day number
+    wraps every 365 days, n = ((day_of_year - 1 + floor(t/86400)) mod 365) + 1."""
     days = math.floor(t / 86400.0)
-    return day_of_year + days, t - 86400.0 * days
+    return (day_of_year - 1 + days) % YEAR_DAYS + 1, t - 86400.0 * days
 
 
 def declination(n: float) -> float:
@@ -177,6 +191,11 @@ def steele(i: float, i_sat: float) -> float:
     return x * math.exp(1.0 - x)
 
 
+def stribeck_g(x: float) -> float:
+    """Stribeck shape on a slip branch (section 6): exp(-x) for x >= 0, 2 - exp(x) below."""
+    return math.exp(-x) if x >= 0.0 else 2.0 - math.exp(x)
+
+
 # --------------------------------------------------------------------------- linkage (section 5)
 
 def linkage_tilt(s: float, length: float, e: float, beta_offset: float) -> float:
@@ -244,7 +263,12 @@ class Plant:
         self.eta = p["mech.eta_drive"]
         self.p_standby = p["mech.P_standby"] if self.tracker else 0.0
         self.i_sat = p["bio.I_sat"]
+        self.band = p["bio.exposure_band"]
         self.bio_gain = p["bio.P_max"] * p["array.area"]
+        if p["mech.stiction"] not in (CAPTURE, EVENT_LOCATED):
+            raise ValueError(f"mech.stiction = {p['mech.stiction']!r}: must be {CAPTURE} "
+                             f"(end-of-substep capture) or {EVENT_LOCATED} (event-located)")
+        self.stiction = int(p["mech.stiction"])
         self._noon_cache: dict[int, float] = {}
         # State.
         if self.tracker:
@@ -257,7 +281,8 @@ class Plant:
             self.beta = p["mount.fixed_tilt"]
         self.omega = 0.0
         self.E_bio = self.E_drive = self.E_standby = 0.0
-        self.t_over = self.t_moving = 0.0
+        self.H_over = 0.0                     # J/m2, integrated with the RK4 state
+        self.t_over = self.t_over_band = self.t_moving = 0.0
         # Inputs (held between steps; set by step()).
         self.u_cmd, self.tau_ext, self.bio_scale, self.dni_in = 0.0, 0.0, 1.0, 0.0
 
@@ -295,33 +320,71 @@ class Plant:
     def p_bio(self, t: float, beta: float) -> float:
         return self.bio_scale * self.bio_gain * steele(self.irradiance(t, beta)[6], self.i_sat)
 
+    def rates(self, t: float, beta: float) -> tuple[float, float]:
+        """(P_bio, dose rate max(0, I_eff - I_sat)) at time t and tilt beta."""
+        i_eff = self.irradiance(t, beta)[6]
+        return (self.bio_scale * self.bio_gain * steele(i_eff, self.i_sat),
+                max(0.0, i_eff - self.i_sat))
+
     def friction(self, omega: float) -> float:
         """Stribeck friction torque (eq. 10)."""
         return (sgn(omega) * (self.tau_c + (self.tau_s - self.tau_c) * math.exp(-abs(omega / self.omega_s)))
                 + self.b * omega)
 
-    def drive_enabled(self, u: float) -> bool:
-        """False while the axis sits on a linkage limit and the command pushes further out."""
-        return not ((self.beta >= self.beta_max and u > 0.0) or (self.beta <= self.beta_min and u < 0.0))
+    def branch_friction(self, d: float, omega: float) -> float:
+        """Friction on the slip branch d = +-1 (section 6, event-located rule)."""
+        return (d * (self.tau_c + (self.tau_s - self.tau_c) * stribeck_g(d * omega / self.omega_s))
+                + self.b * omega)
 
-    def derivatives(self, t: float, beta: float, omega: float, drive: bool) -> tuple[float, float, float, float]:
-        """d/dt of the augmented state [beta, omega, E_bio, E_drive]."""
+    def drive_enabled(self, u: float, beta: float | None = None) -> bool:
+        """False while the axis (at self.beta, or beta) sits on a linkage limit and the
+        command pushes further out."""
+        beta = self.beta if beta is None else beta
+        return not ((beta >= self.beta_max and u > 0.0) or (beta <= self.beta_min and u < 0.0))
+
+    def derivatives(self, t: float, beta: float, omega: float,
+                    drive: bool) -> tuple[float, float, float, float, float]:
+        """d/dt of the augmented state [beta, omega, E_bio, E_drive, H_over]."""
         tau_drive = self.k_v * (self.u_cmd - omega) if drive else 0.0
         domega = (tau_drive - self.friction(omega) + self.tau_ext) / self.J * RAD
         p_drive = max(0.0, tau_drive * omega * DEG) / self.eta
-        return omega, domega, self.p_bio(t, beta), p_drive
+        p_bio, dose = self.rates(t, beta)
+        return omega, domega, p_bio, p_drive, dose
+
+    def branch_derivatives(self, t: float, beta: float, omega: float, d: float,
+                           drive: bool) -> tuple[float, float, float, float, float]:
+        """:meth:`derivatives` with the friction of slip branch d."""
+        tau_drive = self.k_v * (self.u_cmd - omega) if drive else 0.0
+        domega = (tau_drive - self.branch_friction(d, omega) + self.tau_ext) / self.J * RAD
+        p_drive = max(0.0, tau_drive * omega * DEG) / self.eta
+        p_bio, dose = self.rates(t, beta)
+        return omega, domega, p_bio, p_drive, dose
+
+    def branch_accel(self, omega: float, d: float, drive: bool) -> float:
+        """d(omega)/dt on slip branch d (deg/s2); the part of the derivative the stop
+        search needs."""
+        tau_drive = self.k_v * (self.u_cmd - omega) if drive else 0.0
+        return (tau_drive - self.branch_friction(d, omega) + self.tau_ext) / self.J * RAD
 
     # ---- integration
     def substep(self, h: float) -> None:
-        """One RK4 substep of length h from self.t, with stiction and the hard stop."""
+        """One RK4 substep of length h from self.t, with the stick-slip rule of
+        mech.stiction and the hard stop."""
         t, beta0, omega0 = self.t, self.beta, self.omega
         if not self.tracker:
-            # Fixed mount: no actuator, only the biological energy integrates.
-            k1 = self.p_bio(t, beta0)
-            k2 = self.p_bio(t + h / 2, beta0)
-            k4 = self.p_bio(t + h, beta0)
+            # Fixed mount: no actuator, only the biological energy and the dose integrate.
+            k1, q1 = self.rates(t, beta0)
+            k2, q2 = self.rates(t + h / 2, beta0)
+            k4, q4 = self.rates(t + h, beta0)
             self._accumulate_over(t, h)
             self.E_bio += h / 6.0 * (k1 + 4.0 * k2 + k4)
+            self.H_over += h / 6.0 * (q1 + 4.0 * q2 + q4)
+            self.t = t + h
+            return
+        if self.stiction == EVENT_LOCATED:
+            self._accumulate_over(t, h)
+            self._substep_event_located(t, t + h)
+            self.E_standby += self.p_standby * h
             self.t = t + h
             return
         drive = self.drive_enabled(self.u_cmd)
@@ -330,10 +393,11 @@ class Plant:
         self._accumulate_over(t, h)
         if stuck:
             # beta and omega frozen; energies still integrate (P_drive = 0 at omega = 0).
-            k1 = self.p_bio(t, beta0)
-            k2 = self.p_bio(t + h / 2, beta0)
-            k4 = self.p_bio(t + h, beta0)
+            k1, q1 = self.rates(t, beta0)
+            k2, q2 = self.rates(t + h / 2, beta0)
+            k4, q4 = self.rates(t + h, beta0)
             self.E_bio += h / 6.0 * (k1 + 4.0 * k2 + k4)
+            self.H_over += h / 6.0 * (q1 + 4.0 * q2 + q4)
         else:
             f = self.derivatives
             a = f(t, beta0, omega0, drive)
@@ -345,6 +409,7 @@ class Plant:
             omega = omega0 + w * (a[1] + 2 * b[1] + 2 * c[1] + d[1])
             self.E_bio += w * (a[2] + 2 * b[2] + 2 * c[2] + d[2])
             self.E_drive += w * (a[3] + 2 * b[3] + 2 * c[3] + d[3])
+            self.H_over += w * (a[4] + 2 * b[4] + 2 * c[4] + d[4])
             if omega0 != 0.0 and sgn(omega) != sgn(omega0):
                 omega = 0.0                      # stiction capture
             if beta >= self.beta_max:            # hard stop (section 5)
@@ -357,10 +422,124 @@ class Plant:
         self.E_standby += self.p_standby * h
         self.t = t + h
 
+    # ---- event-located stick-slip (section 6, mech.stiction = 2)
+    def rests(self, beta: float, tau_a: float) -> bool:
+        """The rest rule: an axis at rest at beta with torque tau_a stays stuck."""
+        return (abs(tau_a) <= self.tau_s or (beta >= self.beta_max and tau_a > 0.0)
+                or (beta <= self.beta_min and tau_a < 0.0))
+
+    def axis_step(self, beta: float, omega: float, h: float, d: float,
+                  drive: bool) -> tuple[float, float]:
+        """One RK4 step of length h of [beta, omega] alone on slip branch d (the same
+        sums as :meth:`_slip_piece`, whose beta and omega it reproduces)."""
+        acc = self.branch_accel
+        a = acc(omega, d, drive)
+        w2 = omega + h / 2 * a
+        b = acc(w2, d, drive)
+        w3 = omega + h / 2 * b
+        c = acc(w3, d, drive)
+        w4 = omega + h * c
+        e = acc(w4, d, drive)
+        w = h / 6.0
+        return (beta + w * (omega + 2 * w2 + 2 * w3 + w4),
+                omega + w * (a + 2 * b + 2 * c + e))
+
+    def stop_length(self, beta: float, omega: float, length: float, d: float,
+                    drive: bool) -> float:
+        """Bisection on the length of the single RK4 step from (beta, omega) that ends
+        with d*omega <= 0 at `length`: the upper end once the bracket is <= 1e-9 s or
+        after 60 halvings."""
+        lo, hi = 0.0, length
+        for _ in range(STOP_HALVINGS):
+            if hi - lo <= STOP_BRACKET:
+                break
+            mid = lo + 0.5 * (hi - lo)
+            if d * self.axis_step(beta, omega, mid, d, drive)[1] > 0.0:
+                lo = mid
+            else:
+                hi = mid
+        return hi
+
+    def _slip_piece(self, ta: float, tb: float, beta0: float, omega0: float, d: float,
+                    drive: bool) -> tuple[float, float]:
+        """RK4 from ta to tb on slip branch d; adds the energies and the dose, returns
+        (beta, omega) at tb."""
+        h = tb - ta
+        tm = ta + 0.5 * (tb - ta)
+        f = self.branch_derivatives
+        a = f(ta, beta0, omega0, d, drive)
+        b = f(tm, beta0 + h / 2 * a[0], omega0 + h / 2 * a[1], d, drive)
+        c = f(tm, beta0 + h / 2 * b[0], omega0 + h / 2 * b[1], d, drive)
+        e = f(tb, beta0 + h * c[0], omega0 + h * c[1], d, drive)
+        w = h / 6.0
+        self.E_bio += w * (a[2] + 2 * b[2] + 2 * c[2] + e[2])
+        self.E_drive += w * (a[3] + 2 * b[3] + 2 * c[3] + e[3])
+        self.H_over += w * (a[4] + 2 * b[4] + 2 * c[4] + e[4])
+        return (beta0 + w * (a[0] + 2 * b[0] + 2 * c[0] + e[0]),
+                omega0 + w * (a[1] + 2 * b[1] + 2 * c[1] + e[1]))
+
+    def _rest_piece(self, ta: float, tb: float, beta: float) -> None:
+        """RK4 from ta to tb of an axis at rest: only the biological energy and the dose."""
+        h = tb - ta
+        k1, q1 = self.rates(ta, beta)
+        k2, q2 = self.rates(ta + 0.5 * (tb - ta), beta)
+        k4, q4 = self.rates(tb, beta)
+        self.E_bio += h / 6.0 * (k1 + 4.0 * k2 + k4)
+        self.H_over += h / 6.0 * (q1 + 4.0 * q2 + q4)
+
+    def _substep_event_located(self, t0: float, t1: float) -> int:
+        """Pieces of the substep [t0, t1] under the event-located rule; returns their count.
+
+        At rest: stuck for the rest of the substep if |tau_a| <= tau_s or on a limit with
+        tau_a pushing out (tau_a = K_v u + tau_ext, the drive term 0 where the drive is
+        blocked), else slip with d = sgn(tau_a). Slipping: one RK4 step on branch d to
+        t1; if it ends with d*omega <= 0, the stop is bisected on that step's length,
+        the piece ends there with omega = 0 and the rest rule goes on. The fourth piece
+        runs to t1 (a stop in it sets omega = 0 at t1). Hard stop after every piece.
+        """
+        u = self.u_cmd
+        ta, beta, omega = t0, self.beta, self.omega
+        pieces = 0
+        while pieces < MAX_PIECES:
+            pieces += 1
+            drive = self.drive_enabled(u, beta)
+            if omega == 0.0:
+                tau_a = (self.k_v * u if drive else 0.0) + self.tau_ext
+                if self.rests(beta, tau_a):
+                    self._rest_piece(ta, t1, beta)
+                    break
+                d = sgn(tau_a)
+            else:
+                d = sgn(omega)
+            length = t1 - ta
+            tb = t1
+            stopped = d * self.axis_step(beta, omega, length, d, drive)[1] <= 0.0
+            if stopped and pieces < MAX_PIECES:
+                tau = self.stop_length(beta, omega, length, d, drive)
+                if tau < length:
+                    tb = min(ta + tau, t1)
+            beta, omega = self._slip_piece(ta, tb, beta, omega, d, drive)
+            if stopped:
+                omega = 0.0
+            if beta >= self.beta_max:            # hard stop (section 5)
+                beta, omega = self.beta_max, 0.0
+            elif beta <= self.beta_min:
+                beta, omega = self.beta_min, 0.0
+            self.t_moving += tb - ta
+            ta = tb
+            if tb == t1:
+                break
+        self.beta, self.omega = beta, omega
+        return pieces
+
     def _accumulate_over(self, t: float, h: float) -> None:
-        """Over-saturation exposure: count the substep if I_eff > I_sat at its start."""
-        if self.irradiance(t, self.beta)[6] > self.i_sat:
+        """Over-saturation exposure (t_over) and banded exposure (t_over_band): count the
+        substep if I_eff > I_sat (resp. I_sat + band) at its start."""
+        i_eff = self.irradiance(t, self.beta)[6]
+        if i_eff > self.i_sat:
             self.t_over += h
+        if i_eff > self.i_sat + self.band:
+            self.t_over_band += h
 
     def snap(self, t: float) -> float:
         """t itself, or the substep grid point start + k*h if t is within round-off of it.
@@ -414,6 +593,7 @@ class Plant:
             "E_bio": self.E_bio, "E_drive": self.E_drive, "E_standby": self.E_standby,
             "E_net": self.E_bio - self.E_drive - self.E_standby,
             "t_over": self.t_over, "t_moving": self.t_moving,
+            "H_over": self.H_over, "t_over_band": self.t_over_band,
         }
 
 
@@ -499,9 +679,21 @@ PLANT_RECORD = PLANT_OUTPUTS
 CONTROLLER_RECORD = CONTROLLER_OUTPUTS
 
 
+@dataclass
+class ReferenceResult(Result):
+    """A :class:`Result` with the exposure figures of section 7 the FMU results do not
+    carry yet: the dose H_over (J/m2) and the banded exposure t_over_band (s)."""
+    H_over: float = float("nan")
+    t_over_band: float = float("nan")
+
+    def summary(self) -> dict[str, float]:
+        return {**super().summary(), "H_over_kJ_m2": self.H_over / 1e3,
+                "t_over_band_h": self.t_over_band / 3600.0}
+
+
 def simulate(config: str = "dual", plant: dict | None = None, controller: dict | None = None,
              start: float = START, stop: float = STOP, comm_step: float = 1.0,
-             plant_step: float | None = None, record: bool = True) -> Result:
+             plant_step: float | None = None, record: bool = True) -> ReferenceResult:
     """Co-simulate one configuration ("A", "B" or "dual") from start to stop.
 
     Gauss-Seidel at every communication point: controller inputs from the plant's
@@ -554,26 +746,34 @@ def simulate(config: str = "dual", plant: dict | None = None, controller: dict |
         rec(n_steps, stop, po, co)
     else:
         traj = {}
-    return Result(config=config, E_bio=pl.E_bio, E_drive=pl.E_drive, E_standby=pl.E_standby,
-                  E_net=po["E_net"], t_over=pl.t_over, t_moving=pl.t_moving,
-                  switches=ctrl.switches if ctrl else 0, mode2_time=mode2,
-                  I_eff_peak=i_eff_peak, P_drive_peak=p_drive_peak, run_length=stop - start,
-                  limits=(pl.beta_min, pl.beta_max), traj=traj)
+    return ReferenceResult(config=config, E_bio=pl.E_bio, E_drive=pl.E_drive,
+                           E_standby=pl.E_standby, E_net=po["E_net"], t_over=pl.t_over,
+                           t_moving=pl.t_moving, switches=ctrl.switches if ctrl else 0,
+                           mode2_time=mode2, I_eff_peak=i_eff_peak, P_drive_peak=p_drive_peak,
+                           run_length=stop - start, limits=(pl.beta_min, pl.beta_max), traj=traj,
+                           H_over=pl.H_over, t_over_band=pl.t_over_band)
 
 
-def design_day(plant: dict | None = None, controller: dict | None = None, **kw) -> dict[str, Result]:
+def design_day(plant: dict | None = None, controller: dict | None = None,
+               **kw) -> dict[str, ReferenceResult]:
     """All three configurations on the design day."""
     return {c: simulate(c, plant, controller, **kw) for c in CONFIGS}
 
 
-if __name__ == "__main__":  # quick look: python -m experiments.reference
+if __name__ == "__main__":  # quick look: python -m experiments.reference [--stiction 1|2]
+    import argparse
     import time as _time
+    ap = argparse.ArgumentParser(description="The reference model's nominal design day.")
+    ap.add_argument("--stiction", type=int, default=PLANT_DEFAULTS["mech.stiction"],
+                    choices=(CAPTURE, EVENT_LOCATED), help="mech.stiction (MODEL.md section 6)")
+    args = ap.parse_args()
     t0 = _time.perf_counter()
-    res = design_day(record=False)
+    res = design_day({"mech.stiction": args.stiction}, record=False)
     for name, r in res.items():
         print(f"{name:5s} E_net={r.E_net/1e3:9.2f} kJ  E_bio={r.E_bio/1e3:8.2f}  E_drive={r.E_drive/1e3:7.3f}"
-              f"  E_sb={r.E_standby/1e3:6.2f}  t_over={r.t_over/3600:5.3f} h  sw={r.switches}"
-              f"  mode2={r.mode2_time/3600:5.3f} h  peak={r.I_eff_peak:6.1f}  t_mov={r.t_moving:7.1f} s"
-              f"  Pdrive_pk={r.P_drive_peak:5.2f} W")
+              f"  E_sb={r.E_standby/1e3:6.2f}  t_over={r.t_over/3600:5.3f} h"
+              f"  t_over_band={r.t_over_band/3600:5.3f} h  H_over={r.H_over/1e3:7.1f} kJ/m2"
+              f"  sw={r.switches}  mode2={r.mode2_time/3600:5.3f} h  peak={r.I_eff_peak:6.1f}"
+              f"  t_mov={r.t_moving:7.1f} s  Pdrive_pk={r.P_drive_peak:5.2f} W")
     a, b, d = res["A"].E_net, res["B"].E_net, res["dual"].E_net
     print(f"gain vs A {100*(d/a-1):+.2f} %  vs B {100*(d/b-1):+.2f} %  ({_time.perf_counter()-t0:.1f} s)")
