@@ -1,9 +1,10 @@
 """The independent Python reference model against the FMUs on the nominal design day.
 
 Conditioning matters here.  The dual-mode closed loop regulates I_eff to exactly
-I_sat through a stick-slip axis, and which of two valid regimes it takes in Mode II
-(stick-slip bursts, or continuous sliding just behind beta_ref) depends on round-off at
-the breakaway threshold: perturbing K_v by 1e-12 relative in the reference model moves
+I_sat through a stick-slip axis, and under end-of-substep capture (mech.stiction = 1)
+which of two valid regimes it takes in Mode II (stick-slip bursts, or continuous
+sliding just behind beta_ref) depends on round-off at the breakaway threshold:
+perturbing K_v by 1e-12 relative in the reference model with that rule moves
 the dual-mode exposure above I_sat from 3.00 h to 3.64 h and t_moving from 1430 s to
 7357 s, while E_net changes by 3e-5 and the Mode II window not at all.  So E_net,
 switches, the Mode II duration and the well-conditioned exposures (A, B: I_eff crosses
