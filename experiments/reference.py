@@ -383,7 +383,7 @@ class Plant:
             return
         if self.stiction == EVENT_LOCATED:
             self._accumulate_over(t, h)
-            self._substep_event_located(t, t + h)
+            self._substep_event_located(t, h)
             self.E_standby += self.p_standby * h
             self.t = t + h
             return
@@ -460,17 +460,17 @@ class Plant:
                 hi = mid
         return hi
 
-    def _slip_piece(self, ta: float, tb: float, beta0: float, omega0: float, d: float,
+    def _slip_piece(self, t: float, sa: float, sb: float, beta0: float, omega0: float, d: float,
                     drive: bool) -> tuple[float, float]:
-        """RK4 from ta to tb on slip branch d; adds the energies and the dose, returns
-        (beta, omega) at tb."""
-        h = tb - ta
-        tm = ta + 0.5 * (tb - ta)
+        """RK4 over the piece [t + sa, t + sb] on slip branch d; adds the energies and the
+        dose, returns (beta, omega) at its end."""
+        h = sb - sa
+        tm = t + (sa + 0.5 * (sb - sa))
         f = self.branch_derivatives
-        a = f(ta, beta0, omega0, d, drive)
+        a = f(t + sa, beta0, omega0, d, drive)
         b = f(tm, beta0 + h / 2 * a[0], omega0 + h / 2 * a[1], d, drive)
         c = f(tm, beta0 + h / 2 * b[0], omega0 + h / 2 * b[1], d, drive)
-        e = f(tb, beta0 + h * c[0], omega0 + h * c[1], d, drive)
+        e = f(t + sb, beta0 + h * c[0], omega0 + h * c[1], d, drive)
         w = h / 6.0
         self.E_bio += w * (a[2] + 2 * b[2] + 2 * c[2] + e[2])
         self.E_drive += w * (a[3] + 2 * b[3] + 2 * c[3] + e[3])
@@ -478,27 +478,31 @@ class Plant:
         return (beta0 + w * (a[0] + 2 * b[0] + 2 * c[0] + e[0]),
                 omega0 + w * (a[1] + 2 * b[1] + 2 * c[1] + e[1]))
 
-    def _rest_piece(self, ta: float, tb: float, beta: float) -> None:
-        """RK4 from ta to tb of an axis at rest: only the biological energy and the dose."""
-        h = tb - ta
-        k1, q1 = self.rates(ta, beta)
-        k2, q2 = self.rates(ta + 0.5 * (tb - ta), beta)
-        k4, q4 = self.rates(tb, beta)
+    def _rest_piece(self, t: float, sa: float, sb: float, beta: float) -> None:
+        """RK4 over the piece [t + sa, t + sb] of an axis at rest: only the biological
+        energy and the dose integrate."""
+        h = sb - sa
+        k1, q1 = self.rates(t + sa, beta)
+        k2, q2 = self.rates(t + (sa + 0.5 * (sb - sa)), beta)
+        k4, q4 = self.rates(t + sb, beta)
         self.E_bio += h / 6.0 * (k1 + 4.0 * k2 + k4)
         self.H_over += h / 6.0 * (q1 + 4.0 * q2 + q4)
 
-    def _substep_event_located(self, t0: float, t1: float) -> int:
-        """Pieces of the substep [t0, t1] under the event-located rule; returns their count.
+    def _substep_event_located(self, t: float, h: float) -> int:
+        """Pieces of the substep [t, t + h] under the event-located rule; returns their
+        count. Pieces are [t + sa, t + sb] with offsets 0 <= sa < sb <= h, so a substep
+        that is one piece has exactly the length and stage times of rule 1's.
 
         At rest: stuck for the rest of the substep if |tau_a| <= tau_s or on a limit with
         tau_a pushing out (tau_a = K_v u + tau_ext, the drive term 0 where the drive is
         blocked), else slip with d = sgn(tau_a). Slipping: one RK4 step on branch d to
-        t1; if it ends with d*omega <= 0, the stop is bisected on that step's length,
-        the piece ends there with omega = 0 and the rest rule goes on. The fourth piece
-        runs to t1 (a stop in it sets omega = 0 at t1). Hard stop after every piece.
+        the substep's end; if it ends with d*omega <= 0, the stop is bisected on that
+        step's length, the piece ends there with omega = 0 and the rest rule goes on. The
+        fourth piece runs to the end (a stop in it sets omega = 0 there). Hard stop after
+        every piece.
         """
         u = self.u_cmd
-        ta, beta, omega = t0, self.beta, self.omega
+        sa, beta, omega = 0.0, self.beta, self.omega
         pieces = 0
         while pieces < MAX_PIECES:
             pieces += 1
@@ -506,28 +510,28 @@ class Plant:
             if omega == 0.0:
                 tau_a = (self.k_v * u if drive else 0.0) + self.tau_ext
                 if self.rests(beta, tau_a):
-                    self._rest_piece(ta, t1, beta)
+                    self._rest_piece(t, sa, h, beta)
                     break
                 d = sgn(tau_a)
             else:
                 d = sgn(omega)
-            length = t1 - ta
-            tb = t1
+            length = h - sa
+            sb = h
             stopped = d * self.axis_step(beta, omega, length, d, drive)[1] <= 0.0
             if stopped and pieces < MAX_PIECES:
                 tau = self.stop_length(beta, omega, length, d, drive)
                 if tau < length:
-                    tb = min(ta + tau, t1)
-            beta, omega = self._slip_piece(ta, tb, beta, omega, d, drive)
+                    sb = min(sa + tau, h)
+            beta, omega = self._slip_piece(t, sa, sb, beta, omega, d, drive)
             if stopped:
                 omega = 0.0
             if beta >= self.beta_max:            # hard stop (section 5)
                 beta, omega = self.beta_max, 0.0
             elif beta <= self.beta_min:
                 beta, omega = self.beta_min, 0.0
-            self.t_moving += tb - ta
-            ta = tb
-            if tb == t1:
+            self.t_moving += sb - sa
+            sa = sb
+            if sb == h:
                 break
         self.beta, self.omega = beta, omega
         return pieces
