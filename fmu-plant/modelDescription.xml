@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="BpvPlant" guid="{8aaed883-a6a2-a64b-9ae5-8d3f031237d8}" description="Bio-photovoltaic tube array on a tilt tracker: sun position, clear-sky DNI, canyon factor, Steele biology, linkage limits, velocity servo with Stribeck friction (RK4 at mech.h), energy accounting" author="BPV FMU project" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="BpvPlant" guid="{69b43499-b7c2-a959-515f-1ff24493d768}" description="Bio-photovoltaic tube array on a tilt tracker: sun position, clear-sky DNI, canyon factor, Steele biology, linkage limits, velocity servo with Stribeck friction (RK4 at mech.h), energy accounting" author="BPV FMU project" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="BpvPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -41,6 +41,10 @@
     </Unit>
     <Unit name="kg.m2">
       <BaseUnit kg="1" m="2"/>
+    </Unit>
+    <Unit name="J/m2">
+      <BaseUnit kg="1" s="-2"/>
+      <DisplayUnit name="kJ/m2" factor="0.001"/>
     </Unit>
   </UnitDefinitions>
   <LogCategories>
@@ -127,6 +131,9 @@
     <ScalarVariable name="bio.P_max" valueReference="151" description="Peak areal electrical power density of the biofilm" causality="parameter" variability="fixed" initial="exact">
       <Real unit="W/m2" min="0" max="10000" start="7.7"/>
     </ScalarVariable>
+    <ScalarVariable name="bio.exposure_band" valueReference="152" description="Band above bio.I_sat for t_over_band (the paper's +-20 W/m2 regulation band)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="W/m2" min="0" max="10000" start="20"/>
+    </ScalarVariable>
     <ScalarVariable name="mech.J" valueReference="160" description="Inertia of the tilting array (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg.m2" min="0" max="1000000000" start="770"/>
     </ScalarVariable>
@@ -159,6 +166,9 @@
     </ScalarVariable>
     <ScalarVariable name="mech.beta_start" valueReference="170" description="Start tilt when mech.start_aligned = false (within the linkage limits)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="deg" min="-90" max="90" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="mech.stiction" valueReference="171" description="Stick-slip rule of the tilt axis. 1 = capture: end-of-substep capture, the first version (ill-conditioned exposure and duty cycle); 2 = event_located: stops located inside the substep by bisection, at most 4 pieces per substep" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="2" start="2"/>
     </ScalarVariable>
     <ScalarVariable name="sensor.noise_sigma" valueReference="180" description="Standard deviation of the Gaussian noise on I_av (0: none)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="W/m2" min="0" start="0"/>
@@ -241,17 +251,21 @@
     <ScalarVariable name="E_net" valueReference="343" description="E_bio - E_drive - E_standby" causality="output" variability="continuous" initial="calculated">
       <Real unit="J" displayUnit="kJ"/>
     </ScalarVariable>
-    <ScalarVariable name="t_over" valueReference="350" description="Time with I_eff &gt; bio.I_sat" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="t_over" valueReference="350" description="Time with I_eff &gt; bio.I_sat at substep starts (a knife-edge count in Mode II, where the controller holds I_eff at I_sat: judge exposure by H_over and t_over_band)" causality="output" variability="continuous" initial="calculated">
       <Real unit="s"/>
     </ScalarVariable>
-    <ScalarVariable name="t_moving" valueReference="351" description="Time the tilt axis moved" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="t_moving" valueReference="351" description="Time the tilt axis slipped (the slipping pieces of the substeps)" causality="output" variability="continuous" initial="calculated">
       <Real unit="s"/>
+    </ScalarVariable>
+    <ScalarVariable name="t_over_band" valueReference="352" description="Time with I_eff &gt; bio.I_sat + bio.exposure_band at substep starts" causality="output" variability="continuous" initial="calculated">
+      <Real unit="s"/>
+    </ScalarVariable>
+    <ScalarVariable name="H_over" valueReference="353" description="Exposure dose above saturation, the integral of max(0, I_eff - bio.I_sat)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="J/m2" displayUnit="kJ/m2"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="44" dependencies=""/>
-      <Unknown index="45" dependencies=""/>
       <Unknown index="46" dependencies=""/>
       <Unknown index="47" dependencies=""/>
       <Unknown index="48" dependencies=""/>
@@ -272,10 +286,12 @@
       <Unknown index="63" dependencies=""/>
       <Unknown index="64" dependencies=""/>
       <Unknown index="65" dependencies=""/>
+      <Unknown index="66" dependencies=""/>
+      <Unknown index="67" dependencies=""/>
+      <Unknown index="68" dependencies=""/>
+      <Unknown index="69" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="42"/>
-      <Unknown index="43"/>
       <Unknown index="44"/>
       <Unknown index="45"/>
       <Unknown index="46"/>
@@ -298,6 +314,10 @@
       <Unknown index="63"/>
       <Unknown index="64"/>
       <Unknown index="65"/>
+      <Unknown index="66"/>
+      <Unknown index="67"/>
+      <Unknown index="68"/>
+      <Unknown index="69"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

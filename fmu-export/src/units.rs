@@ -54,6 +54,12 @@ pub const J: UnitDef = UnitDef {
     base: si(1, 2, -2, 0, 1.0),
     display_units: &[("kJ", 0.001, 0.0)],
 };
+/// `J/m2` = kg·s⁻², displayed in kJ/m2 (an exposure dose).
+pub const J_PER_M2: UnitDef = UnitDef {
+    name: "J/m2",
+    base: si(1, 0, -2, 0, 1.0),
+    display_units: &[("kJ/m2", 0.001, 0.0)],
+};
 /// `s`.
 pub const S: UnitDef = unit("s", si(0, 0, 1, 0, 1.0));
 /// `h` = 3600 s.

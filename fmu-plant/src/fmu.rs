@@ -32,6 +32,20 @@ pub const SKY_SOURCES: &[Choice] = &[
     ),
 ];
 
+/// `mech.stiction`: the stick-slip rule (MODEL.md §6).
+pub const STICTION_RULES: &[Choice] = &[
+    (
+        1,
+        "capture",
+        "end-of-substep capture, the first version (ill-conditioned exposure and duty cycle)",
+    ),
+    (
+        2,
+        "event_located",
+        "stops located inside the substep by bisection, at most 4 pieces per substep",
+    ),
+];
+
 /// `mount.type`: what carries the array.
 pub const MOUNT_TYPES: &[Choice] = &[
     (
@@ -152,6 +166,9 @@ fmu_export::declare_variables! {
         /// Peak areal electrical power density of the biofilm
         BIO_P_MAX = 151 => p_max: f64 = 7.7, "bio.P_max"
             .unit("W/m2").range(0.0, MAX_IRRADIANCE).parameter();
+        /// Band above bio.I_sat for t_over_band (the paper's +-20 W/m2 regulation band)
+        BIO_EXPOSURE_BAND = 152 => exposure_band: f64 = 20.0, "bio.exposure_band"
+            .unit("W/m2").range(0.0, MAX_IRRADIANCE).parameter();
     }
 
     /// The tilt axis and its drive (`mech.*`).
@@ -188,6 +205,9 @@ fmu_export::declare_variables! {
         /// Start tilt when mech.start_aligned = false (within the linkage limits)
         MECH_BETA_START = 170 => beta_start: f64 = 0.0, "mech.beta_start"
             .unit("deg").range(-90.0, 90.0).parameter();
+        /// Stick-slip rule of the tilt axis
+        MECH_STICTION = 171 => stiction: i32 = 2, "mech.stiction"
+            .choices(STICTION_RULES).parameter();
     }
 
     /// Noise on the reference sensor (`sensor.*`).
@@ -264,10 +284,18 @@ fmu_export::declare_variables! {
             .unit("J").display_unit("kJ").output().depends_on(&[]);
         /// E_bio - E_drive - E_standby
         E_NET = 343 => e_net: f64, "E_net" .unit("J").display_unit("kJ").output().depends_on(&[]);
-        /// Time with I_eff > bio.I_sat
+        /// Time with I_eff > bio.I_sat at substep starts (a knife-edge count in Mode II,
+        /// where the controller holds I_eff at I_sat: judge exposure by H_over and
+        /// t_over_band)
         T_OVER = 350 => t_over: f64, "t_over" .unit("s").output().depends_on(&[]);
-        /// Time the tilt axis moved
+        /// Time the tilt axis slipped (the slipping pieces of the substeps)
         T_MOVING = 351 => t_moving: f64, "t_moving" .unit("s").output().depends_on(&[]);
+        /// Time with I_eff > bio.I_sat + bio.exposure_band at substep starts
+        T_OVER_BAND = 352 => t_over_band: f64, "t_over_band"
+            .unit("s").output().depends_on(&[]);
+        /// Exposure dose above saturation, the integral of max(0, I_eff - bio.I_sat)
+        H_OVER = 353 => h_over: f64, "H_over"
+            .unit("J/m2").display_unit("kJ/m2").output().depends_on(&[]);
     }
 }
 
@@ -316,6 +344,7 @@ static INFO: ModelInfo = ModelInfo {
         units::N_M,
         units::N_M_S_PER_DEG,
         units::KG_M2,
+        units::J_PER_M2,
     ],
     enumerations: &[],
 };

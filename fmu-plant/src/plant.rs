@@ -96,6 +96,8 @@ impl Plant {
                 e_drive: 0.0,
                 t_over: 0.0,
                 t_moving: 0.0,
+                t_over_band: 0.0,
+                h_over: 0.0,
             },
             outputs: PlantOutputs::default(),
             day: Day::default(),
@@ -171,6 +173,8 @@ impl Plant {
             e_drive: 0.0,
             t_over: 0.0,
             t_moving: 0.0,
+            t_over_band: 0.0,
+            h_over: 0.0,
         };
         self.update_outputs();
         // Only here: during initialisation the parameter set may still be one that
@@ -242,6 +246,8 @@ impl Plant {
             e_net: s.e_bio - s.e_drive - e_standby,
             t_over: s.t_over,
             t_moving: s.t_moving,
+            t_over_band: s.t_over_band,
+            h_over: s.h_over,
             beta_min: d.beta_min,
             beta_max: d.beta_max,
         };
@@ -274,6 +280,8 @@ impl PlantOutputs {
             &mut self.e_net,
             &mut self.t_over,
             &mut self.t_moving,
+            &mut self.t_over_band,
+            &mut self.h_over,
             &mut self.beta_min,
             &mut self.beta_max,
         ] {

@@ -31,12 +31,8 @@ const NOT_YET: &[&str] = &[
     "sky.diffuse_factor",
     "array.glass_transmittance",
     "bio.eta_ext",
-    "bio.exposure_band",
     "mech.standby_mode",
-    "mech.stiction",
     "I_dif_av",
-    "t_over_band",
-    "H_over",
 ];
 
 #[test]

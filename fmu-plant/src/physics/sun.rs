@@ -9,25 +9,28 @@ use super::clamp;
 /// Seconds in a day.
 pub const DAY: f64 = 86_400.0;
 
-/// Day number and clock time for simulation time `t` (§1):
-/// `n = day_of_year + floor(t / 86400)`, `clock = t mod 86400` in `[0, 86400)`.
+/// Day number, clock time and day start for simulation time `t` (§1):
+/// `n = ((day_of_year − 1 + floor(t / 86400)) mod 365) + 1`, `clock = t mod 86400` in
+/// `[0, 86400)`, and the simulation time at which that day began,
+/// `floor(t / 86400) · 86400`.
 ///
-/// `n` is not wrapped at the end of the year: the declination and equation-of-time
-/// formulas are periodic, so day 367 is simply one day past day 366.
-pub fn day_and_clock(day_of_year: i32, t: f64) -> (i64, f64) {
-    let days = (t / DAY).floor();
+/// The day number wraps every 365 days, so a multi-year run repeats the same 365-day
+/// year (a TMY year has no 29 February) and the same calendar day gives the same sun in
+/// year 0 and year 30. A `day_of_year` of 366 reads as day 1.
+pub fn day_and_clock(day_of_year: i32, t: f64) -> (i64, f64, f64) {
+    let mut days = (t / DAY).floor();
     // t − days·86400 is exact (cheaper than `rem_euclid`, which is an fmod); the
     // division can round to a whole day for t a hair below one, folded back here.
     let mut clock = t - days * DAY;
-    let mut n = i64::from(day_of_year) + days as i64;
     if clock < 0.0 {
         clock += DAY;
-        n -= 1;
+        days -= 1.0;
     } else if clock >= DAY {
         clock -= DAY;
-        n += 1;
+        days += 1.0;
     }
-    (n, clock)
+    let n = (i64::from(day_of_year) - 1 + days as i64).rem_euclid(365) + 1;
+    (n, clock, days * DAY)
 }
 
 /// Cooper's declination δ in degrees: `δ = 23.45° · sin(360° · (284 + n) / 365)`.
@@ -366,12 +369,21 @@ mod tests {
 
     #[test]
     fn day_and_clock_rollover() {
-        assert_eq!(day_and_clock(172, 28_800.0), (172, 28_800.0));
-        assert_eq!(day_and_clock(172, 86_400.0), (173, 0.0));
-        assert_eq!(day_and_clock(172, 2.5 * 86_400.0), (174, 43_200.0));
-        assert_eq!(day_and_clock(172, -3_600.0), (171, 82_800.0));
+        assert_eq!(day_and_clock(172, 28_800.0), (172, 28_800.0, 0.0));
+        assert_eq!(day_and_clock(172, 86_400.0), (173, 0.0, 86_400.0));
+        assert_eq!(
+            day_and_clock(172, 2.5 * 86_400.0),
+            (174, 43_200.0, 172_800.0)
+        );
+        assert_eq!(day_and_clock(172, -3_600.0), (171, 82_800.0, -86_400.0));
+        // The year wraps (§1): day 365 is followed by day 1, and year 10 is year 0.
+        assert_eq!(day_and_clock(365, 86_400.0).0, 1);
+        assert_eq!(day_and_clock(1, -86_400.0).0, 365);
+        let ten_years = 10.0 * 365.0 * 86_400.0;
+        assert_eq!(day_and_clock(172, ten_years + 43_200.0).0, 172);
+        assert_eq!(day_and_clock(366, 0.0).0, 1);
         // Just below a day boundary must never give clock = 86400.
-        let (n, c) = day_and_clock(172, 86_400.0 - 1e-12);
+        let (n, c, _) = day_and_clock(172, 86_400.0 - 1e-12);
         assert!(c < DAY && (n == 172 || (n == 173 && c == 0.0)));
     }
 

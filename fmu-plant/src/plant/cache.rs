@@ -13,6 +13,8 @@ use crate::physics::sun::{
 use crate::physics::biology::f_bio;
 use crate::physics::sun::Site;
 
+use super::SkyParams;
+use super::params::Derived;
 use super::step::{BLOCK, State};
 use super::{MountType, Plant, SkySource};
 
@@ -87,6 +89,25 @@ impl Dark {
 }
 
 impl Day {
+    /// The day containing simulation time `t`, and the clock time of `t` in it.
+    pub(super) fn containing(d: &Derived, sky: &SkyParams, t: f64) -> (Self, f64) {
+        let site = &d.site;
+        let (n, clock, t_start) = day_and_clock(site.day_of_year, t);
+        let sun = DayConstants::new(site, n);
+        let theta_noon = noon_zenith(site.latitude, sun.delta);
+        let scale = dni_scale(sky.i_peak, sky.i_sc, theta_noon);
+        // Clear sky with a zero scale (polar night with I_peak > 0): DNI = 0 all day.
+        let no_dni = d.source == SkySource::ClearSky && scale == 0.0;
+        let day = Day {
+            sun,
+            dni_scale: scale,
+            t_start,
+            t_end: t_start + DAY,
+            dark: Dark::new(&sun, t_start, d.d_over_p, no_dni),
+        };
+        (day, clock)
+    }
+
     /// Whether every instant of `[t0, t1]` is certainly dark and lies in this day.
     #[inline]
     pub(super) fn dark(&self, t0: f64, t1: f64) -> bool {
@@ -287,21 +308,8 @@ impl Plant {
         if t >= self.day.t_start && t < self.day.t_end {
             return t - self.day.t_start;
         }
-        let site = &self.derived.site;
-        let (n, clock) = day_and_clock(site.day_of_year, t);
-        let sun = DayConstants::new(site, n);
-        let theta_noon = noon_zenith(site.latitude, sun.delta);
-        let t_start = (n - i64::from(site.day_of_year)) as f64 * DAY;
-        let scale = dni_scale(self.params.sky.i_peak, self.params.sky.i_sc, theta_noon);
-        // Clear sky with a zero scale (polar night with I_peak > 0): DNI = 0 all day.
-        let no_dni = self.derived.source == SkySource::ClearSky && scale == 0.0;
-        self.day = Day {
-            sun,
-            dni_scale: scale,
-            t_start,
-            t_end: t_start + DAY,
-            dark: Dark::new(&sun, t_start, self.derived.d_over_p, no_dni),
-        };
+        let clock;
+        (self.day, clock) = Day::containing(&self.derived, &self.params.sky, t);
         clock
     }
 
@@ -335,46 +343,63 @@ impl Plant {
     /// Optics at times `t` with clock times `clock` (at most `2·BLOCK`), all in the
     /// cached day, into `out`. Lane by lane, like [`SunPosition::at_many`].
     pub(super) fn optics_in_day(&self, t: &[f64], clock: &[f64], out: &mut [Optics]) {
-        let n = t.len();
-        let out = &mut out[..n];
-        let day = &self.day;
-        let d = &self.derived;
-        let mut sun = [SunPosition::ZERO; 2 * BLOCK];
-        SunPosition::at_many(&day.sun, clock, &mut sun);
-        let mut any_lit = false;
-        for ((o, &ti), &s) in out.iter_mut().zip(t).zip(&sun) {
-            let xi = canyon_factor(d.d_over_p, s.sin_alpha, s.cos_alpha);
-            any_lit |= xi > 0.0;
-            *o = Optics {
-                t: ti,
-                sun: s,
-                xi,
-                dni_clear: f64::NAN,
-                cos_fixed: 0.0,
-            };
-        }
-        // The DNI only reaches the stages through ξ·DNI: skip Meinel where ξ = 0
-        // (night, or a sun below the canyon cut-off altitude) at every lane.
-        if any_lit {
-            let zenith: [f64; 2 * BLOCK] = std::array::from_fn(|i| sun[i].zenith);
-            let sin_alpha: [f64; 2 * BLOCK] = std::array::from_fn(|i| sun[i].sin_alpha);
-            let mut m = [0.0; 2 * BLOCK];
-            meinel_many(&zenith[..n], &sin_alpha[..n], &mut m);
-            for (o, m) in out.iter_mut().zip(m) {
-                o.dni_clear = day.dni_scale * m;
-            }
-        }
-        if d.mount == MountType::Fixed {
-            for o in out.iter_mut().filter(|o| o.sun.sin_alpha > 0.0) {
-                let (east, north) = o.sun.east_north(&day.sun);
-                o.cos_fixed = fixed_cos_incidence_vector(
-                    o.sun.sin_alpha,
-                    east,
-                    north,
-                    d.sin_cos_tilt,
-                    d.sin_cos_gamma,
-                );
-            }
+        optics_in_day(&self.day, &self.derived, t, clock, out);
+    }
+}
+
+/// The sun and the β-independent optics at the times `t` (at most `2·BLOCK`) with clock
+/// times `clock`, all in `day`, into `out`. Lane by lane, like [`SunPosition::at_many`].
+pub(super) fn optics_in_day(day: &Day, d: &Derived, t: &[f64], clock: &[f64], out: &mut [Optics]) {
+    let n = t.len();
+    let out = &mut out[..n];
+    let mut sun = [SunPosition::ZERO; 2 * BLOCK];
+    SunPosition::at_many(&day.sun, clock, &mut sun);
+    let mut any_lit = false;
+    for ((o, &ti), &s) in out.iter_mut().zip(t).zip(&sun) {
+        let xi = canyon_factor(d.d_over_p, s.sin_alpha, s.cos_alpha);
+        any_lit |= xi > 0.0;
+        *o = Optics {
+            t: ti,
+            sun: s,
+            xi,
+            dni_clear: f64::NAN,
+            cos_fixed: 0.0,
+        };
+    }
+    // The DNI only reaches the stages through ξ·DNI: skip Meinel where ξ = 0
+    // (night, or a sun below the canyon cut-off altitude) at every lane.
+    if any_lit {
+        let zenith: [f64; 2 * BLOCK] = std::array::from_fn(|i| sun[i].zenith);
+        let sin_alpha: [f64; 2 * BLOCK] = std::array::from_fn(|i| sun[i].sin_alpha);
+        let mut m = [0.0; 2 * BLOCK];
+        meinel_many(&zenith[..n], &sin_alpha[..n], &mut m);
+        for (o, m) in out.iter_mut().zip(m) {
+            o.dni_clear = day.dni_scale * m;
         }
     }
+    if d.mount == MountType::Fixed {
+        for o in out.iter_mut().filter(|o| o.sun.sin_alpha > 0.0) {
+            let (east, north) = o.sun.east_north(&day.sun);
+            o.cos_fixed = fixed_cos_incidence_vector(
+                o.sun.sin_alpha,
+                east,
+                north,
+                d.sin_cos_tilt,
+                d.sin_cos_gamma,
+            );
+        }
+    }
+}
+
+/// The optics at a time `t` that no block precomputed (a stage inside a substep, from
+/// the event-located rule), in `day` if `t` lies in it, else in its own day.
+pub(super) fn optics_at(day: &Day, d: &Derived, sky: &SkyParams, t: f64) -> Optics {
+    let mut o = [Optics::ZERO];
+    if t >= day.t_start && t < day.t_end {
+        optics_in_day(day, d, &[t], &[t - day.t_start], &mut o);
+    } else {
+        let (other, clock) = Day::containing(d, sky, t);
+        optics_in_day(&other, d, &[t], &[clock], &mut o);
+    }
+    o[0]
 }

@@ -4,7 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::physics::biology::Biology;
-use crate::physics::dynamics::Mechanics;
+use crate::physics::dynamics::{Mechanics, Stiction};
 use crate::physics::linkage::Linkage;
 use crate::physics::noise::SensorNoise;
 use crate::physics::sun::Site;
@@ -86,6 +86,11 @@ impl PlantParams {
         }
     }
 
+    /// The stick-slip rule; an invalid value reads as the default (validation reports it).
+    pub fn stiction(&self) -> Stiction {
+        Stiction::from_i32(self.mech.stiction).unwrap_or(Stiction::EventLocated)
+    }
+
     /// The culture on the aperture.
     pub fn biology(&self) -> Biology {
         Biology {
@@ -135,6 +140,9 @@ pub(super) struct Derived {
     /// D/P of the canyon factor.
     pub(super) d_over_p: f64,
     pub(super) bio: Biology,
+    /// bio.I_sat + bio.exposure_band: the threshold of t_over_band.
+    pub(super) i_band: f64,
+    pub(super) stiction: Stiction,
     pub(super) p_standby: f64,
     /// sin, cos of the fixed plane's tilt β_f and azimuth γ_f.
     pub(super) sin_cos_tilt: (f64, f64),
@@ -159,6 +167,8 @@ impl Derived {
             beta_max: linkage.beta_max(),
             d_over_p: p.array.d / p.array.p,
             bio: p.biology(),
+            i_band: p.bio.i_sat + p.bio.exposure_band,
+            stiction: p.stiction(),
             // §7: the fixed mount has no actuator losses at all.
             sin_cos_tilt: p.mount.fixed_tilt.to_radians().sin_cos(),
             sin_cos_gamma: p.mount.fixed_azimuth.to_radians().sin_cos(),

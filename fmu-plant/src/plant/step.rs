@@ -2,13 +2,14 @@
 //! substep itself: blocks of substeps whose optics are computed together, the rest
 //! block, the dark substep, and the plain path the tests hold them to.
 
-use nalgebra::Vector4;
+use nalgebra::Vector5;
 use serde::{Deserialize, Serialize};
 
-use crate::physics::dynamics::{self, Augmented, E_BIO, E_DRIVE, Stage, SubstepInput};
+use crate::physics::dynamics::{self, Augmented5, Rates, SubstepInput};
 use crate::physics::irradiance::external_dni;
 
-use super::cache::{DarkFixedPoint, Optics, bio_response};
+use super::cache::{DarkFixedPoint, Optics, bio_response, optics_at};
+use super::params::Derived;
 use super::{MountType, Plant, SkySource};
 
 /// The integrated state (everything that determines the future besides parameters
@@ -23,6 +24,9 @@ pub(super) struct State {
     pub(super) e_drive: f64,
     pub(super) t_over: f64,
     pub(super) t_moving: f64,
+    pub(super) t_over_band: f64,
+    /// H_over, J/m² (the fifth RK4 state).
+    pub(super) h_over: f64,
 }
 
 impl State {
@@ -30,7 +34,15 @@ impl State {
     pub(super) fn same_bits(&self, o: &Self) -> bool {
         let bits = |s: &Self| {
             [
-                s.time, s.beta, s.omega, s.e_bio, s.e_drive, s.t_over, s.t_moving,
+                s.time,
+                s.beta,
+                s.omega,
+                s.e_bio,
+                s.e_drive,
+                s.t_over,
+                s.t_moving,
+                s.t_over_band,
+                s.h_over,
             ]
             .map(f64::to_bits)
         };
@@ -213,7 +225,7 @@ impl Plant {
                 MountType::Fixed => true,
                 MountType::Tracker => {
                     let input = self.substep_input();
-                    dynamics::stuck_at(&d.mech, self.state.beta, self.state.omega, &input)
+                    (d.stiction).stuck_at(&d.mech, self.state.beta, self.state.omega, &input)
                 }
             };
         if at_rest {
@@ -231,7 +243,7 @@ impl Plant {
     /// the fixed mount. Only E_bio integrates, P_bio at the stage times and the one tilt
     /// β, so the stage values are computed first, lane by lane like the optics (their
     /// exponentials overlap), then the RK4 sums in order with
-    /// [`dynamics::rk4_at_rest`], which is the plain path's stuck RK4 written out.
+    /// [`dynamics::rest_rk4`], which is the plain path's stuck RK4 written out.
     fn rest_block(&mut self, b: &[f64], stage: &[Optics], dni_ext: Option<f64>) {
         let n = b.len() - 1;
         let d = &self.derived;
@@ -252,19 +264,18 @@ impl Plant {
         for (f, &i) in f.iter_mut().zip(&i_eff).take(stage.len()).skip(1) {
             *f = bio_response(i, d.bio.i_sat);
         }
-        let p = f.map(|f| d.bio.power(self.inputs.bio_scale, f));
+        let mut r = [Rates::default(); 2 * BLOCK + 1];
+        for ((r, &f), &i) in r.iter_mut().zip(&f).zip(&i_eff) {
+            *r = rates(d, self.inputs.bio_scale, i, f);
+        }
         let s = &mut self.state;
-        let mut y: Augmented = Vector4::new(s.beta, s.omega, s.e_bio, s.e_drive);
+        let mut y = s.augmented();
         for i in 0..n {
             let hs = b[i + 1] - b[i];
-            y = dynamics::rk4_at_rest(&y, hs, [p[2 * i], p[2 * i + 1], p[2 * i + 2]]);
-            // §7: over-saturated when the condition holds at the substep's start.
-            if i_eff[2 * i] > d.bio.i_sat {
-                s.t_over += hs;
-            }
+            y = dynamics::rest_rk4(&y, hs, [r[2 * i], r[2 * i + 1], r[2 * i + 2]]);
+            s.count_exposure(d, i_eff[2 * i], hs);
         }
-        (s.beta, s.omega, s.e_bio, s.e_drive) =
-            (y[dynamics::BETA], y[dynamics::OMEGA], y[E_BIO], y[E_DRIVE]);
+        s.set_augmented(&y);
         // The end stage, as the plain path leaves it, for the outputs and the next block.
         let o = &stage[2 * n];
         self.memo
@@ -312,62 +323,89 @@ impl Plant {
 
     /// One substep from `t0` to `t1` (§6, §7), with the optics at its start, midpoint
     /// and end, or `None` where they are certainly dark (every stage then has
-    /// I_eff = 0 and f_bio = 0, which is what the optics would give).
+    /// I_eff = 0 and f_bio = 0, which is what the optics would give). The event-located
+    /// rule can ask for stage times inside the substep; their optics are computed here.
     fn substep_with(&mut self, t0: f64, t1: f64, optics: Option<&[Optics]>) {
         let hs = t1 - t0;
         let d = &self.derived;
         let inputs = &self.inputs;
         let memo = &mut self.memo;
+        let (day, sky) = (&self.day, &self.params.sky);
         let dni_ext = (d.source == SkySource::Input).then(|| external_dni(inputs.dni_in));
         let tracker = d.mount == MountType::Tracker;
 
-        let mut i_eff_start = 0.0;
-        let p_bio_at = |stage: Stage, beta: f64| -> f64 {
+        // §7: a substep's exposure counts from the condition at its start, which is the
+        // first stage the rule asks for.
+        let mut i_eff_start = None;
+        let rates_at = |t: f64, beta: f64| -> Rates {
             let (i, f) = match optics {
-                Some(stages) => {
-                    let o = &stages[stage as usize];
-                    memo.eval(o, o.beam(dni_ext), beta, tracker, d.bio.i_sat)
-                }
+                Some(stages) => match stages.iter().find(|o| o.t == t) {
+                    Some(o) => memo.eval(o, o.beam(dni_ext), beta, tracker, d.bio.i_sat),
+                    None => {
+                        let o = optics_at(day, d, sky, t);
+                        memo.eval(&o, o.beam(dni_ext), beta, tracker, d.bio.i_sat)
+                    }
+                },
                 None => (0.0, 0.0),
             };
-            if stage == Stage::Start {
-                i_eff_start = i;
-            }
-            d.bio.power(inputs.bio_scale, f)
+            i_eff_start.get_or_insert(i);
+            rates(d, inputs.bio_scale, i, f)
         };
 
-        let y0: Augmented = Vector4::new(
-            self.state.beta,
-            self.state.omega,
-            self.state.e_bio,
-            self.state.e_drive,
-        );
-        let (y, moving) = if tracker {
+        let y0 = self.state.augmented();
+        let (y, t_moving) = if tracker {
             let input = SubstepInput {
                 u: inputs.u_cmd,
                 tau_ext: inputs.tau_ext,
                 beta_min: d.beta_min,
                 beta_max: d.beta_max,
             };
-            let out = dynamics::substep(&d.mech, &y0, hs, &input, p_bio_at);
-            (out.y, out.moving)
+            let out = d.stiction.substep(&d.mech, &y0, t0, t1, &input, rates_at);
+            (out.y, out.t_moving)
         } else {
-            // Fixed mount: no dynamics, only the biological energy integrates.
-            (dynamics::energies_only(&y0, hs, p_bio_at), false)
+            // Fixed mount: no dynamics, only the biological energy and the dose integrate.
+            (dynamics::held_rk4(&y0, t0, t1, rates_at), 0.0)
         };
 
-        let i_sat = d.bio.i_sat;
         let s = &mut self.state;
-        s.beta = y[dynamics::BETA];
-        s.omega = y[dynamics::OMEGA];
-        s.e_bio = y[E_BIO];
-        s.e_drive = y[E_DRIVE];
-        // §7: a substep counts as over-saturated when the condition holds at its start.
-        if i_eff_start > i_sat {
-            s.t_over += hs;
+        s.set_augmented(&y);
+        s.count_exposure(d, i_eff_start.unwrap_or(0.0), hs);
+        s.t_moving += t_moving;
+    }
+}
+
+impl State {
+    /// `[β, ω, E_bio, E_drive, H_over]`, what one RK4 substep advances.
+    fn augmented(&self) -> Augmented5 {
+        Vector5::new(self.beta, self.omega, self.e_bio, self.e_drive, self.h_over)
+    }
+
+    fn set_augmented(&mut self, y: &Augmented5) {
+        self.beta = y[dynamics::BETA];
+        self.omega = y[dynamics::OMEGA];
+        self.e_bio = y[dynamics::E_BIO];
+        self.e_drive = y[dynamics::E_DRIVE];
+        self.h_over = y[dynamics::H_OVER];
+    }
+
+    /// §7: a substep of length `hs` counts as over-saturated (and beyond the band) when
+    /// the condition holds at its start, where I_eff was `i_eff`.
+    fn count_exposure(&mut self, d: &Derived, i_eff: f64, hs: f64) {
+        if i_eff > d.bio.i_sat {
+            self.t_over += hs;
         }
-        if moving {
-            s.t_moving += hs;
+        if i_eff > d.i_band {
+            self.t_over_band += hs;
         }
+    }
+}
+
+/// The rates a stage contributes (§6, §7): P_bio for E_bio and `max(0, I_eff − I_sat)`
+/// for the dose H_over, from I_eff and f_bio at that stage.
+#[inline]
+fn rates(d: &Derived, bio_scale: f64, i_eff: f64, f_bio: f64) -> Rates {
+    Rates {
+        p_bio: d.bio.power(bio_scale, f_bio),
+        dose: (i_eff - d.bio.i_sat).max(0.0),
     }
 }

@@ -738,7 +738,15 @@ fn fast_equals_plain(
             .into_iter()
             .map(|(_, x)| x)
             .chain([
-                s.time, s.beta, s.omega, s.e_bio, s.e_drive, s.t_over, s.t_moving,
+                s.time,
+                s.beta,
+                s.omega,
+                s.e_bio,
+                s.e_drive,
+                s.t_over,
+                s.t_moving,
+                s.t_over_band,
+                s.h_over,
             ])
             .map(f64::to_bits)
             .collect()
@@ -782,7 +790,22 @@ fn tracking(_: f64, o: &PlantOutputs) -> PlantInputs {
 }
 
 #[test]
-fn fast_paths_equal_plain_over_day_and_night() {
+fn fast_paths_equal_plain_under_rule_1() {
+    fast_paths_equal_plain_over_day_and_night(1);
+}
+
+#[test]
+fn fast_paths_equal_plain_under_rule_2() {
+    fast_paths_equal_plain_over_day_and_night(2);
+}
+
+/// The fast paths against the plain one under stick-slip rule `stiction` (§6).
+fn fast_paths_equal_plain_over_day_and_night(stiction: i32) {
+    let base = {
+        let mut p = PlantParams::default();
+        p.mech.stiction = stiction;
+        p
+    };
     // (The windows are short because the plain copy is slow in a debug build.)
     // Stick-slip tracking at 1 s: the sun sinks below the canyon cut-off (35.9 deg,
     // 15:57), the axis drives to its limit and parks; midnight; sunrise and the
@@ -791,7 +814,7 @@ fn fast_paths_equal_plain_over_day_and_night() {
     for (from, to) in [(15.0, 17.0), (23.5, 24.5), (7.5, 8.5)] {
         let seen = fast_equals_plain(
             &format!("tracker {from} h to {to} h, 1 s"),
-            PlantParams::default(),
+            base.clone(),
             hours(from),
             hours(to),
             1.0,
@@ -800,16 +823,19 @@ fn fast_paths_equal_plain_over_day_and_night() {
         // Each window has dark steps, the parked axis a fixed point, and lit ones.
         assert!(
             seen.dark > 1000 && seen.fixed_point > 900,
-            "{from}: {seen:?}"
+            "rule {stiction}, {from}: {seen:?}"
         );
         if from != 23.5 {
-            assert!(seen.dark < seen.steps - 900, "{from}: {seen:?}");
+            assert!(
+                seen.dark < seen.steps - 900,
+                "rule {stiction}, {from}: {seen:?}"
+            );
         }
     }
     // A whole day and night, noon to noon, at 10 s.
     let seen = fast_equals_plain(
         "tracker noon to noon, 10 s",
-        PlantParams::default(),
+        base.clone(),
         hours(12.0),
         hours(36.0),
         10.0,
@@ -819,7 +845,7 @@ fn fast_paths_equal_plain_over_day_and_night() {
     // Off-grid communication points (short substeps) across the cut-off.
     fast_equals_plain(
         "tracker 0.37 s around the cut-off",
-        PlantParams::default(),
+        base.clone(),
         hours(15.75),
         hours(16.25),
         0.37,
@@ -829,7 +855,7 @@ fn fast_paths_equal_plain_over_day_and_night() {
     for u in [0.0, 0.3, 1.2] {
         fast_equals_plain(
             &format!("tracker 1800 s, u = {u}"),
-            PlantParams::default(),
+            base.clone(),
             hours(7.0),
             hours(8.5),
             1_800.0,
@@ -841,7 +867,7 @@ fn fast_paths_equal_plain_over_day_and_night() {
     }
     fast_equals_plain(
         "tracker 7.3 s across midnight",
-        PlantParams::default(),
+        base.clone(),
         hours(23.8),
         hours(24.2),
         7.3,
@@ -1038,7 +1064,15 @@ fn state_bits(p: &Plant) -> Vec<u64> {
         .into_iter()
         .map(|(_, x)| x)
         .chain([
-            s.time, s.beta, s.omega, s.e_bio, s.e_drive, s.t_over, s.t_moving,
+            s.time,
+            s.beta,
+            s.omega,
+            s.e_bio,
+            s.e_drive,
+            s.t_over,
+            s.t_moving,
+            s.t_over_band,
+            s.h_over,
         ])
         .map(f64::to_bits)
         .collect()
@@ -1118,4 +1152,81 @@ fn dhi_in_is_declared_and_changes_nothing_yet() {
         state_bits(&p)
     };
     assert_eq!(run(0.0), run(250.0));
+}
+
+// ---------------------------------------------------------------- exposure (§7)
+
+#[test]
+fn dose_of_a_fixed_mount_day_is_the_integral_of_the_excess() {
+    // H_over integrates max(0, I_eff − I_sat) with the RK4 state; Simpson's rule on the
+    // plant's own I_eff output at every substep point must give the same integral.
+    let mut p = Plant::new({
+        let mut p = PlantParams::default();
+        p.mount.kind = MountType::Fixed as i32;
+        p
+    });
+    let (start, stop, h) = (28_800.0, 64_800.0, 0.05);
+    p.initialize(start);
+    let i_sat = p.params.bio.i_sat;
+    let excess = |p: &Plant| (p.outputs().i_eff - i_sat).max(0.0);
+    let n = ((stop - start) / h).round() as usize;
+    let mut simpson = excess(&p);
+    for k in 1..=n {
+        let t = start + (k - 1) as f64 * h;
+        p.do_step(t, start + k as f64 * h - t);
+        let w = if k == n {
+            1.0
+        } else if k % 2 == 1 {
+            4.0
+        } else {
+            2.0
+        };
+        simpson += w * excess(&p);
+    }
+    simpson *= h / 3.0;
+    let o = p.outputs();
+    assert!(o.h_over > 3e6, "{}", o.h_over);
+    let rel = (o.h_over - simpson).abs() / simpson;
+    assert!(
+        rel < 1e-6,
+        "H_over {} vs quadrature {simpson}: {rel:e}",
+        o.h_over
+    );
+    assert!(o.t_over_band <= o.t_over && o.t_over_band > 0.0, "{o:?}");
+}
+
+#[test]
+fn banded_exposure_never_exceeds_the_knife_edge_count() {
+    for stiction in [1, 2] {
+        let mut p = Plant::new({
+            let mut p = PlantParams::default();
+            p.mech.stiction = stiction;
+            p
+        });
+        let mut t = 28_800.0;
+        while t < 64_800.0 {
+            // Defocus to the tilt that holds I_eff near I_sat, crudely.
+            let o = p.outputs().clone();
+            p.inputs.u_cmd = (o.sun_zenith - 30.0 - o.beta).clamp(-1.4, 1.4);
+            p.do_step(t, 1.0);
+            let o = p.outputs();
+            assert!(o.t_over_band <= o.t_over, "rule {stiction}, t = {t}: {o:?}");
+            t += 1.0;
+        }
+        assert!(p.outputs().h_over > 0.0);
+    }
+}
+
+#[test]
+fn the_same_calendar_day_gives_the_same_sun_ten_years_on() {
+    // §1: the day number wraps every 365 days.
+    let mut p = Plant::default();
+    p.initialize(43_200.0);
+    let year_0 = p.outputs().sun_zenith;
+    p.initialize(10.0 * 365.0 * 86_400.0 + 43_200.0);
+    let year_10 = p.outputs().sun_zenith;
+    assert!((year_0 - year_10).abs() < 1e-9, "{year_0} vs {year_10}");
+    // One day later is a different day.
+    p.initialize(10.0 * 365.0 * 86_400.0 + 86_400.0 + 43_200.0);
+    assert!((p.outputs().sun_zenith - year_0).abs() > 1e-4);
 }
