@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="BpvController" guid="{15617492-6378-e569-50ca-d3f5fc576a93}" description="Dual-mode tilt controller of a bio-photovoltaic tube array: sampled PID on the tilt with irradiance-triggered defocusing (hysteresis), anti-windup, slew-rate limit and rigid dead zone" author="BPV FMU project" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="BpvController" guid="{3a272eb3-38f5-3a7d-06bb-689fc45cd4f5}" description="Dual-mode tilt controller of a bio-photovoltaic tube array: sampled PID on the tilt with irradiance-triggered defocusing (hysteresis), anti-windup, slew-rate limit and rigid dead zone" author="BPV FMU project" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="BpvController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -41,6 +41,9 @@
     </ScalarVariable>
     <ScalarVariable name="sun_zenith" valueReference="3" description="Solar zenith angle, the Mode I target" causality="input" variability="continuous">
       <Real unit="deg" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="I_dif" valueReference="4" description="Diffuse share of I_av, from the plant's I_dif_av: tilting attenuates only the rest (0: the paper's clear-sky law)" causality="input" variability="continuous">
+      <Real unit="W/m2" min="0" max="10000" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="strategy" valueReference="100" description="Control law. 1 = dual_mode: track the sun below I_sat, defocus above it (paper 2.3); 2 = tracking: continuous sun tracking (Baseline B)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="2" start="1"/>
@@ -99,20 +102,20 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="16" dependencies=""/>
       <Unknown index="17" dependencies=""/>
       <Unknown index="18" dependencies=""/>
       <Unknown index="19" dependencies=""/>
       <Unknown index="20" dependencies=""/>
       <Unknown index="21" dependencies=""/>
+      <Unknown index="22" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="16"/>
       <Unknown index="17"/>
       <Unknown index="18"/>
       <Unknown index="19"/>
       <Unknown index="20"/>
       <Unknown index="21"/>
+      <Unknown index="22"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="BpvPlant" guid="{69b43499-b7c2-a959-515f-1ff24493d768}" description="Bio-photovoltaic tube array on a tilt tracker: sun position, clear-sky DNI, canyon factor, Steele biology, linkage limits, velocity servo with Stribeck friction (RK4 at mech.h), energy accounting" author="BPV FMU project" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="BpvPlant" guid="{62a349a8-d880-1053-3e1e-c44f165c19e9}" description="Bio-photovoltaic tube array on a tilt tracker: sun position, clear-sky DNI, canyon factor, Steele biology, linkage limits, velocity servo with Stribeck friction (RK4 at mech.h), energy accounting" author="BPV FMU project" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="BpvPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -68,7 +68,7 @@
     <ScalarVariable name="bio_scale" valueReference="4" description="Multiplier on the biological power (from a thermal or electrochemical model)" causality="input" variability="continuous">
       <Real unit="1" min="0" max="1000" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="dhi_in" valueReference="5" description="Diffuse horizontal irradiance for the isotropic-sky term of MODEL.md section 3 (declared; this version does not use it yet)" causality="input" variability="continuous">
+    <ScalarVariable name="dhi_in" valueReference="5" description="Diffuse horizontal irradiance: isotropic sky, I_dif(tilt) = sky.diffuse_factor dhi_in (1 + cos tilt) / 2 on the aperture and on the sun-facing sensor" causality="input" variability="continuous">
       <Real unit="W/m2" min="0" max="10000" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="site.latitude" valueReference="100" description="Latitude, north positive" causality="parameter" variability="fixed" initial="exact">
@@ -92,6 +92,9 @@
     <ScalarVariable name="sky.I_sc" valueReference="112" description="Solar constant for raw Meinel (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="W/m2" min="0" max="10000" start="1353"/>
     </ScalarVariable>
+    <ScalarVariable name="sky.diffuse_factor" valueReference="113" description="Share of the isotropic sky the tubes see between their neighbours (calibration)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0" max="10" start="1"/>
+    </ScalarVariable>
     <ScalarVariable name="array.D" valueReference="120" description="Tube outer diameter (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="mm" min="0" start="50"/>
     </ScalarVariable>
@@ -100,6 +103,9 @@
     </ScalarVariable>
     <ScalarVariable name="array.area" valueReference="122" description="Aperture area A (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m2" min="0" max="1000000" start="8"/>
+    </ScalarVariable>
+    <ScalarVariable name="array.glass_transmittance" valueReference="123" description="Glass transmittance on I_eff, beam and diffuse (not on the sensor); 1: none" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0" max="1" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="linkage.L" valueReference="130" description="Link length (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="mm" min="0" start="300"/>
@@ -133,6 +139,9 @@
     </ScalarVariable>
     <ScalarVariable name="bio.exposure_band" valueReference="152" description="Band above bio.I_sat for t_over_band (the paper's +-20 W/m2 regulation band)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="W/m2" min="0" max="10000" start="20"/>
+    </ScalarVariable>
+    <ScalarVariable name="bio.eta_ext" valueReference="153" description="Electrode extraction efficiency on P_bio (the paper's text: 0.82; 1: none)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0" max="1" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="mech.J" valueReference="160" description="Inertia of the tilting array (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg.m2" min="0" max="1000000000" start="770"/>
@@ -169,6 +178,9 @@
     </ScalarVariable>
     <ScalarVariable name="mech.stiction" valueReference="171" description="Stick-slip rule of the tilt axis. 1 = capture: end-of-substep capture, the first version (ill-conditioned exposure and duty cycle); 2 = event_located: stops located inside the substep by bisection, at most 4 pieces per substep" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="2" start="2"/>
+    </ScalarVariable>
+    <ScalarVariable name="mech.standby_mode" valueReference="172" description="When the tracker electronics draw mech.P_standby. 1 = whole_run: the whole run (the paper); 2 = sun_up: only while the sun is above the horizon (electronics that sleep at night)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="2" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="sensor.noise_sigma" valueReference="180" description="Standard deviation of the Gaussian noise on I_av (0: none)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="W/m2" min="0" start="0"/>
@@ -218,7 +230,7 @@
     <ScalarVariable name="xi" valueReference="321" description="Canyon-effect factor of the tube array" causality="output" variability="continuous" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
-    <ScalarVariable name="I_av" valueReference="322" description="Reference-sensor irradiance xi DNI plus sensor noise (the switching signal)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="I_av" valueReference="322" description="Reference-sensor irradiance xi DNI + I_dif_av plus sensor noise (the switching signal)" causality="output" variability="continuous" initial="calculated">
       <Real unit="W/m2"/>
     </ScalarVariable>
     <ScalarVariable name="I_eff" valueReference="323" description="Effective irradiance on the array" causality="output" variability="continuous" initial="calculated">
@@ -226,6 +238,9 @@
     </ScalarVariable>
     <ScalarVariable name="f_bio" valueReference="324" description="Steele response f_bio(I_eff)" causality="output" variability="continuous" initial="calculated">
       <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="I_dif_av" valueReference="325" description="Diffuse irradiance on the sun-facing sensor, I_dif(theta_z) (to the controller's I_dif)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="W/m2"/>
     </ScalarVariable>
     <ScalarVariable name="P_bio" valueReference="330" description="Biological electrical power" causality="output" variability="continuous" initial="calculated">
       <Real unit="W"/>
@@ -266,10 +281,6 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="46" dependencies=""/>
-      <Unknown index="47" dependencies=""/>
-      <Unknown index="48" dependencies=""/>
-      <Unknown index="49" dependencies=""/>
       <Unknown index="50" dependencies=""/>
       <Unknown index="51" dependencies=""/>
       <Unknown index="52" dependencies=""/>
@@ -290,12 +301,13 @@
       <Unknown index="67" dependencies=""/>
       <Unknown index="68" dependencies=""/>
       <Unknown index="69" dependencies=""/>
+      <Unknown index="70" dependencies=""/>
+      <Unknown index="71" dependencies=""/>
+      <Unknown index="72" dependencies=""/>
+      <Unknown index="73" dependencies=""/>
+      <Unknown index="74" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="44"/>
-      <Unknown index="45"/>
-      <Unknown index="46"/>
-      <Unknown index="47"/>
       <Unknown index="48"/>
       <Unknown index="49"/>
       <Unknown index="50"/>
@@ -318,6 +330,11 @@
       <Unknown index="67"/>
       <Unknown index="68"/>
       <Unknown index="69"/>
+      <Unknown index="70"/>
+      <Unknown index="71"/>
+      <Unknown index="72"/>
+      <Unknown index="73"/>
+      <Unknown index="74"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -304,6 +304,7 @@ impl Controller {
             i_av,
             beta,
             sun_zenith,
+            i_dif,
         } = self.inputs;
 
         // 2. Filter; the first sample initialises I_f.
@@ -329,12 +330,15 @@ impl Controller {
             s.switches = s.switches.saturating_add(1);
         }
 
-        // 4. Target tilt.
+        // 4. Target tilt. Tilting attenuates only the beam share b = I_f − I_dif of the
+        // sensor's light (§8); with I_dif = 0 this is eq. 13, θ* = acos(I_sat / I_f).
         let mut beta_ref = sun_zenith;
-        if s.mode == Mode::Defocusing && i_f > p.i_sat {
-            // The ratio is in (0, 1) for valid parameters; the limit only keeps an
-            // invalid (negative) I_sat from producing NaN.
-            let theta_star = limit(p.i_sat / i_f, -1.0, 1.0).acos().to_degrees();
+        let b = i_f - i_dif;
+        if s.mode == Mode::Defocusing && b > 0.0 && p.i_sat - i_dif < b {
+            // The ratio is in [0, 1) here; the limit only keeps an invalid (negative)
+            // I_sat from producing NaN.
+            let ratio = (p.i_sat - i_dif).max(0.0) / b;
+            let theta_star = limit(ratio, -1.0, 1.0).acos().to_degrees();
             beta_ref = sun_zenith - theta_star;
         }
         let beta_ref = limit(beta_ref, p.beta_min, p.beta_max);

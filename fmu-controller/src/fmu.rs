@@ -32,6 +32,9 @@ fmu_export::declare_variables! {
         BETA = 2 => beta: f64 = 0.0, "beta" .unit("deg").input();
         /// Solar zenith angle, the Mode I target
         SUN_ZENITH = 3 => sun_zenith: f64 = 0.0, "sun_zenith" .unit("deg").input();
+        /// Diffuse share of I_av, from the plant's I_dif_av: tilting attenuates only the
+        /// rest (0: the paper's clear-sky law)
+        I_DIF = 4 => i_dif: f64 = 0.0, "I_dif" .unit("W/m2").range(0.0, 1e4).input();
     }
 
     /// Parameters. `I_sat`, `dI_hys`, `K_p`, `K_i`, `K_d` and `omega_max` are tunable:

@@ -59,6 +59,7 @@ fn run_direct(h: f64, steps: usize) -> Vec<(Vec<f64>, Vec<i32>)> {
             i_av,
             beta,
             sun_zenith,
+            i_dif: 0.0,
         };
         c.do_step(t, h).unwrap();
         plant.beta += c.u_cmd() * h;

@@ -46,6 +46,16 @@ pub const STICTION_RULES: &[Choice] = &[
     ),
 ];
 
+/// `mech.standby_mode`: when the tracker electronics draw standby power (MODEL.md §7).
+pub const STANDBY_MODES: &[Choice] = &[
+    (1, "whole_run", "the whole run (the paper)"),
+    (
+        2,
+        "sun_up",
+        "only while the sun is above the horizon (electronics that sleep at night)",
+    ),
+];
+
 /// `mount.type`: what carries the array.
 pub const MOUNT_TYPES: &[Choice] = &[
     (
@@ -79,8 +89,8 @@ fmu_export::declare_variables! {
         /// Multiplier on the biological power (from a thermal or electrochemical model)
         BIO_SCALE = 4 => bio_scale: f64 = 1.0, "bio_scale"
             .unit("1").range(0.0, 1000.0).input();
-        /// Diffuse horizontal irradiance for the isotropic-sky term of MODEL.md section 3
-        /// (declared; this version does not use it yet)
+        /// Diffuse horizontal irradiance: isotropic sky, I_dif(tilt) = sky.diffuse_factor
+        /// dhi_in (1 + cos tilt) / 2 on the aperture and on the sun-facing sensor
         DHI_IN = 5 => dhi_in: f64 = 0.0, "dhi_in"
             .unit("W/m2").range(0.0, MAX_IRRADIANCE).input();
     }
@@ -113,6 +123,9 @@ fmu_export::declare_variables! {
         /// Solar constant for raw Meinel (> 0)
         SKY_I_SC = 112 => i_sc: f64 = 1353.0, "sky.I_sc"
             .unit("W/m2").range(0.0, MAX_IRRADIANCE).above(0.0).parameter();
+        /// Share of the isotropic sky the tubes see between their neighbours (calibration)
+        SKY_DIFFUSE_FACTOR = 113 => diffuse_factor: f64 = 1.0, "sky.diffuse_factor"
+            .unit("1").range(0.0, 10.0).parameter();
     }
 
     /// The tube array (`array.*`).
@@ -125,6 +138,9 @@ fmu_export::declare_variables! {
         /// Aperture area A (> 0)
         ARRAY_AREA = 122 => area: f64 = 8.0, "array.area"
             .unit("m2").range(0.0, 1e6).above(0.0).parameter();
+        /// Glass transmittance on I_eff, beam and diffuse (not on the sensor); 1: none
+        ARRAY_GLASS_TRANSMITTANCE = 123 => glass_transmittance: f64 = 1.0,
+            "array.glass_transmittance" .unit("1").range(0.0, 1.0).parameter();
     }
 
     /// The tilt linkage (`linkage.*`).
@@ -169,6 +185,9 @@ fmu_export::declare_variables! {
         /// Band above bio.I_sat for t_over_band (the paper's +-20 W/m2 regulation band)
         BIO_EXPOSURE_BAND = 152 => exposure_band: f64 = 20.0, "bio.exposure_band"
             .unit("W/m2").range(0.0, MAX_IRRADIANCE).parameter();
+        /// Electrode extraction efficiency on P_bio (the paper's text: 0.82; 1: none)
+        BIO_ETA_EXT = 153 => eta_ext: f64 = 1.0, "bio.eta_ext"
+            .unit("1").range(0.0, 1.0).parameter();
     }
 
     /// The tilt axis and its drive (`mech.*`).
@@ -208,6 +227,9 @@ fmu_export::declare_variables! {
         /// Stick-slip rule of the tilt axis
         MECH_STICTION = 171 => stiction: i32 = 2, "mech.stiction"
             .choices(STICTION_RULES).parameter();
+        /// When the tracker electronics draw mech.P_standby
+        MECH_STANDBY_MODE = 172 => standby_mode: i32 = 1, "mech.standby_mode"
+            .choices(STANDBY_MODES).parameter();
     }
 
     /// Noise on the reference sensor (`sensor.*`).
@@ -260,12 +282,16 @@ fmu_export::declare_variables! {
         DNI = 320 => dni: f64, "dni" .unit("W/m2").output().depends_on(&[]);
         /// Canyon-effect factor of the tube array
         XI = 321 => xi: f64, "xi" .unit("1").output().depends_on(&[]);
-        /// Reference-sensor irradiance xi DNI plus sensor noise (the switching signal)
+        /// Reference-sensor irradiance xi DNI + I_dif_av plus sensor noise (the switching
+        /// signal)
         I_AV = 322 => i_av: f64, "I_av" .unit("W/m2").output().depends_on(&[]);
         /// Effective irradiance on the array
         I_EFF = 323 => i_eff: f64, "I_eff" .unit("W/m2").output().depends_on(&[]);
         /// Steele response f_bio(I_eff)
         F_BIO = 324 => f_bio: f64, "f_bio" .unit("1").output().depends_on(&[]);
+        /// Diffuse irradiance on the sun-facing sensor, I_dif(theta_z) (to the controller's
+        /// I_dif)
+        I_DIF_AV = 325 => i_dif_av: f64, "I_dif_av" .unit("W/m2").output().depends_on(&[]);
         /// Biological electrical power
         P_BIO = 330 => p_bio: f64, "P_bio" .unit("W").output().depends_on(&[]);
         /// Drive electrical power

@@ -34,9 +34,9 @@ pub mod params;
 mod step;
 pub mod validate;
 
-use cache::{DarkFixedPoint, Day, LastS, Optics, StageMemo};
+use cache::{DarkFixedPoint, Day, LastS, Light, Optics, StageMemo};
 use params::Derived;
-pub use params::{MountType, SkySource};
+pub use params::{MountType, SkySource, StandbyMode};
 use step::State;
 
 /// The BpvPlant model: parameters, held inputs, derived constants, state and the
@@ -98,6 +98,7 @@ impl Plant {
                 t_moving: 0.0,
                 t_over_band: 0.0,
                 h_over: 0.0,
+                e_standby: 0.0,
             },
             outputs: PlantOutputs::default(),
             day: Day::default(),
@@ -175,6 +176,7 @@ impl Plant {
             t_moving: 0.0,
             t_over_band: 0.0,
             h_over: 0.0,
+            e_standby: 0.0,
         };
         self.update_outputs();
         // Only here: during initialisation the parameter set may still be one that
@@ -205,9 +207,14 @@ impl Plant {
             }
             None => o.dni_clear,
         };
-        let beam = o.beam(dni_ext);
+        let light = Light {
+            beam: o.beam(dni_ext),
+            diffuse: d.diffuse_factor * inputs.dhi_in,
+        };
+        // The reference sensor faces the sun: I_dif(θ_z), cos θ_z = sin α (§3).
+        let i_dif_av = light.diffuse_on(o.sun.sin_alpha);
         // After a stuck substep this is the memo of its end stage.
-        let (i_eff, f) = self.memo.eval(&o, beam, s.beta, tracker, d.bio.i_sat);
+        let (i_eff, f) = self.memo.eval(&o, light, s.beta, d);
         let p_bio_now = d.bio.power(inputs.bio_scale, f);
         let p_drive = if tracker {
             let blocked = dynamics::drive_blocked(s.beta, inputs.u_cmd, d.beta_min, d.beta_max);
@@ -220,7 +227,10 @@ impl Plant {
         } else {
             0.0
         };
-        let e_standby = d.p_standby * (t - d.start_time);
+        let (p_standby, e_standby) = match d.standby_mode {
+            StandbyMode::WholeRun => (d.p_standby, d.p_standby * (t - d.start_time)),
+            StandbyMode::SunUp => (if day.sun_up(t) { d.p_standby } else { 0.0 }, s.e_standby),
+        };
 
         self.outputs = PlantOutputs {
             beta: s.beta,
@@ -233,13 +243,14 @@ impl Plant {
             sun_altitude: o.sun.altitude,
             dni,
             xi: o.xi,
-            i_av: beam + d.noise.at(t),
+            i_av: light.beam + i_dif_av + d.noise.at(t),
+            i_dif_av,
             i_eff,
             f_bio: f,
             p_bio: p_bio_now,
             p_drive,
-            p_standby: d.p_standby,
-            p_net: p_bio_now - p_drive - d.p_standby,
+            p_standby,
+            p_net: p_bio_now - p_drive - p_standby,
             e_bio: s.e_bio,
             e_drive: s.e_drive,
             e_standby,
@@ -268,6 +279,7 @@ impl PlantOutputs {
             &mut self.dni,
             &mut self.xi,
             &mut self.i_av,
+            &mut self.i_dif_av,
             &mut self.i_eff,
             &mut self.f_bio,
             &mut self.p_bio,

@@ -35,6 +35,7 @@ fn sample_with(c: &mut Controller, i_av: f64, beta: f64, sun_zenith: f64) {
         i_av,
         beta,
         sun_zenith,
+        i_dif: 0.0,
     };
     let t = c.next_sample_time();
     let n = c.do_step(t, c.params.ts).unwrap();
@@ -58,6 +59,7 @@ fn outputs_before_the_first_sample_are_neutral() {
         i_av: 800.0,
         beta: 12.0,
         sun_zenith: 40.0,
+        i_dif: 0.0,
     };
     c.initialize(28800.0);
     assert_eq!(c.u_cmd(), 0.0);
@@ -458,6 +460,7 @@ fn inputs_at(t: f64) -> ControllerInputs {
         i_av: 300.0 + 8.0 * j,
         beta: 20.0 + 0.7 * j,
         sun_zenith: 40.0 - 0.5 * j,
+        i_dif: 0.0,
     }
 }
 
@@ -563,6 +566,7 @@ fn tunable_change_takes_effect_at_the_next_sample() {
         i_av: 0.0,
         beta: 0.0,
         sun_zenith: 10.0,
+        i_dif: 0.0,
     };
     c.do_step(0.0, 0.5).unwrap(); // samples at 0
     let u0 = c.u_cmd();
@@ -712,4 +716,40 @@ fn cost_per_sample() {
     let ns = start.elapsed().as_nanos() as f64 / n as f64;
     println!("{ns:.1} ns per sample (do_step with one sample)");
     std::hint::black_box(&c);
+}
+
+// ---------------------------------------------------------------- diffuse input (§8)
+
+#[test]
+fn mode_ii_target_attenuates_only_the_beam_share() {
+    // In Mode II with I_f = 800 W/m² of which I_dif = 150 W/m² diffuse, the beam share
+    // b = 650 must be cut to I_sat − I_dif = 300: θ* = acos(300 / 650).
+    let run = |i_dif: f64| {
+        let mut c = controller(unfiltered());
+        c.inputs = ControllerInputs {
+            i_av: 800.0,
+            beta: 30.0,
+            sun_zenith: 40.0,
+            i_dif,
+        };
+        let t = c.next_sample_time();
+        c.do_step(t, c.params.ts).unwrap();
+        (c.mode(), c.beta_ref())
+    };
+    let (mode, beta_ref) = run(150.0);
+    assert_eq!(mode, Mode::Defocusing);
+    let expect = 40.0 - (300.0f64 / 650.0).acos().to_degrees();
+    assert!((beta_ref - expect).abs() < 1e-12, "{beta_ref} vs {expect}");
+    // I_dif = 0 is eq. 13 bit for bit.
+    let (_, clear) = run(0.0);
+    assert_eq!(
+        clear.to_bits(),
+        (40.0 - (450.0f64 / 800.0).acos().to_degrees()).to_bits()
+    );
+    // Diffuse alone above I_sat: the beam is turned away entirely, θ* = 90°.
+    let (_, away) = run(500.0);
+    assert_eq!(away, 40.0 - 90.0);
+    // No beam share at all (I_dif ≥ I_f): nothing to attenuate, the target is the sun.
+    let (_, sun) = run(800.0);
+    assert_eq!(sun, 40.0);
 }

@@ -27,13 +27,7 @@ fn interface_names() -> Option<Vec<String>> {
 }
 
 /// Variables INTERFACE.md names that this version does not declare yet.
-const NOT_YET: &[&str] = &[
-    "sky.diffuse_factor",
-    "array.glass_transmittance",
-    "bio.eta_ext",
-    "mech.standby_mode",
-    "I_dif_av",
-];
+const NOT_YET: &[&str] = &[];
 
 #[test]
 fn table_has_every_name_of_the_interface() {

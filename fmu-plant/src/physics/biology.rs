@@ -10,11 +10,12 @@ pub fn f_bio(i: f64, i_sat: f64) -> f64 {
     x * (1.0 - x).exp()
 }
 
-/// Biological electrical power `P_bio = bio_scale · P_max · A · f_bio` in W, with P_max
-/// in W/m² and the aperture A in m².
+/// Biological electrical power `P_bio = η_ext · bio_scale · P_max · A · f_bio` in W,
+/// with P_max in W/m², the aperture A in m² and η_ext the electrode extraction
+/// efficiency (1 in the paper's numbers).
 #[inline]
-pub fn p_bio(bio_scale: f64, p_max: f64, area: f64, f_bio: f64) -> f64 {
-    bio_scale * p_max * area * f_bio
+pub fn p_bio(eta_ext: f64, bio_scale: f64, p_max: f64, area: f64, f_bio: f64) -> f64 {
+    eta_ext * bio_scale * p_max * area * f_bio
 }
 
 /// The culture on its aperture: what turns effective irradiance into electrical power
@@ -27,6 +28,8 @@ pub struct Biology {
     pub p_max: f64,
     /// Aperture A, m².
     pub area: f64,
+    /// Electrode extraction efficiency η_ext.
+    pub eta_ext: f64,
 }
 
 impl Biology {
@@ -39,7 +42,7 @@ impl Biology {
     /// The power [`p_bio`] of the array at response `f_bio` and multiplier `bio_scale`.
     #[inline]
     pub fn power(&self, bio_scale: f64, f_bio: f64) -> f64 {
-        p_bio(bio_scale, self.p_max, self.area, f_bio)
+        p_bio(self.eta_ext, bio_scale, self.p_max, self.area, f_bio)
     }
 }
 
@@ -62,7 +65,9 @@ mod tests {
     #[test]
     fn power_scales() {
         // 7.7 W/m² · 8 m² = 61.6 W at the peak.
-        assert!((p_bio(1.0, 7.7, 8.0, 1.0) - 61.6).abs() < 1e-12);
-        assert!((p_bio(0.5, 7.7, 8.0, 1.0) - 30.8).abs() < 1e-12);
+        assert!((p_bio(1.0, 1.0, 7.7, 8.0, 1.0) - 61.6).abs() < 1e-12);
+        assert!((p_bio(1.0, 0.5, 7.7, 8.0, 1.0) - 30.8).abs() < 1e-12);
+        // The paper's electrode extraction efficiency, 0.82.
+        assert!((p_bio(0.82, 1.0, 7.7, 8.0, 1.0) - 50.512).abs() < 1e-12);
     }
 }

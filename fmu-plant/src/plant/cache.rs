@@ -45,6 +45,10 @@ pub(super) struct Day {
     pub(super) t_start: f64,
     pub(super) t_end: f64,
     pub(super) dark: Dark,
+    /// Where the sun is above the horizon (`sin α > 0`), for `mech.standby_mode = 2`.
+    pub(super) daylight: TimeAbove,
+    /// This day's solar noon, simulation time.
+    pub(super) noon: f64,
 }
 
 /// Where in a day the beam ξ·DNI is certainly 0 at every instant, so that a substep
@@ -89,6 +93,19 @@ impl Dark {
 }
 
 impl Day {
+    /// Whether the sun is above the horizon at `t` (a time in this day), by the day's
+    /// analytic daylight window: within `w` of a solar noon `noon + k·86400`.
+    pub(super) fn sun_up(&self, t: f64) -> bool {
+        match self.daylight {
+            TimeAbove::Never => false,
+            TimeAbove::Always => true,
+            TimeAbove::Within(w) => {
+                let x = (t - self.noon).rem_euclid(DAY);
+                x.min(DAY - x) < w
+            }
+        }
+    }
+
     /// The day containing simulation time `t`, and the clock time of `t` in it.
     pub(super) fn containing(d: &Derived, sky: &SkyParams, t: f64) -> (Self, f64) {
         let site = &d.site;
@@ -104,6 +121,8 @@ impl Day {
             t_start,
             t_end: t_start + DAY,
             dark: Dark::new(&sun, t_start, d.d_over_p, no_dni),
+            daylight: time_above(&sun, 0.0),
+            noon: t_start + solar_noon_clock(&sun).rem_euclid(DAY),
         };
         (day, clock)
     }
@@ -142,6 +161,8 @@ impl Default for Day {
             t_start: f64::NAN,
             t_end: f64::NAN,
             dark: Dark::Nowhere,
+            daylight: TimeAbove::Always,
+            noon: f64::NAN,
         }
     }
 }
@@ -183,20 +204,39 @@ impl Optics {
     }
 }
 
+/// The light on the array at one stage apart from its geometry: the beam ξ·DNI
+/// available to a sun-facing plane, and the isotropic diffuse irradiance on a
+/// horizontal plane, `sky.diffuse_factor · dhi_in` (§3).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct Light {
+    pub(super) beam: f64,
+    pub(super) diffuse: f64,
+}
+
+impl Light {
+    /// The diffuse irradiance on a plane tilted by γ with cos γ given:
+    /// `I_dif(γ) = diffuse · (1 + cos γ) / 2` (§3).
+    #[inline]
+    pub(super) fn diffuse_on(&self, cos_tilt: f64) -> f64 {
+        self.diffuse * (1.0 + cos_tilt) / 2.0
+    }
+}
+
 /// The last I_eff evaluation and the last β's sine and cosine, kept across substeps:
 /// a stuck substep evaluates the same (time, β) at both midpoint stages, and its end
 /// stage is the next substep's start. A pure function of its key, so never stale.
 ///
-/// Key: (time, beam ξ·DNI, β). Inputs covered: `dni_in` (through the beam) and `u_cmd`,
-/// `tau_ext` (through β). It holds I_eff and f_bio, not P_bio, so `bio_scale` needs no
-/// place in the key; an input that changes I_eff otherwise must be added to it.
+/// Key: (time, beam ξ·DNI, diffuse, β). Inputs covered: `dni_in` (through the beam),
+/// `dhi_in` (through the diffuse term) and `u_cmd`, `tau_ext` (through β). It holds
+/// I_eff and f_bio, not P_bio, so `bio_scale` needs no place in the key; an input that
+/// changes I_eff otherwise must be added to it.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct StageMemo {
     pub(super) beta: f64,
     pub(super) sin_beta: f64,
     pub(super) cos_beta: f64,
-    /// Key of the last evaluation: time, beam ξ·DNI, tilt.
-    pub(super) key: (f64, f64, f64),
+    /// Key of the last evaluation: time, beam ξ·DNI, diffuse, tilt.
+    pub(super) key: (f64, f64, f64, f64),
     pub(super) i_eff: f64,
     pub(super) f_bio: f64,
 }
@@ -208,7 +248,7 @@ impl Default for StageMemo {
             beta: f64::NAN,
             sin_beta: 0.0,
             cos_beta: 1.0,
-            key: (f64::NAN, f64::NAN, f64::NAN),
+            key: (f64::NAN, f64::NAN, f64::NAN, f64::NAN),
             i_eff: 0.0,
             f_bio: 0.0,
         }
@@ -216,47 +256,51 @@ impl Default for StageMemo {
 }
 
 impl StageMemo {
-    /// I_eff and f_bio(I_eff) for the optics `o`, beam ξ·DNI and tilt β.
+    /// I_eff and f_bio(I_eff) for the optics `o`, the light and tilt β.
     #[inline]
-    pub(super) fn eval(
-        &mut self,
-        o: &Optics,
-        beam: f64,
-        beta: f64,
-        tracker: bool,
-        i_sat: f64,
-    ) -> (f64, f64) {
-        let key = (o.t, beam, beta);
+    pub(super) fn eval(&mut self, o: &Optics, light: Light, beta: f64, d: &Derived) -> (f64, f64) {
+        let key = (o.t, light.beam, light.diffuse, beta);
         if key == self.key {
             return (self.i_eff, self.f_bio);
         }
-        let i_eff = self.irradiance(o, beam, beta, tracker);
-        let f = bio_response(i_eff, i_sat);
+        let i_eff = self.irradiance(o, light, beta, d);
+        let f = bio_response(i_eff, d.bio.i_sat);
         self.remember(key, i_eff, f);
         (i_eff, f)
     }
 
-    /// I_eff for the optics `o`, beam ξ·DNI and tilt β (not memoised; β's sine and
-    /// cosine are).
+    /// I_eff (eq. 5 and §3) for the optics `o`, the light and tilt β (not memoised; β's
+    /// sine and cosine are): `glass · (ξ·DNI·max(0, cos θ) + I_dif(γ))`, the aperture's
+    /// tilt γ being |β| on the tracker and β_f on the fixed mount.
     #[inline]
-    pub(super) fn irradiance(&mut self, o: &Optics, beam: f64, beta: f64, tracker: bool) -> f64 {
-        let lit = beam > 0.0;
-        if !lit {
+    pub(super) fn irradiance(&mut self, o: &Optics, light: Light, beta: f64, d: &Derived) -> f64 {
+        let tracker = d.mount == MountType::Tracker;
+        if tracker && (light.beam > 0.0 || light.diffuse != 0.0) && beta != self.beta {
+            (self.sin_beta, self.cos_beta) = beta.to_radians().sin_cos();
+            self.beta = beta;
+        }
+        let beam = if light.beam <= 0.0 {
             0.0 // night, or fully shaded: skip the trigonometry
         } else if tracker {
-            if beta != self.beta {
-                (self.sin_beta, self.cos_beta) = beta.to_radians().sin_cos();
-                self.beta = beta;
-            }
-            tracker_irradiance(o, beam, (self.sin_beta, self.cos_beta))
+            tracker_irradiance(o, light.beam, (self.sin_beta, self.cos_beta))
         } else {
-            effective_irradiance(beam, o.cos_fixed)
+            effective_irradiance(light.beam, o.cos_fixed)
+        };
+        if light.diffuse == 0.0 {
+            return d.glass * beam;
         }
+        // cos |β| = cos β.
+        let cos_tilt = if tracker {
+            self.cos_beta
+        } else {
+            d.sin_cos_tilt.1
+        };
+        d.glass * (beam + light.diffuse_on(cos_tilt))
     }
 
-    /// Make `(i_eff, f_bio)` the memo of `key` = (time, beam, tilt).
+    /// Make `(i_eff, f_bio)` the memo of `key` = (time, beam, diffuse, tilt).
     #[inline]
-    pub(super) fn remember(&mut self, key: (f64, f64, f64), i_eff: f64, f_bio: f64) {
+    pub(super) fn remember(&mut self, key: (f64, f64, f64, f64), i_eff: f64, f_bio: f64) {
         (self.key, self.i_eff, self.f_bio) = (key, i_eff, f_bio);
     }
 }

@@ -51,6 +51,15 @@ impl MountType {
     }
 }
 
+/// When the tracker draws its standby power (`mech.standby_mode`, §7).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum StandbyMode {
+    /// The whole run (the paper).
+    WholeRun = 1,
+    /// Only while the sun is above the horizon (electronics that sleep at night).
+    SunUp = 2,
+}
+
 impl PlantParams {
     /// The site of the sun calculation.
     pub fn site(&self) -> Site {
@@ -86,6 +95,14 @@ impl PlantParams {
         }
     }
 
+    /// When the standby power is drawn; an invalid value reads as the default.
+    pub fn standby_mode(&self) -> StandbyMode {
+        match self.mech.standby_mode {
+            2 => StandbyMode::SunUp,
+            _ => StandbyMode::WholeRun,
+        }
+    }
+
     /// The stick-slip rule; an invalid value reads as the default (validation reports it).
     pub fn stiction(&self) -> Stiction {
         Stiction::from_i32(self.mech.stiction).unwrap_or(Stiction::EventLocated)
@@ -97,6 +114,7 @@ impl PlantParams {
             i_sat: self.bio.i_sat,
             p_max: self.bio.p_max,
             area: self.array.area,
+            eta_ext: self.bio.eta_ext,
         }
     }
 
@@ -140,6 +158,11 @@ pub(super) struct Derived {
     /// D/P of the canyon factor.
     pub(super) d_over_p: f64,
     pub(super) bio: Biology,
+    /// `sky.diffuse_factor`.
+    pub(super) diffuse_factor: f64,
+    /// `array.glass_transmittance` on I_eff.
+    pub(super) glass: f64,
+    pub(super) standby_mode: StandbyMode,
     /// bio.I_sat + bio.exposure_band: the threshold of t_over_band.
     pub(super) i_band: f64,
     pub(super) stiction: Stiction,
@@ -167,6 +190,9 @@ impl Derived {
             beta_max: linkage.beta_max(),
             d_over_p: p.array.d / p.array.p,
             bio: p.biology(),
+            diffuse_factor: p.sky.diffuse_factor,
+            glass: p.array.glass_transmittance,
+            standby_mode: p.standby_mode(),
             i_band: p.bio.i_sat + p.bio.exposure_band,
             stiction: p.stiction(),
             // §7: the fixed mount has no actuator losses at all.

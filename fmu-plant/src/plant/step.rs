@@ -8,8 +8,8 @@ use serde::{Deserialize, Serialize};
 use crate::physics::dynamics::{self, Augmented5, Rates, SubstepInput};
 use crate::physics::irradiance::external_dni;
 
-use super::cache::{DarkFixedPoint, Optics, bio_response, optics_at};
-use super::params::Derived;
+use super::cache::{DarkFixedPoint, Light, Optics, bio_response, optics_at};
+use super::params::{Derived, StandbyMode};
 use super::{MountType, Plant, SkySource};
 
 /// The integrated state (everything that determines the future besides parameters
@@ -27,6 +27,9 @@ pub(super) struct State {
     pub(super) t_over_band: f64,
     /// H_over, J/m² (the fifth RK4 state).
     pub(super) h_over: f64,
+    /// Standby energy, J, accumulated substep by substep under `mech.standby_mode = 2`
+    /// (under 1 it is P_standby times the run length, computed where it is read).
+    pub(super) e_standby: f64,
 }
 
 impl State {
@@ -43,6 +46,7 @@ impl State {
                 s.t_moving,
                 s.t_over_band,
                 s.h_over,
+                s.e_standby,
             ]
             .map(f64::to_bits)
         };
@@ -193,10 +197,23 @@ impl Plant {
         let n = b.len() - 1;
         let dni_ext =
             (self.derived.source == SkySource::Input).then(|| external_dni(self.inputs.dni_in));
+        if self.derived.standby_mode == StandbyMode::SunUp {
+            // §7: the electronics draw standby power only while the sun is up, counted
+            // like t_over from the condition at each substep's start.
+            for i in 0..n {
+                self.day_clock(b[i]);
+                if self.day.sun_up(b[i]) {
+                    self.state.e_standby += self.derived.p_standby * (b[i + 1] - b[i]);
+                }
+            }
+        }
+        // Diffuse light reaches the array even where the beam is shaded off.
+        let no_diffuse = self.derived.diffuse_factor * self.inputs.dhi_in == 0.0;
         if path == Path::Fast {
             self.day_clock(b[0]);
-            // DNI = 0 from the input, or the whole block in the dark window.
-            if dni_ext == Some(0.0) || self.day.dark(b[0], b[n]) {
+            // No diffuse light, and DNI = 0 from the input or the whole block in the
+            // dark window.
+            if no_diffuse && (dni_ext == Some(0.0) || self.day.dark(b[0], b[n])) {
                 for i in 0..n {
                     self.dark_substep(b[i], b[i + 1]);
                 }
@@ -247,7 +264,11 @@ impl Plant {
     fn rest_block(&mut self, b: &[f64], stage: &[Optics], dni_ext: Option<f64>) {
         let n = b.len() - 1;
         let d = &self.derived;
-        let tracker = d.mount == MountType::Tracker;
+        let diffuse = d.diffuse_factor * self.inputs.dhi_in;
+        let light = |o: &Optics| Light {
+            beam: o.beam(dni_ext),
+            diffuse,
+        };
         // The plain path's tilt after a stuck substep is β + 0, which is β up to the
         // sign of a zero, and that sign cannot change I_eff where there is a beam
         // (sin α > 0 there, so sin α cos β + cos α sin β = sin α for β = ±0).
@@ -255,11 +276,9 @@ impl Plant {
         let (mut i_eff, mut f) = ([0.0; 2 * BLOCK + 1], [0.0; 2 * BLOCK + 1]);
         // The block's start is the previous end: usually in the memo.
         let o = &stage[0];
-        (i_eff[0], f[0]) = self
-            .memo
-            .eval(o, o.beam(dni_ext), beta, tracker, d.bio.i_sat);
+        (i_eff[0], f[0]) = self.memo.eval(o, light(o), beta, d);
         for (i, o) in i_eff.iter_mut().zip(stage).skip(1) {
-            *i = self.memo.irradiance(o, o.beam(dni_ext), beta, tracker);
+            *i = self.memo.irradiance(o, light(o), beta, d);
         }
         for (f, &i) in f.iter_mut().zip(&i_eff).take(stage.len()).skip(1) {
             *f = bio_response(i, d.bio.i_sat);
@@ -279,7 +298,7 @@ impl Plant {
         // The end stage, as the plain path leaves it, for the outputs and the next block.
         let o = &stage[2 * n];
         self.memo
-            .remember((o.t, o.beam(dni_ext), beta), i_eff[2 * n], f[2 * n]);
+            .remember((o.t, light(o).beam, diffuse, beta), i_eff[2 * n], f[2 * n]);
     }
 
     /// The held inputs and limits of a substep of the tracker.
@@ -333,6 +352,11 @@ impl Plant {
         let (day, sky) = (&self.day, &self.params.sky);
         let dni_ext = (d.source == SkySource::Input).then(|| external_dni(inputs.dni_in));
         let tracker = d.mount == MountType::Tracker;
+        let diffuse = d.diffuse_factor * inputs.dhi_in;
+        let light = |o: &Optics| Light {
+            beam: o.beam(dni_ext),
+            diffuse,
+        };
 
         // §7: a substep's exposure counts from the condition at its start, which is the
         // first stage the rule asks for.
@@ -340,10 +364,10 @@ impl Plant {
         let rates_at = |t: f64, beta: f64| -> Rates {
             let (i, f) = match optics {
                 Some(stages) => match stages.iter().find(|o| o.t == t) {
-                    Some(o) => memo.eval(o, o.beam(dni_ext), beta, tracker, d.bio.i_sat),
+                    Some(o) => memo.eval(o, light(o), beta, d),
                     None => {
                         let o = optics_at(day, d, sky, t);
-                        memo.eval(&o, o.beam(dni_ext), beta, tracker, d.bio.i_sat)
+                        memo.eval(&o, light(&o), beta, d)
                     }
                 },
                 None => (0.0, 0.0),

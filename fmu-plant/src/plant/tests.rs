@@ -1136,24 +1136,6 @@ fn warm_caches_equal_cold_caches_whatever_input_changes() {
     }
 }
 
-#[test]
-fn dhi_in_is_declared_and_changes_nothing_yet() {
-    // Declared for the diffuse term of MODEL.md section 3, which this version does not
-    // implement: a day with diffuse light gives the same bits as one without.
-    let run = |dhi: f64| {
-        let mut p = Plant::default();
-        p.initialize(28_800.0);
-        p.inputs.dhi_in = dhi;
-        let mut t = 28_800.0;
-        while t < 64_800.0 {
-            p.do_step(t, 60.0);
-            t += 60.0;
-        }
-        state_bits(&p)
-    };
-    assert_eq!(run(0.0), run(250.0));
-}
-
 // ---------------------------------------------------------------- exposure (§7)
 
 #[test]
@@ -1229,4 +1211,162 @@ fn the_same_calendar_day_gives_the_same_sun_ten_years_on() {
     // One day later is a different day.
     p.initialize(10.0 * 365.0 * 86_400.0 + 86_400.0 + 43_200.0);
     assert!((p.outputs().sun_zenith - year_0).abs() > 1e-4);
+}
+
+// ---------------------------------------------------------------- diffuse light (§3)
+
+/// FNV-1a over the bits of every output after every step of a plant-alone day: a tracker
+/// driven by a simple defocusing law, the fixed mount, and the tracker with sensor noise,
+/// with every input and parameter at its default.
+fn default_day_fingerprint() -> u64 {
+    let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut feed = |p: &Plant| {
+        // Outputs added since the pinned version are not part of it.
+        for (_, x) in fields(p.outputs())
+            .into_iter()
+            .filter(|(n, _)| *n != "I_dif_av")
+        {
+            for b in x.to_bits().to_le_bytes() {
+                hash = (hash ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3);
+            }
+        }
+    };
+    for variant in 0..3 {
+        let mut p = Plant::new({
+            let mut p = PlantParams::default();
+            if variant == 1 {
+                p.mount.kind = MountType::Fixed as i32;
+            }
+            if variant == 2 {
+                p.sensor.noise_sigma = 50.0;
+            }
+            p
+        });
+        let mut t = 28_800.0;
+        while t < 64_800.0 {
+            let o = p.outputs().clone();
+            let target = if o.i_av > 470.0 {
+                o.sun_zenith - 30.0
+            } else {
+                o.sun_zenith
+            };
+            p.inputs.u_cmd = (target - o.beta).clamp(-1.4, 1.4);
+            p.do_step(t, 1.0);
+            feed(&p);
+            t += 1.0;
+        }
+    }
+    hash
+}
+
+#[test]
+fn new_inputs_at_their_defaults_change_no_bit() {
+    // The fingerprint of the version before diffuse light, glass transmittance,
+    // extraction efficiency and the standby mode existed (computed with that version's
+    // code): with all of them at their defaults every output is bit-identical.
+    assert_eq!(default_day_fingerprint(), PRE_DIFFUSE_FINGERPRINT);
+}
+
+/// Computed on this project's platform (Debian 12, x86-64) with the version before. The
+/// optimised and the debug build differ in some last bits (the optimiser evaluates a
+/// few libm calls on constant arguments at compile time), so each has its own.
+const PRE_DIFFUSE_FINGERPRINT: u64 = if cfg!(debug_assertions) {
+    0xd546_8393_e59d_ff0d
+} else {
+    0x1d42_65fe_1caa_680d
+};
+
+#[test]
+fn fixed_mount_under_diffuse_light_only() {
+    // dni 0, dhi 200 W/m²: I_eff = dhi (1 + cos β_f) / 2 on the fixed plane (§3), at
+    // any time of day, the sun's position notwithstanding.
+    let mut p = Plant::new({
+        let mut p = PlantParams::default();
+        p.mount.kind = MountType::Fixed as i32;
+        p.sky.source = SkySource::Input as i32;
+        p
+    });
+    p.inputs.dhi_in = 200.0;
+    let expect = 200.0 * (1.0 + 23.5f64.to_radians().cos()) / 2.0;
+    let mut t = 28_800.0;
+    for _ in 0..30 {
+        p.do_step(t, 600.0);
+        t += 600.0;
+        let o = p.outputs();
+        assert!(
+            (o.i_eff - expect).abs() < 1e-9,
+            "t = {t}: {} vs {expect}",
+            o.i_eff
+        );
+        // The sun-facing sensor sees I_dif(θ_z), and so does I_av.
+        let sensor = 200.0 * (1.0 + o.sun_zenith.to_radians().cos()) / 2.0;
+        assert!((o.i_dif_av - sensor).abs() < 1e-9 && (o.i_av - sensor).abs() < 1e-9);
+    }
+    assert!(p.outputs().e_bio > 0.0);
+}
+
+#[test]
+fn diffuse_light_reaches_the_array_where_the_beam_is_shaded() {
+    // 07:00 on the design day: the sun is below the canyon cut-off (ξ = 0, the dark
+    // window of the fast path), but diffuse light still feeds the biology; the fast
+    // path must not skip it (and must equal the plain path).
+    let params = {
+        let mut p = PlantParams::default();
+        p.sky.diffuse_factor = 0.8;
+        p.array.glass_transmittance = 0.9;
+        p.bio.eta_ext = 0.82;
+        p
+    };
+    let seen = fast_equals_plain(
+        "diffuse at dawn",
+        params,
+        6.5 * 3600.0,
+        7.5 * 3600.0,
+        1.0,
+        |t, _| PlantInputs {
+            dhi_in: 60.0 + (t / 600.0).sin() * 20.0,
+            u_cmd: 0.2,
+            ..PlantInputs::default()
+        },
+    );
+    assert!(seen.steps > 3000);
+    let mut p = Plant::default();
+    p.initialize(25_200.0);
+    p.inputs.dhi_in = 80.0;
+    p.do_step(25_200.0, 600.0);
+    let o = p.outputs();
+    assert_eq!(o.xi, 0.0);
+    // The aperture is tilted by |β|: I_dif(β) = dhi (1 + cos β) / 2.
+    let expect = 80.0 * (1.0 + o.beta.to_radians().cos()) / 2.0;
+    assert!((o.i_eff - expect).abs() < 1e-9 && o.p_bio > 0.0, "{o:?}");
+}
+
+#[test]
+fn standby_only_while_the_sun_is_up() {
+    // 24 h from midnight: mode 1 draws 3.5 W all day (302.4 kJ), mode 2 only between
+    // sunrise and sunset (the design day has about 13.3 h of daylight at 23.5 N).
+    let run = |mode: i32| {
+        let mut p = Plant::new({
+            let mut p = PlantParams::default();
+            p.mech.standby_mode = mode;
+            p
+        });
+        p.initialize(0.0);
+        let mut t = 0.0;
+        while t < 86_400.0 {
+            p.do_step(t, 60.0);
+            t += 60.0;
+        }
+        p.outputs().clone()
+    };
+    let (whole, sun_up) = (run(1), run(2));
+    assert!(
+        (whole.e_standby - 302_400.0).abs() < 1e-6,
+        "{}",
+        whole.e_standby
+    );
+    let daylight_h = sun_up.e_standby / 3.5 / 3600.0;
+    assert!((13.0..13.7).contains(&daylight_h), "{daylight_h} h");
+    assert_eq!(sun_up.p_standby, 0.0, "midnight: asleep");
+    assert_eq!(sun_up.e_bio.to_bits(), whole.e_bio.to_bits());
 }
