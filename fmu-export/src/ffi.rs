@@ -13,15 +13,16 @@
 //! pointer is one returned by `fmi2Instantiate` of this library and not yet freed,
 //! it is used by one thread at a time, and every array pointer is valid for the
 //! count passed with it. Under that contract each dereference below is sound; the
-//! remaining checks (NULL, a magic tag on our boxes) turn common master bugs into
-//! fmi2Error instead of undefined behaviour.
+//! remaining checks (NULL, a magic tag on our components) turn common master bugs
+//! into fmi2Error instead of undefined behaviour. FMU-state pointers are never
+//! dereferenced at all: an instance only compares them with the addresses of the
+//! states it handed out (see [`Instance::set_state`]).
 #![allow(non_camel_case_types, non_snake_case, missing_docs)]
 
 use std::ffi::{CStr, CString, c_char, c_int, c_uint, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
-use crate::codec;
-use crate::instance::{Call, Instance, Logger, Snapshot, State, Status};
+use crate::instance::{Call, Instance, Logger, State, Status};
 use crate::model::FmuModel;
 
 pub type fmi2Component = *mut c_void;
@@ -77,8 +78,8 @@ pub struct fmi2CallbackFunctions {
 pub struct Fmu {
     /// The GUID of the model description.
     pub guid: &'static str,
-    /// Our boxes start with this tag, so that a pointer from another FMU (or a state
-    /// of the other model type) is refused.
+    /// Our components start with this tag, so that a component of another FMU is
+    /// refused.
     pub tag: u64,
 }
 
@@ -101,13 +102,6 @@ struct Component<M: FmuModel> {
     instance: Instance<M>,
 }
 
-/// What `fmi2FMUstate` points at; `repr(C)` for the same reason as [`Component`].
-#[repr(C)]
-struct StateBox<M> {
-    tag: u64,
-    snapshot: Snapshot<M>,
-}
-
 /// The master's logger. Messages always go out as `"%s"` plus the text, never as a
 /// format string.
 struct CLogger {
@@ -128,12 +122,8 @@ fn c_string(s: &str) -> CString {
 }
 
 impl Logger for CLogger {
-    fn log(&self, instance_name: &str, status: Status, category: &str, message: &str) {
-        let (name, cat, msg) = (
-            c_string(instance_name),
-            c_string(category),
-            c_string(message),
-        );
+    fn log(&self, name: &CStr, status: Status, category: &str, message: &str) {
+        let (cat, msg) = (c_string(category), c_string(message));
         // SAFETY: the master gave us this logger and environment in fmi2Instantiate and
         // keeps them valid for the instance's lifetime; all strings are NUL-terminated
         // and outlive the call.
@@ -275,9 +265,13 @@ pub unsafe fn instantiate<M: FmuModel>(
         };
         let string = |p: fmi2String| {
             // SAFETY: NULL or a NUL-terminated string (module contract).
-            (!p.is_null()).then(|| unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned())
+            (!p.is_null()).then(|| unsafe { CStr::from_ptr(p) })
         };
-        let name = string(instance_name).unwrap_or_default();
+        // Kept byte for byte: a name need not be UTF-8, and the master gets it back
+        // in every log message as it gave it.
+        let name: CString = string(instance_name)
+            .map(CStr::to_owned)
+            .unwrap_or_default();
         let refuse = |why: String| {
             clog.log(
                 &name,
@@ -296,8 +290,11 @@ pub unsafe fn instantiate<M: FmuModel>(
             ));
         }
         match string(fmu_guid) {
-            Some(g) if g == fmu.guid => {}
-            Some(g) => return refuse(format!("GUID {g} does not match this FMU's {}", fmu.guid)),
+            Some(g) if g.to_bytes() == fmu.guid.as_bytes() => {}
+            Some(g) => {
+                let g = g.to_string_lossy();
+                return refuse(format!("GUID {g} does not match this FMU's {}", fmu.guid));
+            }
             None => return refuse("fmuGUID is NULL".into()),
         }
         let instance = Instance::<M>::new(&name, Box::new(clog), logging_on != 0);
@@ -325,7 +322,8 @@ pub unsafe fn free_instance<M: FmuModel>(fmu: Fmu, c: fmi2Component) {
     }
     // SAFETY: the box was created by `instantiate` and the master frees it once.
     // Clear the tag first so that a double free of the same pointer is more likely
-    // to be caught by the tag check than to corrupt memory.
+    // to be caught by the tag check than to corrupt memory. Dropping the instance
+    // frees every FMU state it still holds for the master.
     let _ = catch_unwind(AssertUnwindSafe(|| unsafe {
         (*comp).tag = 0;
         drop(Box::from_raw(comp));
@@ -358,7 +356,9 @@ pub unsafe fn set_debug_logging<M: FmuModel>(
                 names.push(CStr::from_ptr(p).to_string_lossy().into_owned());
             }
             let refs: Vec<&str> = names.iter().map(String::as_str).collect();
-            status(inst.set_debug_logging(logging_on != 0, &refs))
+            match inst.set_debug_logging(logging_on != 0, &refs) {
+                Ok(s) | Err(s) => s as fmi2Status,
+            }
         })
     }
 }
@@ -488,17 +488,10 @@ pub unsafe fn get_boolean<M: FmuModel>(
     // SAFETY: module contract.
     unsafe {
         with_instance::<M>(c, F, fmu, |inst| {
-            let (Some(vrs), Some(out)) = (slice(vr, nvr), slice_mut(value, nvr)) else {
-                return null_arg(inst, F, "vr or value");
-            };
-            let mut values = vec![false; nvr];
-            let r = inst.get_boolean(vrs, &mut values);
-            if r.is_ok() {
-                for (o, v) in out.iter_mut().zip(values) {
-                    *o = fmi2Boolean::from(v);
-                }
+            match (slice(vr, nvr), slice_mut(value, nvr)) {
+                (Some(vrs), Some(out)) => status(inst.get_boolean(vrs, out)),
+                _ => null_arg(inst, F, "vr or value"),
             }
-            status(r)
         })
     }
 }
@@ -588,10 +581,7 @@ pub unsafe fn set_boolean<M: FmuModel>(
     unsafe {
         with_instance::<M>(c, F, fmu, |inst| {
             match (slice(vr, nvr), slice(value, nvr)) {
-                (Some(vrs), Some(values)) => {
-                    let values: Vec<bool> = values.iter().map(|&b| b != 0).collect();
-                    status(inst.set_boolean(vrs, &values))
-                }
+                (Some(vrs), Some(values)) => status(inst.set_boolean(vrs, values)),
                 _ => null_arg(inst, F, "vr or value"),
             }
         })
@@ -624,41 +614,8 @@ pub unsafe fn set_string<M: FmuModel>(
 // ------------------------------------------------------------------------------
 // FMU state
 
-/// Our state box behind `state`, or `None` if it is NULL or not ours.
-///
-/// # Safety
-/// `state` is NULL or a pointer returned by this library's state functions and not
-/// yet freed (module contract).
-unsafe fn state_box<'a, M: FmuModel>(fmu: Fmu, state: fmi2FMUstate) -> Option<&'a mut StateBox<M>> {
-    if state.is_null() {
-        return None;
-    }
-    let b = state.cast::<StateBox<M>>();
-    // SAFETY: module contract.
-    (unsafe { (*b).tag } == fmu.tag).then(|| unsafe { &mut *b })
-}
-
-/// Store `snapshot` into `*out`: reuse the box there if it is ours, else a new one.
-///
-/// # Safety
-/// `out` is valid for writing; `*out` is NULL or one of our state boxes.
-unsafe fn store_state<M: FmuModel>(fmu: Fmu, out: *mut fmi2FMUstate, snapshot: Snapshot<M>) {
-    // SAFETY: module contract.
-    unsafe {
-        match state_box::<M>(fmu, *out) {
-            Some(b) => b.snapshot = snapshot,
-            None => {
-                let b = Box::new(StateBox {
-                    tag: fmu.tag,
-                    snapshot,
-                });
-                *out = Box::into_raw(b).cast();
-            }
-        }
-    }
-}
-
-/// `fmi2GetFMUstate`.
+/// `fmi2GetFMUstate`: a new state if `*out` is NULL, else `*out` must be a state of
+/// this instance and is overwritten.
 ///
 /// # Safety
 /// Module contract.
@@ -668,15 +625,15 @@ pub unsafe fn get_fmu_state<M: FmuModel>(
     out: *mut fmi2FMUstate,
 ) -> fmi2Status {
     const F: &str = "fmi2GetFMUstate";
-    // SAFETY: module contract.
+    // SAFETY: module contract; `out` is checked for NULL before it is read or written.
     unsafe {
         with_instance::<M>(c, F, fmu, |inst| {
             if out.is_null() {
                 return null_arg(inst, F, "FMUstate");
             }
-            match inst.get_state() {
-                Ok(s) => {
-                    store_state(fmu, out, s);
+            match inst.get_state(*out) {
+                Ok(p) => {
+                    *out = p;
                     Status::Ok as fmi2Status
                 }
                 Err(s) => s as fmi2Status,
@@ -688,7 +645,7 @@ pub unsafe fn get_fmu_state<M: FmuModel>(
 /// `fmi2SetFMUstate`.
 ///
 /// # Safety
-/// Module contract.
+/// Module contract; `state` is only compared, never dereferenced.
 pub unsafe fn set_fmu_state<M: FmuModel>(
     fmu: Fmu,
     c: fmi2Component,
@@ -696,42 +653,32 @@ pub unsafe fn set_fmu_state<M: FmuModel>(
 ) -> fmi2Status {
     const F: &str = "fmi2SetFMUstate";
     // SAFETY: module contract.
-    unsafe {
-        with_instance::<M>(c, F, fmu, |inst| match state_box::<M>(fmu, state) {
-            Some(b) => status(inst.set_state(&b.snapshot)),
-            None => inst.fail(F, "FMUstate is NULL or not a state of this FMU") as fmi2Status,
-        })
-    }
+    unsafe { with_instance::<M>(c, F, fmu, |inst| status(inst.set_state(state))) }
 }
 
 /// `fmi2FreeFMUstate`: frees `*state` and sets it to NULL; NULL is ignored.
 ///
 /// # Safety
-/// Module contract.
+/// Module contract; `state` is NULL or valid for reading and writing one pointer.
 pub unsafe fn free_fmu_state<M: FmuModel>(
     fmu: Fmu,
     c: fmi2Component,
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
     const F: &str = "fmi2FreeFMUstate";
-    // SAFETY: module contract.
+    // SAFETY: module contract; `state` is checked for NULL before it is read.
     unsafe {
         with_instance::<M>(c, F, fmu, |inst| {
-            if let Err(s) = inst.check(Call::FreeFmuState, F) {
-                return s as fmi2Status;
+            let p = if state.is_null() {
+                std::ptr::null_mut()
+            } else {
+                *state
+            };
+            let r = inst.free_state(p);
+            if r.is_ok() && !state.is_null() {
+                *state = std::ptr::null_mut();
             }
-            if state.is_null() || (*state).is_null() {
-                return Status::Ok as fmi2Status;
-            }
-            match state_box::<M>(fmu, *state) {
-                Some(b) => {
-                    b.tag = 0;
-                    drop(Box::from_raw(b as *mut StateBox<M>));
-                    *state = std::ptr::null_mut();
-                    Status::Ok as fmi2Status
-                }
-                None => inst.fail(F, "FMUstate is not a state of this FMU") as fmi2Status,
-            }
+            status(r)
         })
     }
 }
@@ -747,19 +694,18 @@ pub unsafe fn serialized_fmu_state_size<M: FmuModel>(
     size: *mut usize,
 ) -> fmi2Status {
     const F: &str = "fmi2SerializedFMUstateSize";
-    // SAFETY: module contract.
+    // SAFETY: module contract; `size` is checked for NULL before it is written.
     unsafe {
         with_instance::<M>(c, F, fmu, |inst| {
-            if let Err(s) = inst.check(Call::SerializeFmuState, F) {
-                return s as fmi2Status;
+            if size.is_null() {
+                return null_arg(inst, F, "size");
             }
-            match (state_box::<M>(fmu, state), size.is_null()) {
-                (Some(b), false) => {
-                    *size = codec::encode(fmu.guid, &b.snapshot).len();
+            match inst.serialize_state(F, fmu.guid, state) {
+                Ok(data) => {
+                    *size = data.len();
                     Status::Ok as fmi2Status
                 }
-                _ => inst.fail(F, "FMUstate is not a state of this FMU, or size is NULL")
-                    as fmi2Status,
+                Err(s) => s as fmi2Status,
             }
         })
     }
@@ -777,16 +723,13 @@ pub unsafe fn serialize_fmu_state<M: FmuModel>(
     size: usize,
 ) -> fmi2Status {
     const F: &str = "fmi2SerializeFMUstate";
-    // SAFETY: module contract.
+    // SAFETY: module contract; the copy stays within the `size` bytes checked first.
     unsafe {
         with_instance::<M>(c, F, fmu, |inst| {
-            if let Err(s) = inst.check(Call::SerializeFmuState, F) {
-                return s as fmi2Status;
-            }
-            let Some(b) = state_box::<M>(fmu, state) else {
-                return inst.fail(F, "FMUstate is not a state of this FMU") as fmi2Status;
+            let data = match inst.serialize_state(F, fmu.guid, state) {
+                Ok(data) => data,
+                Err(s) => return s as fmi2Status,
             };
-            let data = codec::encode(fmu.guid, &b.snapshot);
             if size < data.len() || bytes.is_null() {
                 let n = data.len();
                 return inst.fail(F, &format!("buffer of {size} bytes, the state needs {n}"))
@@ -798,7 +741,8 @@ pub unsafe fn serialize_fmu_state<M: FmuModel>(
     }
 }
 
-/// `fmi2DeSerializeFMUstate`.
+/// `fmi2DeSerializeFMUstate`: always a new state (whatever `*out` holds), validated
+/// like a parameter set before it is accepted.
 ///
 /// # Safety
 /// Module contract; `bytes` valid for `size` bytes.
@@ -810,7 +754,7 @@ pub unsafe fn deserialize_fmu_state<M: FmuModel>(
     out: *mut fmi2FMUstate,
 ) -> fmi2Status {
     const F: &str = "fmi2DeSerializeFMUstate";
-    // SAFETY: module contract.
+    // SAFETY: module contract; `out` is checked for NULL before it is written.
     unsafe {
         with_instance::<M>(c, F, fmu, |inst| {
             if let Err(s) = inst.check(Call::DeserializeFmuState, F) {
@@ -819,12 +763,12 @@ pub unsafe fn deserialize_fmu_state<M: FmuModel>(
             let (Some(data), false) = (slice(bytes.cast::<u8>(), size), out.is_null()) else {
                 return null_arg(inst, F, "serializedState or FMUstate");
             };
-            match codec::decode::<M>(fmu.guid, data) {
-                Ok(s) => {
-                    store_state(fmu, out, s);
+            match inst.deserialize_state(fmu.guid, data) {
+                Ok(p) => {
+                    *out = p;
                     Status::Ok as fmi2Status
                 }
-                Err(why) => inst.fail(F, &format!("refused: {why}")) as fmi2Status,
+                Err(s) => s as fmi2Status,
             }
         })
     }
@@ -926,12 +870,8 @@ pub unsafe fn get_status<M: FmuModel>(
                     };
                     Status::Ok as fmi2Status
                 }
-                _ => inst.fail(
-                    func,
-                    &format!(
-                        "status kind {kind} is not available through {func} (steps are synchronous)"
-                    ),
-                ) as fmi2Status,
+                (_, v) if v.is_null() => null_arg(inst, func, "value"),
+                _ => inst.status_not_available(func, kind) as fmi2Status,
             }
         })
     }
@@ -945,4 +885,16 @@ pub enum StatusOut {
     Integer(*mut fmi2Integer),
     Boolean(*mut fmi2Boolean),
     String(*mut fmi2String),
+}
+
+impl StatusOut {
+    fn is_null(self) -> bool {
+        match self {
+            StatusOut::Status(p) => p.is_null(),
+            StatusOut::Real(p) => p.is_null(),
+            StatusOut::Integer(p) => p.is_null(),
+            StatusOut::Boolean(p) => p.is_null(),
+            StatusOut::String(p) => p.is_null(),
+        }
+    }
 }

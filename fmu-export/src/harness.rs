@@ -29,8 +29,10 @@ pub fn real_output_vrs<M: FmuModel>() -> Vec<u32> {
 /// One message received by the logger.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LogRecord {
-    /// `instanceName` as passed to the logger.
+    /// `instanceName` as passed to the logger (lossy UTF-8).
     pub instance: String,
+    /// `instanceName` byte for byte.
+    pub instance_bytes: Vec<u8>,
     /// Status of the message.
     pub status: fmi2Status,
     /// Category.
@@ -76,8 +78,11 @@ unsafe extern "C" fn record(
             CStr::from_ptr(p).to_string_lossy().into_owned()
         })
     };
+    // SAFETY: as above.
+    let instance_bytes = unsafe { CStr::from_ptr(instance) }.to_bytes().to_vec();
     let rec = LogRecord {
         instance: text(instance),
+        instance_bytes,
         status,
         category: text(category),
         message: text(message),
@@ -92,6 +97,19 @@ unsafe extern "C" fn record(
 #[derive(Debug)]
 pub struct StateHandle(fmi2FMUstate);
 
+impl StateHandle {
+    /// Any pointer as a state, for tests of foreign and stale states: the FMU only
+    /// compares state pointers with its own, so passing one is safe.
+    pub fn from_raw(p: fmi2FMUstate) -> Self {
+        Self(p)
+    }
+
+    /// The `fmi2FMUstate` pointer.
+    pub fn as_ptr(&self) -> fmi2FMUstate {
+        self.0
+    }
+}
+
 /// One FMU instance driven through the C functions.
 pub struct Harness<M: FmuModel> {
     c: fmi2Component,
@@ -105,8 +123,17 @@ pub struct Harness<M: FmuModel> {
 }
 
 fn leak_guid<M: FmuModel>() -> &'static str {
-    // One small leak per harness keeps the API free of lifetimes; tests only.
-    Box::leak(crate::guid::<M>().into_boxed_str())
+    // One small leak per model type keeps the API free of lifetimes (and leak tests
+    // free of the harness's own allocations); tests only.
+    static GUIDS: Mutex<Vec<(std::any::TypeId, &'static str)>> = Mutex::new(Vec::new());
+    let id = std::any::TypeId::of::<M>();
+    let mut guids = GUIDS.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some(&(_, g)) = guids.iter().find(|(t, _)| *t == id) {
+        return g;
+    }
+    let g: &'static str = Box::leak(crate::guid::<M>().into_boxed_str());
+    guids.push((id, g));
+    g
 }
 
 impl<M: FmuModel> Harness<M> {
@@ -130,6 +157,16 @@ impl<M: FmuModel> Harness<M> {
     /// co-simulation unless `fmu_type` says otherwise. `Err` holds the log of a refusal.
     pub fn try_instantiate(
         name: &str,
+        guid: Option<&str>,
+        fmu_type: fmi2Type,
+        logging_on: bool,
+    ) -> Result<Self, Vec<LogRecord>> {
+        Self::try_instantiate_bytes(name.as_bytes(), guid, fmu_type, logging_on)
+    }
+
+    /// [`Harness::try_instantiate`] with an instance name of any bytes (not UTF-8).
+    pub fn try_instantiate_bytes(
+        name: &[u8],
         guid: Option<&str>,
         fmu_type: fmi2Type,
         logging_on: bool,
@@ -289,6 +326,22 @@ impl<M: FmuModel> Harness<M> {
         (s, out)
     }
 
+    /// `fmi2GetBoolean` into `out`, without allocating (see [`Harness::get_real_into`]).
+    pub fn get_boolean_into(&mut self, vrs: &[u32], out: &mut [fmi2Boolean]) -> fmi2Status {
+        assert_eq!(vrs.len(), out.len());
+        // SAFETY: both arrays hold `vrs.len()` elements.
+        unsafe {
+            ffi::get_boolean::<M>(self.fmu, self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
+        }
+    }
+
+    /// `fmi2SetBoolean` from FMI Booleans, without allocating.
+    pub fn set_boolean_raw(&mut self, vrs: &[u32], values: &[fmi2Boolean]) -> fmi2Status {
+        assert_eq!(vrs.len(), values.len());
+        // SAFETY: both arrays hold `vrs.len()` elements.
+        unsafe { ffi::set_boolean::<M>(self.fmu, self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
+    }
+
     /// `fmi2GetBoolean`.
     pub fn get_boolean(&mut self, vrs: &[u32]) -> (fmi2Status, Vec<bool>) {
         let mut out = vec![0; vrs.len()];
@@ -322,10 +375,8 @@ impl<M: FmuModel> Harness<M> {
 
     /// `fmi2SetBoolean`.
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> fmi2Status {
-        assert_eq!(vrs.len(), values.len());
         let v: Vec<c_int> = values.iter().map(|&b| c_int::from(b)).collect();
-        // SAFETY: both arrays hold `vrs.len()` elements.
-        unsafe { ffi::set_boolean::<M>(self.fmu, self.c, vrs.as_ptr(), vrs.len(), v.as_ptr()) }
+        self.set_boolean_raw(vrs, &v)
     }
 
     /// `fmi2SetString` with empty strings.
@@ -367,16 +418,24 @@ impl<M: FmuModel> Harness<M> {
         }
     }
 
-    /// `fmi2GetFMUstate` overwriting an existing state.
+    /// `fmi2GetFMUstate` overwriting an existing state (or, for tests of foreign
+    /// pointers, whatever `state` holds); returns the status and `*FMUstate` after it.
     pub fn update_state(&mut self, state: &StateHandle) -> fmi2Status {
-        let mut s = state.0;
-        // SAFETY: `s` is a live state of this harness.
-        unsafe { ffi::get_fmu_state::<M>(self.fmu, self.c, &mut s) }
+        self.update_state_ptr(state.0).0
+    }
+
+    /// `fmi2GetFMUstate` with `*FMUstate = p` on entry: the status and `*FMUstate`
+    /// after the call.
+    pub fn update_state_ptr(&mut self, p: fmi2FMUstate) -> (fmi2Status, fmi2FMUstate) {
+        let mut s = p;
+        // SAFETY: `s` is a valid out-pointer; the FMU only compares its content.
+        let st = unsafe { ffi::get_fmu_state::<M>(self.fmu, self.c, &mut s) };
+        (st, s)
     }
 
     /// `fmi2SetFMUstate`.
     pub fn set_state(&mut self, state: &StateHandle) -> fmi2Status {
-        // SAFETY: a live state of this harness.
+        // SAFETY: the FMU only compares the pointer with its own states.
         unsafe { ffi::set_fmu_state::<M>(self.fmu, self.c, state.0) }
     }
 
@@ -384,8 +443,14 @@ impl<M: FmuModel> Harness<M> {
     pub fn free_state(&mut self, state: StateHandle) -> fmi2Status {
         let mut s = state.0;
         self.states.retain(|&p| p != s);
-        // SAFETY: a live state of this harness, freed once.
+        // SAFETY: `s` is a valid pointer-to-state; the FMU only compares its content.
         unsafe { ffi::free_fmu_state::<M>(self.fmu, self.c, &mut s) }
+    }
+
+    /// Stop tracking the states handed out so far: on drop only fmi2FreeInstance is
+    /// called, as by a master that never frees its states.
+    pub fn forget_states(&mut self) {
+        self.states.clear();
     }
 
     /// `fmi2SerializedFMUstateSize` + `fmi2SerializeFMUstate`.
@@ -457,6 +522,98 @@ impl<M: FmuModel> Harness<M> {
         (s, b != 0)
     }
 
+    /// `fmi2GetIntegerStatus(kind)`.
+    pub fn integer_status(&mut self, kind: fmi2StatusKind) -> (fmi2Status, i32) {
+        let mut x = 0;
+        // SAFETY: `x` is a valid out-pointer.
+        let s = unsafe {
+            ffi::get_status::<M>(
+                self.fmu,
+                self.c,
+                "fmi2GetIntegerStatus",
+                kind,
+                StatusOut::Integer(&mut x),
+            )
+        };
+        (s, x)
+    }
+
+    /// `fmi2GetStringStatus(kind)`.
+    pub fn string_status(&mut self, kind: fmi2StatusKind) -> fmi2Status {
+        let mut x: fmi2String = std::ptr::null();
+        // SAFETY: `x` is a valid out-pointer.
+        unsafe {
+            ffi::get_status::<M>(
+                self.fmu,
+                self.c,
+                "fmi2GetStringStatus",
+                kind,
+                StatusOut::String(&mut x),
+            )
+        }
+    }
+
+    /// `fmi2GetRealStatus(kind)`.
+    pub fn real_status(&mut self, kind: fmi2StatusKind) -> (fmi2Status, f64) {
+        let mut x = f64::NAN;
+        // SAFETY: `x` is a valid out-pointer.
+        let s = unsafe {
+            ffi::get_status::<M>(
+                self.fmu,
+                self.c,
+                "fmi2GetRealStatus",
+                kind,
+                StatusOut::Real(&mut x),
+            )
+        };
+        (s, x)
+    }
+
+    /// `fmi2GetBooleanStatus(kind)`.
+    pub fn boolean_status(&mut self, kind: fmi2StatusKind) -> (fmi2Status, bool) {
+        let mut x = 0;
+        // SAFETY: `x` is a valid out-pointer.
+        let s = unsafe {
+            ffi::get_status::<M>(
+                self.fmu,
+                self.c,
+                "fmi2GetBooleanStatus",
+                kind,
+                StatusOut::Boolean(&mut x),
+            )
+        };
+        (s, x != 0)
+    }
+
+    /// `fmi2GetStatus(kind)`.
+    pub fn status(&mut self, kind: fmi2StatusKind) -> (fmi2Status, fmi2Status) {
+        let mut x = 99;
+        // SAFETY: `x` is a valid out-pointer.
+        let s = unsafe {
+            ffi::get_status::<M>(
+                self.fmu,
+                self.c,
+                "fmi2GetStatus",
+                kind,
+                StatusOut::Status(&mut x),
+            )
+        };
+        (s, x)
+    }
+
+    /// `fmi2CancelStep`, with the message the exported symbol passes.
+    pub fn cancel_step(&mut self) -> fmi2Status {
+        // SAFETY: `self.c` is live until drop.
+        unsafe {
+            ffi::not_provided::<M>(
+                self.fmu,
+                self.c,
+                Call::CancelStep,
+                "steps are synchronous, there is no step to cancel",
+            )
+        }
+    }
+
     /// One of the functions this FMU does not provide (directional derivatives, input
     /// or output derivatives, cancel step).
     pub fn not_provided(&mut self, call: Call) -> fmi2Status {
@@ -488,6 +645,8 @@ thread_local! {
     // `const`-initialised and without a destructor: reading it never allocates, so it
     // can be used from inside the allocator.
     static ALLOCATIONS: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
+    // Bytes allocated minus bytes freed by this thread.
+    static LIVE_BYTES: std::cell::Cell<i64> = const { std::cell::Cell::new(0) };
 }
 
 impl CountingAlloc {
@@ -496,9 +655,19 @@ impl CountingAlloc {
         ALLOCATIONS.with(|n| n.get())
     }
 
+    /// Bytes allocated minus bytes freed by the calling thread so far: stays flat over
+    /// a loop that leaks nothing (blocks freed by another thread count there).
+    pub fn live_bytes() -> i64 {
+        LIVE_BYTES.with(|n| n.get())
+    }
+
     fn bump() {
         // `try_with`: during thread teardown the slot may be gone; do not count then.
         let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
+    }
+
+    fn live(delta: i64) {
+        let _ = LIVE_BYTES.try_with(|n| n.set(n.get() + delta));
     }
 }
 
@@ -507,23 +676,27 @@ impl CountingAlloc {
 unsafe impl std::alloc::GlobalAlloc for CountingAlloc {
     unsafe fn alloc(&self, layout: std::alloc::Layout) -> *mut u8 {
         Self::bump();
+        Self::live(layout.size() as i64);
         // SAFETY: forwarded with the caller's guarantees.
         unsafe { std::alloc::GlobalAlloc::alloc(&std::alloc::System, layout) }
     }
 
     unsafe fn alloc_zeroed(&self, layout: std::alloc::Layout) -> *mut u8 {
         Self::bump();
+        Self::live(layout.size() as i64);
         // SAFETY: forwarded with the caller's guarantees.
         unsafe { std::alloc::GlobalAlloc::alloc_zeroed(&std::alloc::System, layout) }
     }
 
     unsafe fn realloc(&self, ptr: *mut u8, layout: std::alloc::Layout, new: usize) -> *mut u8 {
         Self::bump();
+        Self::live(new as i64 - layout.size() as i64);
         // SAFETY: forwarded with the caller's guarantees.
         unsafe { std::alloc::GlobalAlloc::realloc(&std::alloc::System, ptr, layout, new) }
     }
 
     unsafe fn dealloc(&self, ptr: *mut u8, layout: std::alloc::Layout) {
+        Self::live(-(layout.size() as i64));
         // SAFETY: forwarded with the caller's guarantees.
         unsafe { std::alloc::GlobalAlloc::dealloc(&std::alloc::System, ptr, layout) }
     }

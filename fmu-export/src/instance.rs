@@ -2,9 +2,14 @@
 //! access through the model's table, stepping, and FMU state snapshots. The C
 //! functions in [`crate::ffi`] only convert pointers and call into this.
 
+use std::ffi::{CStr, CString};
+
 use serde::{Deserialize, Serialize};
 
-use crate::model::{Access, Causality, FmuModel, StepError, VarType, Variability, Variable};
+use crate::codec;
+use crate::model::{
+    Access, Causality, FmuModel, Problem, StepError, VarType, Variability, Variable,
+};
 
 /// fmi2Status, as returned to the master.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
@@ -37,7 +42,8 @@ pub enum State {
     StepFailed,
     /// After fmi2Terminate.
     Terminated,
-    /// A call returned fmi2Error: only reset, free and a few queries are allowed.
+    /// A call returned fmi2Error: only fmi2Get*, fmi2SetFMUstate, reset and free are
+    /// allowed.
     Error,
     /// A panic was caught: only reset and free are allowed.
     Fatal,
@@ -99,6 +105,10 @@ impl Call {
 /// The call-sequence table: in which states each call is allowed (FMI 2.0, section
 /// 4.2.4, co-simulation). fmi2GetVersion/GetTypesPlatform, fmi2Instantiate,
 /// fmi2FreeInstance and fmi2Reset are allowed everywhere and are not listed.
+///
+/// After fmi2Error (FMI 2.0.2, section 2.1.3) the master may still read values
+/// (fmi2Get*), go back to a state it stored before the error (fmi2SetFMUstate), reset
+/// or free the instance; nothing else.
 pub fn allowed(call: Call, state: State) -> bool {
     use State::*;
     let states: &[State] = match call {
@@ -121,15 +131,21 @@ pub fn allowed(call: Call, state: State) -> bool {
             Error,
         ],
         Call::Set => &[Instantiated, InitializationMode, StepComplete],
-        Call::GetFmuState
-        | Call::SetFmuState
-        | Call::SerializeFmuState
-        | Call::DeserializeFmuState => &[
+        Call::GetFmuState | Call::SerializeFmuState | Call::DeserializeFmuState => &[
             Instantiated,
             InitializationMode,
             StepComplete,
             StepFailed,
             Terminated,
+        ],
+        // The master's way back from fmi2Error: a state stored before the error.
+        Call::SetFmuState => &[
+            Instantiated,
+            InitializationMode,
+            StepComplete,
+            StepFailed,
+            Terminated,
+            Error,
         ],
         // The master owns its FMU states: it can always give them back, also after a
         // caught panic, or they would leak.
@@ -148,7 +164,8 @@ pub fn allowed(call: Call, state: State) -> bool {
         Call::SetRealInputDerivatives => &[Instantiated, InitializationMode, StepComplete],
         Call::GetRealOutputDerivatives => &[StepComplete, StepFailed, Terminated],
         Call::DoStep => &[StepComplete],
-        // Steps never run asynchronously, so there is never a step to cancel.
+        // Legal only while a step is in progress (fmi2DoStep returned fmi2Pending),
+        // which never happens: steps are synchronous.
         Call::CancelStep => &[],
         Call::GetStatus => &[StepComplete, StepFailed, Terminated],
     };
@@ -157,24 +174,62 @@ pub fn allowed(call: Call, state: State) -> bool {
 
 /// Where log messages go (the master's callback, or a test's recorder).
 pub trait Logger {
-    /// Deliver one message. `category` is one of the declared log categories.
-    fn log(&self, instance_name: &str, status: Status, category: &str, message: &str);
+    /// Deliver one message. `instance_name` is the name given to fmi2Instantiate,
+    /// byte for byte; `category` is one of the declared log categories.
+    fn log(&self, instance_name: &CStr, status: Status, category: &str, message: &str);
 }
 
-/// Index of each declared log category (same order as
-/// `model_description::LOG_CATEGORIES`).
+/// Bit of each declared log category in [`Instance`]'s category mask, by its position
+/// in `model_description::LOG_CATEGORIES` (checked at compile time below).
 const LOG_EVENTS: usize = 0;
 const LOG_WARNING: usize = 1;
-const LOG_ERROR: usize = 2;
-const LOG_FATAL: usize = 3;
-const LOG_ALL: usize = 4;
+const LOG_DISCARD: usize = 2;
+const LOG_ERROR: usize = 3;
+const LOG_FATAL: usize = 4;
+const LOG_ALL: usize = 5;
+
+const fn same(a: &str, b: &str) -> bool {
+    let (a, b) = (a.as_bytes(), b.as_bytes());
+    if a.len() != b.len() {
+        return false;
+    }
+    let mut i = 0;
+    while i < a.len() {
+        if a[i] != b[i] {
+            return false;
+        }
+        i += 1;
+    }
+    true
+}
+
+// The indices above name these categories; a reordered list fails the build.
+const _: () = {
+    let cats = model_description::LOG_CATEGORIES;
+    assert!(cats.len() == 6);
+    assert!(same(cats[LOG_EVENTS].0, "logEvents"));
+    assert!(same(cats[LOG_WARNING].0, "logStatusWarning"));
+    assert!(same(cats[LOG_DISCARD].0, "logStatusDiscard"));
+    assert!(same(cats[LOG_ERROR].0, "logStatusError"));
+    assert!(same(cats[LOG_FATAL].0, "logStatusFatal"));
+    assert!(same(cats[LOG_ALL].0, "logAll"));
+};
+
+/// What `loggingOn = true` without categories enables: events and every status, but
+/// not the per-call traces of `logAll`, which a master must ask for by name.
+const DEFAULT_CATEGORIES: u8 = (1 << LOG_EVENTS)
+    | (1 << LOG_WARNING)
+    | (1 << LOG_DISCARD)
+    | (1 << LOG_ERROR)
+    | (1 << LOG_FATAL);
 
 /// The category a message of this status is filed under.
 fn category_of(status: Status) -> usize {
     match status {
         Status::Ok | Status::Pending => LOG_EVENTS,
         Status::Warning => LOG_WARNING,
-        Status::Discard | Status::Error => LOG_ERROR,
+        Status::Discard => LOG_DISCARD,
+        Status::Error => LOG_ERROR,
         Status::Fatal => LOG_FATAL,
     }
 }
@@ -196,58 +251,122 @@ pub struct Snapshot<M> {
     pub last_successful_time: f64,
     /// A step in initialization mode must re-run `initialize` before a get.
     pub dirty: bool,
+    /// The last finite value of each computed Real (outputs, calculated parameters,
+    /// locals, in table order): what fmi2GetReal returns for one that is not finite.
+    pub held: Vec<f64>,
 }
 
 /// Result of a call: the status plus, on failure, the message already logged.
 pub type CallResult = Result<(), Status>;
 
+/// The work one step would do, as a model declares it ([`FmuModel::step_work`]), so
+/// that no fmi2DoStep runs unbounded (FMI.md item 28).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepWork {
+    /// How many units the step needs (substeps, samples). A float, since a step of
+    /// 1e308 s needs more than any integer holds.
+    pub units: f64,
+    /// What one unit is, plural, naming the parameter that sets it, e.g.
+    /// `"RK4 substeps of integration.dt"`.
+    pub unit: &'static str,
+}
+
+/// The most [`StepWork::units`] one fmi2DoStep may need; a longer step is refused with
+/// fmi2Error naming this limit, and the master splits it into shorter ones.
+pub const MAX_WORK_PER_STEP: f64 = 1e7;
+
+/// An opaque `fmi2FMUstate`: the address of one of the instance's own snapshots. Only
+/// ever compared with the addresses of those snapshots, never dereferenced, so a
+/// foreign, stale or garbage pointer is simply not found.
+pub type StatePtr = *mut std::ffi::c_void;
+
 /// One FMU instance.
 pub struct Instance<M: FmuModel> {
-    name: String,
+    /// As given to fmi2Instantiate, byte for byte (it need not be UTF-8).
+    name: CString,
     logger: Box<dyn Logger>,
     logging_on: bool,
-    categories: [bool; 5],
+    /// Enabled categories, one bit per position in `LOG_CATEGORIES`.
+    categories: u8,
     s: Snapshot<M>,
     /// Position in `M::variables()` of each value reference below its length
     /// (`u16::MAX`: none), see [`Instance::lookup`].
     by_vr: Box<[u16]>,
-    /// Getter and name of every Real output, for the check after each step.
-    real_outputs: Box<[RealOutput<M>]>,
+    /// Every Real the model computes, in table order: the outputs are checked after
+    /// each step, and all are held at their last finite value.
+    computed: Box<[Computed<M>]>,
+    /// The FMU states this instance handed out and the master has not freed. Boxed,
+    /// so each keeps its address (the `fmi2FMUstate`) while the vector grows; dropped
+    /// with the instance, so fmi2FreeInstance frees them all.
+    states: Vec<Box<Snapshot<M>>>,
 }
 
-/// A Real output's getter and name.
-type RealOutput<M> = (fn(&M) -> f64, &'static str);
+/// A computed Real: value reference, getter, name, and whether it is an output.
+#[derive(Clone, Copy)]
+struct Computed<M> {
+    vr: u32,
+    get: fn(&M) -> f64,
+    name: &'static str,
+    output: bool,
+}
 
 /// Value references up to this bound are looked up in a per-instance table, larger
 /// ones by binary search (the table would grow with the largest value reference).
 const DENSE_VR_LIMIT: u32 = 4096;
 
-/// Relative tolerance for comparing communication points with the FMU's own time.
-const TIME_TOLERANCE: f64 = 1e-9;
+/// Round-off allowed between the master's communication point and the FMU's time, in
+/// units in the last place of that time: a master computing `t0 + k·h` and one adding
+/// `h` step after step differ by a few.
+const TIME_ULPS: f64 = 16.0;
 
-fn time_close(a: f64, b: f64) -> bool {
-    (a - b).abs() <= TIME_TOLERANCE * a.abs().max(b.abs()).max(1.0)
+/// Also allowed, as a fraction of the step: still far below anything a model resolves.
+const TIME_STEP_FRACTION: f64 = 1e-9;
+
+/// The distance from `x` to the next larger double.
+fn ulp(x: f64) -> f64 {
+    let x = x.abs();
+    f64::from_bits(x.to_bits() + 1) - x
+}
+
+/// Do two times agree up to round-off? A few ulps of the times or a tiny fraction of
+/// the step `h`, whichever is larger: never a tolerance that grows with |t| to seconds.
+pub fn time_close(a: f64, b: f64, h: f64) -> bool {
+    let tol = (TIME_ULPS * ulp(a.abs().max(b.abs()))).max(TIME_STEP_FRACTION * h.abs());
+    (a - b).abs() <= tol
 }
 
 impl<M: FmuModel> Instance<M> {
     /// A new instance with every start value applied.
-    pub fn new(name: &str, logger: Box<dyn Logger>, logging_on: bool) -> Self {
+    pub fn new(name: &CStr, logger: Box<dyn Logger>, logging_on: bool) -> Self {
+        let computed: Box<[Computed<M>]> = M::variables()
+            .iter()
+            .filter_map(|v| match v.access {
+                Access::Real { get, .. }
+                    if matches!(
+                        v.causality,
+                        Causality::Output | Causality::CalculatedParameter | Causality::Local
+                    ) =>
+                {
+                    Some(Computed {
+                        vr: v.vr,
+                        get,
+                        name: v.name,
+                        output: v.causality == Causality::Output,
+                    })
+                }
+                _ => None,
+            })
+            .collect();
+        let s = Self::fresh_snapshot(computed.len());
         Self {
             name: name.to_owned(),
             logger,
             logging_on,
-            categories: [true; 5],
-            s: Self::fresh_snapshot(),
+            categories: if logging_on { DEFAULT_CATEGORIES } else { 0 },
+            s,
             by_vr: Self::vr_table(),
-            real_outputs: M::variables()
-                .iter()
-                .filter_map(|v| match v.access {
-                    Access::Real { get, .. } if v.causality == Causality::Output => {
-                        Some((get, v.name))
-                    }
-                    _ => None,
-                })
-                .collect(),
+            computed,
+            states: Vec::new(),
         }
     }
 
@@ -273,7 +392,7 @@ impl<M: FmuModel> Instance<M> {
         table.into_boxed_slice()
     }
 
-    fn fresh_snapshot() -> Snapshot<M> {
+    fn fresh_snapshot(n_computed: usize) -> Snapshot<M> {
         let mut model = M::default();
         apply_start_values(&mut model);
         Snapshot {
@@ -284,11 +403,12 @@ impl<M: FmuModel> Instance<M> {
             stop_time: None,
             last_successful_time: 0.0,
             dirty: true,
+            held: vec![0.0; n_computed],
         }
     }
 
     /// The instance name given to fmi2Instantiate.
-    pub fn name(&self) -> &str {
+    pub fn name(&self) -> &CStr {
         &self.name
     }
 
@@ -307,25 +427,49 @@ impl<M: FmuModel> Instance<M> {
         &self.s.model
     }
 
+    /// How many FMU states this instance holds for the master.
+    pub fn states_held(&self) -> usize {
+        self.states.len()
+    }
+
+    /// Is a message of this status delivered? Errors and fatal messages always are
+    /// ("always reports errors"); everything else only with logging on and its
+    /// category (or `logAll`) enabled.
+    fn enabled(&self, status: Status) -> bool {
+        let bits = (1 << category_of(status)) | (1 << LOG_ALL);
+        matches!(status, Status::Error | Status::Fatal)
+            || (self.logging_on && self.categories & bits != 0)
+    }
+
     /// Log a message if its category is enabled; errors and fatal messages always.
     pub fn log(&self, status: Status, message: &str) {
-        let cat = category_of(status);
-        let always = matches!(status, Status::Error | Status::Fatal | Status::Discard);
-        if always || (self.logging_on && (self.categories[cat] || self.categories[LOG_ALL])) {
-            let name = model_description::LOG_CATEGORIES[cat].0;
+        if self.enabled(status) {
+            let name = model_description::LOG_CATEGORIES[category_of(status)].0;
             self.logger.log(&self.name, status, name, message);
+        }
+    }
+
+    /// [`Instance::log`] with a message that is only built when it is delivered.
+    fn log_with(&self, status: Status, message: impl FnOnce() -> String) {
+        if self.enabled(status) {
+            self.log(status, &message());
         }
     }
 
     /// Trace a call in the `logAll` category; the message is only built when enabled.
     pub fn trace(&self, message: impl FnOnce() -> String) {
-        if self.logging_on && self.categories[LOG_ALL] {
+        if self.logging_on && self.categories & (1 << LOG_ALL) != 0 {
             let name = model_description::LOG_CATEGORIES[LOG_ALL].0;
             self.logger.log(&self.name, Status::Ok, name, &message());
         }
     }
 
     /// Log `message` as an error of `func`, enter the error state and return fmi2Error.
+    ///
+    /// Every fmi2Error enters the error state, a refused value included: FMI 2.0.2
+    /// section 2.1.3 says the simulation cannot go on with the instance after
+    /// fmi2Error. What it allows then (fmi2Get*, fmi2SetFMUstate to a state stored
+    /// before, fmi2Reset, fmi2FreeInstance) works; see [`allowed`].
     pub fn fail(&mut self, func: &str, message: &str) -> Status {
         self.log(Status::Error, &format!("{func}: {message}"));
         if self.s.state != State::Fatal {
@@ -350,47 +494,68 @@ impl<M: FmuModel> Instance<M> {
             Ok(())
         } else {
             let state = self.s.state;
+            let why = if call == Call::CancelStep {
+                " (steps are synchronous: fmi2DoStep never returns fmi2Pending, so there \
+                 is never a step in progress to cancel)"
+            } else {
+                ""
+            };
             Err(self.fail(
                 call.name(func),
-                &format!("illegal call sequence: not allowed in state {state:?}"),
+                &format!("illegal call sequence: not allowed in state {state:?}{why}"),
             ))
         }
     }
 
-    /// fmi2SetDebugLogging. An unknown category is an error and changes nothing.
-    pub fn set_debug_logging(&mut self, logging_on: bool, categories: &[&str]) -> CallResult {
+    /// fmi2SetDebugLogging. The known categories are applied; an unknown one gives
+    /// fmi2Warning naming it (masters ask for names of the standard this FMU does not
+    /// declare) and changes nothing else.
+    pub fn set_debug_logging(
+        &mut self,
+        logging_on: bool,
+        categories: &[&str],
+    ) -> Result<Status, Status> {
         self.check(Call::SetDebugLogging, "")?;
-        let mut idx = Vec::with_capacity(categories.len());
+        let cats = &model_description::LOG_CATEGORIES;
+        let mut bits = 0u8;
+        let mut unknown = Vec::new();
         for c in categories {
-            match model_description::LOG_CATEGORIES
-                .iter()
-                .position(|(n, _)| n == c)
-            {
-                Some(i) => idx.push(i),
-                None => {
-                    return Err(self.fail(
-                        "fmi2SetDebugLogging",
-                        &format!("unknown log category {c:?}"),
-                    ));
-                }
+            match cats.iter().position(|(n, _)| n == c) {
+                Some(i) => bits |= 1 << i,
+                None => unknown.push(*c),
             }
         }
         self.logging_on = logging_on;
-        if idx.is_empty() {
-            self.categories = [logging_on; 5];
+        if categories.is_empty() {
+            self.categories = if logging_on { DEFAULT_CATEGORIES } else { 0 };
         } else if logging_on {
             // "If loggingOn = fmi2True and nCategories > 0, then only debug messages
             // according to the categories argument shall be output" (FMI 2.0, 2.1.5).
-            self.categories = [false; 5];
-            for i in idx {
-                self.categories[i] = true;
-            }
+            self.categories = bits;
         } else {
-            for i in idx {
-                self.categories[i] = false;
-            }
+            self.categories &= !bits;
         }
-        Ok(())
+        if unknown.is_empty() {
+            return Ok(Status::Ok);
+        }
+        // Delivered whenever logging is on, whatever the categories: it is about the
+        // categories themselves.
+        if logging_on {
+            let known: Vec<&str> = cats.iter().map(|(n, _)| *n).collect();
+            let msg = format!(
+                "fmi2SetDebugLogging: unknown log category {} ignored (this FMU declares {}); \
+                 the others are applied",
+                unknown
+                    .iter()
+                    .map(|c| format!("{c:?}"))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                known.join(", ")
+            );
+            let name = cats[LOG_WARNING].0;
+            self.logger.log(&self.name, Status::Warning, name, &msg);
+        }
+        Ok(Status::Warning)
     }
 
     /// fmi2SetupExperiment (the tolerance is not used: the integrators are fixed-step).
@@ -433,6 +598,17 @@ impl<M: FmuModel> Instance<M> {
         if self.s.dirty {
             self.s.model.initialize(self.s.start_time);
             self.s.dirty = false;
+            self.hold_finite();
+        }
+    }
+
+    /// Remember the value of every computed Real that is finite now.
+    fn hold_finite(&mut self) {
+        for (c, held) in self.computed.iter().zip(self.s.held.iter_mut()) {
+            let x = (c.get)(&self.s.model);
+            if x.is_finite() {
+                *held = x;
+            }
         }
     }
 
@@ -442,17 +618,7 @@ impl<M: FmuModel> Instance<M> {
         self.check(Call::ExitInitializationMode, "")?;
         let problems = self.s.model.validate();
         if !problems.is_empty() {
-            for p in &problems {
-                self.log(
-                    Status::Error,
-                    &format!("fmi2ExitInitializationMode: invalid parameter {p}"),
-                );
-            }
-            let n = problems.len();
-            return Err(self.fail(
-                "fmi2ExitInitializationMode",
-                &format!("{n} invalid parameter value(s); see the messages above"),
-            ));
+            return Err(self.refuse_problems("fmi2ExitInitializationMode", &problems));
         }
         self.s.dirty = true;
         self.refresh();
@@ -460,6 +626,18 @@ impl<M: FmuModel> Instance<M> {
         self.s.last_successful_time = self.s.time;
         self.log(Status::Ok, "initialization complete");
         Ok(())
+    }
+
+    /// Log every problem, then fail with their count.
+    fn refuse_problems(&mut self, func: &str, problems: &[Problem]) -> Status {
+        for p in problems {
+            self.log(Status::Error, &format!("{func}: invalid parameter {p}"));
+        }
+        let n = problems.len();
+        self.fail(
+            func,
+            &format!("{n} invalid parameter value(s); see the messages above"),
+        )
     }
 
     /// fmi2Terminate.
@@ -470,9 +648,10 @@ impl<M: FmuModel> Instance<M> {
     }
 
     /// fmi2Reset: every start value and the time, as after fmi2Instantiate. Logging
-    /// settings are the master's, not the model's, and are kept.
+    /// settings are the master's, not the model's, and are kept; so are the FMU states
+    /// the master holds.
     pub fn reset(&mut self) {
-        self.s = Self::fresh_snapshot();
+        self.s = Self::fresh_snapshot(self.computed.len());
         self.log(Status::Ok, "reset");
     }
 
@@ -510,11 +689,11 @@ impl<M: FmuModel> Instance<M> {
         ty: &str,
         vrs: &[u32],
         values: &mut [T],
-        read: impl Fn(Access<M>, &M) -> Option<T>,
+        read: impl Fn(&Self, Access<M>, u32) -> Option<T>,
     ) -> CallResult {
         self.prepare_get(func, vrs.len(), values.len())?;
         for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
-            match self.lookup(vr).and_then(|v| read(v.access, &self.s.model)) {
+            match self.lookup(vr).and_then(|v| read(self, v.access, vr)) {
                 Some(x) => *out = x,
                 None => return Err(self.unknown_vr(func, vr, ty)),
             }
@@ -522,28 +701,55 @@ impl<M: FmuModel> Instance<M> {
         Ok(())
     }
 
-    /// fmi2GetReal.
+    /// The held value of computed Real `vr` (the rare path: its value is not finite).
+    fn held(&self, vr: u32) -> Option<f64> {
+        let i = self.computed.iter().position(|c| c.vr == vr)?;
+        self.s.held.get(i).copied()
+    }
+
+    /// fmi2GetReal. A computed value that is not finite (after a failed step) is
+    /// returned as its last finite value, as the log said when it happened.
     pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> CallResult {
-        self.get_values("fmi2GetReal", "Real", vrs, values, |a, m| match a {
-            Access::Real { get, .. } => Some(get(m)),
+        self.get_values("fmi2GetReal", "Real", vrs, values, |me, a, vr| match a {
+            Access::Real { get, .. } => {
+                let x = get(&me.s.model);
+                Some(if x.is_finite() {
+                    x
+                } else {
+                    me.held(vr).unwrap_or(x)
+                })
+            }
             _ => None,
         })
     }
 
     /// fmi2GetInteger (also Enumeration variables).
     pub fn get_integer(&mut self, vrs: &[u32], values: &mut [i32]) -> CallResult {
-        self.get_values("fmi2GetInteger", "Integer", vrs, values, |a, m| match a {
-            Access::Integer { get, .. } => Some(get(m)),
-            _ => None,
-        })
+        self.get_values(
+            "fmi2GetInteger",
+            "Integer",
+            vrs,
+            values,
+            |me, a, _| match a {
+                Access::Integer { get, .. } => Some(get(&me.s.model)),
+                _ => None,
+            },
+        )
     }
 
-    /// fmi2GetBoolean.
-    pub fn get_boolean(&mut self, vrs: &[u32], values: &mut [bool]) -> CallResult {
-        self.get_values("fmi2GetBoolean", "Boolean", vrs, values, |a, m| match a {
-            Access::Boolean { get, .. } => Some(get(m)),
-            _ => None,
-        })
+    /// fmi2GetBoolean, into FMI Booleans (1 or 0) so that the C boundary needs no
+    /// buffer of its own.
+    pub fn get_boolean(&mut self, vrs: &[u32], values: &mut [i32]) -> CallResult {
+        self.get_values(
+            "fmi2GetBoolean",
+            "Boolean",
+            vrs,
+            values,
+            |me, a, _| match a {
+                Access::Boolean { get, .. } => Some(i32::from(get(&me.s.model))),
+                _ => None,
+            },
+        )
     }
 
     /// fmi2GetString: these models have no String variables.
@@ -600,7 +806,9 @@ impl<M: FmuModel> Instance<M> {
     }
 
     /// Shared body of the typed setters: check every value first, then apply them
-    /// all, so that a refused call changes nothing.
+    /// all, so that a refused call changes nothing. Tunable parameters set while
+    /// stepping are applied tentatively: the whole parameter set must then pass the
+    /// validation of fmi2ExitInitializationMode, or everything is rolled back.
     fn set_values<T: Copy + std::fmt::Display>(
         &mut self,
         func: &'static str,
@@ -617,6 +825,7 @@ impl<M: FmuModel> Instance<M> {
         // looks the variables up again (cheap, see `lookup`) rather than collecting
         // them in a Vec, so that a set does not allocate: it sits in every
         // communication step of a co-simulation.
+        let mut tunes = false;
         for (&vr, &x) in vrs.iter().zip(values) {
             let Some(v) = self.lookup(vr) else {
                 return Err(self.fail(func, &format!("unknown value reference {vr}")));
@@ -624,13 +833,25 @@ impl<M: FmuModel> Instance<M> {
             if let Err(why) = self.settable(v).and_then(|()| check(v, x)) {
                 return Err(self.fail(func, &format!("refused {} = {x}: {why}", v.name)));
             }
+            tunes |= v.causality == Causality::Parameter;
         }
+        let stepping = self.s.state == State::StepComplete;
+        // Only a tunable changed between steps needs the copy: inputs, the common
+        // case, are set without it.
+        let before = (stepping && tunes).then(|| self.s.model.clone());
         for (&vr, &x) in vrs.iter().zip(values) {
             if let Some(v) = self.lookup(vr) {
                 apply(v, &mut self.s.model, x);
             }
         }
-        if self.s.state != State::StepComplete {
+        if let Some(before) = before {
+            let problems = self.s.model.validate();
+            if !problems.is_empty() {
+                self.s.model = before;
+                return Err(self.refuse_problems(func, &problems));
+            }
+        }
+        if !stepping {
             self.s.dirty = true;
         }
         Ok(())
@@ -654,11 +875,11 @@ impl<M: FmuModel> Instance<M> {
         })
     }
 
-    /// fmi2SetBoolean.
-    pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> CallResult {
+    /// fmi2SetBoolean, from FMI Booleans (0 is false, anything else true).
+    pub fn set_boolean(&mut self, vrs: &[u32], values: &[i32]) -> CallResult {
         self.set_values("fmi2SetBoolean", vrs, values, check_boolean, |v, m, x| {
             if let Access::Boolean { set: Some(set), .. } = v.access {
-                set(m, x)
+                set(m, x != 0)
             }
         })
     }
@@ -673,7 +894,7 @@ impl<M: FmuModel> Instance<M> {
                 &format!("communicationStepSize = {h} must be positive and finite"),
             ));
         }
-        if !(current.is_finite() && time_close(current, self.s.time)) {
+        if !(current.is_finite() && time_close(current, self.s.time, h)) {
             let t = self.s.time;
             return Err(self.fail(
                 F,
@@ -685,14 +906,35 @@ impl<M: FmuModel> Instance<M> {
         // (about 1e-7 s after 68,000 steps of 0.1 s), which models that snap to a grid
         // would see as a sliver step.
         let end = current + h;
+        if end == current {
+            return Err(self.fail(
+                F,
+                &format!(
+                    "communicationStepSize = {h} does not advance time: {current} + {h} is \
+                     {current} in double precision"
+                ),
+            ));
+        }
         if let Some(stop) = self.s.stop_time
             && end > stop
-            && !time_close(end, stop)
+            && !time_close(end, stop, h)
         {
             return Err(self.fail(
                 F,
                 &format!(
                     "a step to t = {end} goes past the stop time {stop} set in fmi2SetupExperiment"
+                ),
+            ));
+        }
+        if let Some(w) = self.s.model.step_work(current, h)
+            && (w.units.is_nan() || w.units > MAX_WORK_PER_STEP)
+        {
+            return Err(self.fail(
+                F,
+                &format!(
+                    "communicationStepSize = {h} would need {:e} {}, more than the limit of \
+                     {MAX_WORK_PER_STEP:e} per fmi2DoStep; take shorter communication steps",
+                    w.units, w.unit
                 ),
             ));
         }
@@ -711,25 +953,41 @@ impl<M: FmuModel> Instance<M> {
             let t = self.s.time;
             return Ok(self.discard(&format!("output {name} is not finite after the step"), t));
         }
+        self.hold_finite();
         self.s.time = end;
         self.s.last_successful_time = end;
+        if self.enabled(Status::Ok) {
+            let me = &*self;
+            me.s.model.report_events(current, h, &mut |event| {
+                me.log(Status::Ok, &format!("t = {end}: {event}"));
+            });
+        }
         Ok(Status::Ok)
     }
 
     fn discard(&mut self, message: &str, last_successful_time: f64) -> Status {
-        self.log(Status::Discard, &format!("fmi2DoStep: {message}"));
+        self.log_with(Status::Discard, || format!("fmi2DoStep: {message}"));
         self.s.state = State::StepFailed;
         self.s.last_successful_time = last_successful_time;
+        for (c, &held) in self.computed.iter().zip(&self.s.held) {
+            let x = (c.get)(&self.s.model);
+            if !x.is_finite() {
+                self.log_with(Status::Discard, || {
+                    format!(
+                        "fmi2DoStep: {} is {x} after the failed step; fmi2GetReal returns its \
+                         last finite value {held}",
+                        c.name
+                    )
+                });
+            }
+        }
         Status::Discard
     }
 
     fn first_non_finite_output(&self) -> Option<&'static str> {
-        // Over the Real outputs collected at instantiation: going through the whole
-        // variable table with a match per row cost about twice as much, after every
-        // step.
-        self.real_outputs
+        self.computed
             .iter()
-            .find_map(|&(get, name)| (!get(&self.s.model).is_finite()).then_some(name))
+            .find_map(|c| (c.output && !(c.get)(&self.s.model).is_finite()).then_some(c.name))
     }
 
     /// fmi2GetRealStatus(fmi2LastSuccessfulTime).
@@ -745,17 +1003,197 @@ impl<M: FmuModel> Instance<M> {
         Ok(self.s.state == State::StepFailed)
     }
 
-    /// fmi2GetFMUstate: a copy of everything that determines the future.
-    pub fn get_state(&mut self) -> Result<Snapshot<M>, Status> {
-        self.check(Call::GetFmuState, "")?;
-        Ok(self.s.clone())
+    /// A status query this FMU cannot answer (a kind it does not have, or asked
+    /// through the function of another type): fmi2Discard, and the instance stays
+    /// usable, as FMI 2.0.2 section 4.2.3 says.
+    pub fn status_not_available(&mut self, func: &'static str, kind: u32) -> Status {
+        if let Err(s) = self.check(Call::GetStatus, func) {
+            return s;
+        }
+        self.log_with(Status::Discard, || {
+            format!(
+                "{func}: status kind {kind} is not available through {func} (steps are \
+                 synchronous; this FMU answers fmi2GetStatus(fmi2DoStepStatus), \
+                 fmi2GetRealStatus(fmi2LastSuccessfulTime) and \
+                 fmi2GetBooleanStatus(fmi2Terminated))"
+            )
+        });
+        Status::Discard
     }
 
-    /// fmi2SetFMUstate.
-    pub fn set_state(&mut self, snapshot: &Snapshot<M>) -> CallResult {
-        self.check(Call::SetFmuState, "")?;
-        self.s = snapshot.clone();
-        Ok(())
+    /// Where `p` is among this instance's states, comparing addresses only.
+    fn find_state(&self, p: StatePtr) -> Option<usize> {
+        self.states
+            .iter()
+            .position(|b| std::ptr::eq(&**b, p.cast::<Snapshot<M>>()))
+    }
+
+    fn not_a_state(&mut self, func: &str, p: StatePtr) -> Status {
+        self.fail(
+            func,
+            &format!(
+                "FMUstate {p:p} is not a state of this instance (not handed out by it, or \
+                 already freed)"
+            ),
+        )
+    }
+
+    /// Hand out a new state holding `snapshot`.
+    fn keep_state(&mut self, snapshot: Snapshot<M>) -> StatePtr {
+        let mut b = Box::new(snapshot);
+        let p: StatePtr = (&mut *b as *mut Snapshot<M>).cast();
+        self.states.push(b);
+        p
+    }
+
+    /// fmi2GetFMUstate: `existing` NULL asks for a new state, else it must be one of
+    /// ours, which is overwritten. Returns the state.
+    pub fn get_state(&mut self, existing: StatePtr) -> Result<StatePtr, Status> {
+        const F: &str = "fmi2GetFMUstate";
+        self.check(Call::GetFmuState, F)?;
+        if existing.is_null() {
+            return Ok(self.keep_state(self.s.clone()));
+        }
+        match self.find_state(existing) {
+            Some(i) => {
+                (*self.states[i]).clone_from(&self.s);
+                Ok(existing)
+            }
+            None => Err(self.not_a_state(F, existing)),
+        }
+    }
+
+    /// fmi2SetFMUstate: afterwards the instance is as it was when the state was taken,
+    /// also when it was in the error state before.
+    pub fn set_state(&mut self, p: StatePtr) -> CallResult {
+        const F: &str = "fmi2SetFMUstate";
+        self.check(Call::SetFmuState, F)?;
+        match self.find_state(p) {
+            Some(i) => {
+                self.s.clone_from(&self.states[i]);
+                Ok(())
+            }
+            None => Err(self.not_a_state(F, p)),
+        }
+    }
+
+    /// fmi2FreeFMUstate; NULL is fine.
+    pub fn free_state(&mut self, p: StatePtr) -> CallResult {
+        const F: &str = "fmi2FreeFMUstate";
+        self.check(Call::FreeFmuState, F)?;
+        if p.is_null() {
+            return Ok(());
+        }
+        match self.find_state(p) {
+            Some(i) => {
+                self.states.swap_remove(i);
+                Ok(())
+            }
+            None => Err(self.not_a_state(F, p)),
+        }
+    }
+
+    /// fmi2SerializedFMUstateSize and fmi2SerializeFMUstate: the bytes of state `p`.
+    pub fn serialize_state(
+        &mut self,
+        func: &'static str,
+        guid: &str,
+        p: StatePtr,
+    ) -> Result<Vec<u8>, Status> {
+        self.check(Call::SerializeFmuState, func)?;
+        match self.find_state(p) {
+            Some(i) => Ok(codec::encode(guid, &self.states[i])),
+            None => Err(self.not_a_state(func, p)),
+        }
+    }
+
+    /// fmi2DeSerializeFMUstate: a new state from bytes, refused unless the frame is
+    /// intact and its content could have been saved by this FMU (see
+    /// [`Instance::snapshot_problems`]).
+    pub fn deserialize_state(&mut self, guid: &str, bytes: &[u8]) -> Result<StatePtr, Status> {
+        const F: &str = "fmi2DeSerializeFMUstate";
+        self.check(Call::DeserializeFmuState, F)?;
+        let snapshot = match codec::decode::<M>(guid, bytes) {
+            Ok(s) => s,
+            Err(why) => return Err(self.fail(F, &format!("refused: {why}"))),
+        };
+        let problems = self.snapshot_problems(&snapshot);
+        if !problems.is_empty() {
+            for p in &problems {
+                self.log(Status::Error, &format!("{F}: refused: {p}"));
+            }
+            let n = problems.len();
+            return Err(self.fail(
+                F,
+                &format!("refused: the state has {n} problem(s); see the messages above"),
+            ));
+        }
+        Ok(self.keep_state(snapshot))
+    }
+
+    /// Everything wrong with a decoded snapshot, as a master would be told about a
+    /// parameter set: settable variables within their declared bounds, the whole
+    /// parameter set valid once initialised (as fmi2ExitInitializationMode and
+    /// every tunable change since guaranteed), the model's own state consistent
+    /// ([`FmuModel::validate_state`]), and the layer's times and held values sane.
+    pub fn snapshot_problems(&self, s: &Snapshot<M>) -> Vec<String> {
+        let mut out = Vec::new();
+        for v in M::variables() {
+            if !matches!(v.causality, Causality::Input | Causality::Parameter) {
+                continue;
+            }
+            let verdict = match v.access {
+                Access::Real { get, .. } => {
+                    let x = get(&s.model);
+                    check_real(v, x).map_err(|why| format!("{} = {x}: {why}", v.name))
+                }
+                Access::Integer { get, .. } => {
+                    let x = get(&s.model);
+                    check_integer(v, x).map_err(|why| format!("{} = {x}: {why}", v.name))
+                }
+                Access::Boolean { .. } => Ok(()),
+            };
+            out.extend(verdict.err());
+        }
+        if matches!(
+            s.state,
+            State::StepComplete | State::StepFailed | State::Terminated
+        ) {
+            out.extend(s.model.validate().iter().map(Problem::to_string));
+        }
+        out.extend(s.model.validate_state().iter().map(Problem::to_string));
+        let times = [
+            ("time", s.time),
+            ("start time", s.start_time),
+            ("last successful time", s.last_successful_time),
+        ];
+        for (what, t) in times {
+            if !t.is_finite() {
+                out.push(format!("its {what} {t} is not finite"));
+            }
+        }
+        if s.time < s.start_time {
+            out.push(format!(
+                "its time {} is before its start time {}",
+                s.time, s.start_time
+            ));
+        }
+        if let Some(stop) = s.stop_time
+            && !(stop.is_finite() && stop >= s.start_time)
+        {
+            out.push(format!(
+                "its stop time {stop} is not finite or before its start time {}",
+                s.start_time
+            ));
+        }
+        if s.held.len() != self.computed.len() || s.held.iter().any(|x| !x.is_finite()) {
+            out.push(format!(
+                "its {} held output values are not the {} finite values this FMU keeps",
+                s.held.len(),
+                self.computed.len()
+            ));
+        }
+        out
     }
 }
 
@@ -795,7 +1233,7 @@ fn check_integer<M: FmuModel>(v: &Variable<M>, x: i32) -> Result<(), String> {
     }
 }
 
-fn check_boolean<M>(v: &Variable<M>, _x: bool) -> Result<(), String> {
+fn check_boolean<M>(v: &Variable<M>, _x: i32) -> Result<(), String> {
     match v.ty {
         VarType::Boolean { .. } => Ok(()),
         _ => Err("it is not a Boolean variable".into()),

@@ -287,6 +287,27 @@ pub trait FmuModel: Clone + Default + Serialize + DeserializeOwned + Send + 'sta
     /// Advance from `t` to `t + h` (h > 0, already checked). On return every output
     /// reflects time `t + h`.
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), StepError>;
+
+    /// The work `do_step(t, h)` would do with the current parameters (substeps,
+    /// samples), so that the export layer refuses a step needing more than
+    /// [`crate::instance::MAX_WORK_PER_STEP`] units with fmi2Error instead of running
+    /// unbounded. `None` (the default): not declared, every step is taken.
+    fn step_work(&self, _t: f64, _h: f64) -> Option<crate::instance::StepWork> {
+        None
+    }
+
+    /// Problems with the model's own state (not its parameters) in a deserialized FMU
+    /// state, e.g. a counter beyond what its parameters allow; the parameters are
+    /// checked by the export layer ([`FmuModel::validate`] and the declared bounds).
+    fn validate_state(&self) -> Vec<Problem> {
+        Vec::new()
+    }
+
+    /// Report what happened in the step from `t` to `t + h` just taken (a mode
+    /// switch, a limit reached), one `report` call per event. Called only when
+    /// `logEvents` is enabled, so a model need not record anything it does not
+    /// already keep; it should not allocate itself (`format_args!`).
+    fn report_events(&self, _t: f64, _h: f64, _report: &mut dyn FnMut(std::fmt::Arguments<'_>)) {}
 }
 
 // ---------------------------------------------------------------------------------

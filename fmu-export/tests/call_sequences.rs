@@ -8,6 +8,7 @@ use fmu_export::instance::{Call, State, allowed};
 use toy::*;
 
 const OK: u32 = 0;
+const WARNING: u32 = 1;
 const DISCARD: u32 = 2;
 const ERROR: u32 = 3;
 const FATAL: u32 = 4;
@@ -329,8 +330,22 @@ fn a_non_finite_output_is_a_discard_with_status_answers() {
     assert_eq!(h.do_step(0.0, 1.0), OK);
     assert_eq!(h.do_step(1.0, 1.0), OK);
     assert_eq!(h.terminated(), (OK, false));
+    let y_before = h.get_real(&[Y]).1[0];
     assert_eq!(h.do_step(2.0, 1.0), DISCARD);
-    assert!(h.last_message().unwrap().contains("output y is not finite"));
+    let log = h.log();
+    assert!(
+        log.iter()
+            .any(|r| r.status == DISCARD && r.message.contains("output y is not finite")),
+        "{log:?}"
+    );
+    // The output is held at its last finite value, and the log says so.
+    assert!(
+        log.iter().any(|r| r.category == "logStatusDiscard"
+            && r.message.contains("y is NaN after the failed step")
+            && r.message.contains(&format!("last finite value {y_before}"))),
+        "{log:?}"
+    );
+    assert_eq!(h.get_real(&[Y]), (OK, vec![y_before]));
     assert_eq!(h.last_successful_time(), (OK, 2.0));
     assert_eq!(h.terminated(), (OK, true));
     assert_eq!(h.do_step(2.0, 1.0), ERROR, "no step after a failed one");
@@ -420,10 +435,18 @@ fn corrupted_truncated_and_foreign_states_are_refused() {
 #[test]
 fn logging_honours_categories_and_never_formats_messages() {
     let mut h = Harness::<Toy>::new("toy");
-    // An unknown category is an error whose message carries printf directives; they
+    // An unknown category is a warning whose message carries printf directives; they
     // must arrive verbatim (the message is an argument, never the format string).
-    assert_eq!(h.set_debug_logging(true, &["%s%n%x"]), ERROR);
-    assert_logged_error(&h, "unknown log category \"%s%n%x\"");
+    assert_eq!(h.set_debug_logging(true, &["%s%n%x"]), WARNING);
+    let last = h.log().pop().expect("the warning is logged");
+    assert_eq!(
+        (last.status, last.category.as_str()),
+        (WARNING, "logStatusWarning")
+    );
+    assert!(
+        last.message.contains("unknown log category \"%s%n%x\""),
+        "{last:?}"
+    );
     assert_eq!(h.reset(), OK);
 
     // With logging off, events are silent but errors are still reported.

@@ -33,8 +33,8 @@ fn random_call_sequences_never_crash_and_follow_the_state_machine() {
     eprintln!(
         "toy: {n} random sequences, {calls} FMI calls; calls per state (Instantiated .. Fatal) {states:?}, statuses (OK .. Fatal) {statuses:?}"
     );
-    // Every state was visited, and every status but fmi2Warning came back.
+    // Every state was visited and every status came back (fmi2Warning only from
+    // unknown log categories, which the run checks).
     assert!(states.iter().all(|&c| c > 0), "{states:?}");
-    assert!(statuses[0] > 0 && statuses[2] > 0 && statuses[3] > 0 && statuses[4] > 0);
-    assert_eq!(statuses[1], 0, "fmi2Warning");
+    assert!(statuses.iter().all(|&c| c > 0), "{statuses:?}");
 }

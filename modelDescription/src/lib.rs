@@ -404,9 +404,10 @@ pub struct Unknown {
 }
 
 /// The log categories every FMU of this project declares (FMI.md item 10).
-pub const LOG_CATEGORIES: [(&str, &str); 5] = [
+pub const LOG_CATEGORIES: [(&str, &str); 6] = [
     ("logEvents", "Mode switches, limits reached, initialisation"),
     ("logStatusWarning", "Messages with status fmi2Warning"),
+    ("logStatusDiscard", "Messages with status fmi2Discard (failed steps)"),
     (
         "logStatusError",
         "Messages with status fmi2Error (always reported)",
@@ -415,7 +416,7 @@ pub const LOG_CATEGORIES: [(&str, &str); 5] = [
         "logStatusFatal",
         "Messages with status fmi2Fatal (always reported)",
     ),
-    ("logAll", "Every message, including call traces"),
+    ("logAll", "Every message, including a trace of every call"),
 ];
 
 impl ModelDescription {

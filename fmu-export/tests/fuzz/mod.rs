@@ -63,6 +63,8 @@ pub enum Op {
     SetDebugLogging(bool, Vec<&'static str>),
     LastSuccessfulTime,
     Terminated,
+    /// A status query the FMU cannot answer (fmi2GetIntegerStatus, say): fmi2Discard.
+    UnavailableStatus(u8),
     NotProvided(u8),
 }
 
@@ -113,11 +115,13 @@ fn legal(op: &Op, s: State) -> bool {
         Op::DoStep(..) => s == StepComplete,
         Op::SetReal(_) | Op::SetInteger(_) | Op::SetBoolean(_) | Op::SetString(_) => set,
         Op::GetReal(_) | Op::GetInteger(_) | Op::GetBoolean(_) | Op::GetString(_) => get,
-        Op::GetState | Op::UpdateState(_) | Op::SetState(_) | Op::Serialize(_) => state_fns,
+        Op::GetState | Op::UpdateState(_) | Op::Serialize(_) => state_fns,
+        // The way back from fmi2Error (FMI 2.0.2 section 2.1.3).
+        Op::SetState(_) => s != Fatal,
         Op::Deserialize(..) => state_fns,
         Op::FreeState(_) => true,
         Op::SetDebugLogging(..) => s != Fatal,
-        Op::LastSuccessfulTime | Op::Terminated => {
+        Op::LastSuccessfulTime | Op::Terminated | Op::UnavailableStatus(_) => {
             matches!(s, StepComplete | StepFailed | Terminated)
         }
         Op::NotProvided(k) => match k % 4 {
@@ -157,6 +161,7 @@ fn c_name(op: &Op) -> &'static str {
         Op::SetDebugLogging(..) => "fmi2SetDebugLogging",
         Op::LastSuccessfulTime => "fmi2GetRealStatus",
         Op::Terminated => "fmi2GetBooleanStatus",
+        Op::UnavailableStatus(k) => unavailable_status(*k).0,
         Op::NotProvided(k) => match k % 4 {
             0 => "fmi2GetDirectionalDerivative",
             1 => "fmi2SetRealInputDerivatives",
@@ -165,6 +170,29 @@ fn c_name(op: &Op) -> &'static str {
         },
     }
 }
+
+/// The status queries the FMU cannot answer: function and kind.
+fn unavailable_status(k: u8) -> (&'static str, u32) {
+    use fmu_export::ffi::*;
+    [
+        ("fmi2GetIntegerStatus", FMI2_DO_STEP_STATUS),
+        ("fmi2GetIntegerStatus", FMI2_PENDING_STATUS),
+        ("fmi2GetStringStatus", FMI2_PENDING_STATUS),
+        ("fmi2GetStatus", FMI2_PENDING_STATUS),
+        ("fmi2GetRealStatus", FMI2_TERMINATED),
+        ("fmi2GetBooleanStatus", FMI2_LAST_SUCCESSFUL_TIME),
+    ][usize::from(k) % 6]
+}
+
+/// The categories this FMU declares.
+const KNOWN_CATEGORIES: [&str; 6] = [
+    "logEvents",
+    "logStatusWarning",
+    "logStatusDiscard",
+    "logStatusError",
+    "logStatusFatal",
+    "logAll",
+];
 
 // ---------------------------------------------------------------------------------
 // Strategies
@@ -292,9 +320,11 @@ pub fn op<M: FmuModel>(t: &Target) -> BoxedStrategy<Op> {
         proptest::sample::select(vec![
             "logEvents",
             "logStatusWarning",
+            "logStatusDiscard",
             "logStatusError",
             "logStatusFatal",
             "logAll",
+            "logStatusPending",
             "logNothing",
             "%s%n",
         ]),
@@ -340,6 +370,7 @@ pub fn op<M: FmuModel>(t: &Target) -> BoxedStrategy<Op> {
         1 => (any::<bool>(), cats).prop_map(|(on, c)| Op::SetDebugLogging(on, c)),
         1 => Just(Op::LastSuccessfulTime),
         1 => Just(Op::Terminated),
+        1 => any::<u8>().prop_map(Op::UnavailableStatus),
         1 => any::<u8>().prop_map(Op::NotProvided),
     ]
     .boxed()
@@ -352,7 +383,23 @@ pub fn op<M: FmuModel>(t: &Target) -> BoxedStrategy<Op> {
 /// A value to set: reference and exactly one of Real, Integer, Boolean.
 type SetItem = (u32, Option<f64>, Option<i32>, Option<bool>);
 
-fn set_verdict<M: FmuModel>(s: State, items: &[SetItem]) -> bool {
+/// `None`: the values are acceptable one by one, but tunables set while stepping must
+/// also pass the model's whole-set validation, which the shadow does not predict.
+fn set_verdict<M: FmuModel>(s: State, items: &[SetItem]) -> Option<bool> {
+    let each = set_each_ok::<M>(s, items);
+    let tunes = items.iter().any(|&(vr, ..)| {
+        M::variables()
+            .iter()
+            .any(|v| v.vr == vr && v.causality == Causality::Parameter)
+    });
+    if each && tunes && s == State::StepComplete {
+        None
+    } else {
+        Some(each)
+    }
+}
+
+fn set_each_ok<M: FmuModel>(s: State, items: &[SetItem]) -> bool {
     items.iter().all(|&(vr, real, int, boolean)| {
         let Some(v) = M::variables().iter().find(|v| v.vr == vr) else {
             return false;
@@ -522,13 +569,19 @@ pub fn run<M: FmuModel>(t: &Target, ops: &[Op]) -> Result<(), TestCaseError> {
             }
             Op::DoStep(offset, step) => {
                 let tc = sh.time + offset;
-                // The layer continues from the master's time once it is close to its own.
+                // The layer continues from the master's time once it is close to its own:
+                // within 16 ulps of the time or 1e-9 of the step.
                 let end = tc + step;
-                let tol = 1e-9 * sh.time.abs().max(end.abs()).max(1.0);
+                let close = |a: f64, b: f64| {
+                    let m = a.abs().max(b.abs());
+                    let ulp = f64::from_bits(m.to_bits() + 1) - m;
+                    (a - b).abs() <= (16.0 * ulp).max(1e-9 * step)
+                };
                 let plausible = *step > 0.0
                     && step.is_finite()
-                    && (tc - sh.time).abs() <= tol
-                    && sh.stop.is_none_or(|stop| end <= stop + tol);
+                    && close(tc, sh.time)
+                    && end != tc
+                    && sh.stop.is_none_or(|stop| end <= stop || close(end, stop));
                 if !plausible {
                     expect_ok = Some(false);
                 } else if !t.may_fail {
@@ -553,7 +606,7 @@ pub fn run<M: FmuModel>(t: &Target, ops: &[Op]) -> Result<(), TestCaseError> {
                     .iter()
                     .map(|&(v, x)| (v, Some(x), None, None))
                     .collect();
-                expect_ok = Some(set_verdict::<M>(s0, &spec));
+                expect_ok = set_verdict::<M>(s0, &spec);
                 h.set_real(&vrs, &xs)
             }
             Op::SetInteger(items) => {
@@ -563,7 +616,7 @@ pub fn run<M: FmuModel>(t: &Target, ops: &[Op]) -> Result<(), TestCaseError> {
                     .iter()
                     .map(|&(v, x)| (v, None, Some(x), None))
                     .collect();
-                expect_ok = Some(set_verdict::<M>(s0, &spec));
+                expect_ok = set_verdict::<M>(s0, &spec);
                 h.set_integer(&vrs, &xs)
             }
             Op::SetBoolean(items) => {
@@ -573,7 +626,7 @@ pub fn run<M: FmuModel>(t: &Target, ops: &[Op]) -> Result<(), TestCaseError> {
                     .iter()
                     .map(|&(v, x)| (v, None, None, Some(x)))
                     .collect();
-                expect_ok = Some(set_verdict::<M>(s0, &spec));
+                expect_ok = set_verdict::<M>(s0, &spec);
                 h.set_boolean(&vrs, &xs)
             }
             Op::SetString(vrs) => {
@@ -676,15 +729,27 @@ pub fn run<M: FmuModel>(t: &Target, ops: &[Op]) -> Result<(), TestCaseError> {
                 st
             }
             Op::SetDebugLogging(on, cats) => {
-                let known = [
-                    "logEvents",
-                    "logStatusWarning",
-                    "logStatusError",
-                    "logStatusFatal",
-                    "logAll",
-                ];
-                expect_ok = Some(cats.iter().all(|c| known.contains(c)));
-                h.set_debug_logging(*on, cats)
+                let st = h.set_debug_logging(*on, cats);
+                if is_legal {
+                    // Unknown categories: fmi2Warning, and the instance goes on.
+                    let all_known = cats.iter().all(|c| KNOWN_CATEGORIES.contains(c));
+                    prop_assert_eq!(st, if all_known { OK } else { WARNING });
+                }
+                st
+            }
+            Op::UnavailableStatus(k) => {
+                let (func, kind) = unavailable_status(*k);
+                let st = match func {
+                    "fmi2GetIntegerStatus" => h.integer_status(kind).0,
+                    "fmi2GetStringStatus" => h.string_status(kind),
+                    "fmi2GetStatus" => h.status(kind).0,
+                    "fmi2GetRealStatus" => h.real_status(kind).0,
+                    _ => h.boolean_status(kind).0,
+                };
+                if is_legal {
+                    prop_assert_eq!(st, DISCARD, "{} of kind {}", func, kind);
+                }
+                st
             }
             Op::LastSuccessfulTime => {
                 expect_ok = Some(true);
@@ -728,7 +793,11 @@ pub fn run<M: FmuModel>(t: &Target, ops: &[Op]) -> Result<(), TestCaseError> {
         let log = h.log();
         let new = &log[before..];
         let ctx = || format!("op {i} {op:?} in {s0:?} -> {status}; log {new:?}");
-        prop_assert!(status != WARNING, "never fmi2Warning: {}", ctx());
+        prop_assert!(
+            status != WARNING || matches!(op, Op::SetDebugLogging(..)),
+            "fmi2Warning only for an unknown log category: {}",
+            ctx()
+        );
         for r in new {
             prop_assert!(
                 !r.category.is_empty() && !r.instance.is_empty(),
@@ -738,7 +807,8 @@ pub fn run<M: FmuModel>(t: &Target, ops: &[Op]) -> Result<(), TestCaseError> {
             let cat = match r.status {
                 OK => "logEvents|logAll",
                 WARNING => "logStatusWarning",
-                DISCARD | ERROR => "logStatusError",
+                DISCARD => "logStatusDiscard",
+                ERROR => "logStatusError",
                 _ => "logStatusFatal",
             };
             prop_assert!(cat.split('|').any(|c| c == r.category), "{}", ctx());

@@ -2,8 +2,17 @@
 //! its own. Included by the test files with `mod toy;`.
 #![allow(dead_code)]
 
+use fmu_export::instance::StepWork;
 use fmu_export::*;
 use serde::{Deserialize, Serialize};
+
+/// The toy's declared work per step: one unit per microsecond of step.
+pub const TOY_SUBSTEP: f64 = 1e-6;
+
+thread_local! {
+    /// How often `report_events` was called on this thread (each test has its own).
+    pub static REPORT_CALLS: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+}
 
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Toy {
@@ -20,6 +29,8 @@ pub struct Toy {
     pub count: i32,
     pub positive: bool,
     pub t_seen: f64,
+    /// `positive` before the last step, for the event report.
+    pub was_positive: bool,
 }
 
 pub const U: u32 = 1;
@@ -133,6 +144,21 @@ impl FmuModel for Toy {
         if self.k * f64::from(self.n) > 50.0 {
             p.push(Problem::new("p.k", self.k, "p.k · p.n must not exceed 50"));
         }
+        // Two rules on the tunable gain, so that one bad value breaks both.
+        if self.gain > 10.0 * self.k {
+            p.push(Problem::new(
+                "p.gain",
+                self.gain,
+                format!("must not exceed 10·p.k = {}", 10.0 * self.k),
+            ));
+        }
+        if self.gain * f64::from(self.n) > 25.0 {
+            p.push(Problem::new(
+                "p.gain",
+                self.gain,
+                "p.gain · p.n must not exceed 25",
+            ));
+        }
         if self.flag && self.mode == 2 {
             p.push(Problem::new(
                 "p.flag",
@@ -155,6 +181,7 @@ impl FmuModel for Toy {
             panic!("toy panics at t = {t}");
         }
         self.t_seen = t;
+        self.was_positive = self.positive;
         self.y += self.gain * self.u * h;
         self.count += 1;
         if self.nan_at >= 0.0 && t >= self.nan_at {
@@ -162,6 +189,31 @@ impl FmuModel for Toy {
         }
         self.positive = self.y > 0.0;
         Ok(())
+    }
+
+    fn step_work(&self, _t: f64, h: f64) -> Option<StepWork> {
+        Some(StepWork {
+            units: h / TOY_SUBSTEP,
+            unit: "toy substeps of 1 us",
+        })
+    }
+
+    fn validate_state(&self) -> Vec<Problem> {
+        if self.count < 0 {
+            vec![Problem::new("count", self.count, "must not be negative")]
+        } else {
+            Vec::new()
+        }
+    }
+
+    fn report_events(&self, t: f64, h: f64, report: &mut dyn FnMut(std::fmt::Arguments<'_>)) {
+        REPORT_CALLS.with(|n| n.set(n.get() + 1));
+        if self.positive != self.was_positive {
+            report(format_args!(
+                "y changed sign in the step from {t} by {h}: y = {}",
+                self.y
+            ));
+        }
     }
 }
 
