@@ -133,6 +133,8 @@ pub struct ControllerState {
     pub mode: Mode,
     /// Mode switches so far.
     pub switches: u32,
+    /// Index of the sample at which the mode last switched (for the event log).
+    pub last_switch_k: Option<u64>,
     /// Σ e·Ts, deg·s.
     pub integral: f64,
     /// β at the previous sample, deg (derivative on measurement).
@@ -155,6 +157,7 @@ impl Default for ControllerState {
             filter_initialised: false,
             mode: Mode::Tracking,
             switches: 0,
+            last_switch_k: None,
             integral: 0.0,
             beta_prev: 0.0,
             u: 0.0,
@@ -431,6 +434,7 @@ impl Controller {
         if new_mode != s.mode {
             s.mode = new_mode;
             s.switches = s.switches.saturating_add(1);
+            s.last_switch_k = Some(s.next_k);
         }
 
         // 4. Target tilt.

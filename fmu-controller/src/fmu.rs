@@ -5,7 +5,7 @@ use fmu_export::{
     EnumDef, FmuModel, ModelInfo, Problem, StepError, UnitDef, Variability, Variable, units,
 };
 
-use crate::controller::Controller;
+use crate::controller::{Controller, SAMPLE_TOLERANCE};
 
 /// Value references: inputs 1–9, parameters 100–199, outputs 300–399. Explicit, so
 /// reordering the table can never renumber a variable.
@@ -265,6 +265,25 @@ impl FmuModel for Controller {
         Controller::do_step(self, t, h)
             .map(|_| ())
             .map_err(|e| StepError::Error(e.to_string()))
+    }
+
+    /// A mode switch at a sample of this step (the last one, if the step took several
+    /// samples that switched).
+    fn report_events(&self, t: f64, h: f64, report: &mut dyn FnMut(std::fmt::Arguments<'_>)) {
+        let Some(k) = self.state.last_switch_k else {
+            return;
+        };
+        // The windows [t, t + h) shifted by the sample tolerance, as `do_step` assigns
+        // samples to steps: consecutive steps report each switch exactly once.
+        let (tk, tol) = (self.sample_time(k), SAMPLE_TOLERANCE * self.params.ts);
+        if tk >= t - tol && tk < t + h - tol {
+            report(format_args!(
+                "mode switch to {} ({:?}) at the sample at t = {tk} s, switch {} of the run",
+                self.state.mode.value(),
+                self.state.mode,
+                self.state.switches
+            ));
+        }
     }
 }
 
