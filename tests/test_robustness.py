@@ -223,7 +223,7 @@ TABLE = {
     "fmi2Terminate": {"StepComplete"},
     "fmi2GetReal": GETS, "fmi2GetInteger": GETS, "fmi2GetBoolean": GETS, "fmi2GetString": GETS,
     "fmi2SetReal": SETS, "fmi2SetInteger": SETS, "fmi2SetBoolean": SETS, "fmi2SetString": SETS,
-    "fmi2GetFMUstate": STATE_FNS, "fmi2SetFMUstate": STATE_FNS,
+    "fmi2GetFMUstate": STATE_FNS, "fmi2SetFMUstate": STATE_FNS | {"Error"},
     "fmi2FreeFMUstate": set(STATES),
     "fmi2SerializedFMUstateSize": STATE_FNS, "fmi2SerializeFMUstate": STATE_FNS,
     "fmi2DeSerializeFMUstate": STATE_FNS,
@@ -235,18 +235,20 @@ TABLE = {
     "fmi2GetStatus": STATUS, "fmi2GetRealStatus": STATUS, "fmi2GetIntegerStatus": STATUS,
     "fmi2GetBooleanStatus": STATUS, "fmi2GetStringStatus": STATUS,
 }
-#: Legal but refused: capabilities declared false, status kinds that synchronous steps lack.
+#: Legal but refused: capabilities declared false.
 NOT_PROVIDED = {"fmi2GetDirectionalDerivative", "fmi2SetRealInputDerivatives",
-                "fmi2GetRealOutputDerivatives", "fmi2CancelStep", "fmi2GetIntegerStatus",
-                "fmi2GetStringStatus"}
+                "fmi2GetRealOutputDerivatives", "fmi2CancelStep"}
+#: Legal, but of status kinds that synchronous steps lack: fmi2Discard, instance usable.
+UNANSWERABLE = {"fmi2GetIntegerStatus", "fmi2GetStringStatus"}
 assert len(TABLE) == 29 and set(TABLE) | {"fmi2GetTypesPlatform", "fmi2GetVersion",
                                           "fmi2Instantiate", "fmi2FreeInstance",
                                           "fmi2Reset"} == set(_SIGNATURES)
 
 
-def call(lib: Lib, fn: str, c, aux):
-    """Call `fn` on `c` with valid arguments; FMU states and blobs come from `aux`, an
-    instance of the same FMU in StepComplete, and are freed through it."""
+def call(lib: Lib, fn: str, c, aux, own=None):
+    """Call `fn` on `c` with valid arguments. A state passed to `c` is `own`, one `c`
+    handed out (states belong to their instance); blobs come from `aux`, an instance
+    of the same FMU in StepComplete. What `c` creates is freed through `c` or with it."""
     out, inp, integer, booleans = USE[lib.name]
     vo, vi, vn = _u(lib.vr(out)), _u(lib.vr(inp)), _u(lib.vr(integer))
     vb = _u(*[lib.vr(b) for b in booleans])
@@ -272,33 +274,34 @@ def call(lib: Lib, fn: str, c, aux):
         s = c_void_p()
         status = f(c, byref(s))
         if s.value:
-            assert lib.fmi2FreeFMUstate(aux, byref(s)) == OK
+            assert lib.fmi2FreeFMUstate(c, byref(s)) == OK
         return status
     if fn in ("fmi2SetFMUstate", "fmi2FreeFMUstate", "fmi2SerializedFMUstateSize",
               "fmi2SerializeFMUstate", "fmi2DeSerializeFMUstate"):
-        s = lib.get_state(aux)
-        blob = lib.serialize(aux, s)
+        aux_state = lib.get_state(aux)
+        blob = lib.serialize(aux, aux_state)
+        assert lib.fmi2FreeFMUstate(aux, byref(aux_state)) == OK
+        s = c_void_p(own.value if own is not None else None)
         if fn == "fmi2SetFMUstate":
             status = f(c, s)
         elif fn == "fmi2FreeFMUstate":
             status = f(c, byref(s))
-            assert (status == OK) == (not s.value), "freed iff OK"
+            assert own is None or (status == OK) == (not s.value), "freed iff OK"
         elif fn == "fmi2SerializedFMUstateSize":
             n = c_size_t()
             status = f(c, s, byref(n))
-            assert status != OK or n.value == len(blob)
+            assert status != OK or n.value > 0
         elif fn == "fmi2SerializeFMUstate":
-            buf = create_string_buffer(len(blob))
-            status = f(c, s, buf, len(blob))
-            assert status != OK or buf.raw == blob
+            n = c_size_t()
+            lib.fmi2SerializedFMUstateSize(c, s, byref(n))
+            buf = create_string_buffer(max(n.value, 1))
+            status = f(c, s, buf, max(n.value, 1))
         else:
             d = c_void_p()
             status = f(c, blob, len(blob), byref(d))
             assert (status == OK) == bool(d.value)
             if d.value:
-                assert lib.fmi2FreeFMUstate(aux, byref(d)) == OK
-        if s.value:
-            assert lib.fmi2FreeFMUstate(aux, byref(s)) == OK
+                assert lib.fmi2FreeFMUstate(c, byref(d)) == OK
         return status
     if fn == "fmi2GetDirectionalDerivative":
         return f(c, vo, 1, vi, 1, _d(1.0), (c_double * 1)())
@@ -347,9 +350,10 @@ def test_every_function_in_every_state(lib):
             name = f"{state}-{fn}"
             c = lib.instantiate(name)
             assert c, name
+            own = lib.get_state(c)     # taken before `c` is driven anywhere
             drive(lib, c, state)
             n0 = len(lib.messages(name))
-            status = call(lib, fn, c, aux)
+            status = call(lib, fn, c, aux, own)
             new = [(s, m) for (i, s, _, m) in lib.log if i == f"{lib.name}:{name}"][n0:]
             errors = [m for (s, m) in new if s == ERROR]
             if state not in legal_in:
@@ -360,6 +364,10 @@ def test_every_function_in_every_state(lib):
             elif fn in NOT_PROVIDED:
                 assert status == ERROR, name
                 assert any(fn in m and "illegal" not in m for m in errors), (name, errors)
+            elif fn in UNANSWERABLE:
+                assert status == DISCARD and not errors, (name, errors)
+                t_last = c_double()
+                assert lib.fmi2GetRealStatus(c, 2, byref(t_last)) == OK, f"{name}: usable after a discard"
             else:
                 assert status == OK and not errors, (name, errors)
             if status == ERROR:
@@ -372,7 +380,7 @@ def test_every_function_in_every_state(lib):
             assert lib.fmi2DoStep(twin, t, 1.0, 1) == OK
             t += 1.0
             assert lib.get_real(bystander, outs) == lib.get_real(twin, outs)
-    assert refused == 64, refused      # 5 states x 29 functions: 64 illegal combinations
+    assert refused == 63, refused      # 5 states x 29 functions: 63 illegal combinations
     assert not lib.messages("bystander", ERROR)
     for c in (aux, bystander, twin):
         lib.fmi2FreeInstance(c)
@@ -402,7 +410,7 @@ def test_null_and_foreign_pointers(libs):
     # A controller state handed to the plant.
     s = ctrl.get_state(victim)
     assert plant.fmi2SetFMUstate(aux, s) == ERROR
-    assert any("not a state of this FMU" in m for m in plant.messages("fp-aux", ERROR))
+    assert any("not a state of this instance" in m for m in plant.messages("fp-aux", ERROR))
     assert ctrl.fmi2FreeFMUstate(victim, byref(s)) == OK and not s.value
     for c, lib in ((aux, plant), (victim, ctrl), (twin, ctrl)):
         lib.fmi2FreeInstance(c)
@@ -605,10 +613,10 @@ def test_logging_honours_logging_on_and_categories(libs):
     assert lib.fmi2DoStep(c, T0 + 1, 1.0, 1) == OK
     assert any(cat == "logAll" and "fmi2DoStep(t = 28801" in m
                for (i, _, cat, m) in lib.log if i == f"{lib.name}:cats")
-    # An unknown category is an error; its name, full of printf directives, arrives
+    # An unknown category is a warning; its name, full of printf directives, arrives
     # verbatim (the message is never used as a format string).
-    assert lib.fmi2SetDebugLogging(c, 1, 1, (c_char_p * 1)(b"%s%n%x%p")) == ERROR
-    assert 'unknown log category "%s%n%x%p"' in lib.messages("cats", ERROR)[-1]
+    assert lib.fmi2SetDebugLogging(c, 1, 1, (c_char_p * 1)(b"%s%n%x%p")) == WARNING
+    assert 'unknown log category "%s%n%x%p"' in lib.messages("cats", WARNING)[-1]
     assert lib.fmi2SetDebugLogging(c, 1, 1, (c_char_p * 1)(None)) == ERROR
     assert all(cat not in ("", "(NULL)") for (_, _, cat, _) in lib.log)
     assert all(i != "(NULL)" for (i, _, _, _) in lib.log)

@@ -119,11 +119,11 @@ impl Func {
             SetReal | SetInteger | SetBoolean | SetString | SetRealInputDerivatives => {
                 matches!(s, Instantiated | InitializationMode | StepComplete)
             }
-            GetFmuState
-            | SetFmuState
-            | SerializedFmuStateSize
-            | SerializeFmuState
-            | DeSerializeFmuState => !matches!(s, Error | Fatal),
+            GetFmuState | SerializedFmuStateSize | SerializeFmuState | DeSerializeFmuState => {
+                !matches!(s, Error | Fatal)
+            }
+            // Also the way back from fmi2Error (FMI 2.0.2 section 2.1.3).
+            SetFmuState => s != Fatal,
             FreeFmuState => true,
             GetDirectionalDerivative => {
                 matches!(
@@ -141,7 +141,7 @@ impl Func {
     }
 
     /// Whether a legal call with valid arguments succeeds: the capabilities declared
-    /// false and the status kinds that do not exist for synchronous steps are refused.
+    /// false are refused (fmi2Error).
     fn provided(self) -> bool {
         use Func::*;
         !matches!(
@@ -150,9 +150,13 @@ impl Func {
                 | SetRealInputDerivatives
                 | GetRealOutputDerivatives
                 | CancelStep
-                | GetIntegerStatus
-                | GetStringStatus
         )
+    }
+
+    /// The status queries of kinds that synchronous steps do not have: fmi2Discard,
+    /// and the instance stays usable.
+    fn unanswerable(self) -> bool {
+        matches!(self, Func::GetIntegerStatus | Func::GetStringStatus)
     }
 }
 
@@ -181,10 +185,19 @@ fn vars(lib: &Lib) -> Vars {
     }
 }
 
-/// Call `f` on component `c` of `lib` with valid arguments. FMU states and blobs come
-/// from `aux`, an instance of the same FMU in StepComplete; whatever `f` creates is
-/// freed through `aux`.
-fn call(lib: &Lib, c: fmi2Component, f: Func, aux: &Comp, v: &Vars, t: f64) -> fmi2Status {
+/// Call `f` on component `c` of `lib` with valid arguments. An FMU state passed to `c`
+/// is `own`, one `c` handed out (states belong to their instance); blobs come from
+/// `aux`, an instance of the same FMU in StepComplete. Whatever `f` creates is freed
+/// through `c`, or with it.
+fn call(
+    lib: &Lib,
+    c: fmi2Component,
+    f: Func,
+    aux: &Comp,
+    own: fmi2FMUstate,
+    v: &Vars,
+    t: f64,
+) -> fmi2Status {
     let bd = &lib.b;
     let (out, inp, int) = ([v.output], [v.input], [v.integer]);
     // SAFETY: every pointer is valid for the count passed with it; `c` is NULL, live,
@@ -217,42 +230,30 @@ fn call(lib: &Lib, c: fmi2Component, f: Func, aux: &Comp, v: &Vars, t: f64) -> f
                 let mut s: fmi2FMUstate = std::ptr::null_mut();
                 let st = bd.fmi2GetFMUstate(c, &mut s);
                 if !s.is_null() {
-                    assert_eq!(aux.free_state(&mut s), OK);
+                    assert_eq!(bd.fmi2FreeFMUstate(c, &mut s), OK);
                 }
                 st
             }
-            Func::SetFmuState => {
-                let (_, mut s) = aux.get_state();
-                let st = bd.fmi2SetFMUstate(c, s);
-                assert_eq!(aux.free_state(&mut s), OK);
-                st
-            }
+            Func::SetFmuState => bd.fmi2SetFMUstate(c, own),
             Func::FreeFmuState => {
-                let (_, mut s) = aux.get_state();
+                let mut s = own;
                 let st = bd.fmi2FreeFMUstate(c, &mut s);
-                assert_eq!(st == OK, s.is_null(), "freed iff OK");
-                if !s.is_null() {
-                    assert_eq!(aux.free_state(&mut s), OK);
+                if !own.is_null() {
+                    assert_eq!(st == OK, s.is_null(), "freed iff OK");
                 }
                 st
             }
             Func::SerializedFmuStateSize => {
-                let (_, mut s) = aux.get_state();
                 let mut n = 0usize;
-                let st = bd.fmi2SerializedFMUstateSize(c, s, &mut n);
-                assert_eq!(aux.free_state(&mut s), OK);
+                let st = bd.fmi2SerializedFMUstateSize(c, own, &mut n);
+                assert!(st != OK || n > 0);
                 st
             }
             Func::SerializeFmuState => {
-                let (_, mut s) = aux.get_state();
-                let (_, blob) = aux.serialize(s);
-                let mut buf = vec![0u8; blob.len()];
-                let st = bd.fmi2SerializeFMUstate(c, s, buf.as_mut_ptr().cast(), buf.len());
-                if st == OK {
-                    assert_eq!(buf, blob);
-                }
-                assert_eq!(aux.free_state(&mut s), OK);
-                st
+                let mut n = 0usize;
+                bd.fmi2SerializedFMUstateSize(c, own, &mut n);
+                let mut buf = vec![0u8; n.max(1)];
+                bd.fmi2SerializeFMUstate(c, own, buf.as_mut_ptr().cast(), buf.len())
             }
             Func::DeSerializeFmuState => {
                 let (_, mut s) = aux.get_state();
@@ -262,7 +263,7 @@ fn call(lib: &Lib, c: fmi2Component, f: Func, aux: &Comp, v: &Vars, t: f64) -> f
                 let st = bd.fmi2DeSerializeFMUstate(c, blob.as_ptr().cast(), blob.len(), &mut d);
                 assert_eq!(st == OK, !d.is_null());
                 if !d.is_null() {
-                    assert_eq!(aux.free_state(&mut d), OK);
+                    assert_eq!(bd.fmi2FreeFMUstate(c, &mut d), OK);
                 }
                 st
             }
@@ -375,9 +376,11 @@ fn table_for(model: &'static str) {
         for f in FUNCS {
             let name = format!("{model}-{state:?}-{f:?}");
             let c = lib.instantiate(&name);
+            // A state of this instance, taken before it is driven anywhere.
+            let (_, own) = c.get_state();
             drive(&c, state);
             c.clear_log();
-            let st = call(&lib, c.c, f, &aux, &v, T0);
+            let st = call(&lib, c.c, f, &aux, own, &v, T0);
             let errs = c.errors();
             let fname = f.c_name();
             if !f.allowed(state) {
@@ -389,6 +392,10 @@ fn table_for(model: &'static str) {
                     "{fname} in {state:?}: no log line naming the function and the state: {errs:?}"
                 );
                 refused += 1;
+            } else if f.unanswerable() {
+                assert_eq!(st, DISCARD, "{fname} in {state:?}: {errs:?}");
+                assert!(errs.is_empty(), "{fname} in {state:?}: {errs:?}");
+                assert_eq!(c.terminated().0, OK, "{name}: usable after fmi2Discard");
             } else if f.provided() {
                 assert_eq!(st, OK, "{fname} in {state:?}: {errs:?}");
                 assert!(errs.is_empty(), "{fname} in {state:?}: {errs:?}");
@@ -418,8 +425,13 @@ fn table_for(model: &'static str) {
     }
     assert!(bystander.errors().is_empty(), "{:?}", bystander.errors());
     eprintln!("{model}: {refused} illegal calls refused, {accepted} legal calls accepted");
-    // 6 states x 29 functions: 74 illegal, 84 legal, 16 legal but not provided.
-    assert_eq!((refused, accepted), (74, 84), "{model}");
+    // 6 states x 29 functions: 73 illegal, 85 legal, 16 legal but not provided or
+    // not answerable.
+    assert_eq!((refused, accepted), (73, 85), "{model}");
+}
+
+fn null_state() -> fmi2FMUstate {
+    std::ptr::null_mut()
 }
 
 #[test]
@@ -481,18 +493,20 @@ fn null_and_foreign_pointers_are_refused_without_harm() {
     for f in FUNCS {
         // NULL component: fmi2Error (there is no instance to log through).
         assert_eq!(
-            call(&plant, null_component(), f, &paux, &pv, T0),
+            call(&plant, null_component(), f, &paux, null_state(), &pv, T0),
             ERROR,
             "{f:?}"
         );
         assert_eq!(
-            call(&ctrl, null_component(), f, &caux, &cv, T0),
+            call(&ctrl, null_component(), f, &caux, null_state(), &cv, T0),
             ERROR,
             "{f:?}"
         );
         // A component of the other FMU, as a master that mixed up its pointers: the
         // plant's functions refuse the controller's instance, which is unharmed.
-        assert_eq!(call(&plant, victim.c, f, &paux, &pv, T0), ERROR, "{f:?}");
+        let (_, own) = victim.get_state();
+        let st = call(&plant, victim.c, f, &paux, own, &pv, T0);
+        assert_eq!(st, ERROR, "{f:?}");
     }
     // SAFETY: NULL is allowed; a foreign pointer is refused by its tag.
     unsafe {
@@ -515,7 +529,7 @@ fn null_and_foreign_pointers_are_refused_without_harm() {
     assert!(
         paux.errors()
             .iter()
-            .any(|m| m.contains("fmi2SetFMUstate") && m.contains("not a state of this FMU")),
+            .any(|m| m.contains("fmi2SetFMUstate") && m.contains("not a state of this instance")),
         "{:?}",
         paux.errors()
     );

@@ -2,7 +2,8 @@
 //! export layer's real C functions (fmu-export's harness), Gauss–Seidel at 1 s as the
 //! masters do, over a lit afternoon, the sunset, part of a night and with 0.1 s and
 //! 3600 s plant steps; a counting global allocator shows that fmi2DoStep,
-//! fmi2GetReal, fmi2GetInteger and fmi2SetReal of both FMUs allocate nothing (with
+//! fmi2GetReal, fmi2GetInteger, fmi2GetBoolean and fmi2SetReal of both FMUs (and
+//! fmi2SetBoolean, before initialisation) allocate nothing (with
 //! debug logging off, as production masters run; logging formats messages).
 //!
 //! Its own test binary: the allocator is global. It counts per thread, so other tests
@@ -35,6 +36,7 @@ fn co_simulation_steps_do_not_allocate() {
     let mut u = [0.0];
     let mut mode = [0];
     let mut energies = [0.0; 2];
+    let mut at_limit = [0];
 
     // One step of each before counting: anything a first call sets up lazily is not
     // a per-step cost.
@@ -48,6 +50,7 @@ fn co_simulation_steps_do_not_allocate() {
         s |= plant.set_real(&[pvr::U_CMD], &u);
         s |= plant.do_step(t, 1.0);
         s |= plant.get_real_into(&[pvr::E_NET, pvr::I_EFF], &mut energies);
+        s |= plant.get_boolean_into(&[pvr::AT_LIMIT], &mut at_limit);
         assert_eq!(s, 0, "a call failed at t = {t}");
     };
     step(&mut plant, &mut ctrl, t);
@@ -74,9 +77,22 @@ fn co_simulation_steps_do_not_allocate() {
     // The run did something: the afternoon earned energy.
     assert!(energies[0] > 0.0, "E_net = {}", energies[0]);
 
-    // And the count is sensitive: with debug logging on, the FMU formats a trace
-    // message per call, which allocates.
+    // fmi2SetBoolean: the plant's Boolean parameter, before initialisation.
+    let mut fresh = Harness::<Plant>::try_instantiate("fresh", None, FMI2_CO_SIMULATION, false)
+        .expect("plant instantiates");
+    let before = CountingAlloc::count();
+    assert_eq!(fresh.set_boolean_raw(&[pvr::MECH_START_ALIGNED], &[1]), 0);
+    assert_eq!(fresh.set_boolean_raw(&[pvr::MECH_START_ALIGNED], &[0]), 0);
+    assert_eq!(
+        CountingAlloc::count() - before,
+        0,
+        "fmi2SetBoolean allocates"
+    );
+
+    // And the count is sensitive: with the logAll trace on, the FMU formats a message
+    // per call, which allocates.
     let mut logged = Harness::<Plant>::new("logged");
+    assert_eq!(logged.set_debug_logging(true, &["logAll"]), 0);
     logged.init(start, None);
     let probe = CountingAlloc::count();
     assert_eq!(logged.do_step(start, 1.0), 0);
