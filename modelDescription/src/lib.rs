@@ -407,7 +407,10 @@ pub struct Unknown {
 pub const LOG_CATEGORIES: [(&str, &str); 6] = [
     ("logEvents", "Mode switches, limits reached, initialisation"),
     ("logStatusWarning", "Messages with status fmi2Warning"),
-    ("logStatusDiscard", "Messages with status fmi2Discard (failed steps)"),
+    (
+        "logStatusDiscard",
+        "Messages with status fmi2Discard (failed steps)",
+    ),
     (
         "logStatusError",
         "Messages with status fmi2Error (always reported)",
