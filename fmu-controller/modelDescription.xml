@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="BpvController" guid="{06d3250b-fd05-c7c5-d15b-e6bd763d6ce5}" description="Dual-mode tilt controller of a bio-photovoltaic tube array: sampled PID on the tilt with irradiance-triggered defocusing (hysteresis), anti-windup, slew-rate limit and rigid dead zone" author="BPV FMU project" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="BpvController" guid="{9e793548-faa8-e032-d6df-b48dac98d3ca}" description="Dual-mode tilt controller of a bio-photovoltaic tube array: sampled PID on the tilt with irradiance-triggered defocusing (hysteresis), anti-windup, slew-rate limit and rigid dead zone" author="BPV FMU project" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="BpvController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -35,9 +35,10 @@
   <LogCategories>
     <Category name="logEvents" description="Mode switches, limits reached, initialisation"/>
     <Category name="logStatusWarning" description="Messages with status fmi2Warning"/>
+    <Category name="logStatusDiscard" description="Messages with status fmi2Discard (failed steps)"/>
     <Category name="logStatusError" description="Messages with status fmi2Error (always reported)"/>
     <Category name="logStatusFatal" description="Messages with status fmi2Fatal (always reported)"/>
-    <Category name="logAll" description="Every message, including call traces"/>
+    <Category name="logAll" description="Every message, including a trace of every call"/>
   </LogCategories>
   <DefaultExperiment startTime="28800" stopTime="64800" stepSize="1"/>
   <ModelVariables>

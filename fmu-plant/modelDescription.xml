@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="BpvPlant" guid="{9d4a7831-145e-c44c-ec07-aa5105ec7a2f}" description="Bio-photovoltaic tube array on a tilt tracker: sun position, clear-sky DNI, canyon factor, Steele biology, linkage limits, velocity servo with Stribeck friction (RK4 at mech.h), energy accounting" author="BPV FMU project" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="BpvPlant" guid="{a0ac95ff-7a14-5bd6-e3ec-b2d9bbb6399c}" description="Bio-photovoltaic tube array on a tilt tracker: sun position, clear-sky DNI, canyon factor, Steele biology, linkage limits, velocity servo with Stribeck friction (RK4 at mech.h), energy accounting" author="BPV FMU project" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="BpvPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -60,9 +60,10 @@
   <LogCategories>
     <Category name="logEvents" description="Mode switches, limits reached, initialisation"/>
     <Category name="logStatusWarning" description="Messages with status fmi2Warning"/>
+    <Category name="logStatusDiscard" description="Messages with status fmi2Discard (failed steps)"/>
     <Category name="logStatusError" description="Messages with status fmi2Error (always reported)"/>
     <Category name="logStatusFatal" description="Messages with status fmi2Fatal (always reported)"/>
-    <Category name="logAll" description="Every message, including call traces"/>
+    <Category name="logAll" description="Every message, including a trace of every call"/>
   </LogCategories>
   <DefaultExperiment startTime="28800" stopTime="64800" stepSize="0.1"/>
   <ModelVariables>
