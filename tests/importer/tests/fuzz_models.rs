@@ -30,8 +30,8 @@ static CONTROLLER: Target = Target {
     finite_outputs: true,
 };
 
-/// The counts, and that a normal run's states were all visited and nothing but
-/// fmi2OK and fmi2Error came back.
+/// The counts, and that a normal run's states were all visited and that the models
+/// never failed a step or panicked.
 fn report(model: &str, n: u32, calls: u64) {
     let (states, statuses) = (fuzz::states_seen(), fuzz::statuses_seen());
     eprintln!(
@@ -50,11 +50,11 @@ fn report(model: &str, n: u32, calls: u64) {
         (0, 0),
         "{model}: StepFailed or Fatal reached"
     );
-    assert_eq!(
-        (statuses[1], statuses[2], statuses[4]),
-        (0, 0, 0),
-        "{model}: {statuses:?}"
-    );
+    // fmi2Warning only from unknown log categories and fmi2Discard only from status
+    // queries the FMU cannot answer (the run checks both where they occur); never
+    // fmi2Fatal.
+    assert_eq!(statuses[4], 0, "{model}: {statuses:?}");
+    assert!(statuses[1] > 0 && statuses[2] > 0, "{model}: {statuses:?}");
 }
 
 #[test]
