@@ -43,7 +43,7 @@ fn abuse(lib: &Lib, other: &Lib, name: &str) {
     let (_keep, cats) = c_strings(&["logAll", "%s%s%n"]);
     // SAFETY: two valid strings.
     let st = unsafe { lib.b.fmi2SetDebugLogging(c.c, 1, 2, cats.as_ptr()) };
-    expect("unknown category", st, ERROR);
+    expect("unknown category", st, WARNING);
     expect("reset", c.reset(), OK);
     c.init(T0, Some(T1));
     expect("terminate twice (1)", c.exit_init(), ERROR);
