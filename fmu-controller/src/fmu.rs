@@ -3,9 +3,10 @@
 
 use serde::{Deserialize, Serialize};
 
+use fmu_export::instance::StepWork;
 use fmu_export::{Choice, FmuModel, ModelInfo, Problem, StepError, Variable, units};
 
-use crate::controller::Controller;
+use crate::controller::{Controller, SAMPLE_TOLERANCE};
 
 /// `strategy`: which control law runs.
 pub const STRATEGIES: &[Choice] = &[
@@ -27,11 +28,12 @@ fmu_export::declare_variables! {
     #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
     pub struct ControllerInputs at (inputs) {
         /// Reference-sensor beam irradiance inside the array (the switching signal)
-        I_AV = 1 => i_av: f64 = 0.0, "I_av" .unit("W/m2").input();
+        I_AV = 1 => i_av: f64 = 0.0, "I_av" .unit("W/m2").range(-1e5, 1e5).input();
         /// Encoder tilt of the array
-        BETA = 2 => beta: f64 = 0.0, "beta" .unit("deg").input();
+        BETA = 2 => beta: f64 = 0.0, "beta" .unit("deg").range(-360.0, 360.0).input();
         /// Solar zenith angle, the Mode I target
-        SUN_ZENITH = 3 => sun_zenith: f64 = 0.0, "sun_zenith" .unit("deg").input();
+        SUN_ZENITH = 3 => sun_zenith: f64 = 0.0, "sun_zenith"
+            .unit("deg").range(-360.0, 360.0).input();
         /// Diffuse share of I_av, from the plant's I_dif_av: tilting attenuates only the
         /// rest (0: the paper's clear-sky law)
         I_DIF = 4 => i_dif: f64 = 0.0, "I_dif" .unit("W/m2").range(0.0, 1e4).input();
@@ -44,22 +46,23 @@ fmu_export::declare_variables! {
         /// Control law
         STRATEGY = 100 => strategy: i32 = 1, "strategy" .choices(STRATEGIES).parameter();
         /// Saturation irradiance: the defocusing setpoint (must be > 0)
-        I_SAT = 101 => i_sat: f64 = 450.0, "I_sat" .unit("W/m2").above(0.0).tunable();
+        I_SAT = 101 => i_sat: f64 = 450.0, "I_sat" .unit("W/m2").range(1.0, 1e4).tunable();
         /// Hysteresis half-band: Mode II above I_sat + dI_hys, Mode I below I_sat - dI_hys
-        DI_HYS = 102 => di_hys: f64 = 20.0, "dI_hys" .unit("W/m2").range(0.0, INF).tunable();
+        DI_HYS = 102 => di_hys: f64 = 20.0, "dI_hys" .unit("W/m2").range(0.0, 1e4).tunable();
         /// Proportional gain
-        K_P = 103 => k_p: f64 = 1.25, "K_p" .unit("1/s").range(0.0, INF).tunable();
+        K_P = 103 => k_p: f64 = 1.25, "K_p" .unit("1/s").range(0.0, MAX_GAIN).tunable();
         /// Integral gain
-        K_I = 104 => k_i: f64 = 0.05, "K_i" .unit("1/s2").range(0.0, INF).tunable();
+        K_I = 104 => k_i: f64 = 0.05, "K_i" .unit("1/s2").range(0.0, MAX_GAIN).tunable();
         /// Derivative gain (derivative on the measured tilt)
-        K_D = 105 => k_d: f64 = 0.10, "K_d" .unit("1").range(0.0, INF).tunable();
-        /// Sample period; samples at startTime + k*Ts (must be > 0)
-        TS = 106 => ts: f64 = 1.0, "Ts" .unit("s").above(0.0).parameter();
+        K_D = 105 => k_d: f64 = 0.10, "K_d" .unit("1").range(0.0, MAX_GAIN).tunable();
+        /// Sample period; samples at startTime + k*Ts (at least 1 ms: the work of a step
+        /// grows with 1/Ts)
+        TS = 106 => ts: f64 = 1.0, "Ts" .unit("s").range(1e-3, 86_400.0).parameter();
         /// Time constant of the first-order filter on I_av (0: no filter)
-        TAU_F = 107 => tau_f: f64 = 15.0, "tau_f" .unit("s").range(0.0, INF).parameter();
+        TAU_F = 107 => tau_f: f64 = 15.0, "tau_f" .unit("s").range(0.0, 1e6).parameter();
         /// Slew-rate limit on the commanded tilt rate (must be > 0)
         OMEGA_MAX = 108 => omega_max: f64 = 1.4, "omega_max"
-            .unit("deg/s").above(0.0).tunable();
+            .unit("deg/s").range(0.0, 1000.0).above(0.0).tunable();
         /// Lower clamp on beta_ref: the plant's linkage.beta_min (within -beta_hw)
         // The plant's linkage limits at L = 300 mm, stroke = 280 mm (MODEL.md §5).
         BETA_MIN = 109 => beta_min: f64 = -55.636, "beta_min"
@@ -94,7 +97,9 @@ fmu_export::declare_variables! {
     }
 }
 
-const INF: f64 = f64::INFINITY;
+/// Ceiling for the PID gains: far beyond any tuning, and low enough that no product of a
+/// gain with a tilt, rate or integral can overflow.
+const MAX_GAIN: f64 = 1e6;
 
 static INFO: ModelInfo = ModelInfo {
     model_name: "BpvController",
@@ -138,6 +143,32 @@ impl FmuModel for Controller {
         Controller::do_step(self, t, h)
             .map(|_| ())
             .map_err(|e| StepError::Error(e.to_string()))
+    }
+
+    fn step_work(&self, _t: f64, h: f64) -> Option<StepWork> {
+        Some(StepWork {
+            units: (h / self.params.ts).ceil() + 1.0,
+            unit: "samples of Ts",
+        })
+    }
+
+    /// A mode switch at a sample of this step (the last one, if the step took several
+    /// samples that switched).
+    fn report_events(&self, t: f64, h: f64, report: &mut dyn FnMut(std::fmt::Arguments<'_>)) {
+        let Some(k) = self.state.last_switch_k else {
+            return;
+        };
+        // The windows [t, t + h) shifted by the sample tolerance, as `do_step` assigns
+        // samples to steps: consecutive steps report each switch exactly once.
+        let (tk, tol) = (self.sample_time(k), SAMPLE_TOLERANCE * self.params.ts);
+        if tk >= t - tol && tk < t + h - tol {
+            report(format_args!(
+                "mode switch to {} ({:?}) at the sample at t = {tk} s, switch {} of the run",
+                self.state.mode.value(),
+                self.state.mode,
+                self.state.switches
+            ));
+        }
     }
 }
 

@@ -5,6 +5,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use fmu_export::instance::StepWork;
 use fmu_export::{Choice, FmuModel, ModelInfo, Problem, StepError, Variable, units};
 
 use crate::plant::Plant;
@@ -17,6 +18,15 @@ const INF: f64 = f64::INFINITY;
 const MAX_IRRADIANCE: f64 = 1e4;
 /// Ceiling for inertia, servo stiffness, friction torques and viscous coefficient.
 const MAX_MECH: f64 = 1e9;
+/// Ceiling for tube and linkage lengths (mm): a kilometre, so no sum or product of them
+/// can overflow (a typo such as 1e308 is refused naming the variable).
+const MAX_LENGTH: f64 = 1e6;
+/// The lowest saturation irradiance accepted (W/m²): the Steele response divides by it,
+/// and a vanishing I_sat overflows the exponential at the first light.
+const MIN_I_SAT: f64 = 1.0;
+/// The shortest RK4 substep and noise hold period (s): a day at this substep is 8.6e8
+/// substeps, and the work of one step is bounded anyway (`step_work`).
+const MIN_SUBSTEP: f64 = 1e-4;
 
 /// `sky.source`: where the DNI comes from.
 pub const SKY_SOURCES: &[Choice] = &[
@@ -83,7 +93,8 @@ fmu_export::declare_variables! {
         U_CMD = 1 => u_cmd: f64 = 0.0, "u_cmd"
             .unit("deg/s").range(-1000.0, 1000.0).input();
         /// External DNI, used when sky.source = 2 (input); a negative value reads as 0
-        DNI_IN = 2 => dni_in: f64 = 0.0, "dni_in" .unit("W/m2").input();
+        DNI_IN = 2 => dni_in: f64 = 0.0, "dni_in"
+            .unit("W/m2").range(-INF, MAX_IRRADIANCE).input();
         /// External torque on the tilt axis (wind, imbalance)
         TAU_EXT = 3 => tau_ext: f64 = 0.0, "tau_ext" .unit("N.m").range(-1e6, 1e6).input();
         /// Multiplier on the biological power (from a thermal or electrochemical model)
@@ -132,9 +143,11 @@ fmu_export::declare_variables! {
     #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
     pub struct ArrayParams at (params.array) {
         /// Tube outer diameter (> 0)
-        ARRAY_D = 120 => d: f64 = 50.0, "array.D" .unit("mm").above(0.0).parameter();
+        ARRAY_D = 120 => d: f64 = 50.0, "array.D"
+            .unit("mm").range(0.0, MAX_LENGTH).above(0.0).parameter();
         /// Tube centre-to-centre pitch (must exceed array.D)
-        ARRAY_P = 121 => p: f64 = 69.0, "array.P" .unit("mm").above(0.0).parameter();
+        ARRAY_P = 121 => p: f64 = 69.0, "array.P"
+            .unit("mm").range(0.0, MAX_LENGTH).above(0.0).parameter();
         /// Aperture area A (> 0)
         ARRAY_AREA = 122 => area: f64 = 8.0, "array.area"
             .unit("m2").range(0.0, 1e6).above(0.0).parameter();
@@ -147,12 +160,14 @@ fmu_export::declare_variables! {
     #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
     pub struct LinkageParams at (params.linkage) {
         /// Link length (> 0)
-        LINKAGE_L = 130 => l: f64 = 300.0, "linkage.L" .unit("mm").above(0.0).parameter();
+        LINKAGE_L = 130 => l: f64 = 300.0, "linkage.L"
+            .unit("mm").range(0.0, MAX_LENGTH).above(0.0).parameter();
         /// Actuator stroke each way (0 < stroke <= 2 linkage.L)
         LINKAGE_STROKE = 131 => stroke: f64 = 280.0, "linkage.stroke"
-            .unit("mm").above(0.0).parameter();
+            .unit("mm").range(0.0, MAX_LENGTH).above(0.0).parameter();
         /// Eccentricity (stroke + |e| <= 2 linkage.L)
-        LINKAGE_E = 132 => e: f64 = 0.0, "linkage.e" .unit("mm").parameter();
+        LINKAGE_E = 132 => e: f64 = 0.0, "linkage.e"
+            .unit("mm").range(-MAX_LENGTH, MAX_LENGTH).parameter();
         /// Mounting angle added to the linkage tilt
         LINKAGE_BETA_OFFSET = 133 => beta_offset: f64 = 0.0, "linkage.beta_offset"
             .unit("deg").range(-90.0, 90.0).parameter();
@@ -178,7 +193,8 @@ fmu_export::declare_variables! {
     #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
     pub struct BioParams at (params.bio) {
         /// Saturation irradiance of the Steele response (> 0)
-        BIO_I_SAT = 150 => i_sat: f64 = 450.0, "bio.I_sat" .unit("W/m2").above(0.0).parameter();
+        BIO_I_SAT = 150 => i_sat: f64 = 450.0, "bio.I_sat"
+            .unit("W/m2").range(MIN_I_SAT, MAX_IRRADIANCE).parameter();
         /// Peak areal electrical power density of the biofilm
         BIO_P_MAX = 151 => p_max: f64 = 7.7, "bio.P_max"
             .unit("W/m2").range(0.0, MAX_IRRADIANCE).parameter();
@@ -207,7 +223,7 @@ fmu_export::declare_variables! {
             .unit("N.m").range(0.0, MAX_MECH).parameter();
         /// Stribeck velocity (> 0)
         MECH_OMEGA_S = 164 => omega_s: f64 = 0.1, "mech.omega_s"
-            .unit("deg/s").above(0.0).parameter();
+            .unit("deg/s").range(1e-6, 1000.0).parameter();
         /// Viscous friction coefficient
         MECH_B = 165 => b: f64 = 5.0, "mech.b" .unit("N.m.s/deg").range(0.0, MAX_MECH).parameter();
         /// Drive-chain efficiency (0 < eta <= 1)
@@ -217,7 +233,7 @@ fmu_export::declare_variables! {
         MECH_P_STANDBY = 167 => p_standby: f64 = 3.5, "mech.P_standby"
             .unit("W").range(0.0, 1e6).parameter();
         /// RK4 substep, aligned to startTime + k h (> 0, within RK4's stability limit)
-        MECH_H = 168 => h: f64 = 0.1, "mech.h" .unit("s").above(0.0).parameter();
+        MECH_H = 168 => h: f64 = 0.1, "mech.h" .unit("s").range(MIN_SUBSTEP, INF).parameter();
         /// Start with the tilt aligned to the sun (clamped to the limits), else mech.beta_start
         MECH_START_ALIGNED = 169 => start_aligned: bool = true, "mech.start_aligned"
             .parameter();
@@ -237,7 +253,7 @@ fmu_export::declare_variables! {
     pub struct SensorParams at (params.sensor) {
         /// Standard deviation of the Gaussian noise on I_av (0: none)
         SENSOR_NOISE_SIGMA = 180 => noise_sigma: f64 = 0.0, "sensor.noise_sigma"
-            .unit("W/m2").range(0.0, INF).parameter();
+            .unit("W/m2").range(0.0, MAX_IRRADIANCE).parameter();
         /// Seed of the counter-based noise generator
         SENSOR_NOISE_SEED = 181 => noise_seed: i32 = 7, "sensor.noise_seed" .parameter();
         /// Start of the noise window
@@ -248,7 +264,7 @@ fmu_export::declare_variables! {
             .unit("s").parameter();
         /// Hold period of a noise draw (> 0)
         SENSOR_NOISE_PERIOD = 184 => noise_period: f64 = 1.0, "sensor.noise_period"
-            .unit("s").above(0.0).parameter();
+            .unit("s").range(MIN_SUBSTEP, 86_400.0).parameter();
     }
 
     /// Every output of INTERFACE.md's BpvPlant table at the current time, and the
@@ -395,6 +411,13 @@ impl FmuModel for Plant {
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), StepError> {
         Plant::do_step(self, t, h);
         Ok(())
+    }
+
+    fn step_work(&self, _t: f64, h: f64) -> Option<StepWork> {
+        Some(StepWork {
+            units: (h / self.params.mech.h).ceil(),
+            unit: "RK4 substeps of mech.h",
+        })
     }
 }
 

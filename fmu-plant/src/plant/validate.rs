@@ -73,12 +73,6 @@ pub fn relations(p: &PlantParams) -> Vec<Problem> {
         );
     }
     if positive(m.h) {
-        check(
-            m.h >= 1e-6,
-            "mech.h",
-            m.h,
-            "must be >= 1e-6 s: finer substeps are not resolved on a day-long time axis".into(),
-        );
         if positive(m.j) && positive(m.k_v) && m.b >= 0.0 {
             // Classical RK4 is stable for h·λ ≤ 2.78 on the real axis; the servo and the
             // viscous term give λ = (K_v + b)·(180/π)/J. Beyond it the tilt oscillates.
