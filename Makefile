@@ -1,13 +1,15 @@
 # Every target installs what it needs: Debian packages (libclang-dev for the fmi
-# crate's bindgen, valgrind for the memory checks), the Python virtual environment
+# crate's bindgen, valgrind for the memory checks, mingw-w64 and Wine for the win64
+# binaries and their tests), the Rust windows-gnu target, the Python virtual environment
 # with pinned versions, and the Rust crates (through cargo).
 
 SHELL   := /bin/bash
 VENV    := .venv
 PY      := $(VENV)/bin/python
 CARGO   ?= cargo
-APT_PKGS := libclang-dev valgrind
+APT_PKGS := libclang-dev valgrind gcc-mingw-w64-x86-64 wine64
 FMUS    := target/fmu/BpvPlant.fmu target/fmu/BpvController.fmu
+WIN_TARGET := x86_64-pc-windows-gnu
 SUDO    := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
 .PHONY: all run paper test bench fuzz fmus deps venv lint rust-test py-test clean
@@ -46,6 +48,12 @@ deps:
 	if [ -n "$$missing" ]; then \
 	  echo "installing Debian packages:$$missing"; \
 	  $(SUDO) apt-get update -qq && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq $$missing; \
+	fi
+	@# The win64 binaries need Rust's windows-gnu std; where it cannot be downloaded,
+	@# build-fmu packages linux64 only and says why, so this never fails the build.
+	@if command -v rustup >/dev/null 2>&1 && ! rustup target list --installed | grep -qx $(WIN_TARGET); then \
+	  echo "adding the Rust target $(WIN_TARGET)"; \
+	  rustup target add $(WIN_TARGET) || echo "rustup could not add $(WIN_TARGET): the FMUs get linux64 binaries only"; \
 	fi
 
 venv: $(VENV)/.installed

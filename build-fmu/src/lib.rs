@@ -7,7 +7,8 @@ pub mod docs;
 pub mod ssp;
 
 use std::io::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::process::Command;
 
 use model_description::ModelDescription;
 
@@ -44,6 +45,146 @@ impl Fmu {
     pub fn model_identifier(&self) -> &str {
         &self.description.co_simulation.model_identifier
     }
+}
+
+/// A binary platform of FMI 2.0 that the packager builds for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Platform {
+    /// The folder under `binaries/` (FMI 2.0 §2.3).
+    pub fmi_name: &'static str,
+    /// The Rust target triple; `None` is the host, built without `--target`.
+    pub rust_target: Option<&'static str>,
+    /// File-name prefix of a cdylib on that target.
+    pub lib_prefix: &'static str,
+    /// File-name extension of a shared library on that target.
+    pub extension: &'static str,
+    /// Extra `rustc` arguments for the final link of the cdylib.
+    pub link_args: &'static [&'static str],
+}
+
+/// 64-bit GNU/Linux, the host.
+pub const LINUX64: Platform = Platform {
+    fmi_name: "linux64",
+    rust_target: None,
+    lib_prefix: "lib",
+    extension: "so",
+    link_args: &[],
+};
+
+/// 64-bit Windows, cross-compiled with MinGW-w64.
+pub const WIN64: Platform = Platform {
+    fmi_name: "win64",
+    rust_target: Some(WIN64_TARGET),
+    lib_prefix: "",
+    extension: "dll",
+    // GNU ld writes the link time into the PE header unless told not to, and the
+    // same sources must give the same archive.
+    link_args: &["-C", "link-arg=-Wl,--no-insert-timestamp"],
+};
+
+/// The Rust target of the win64 binaries: the GNU ABI, so that the MinGW-w64 linker
+/// of a Linux distribution links them (no MSVC needed).
+pub const WIN64_TARGET: &str = "x86_64-pc-windows-gnu";
+
+/// The linker Rust uses for [`WIN64_TARGET`] when cross-compiling, unless
+/// `CARGO_TARGET_X86_64_PC_WINDOWS_GNU_LINKER` names another.
+pub const WIN64_LINKER: &str = "x86_64-w64-mingw32-gcc";
+
+/// Written into `target/fmu/` with the reason when the FMUs carry no win64 binaries,
+/// removed when they do, so that tests can skip with that reason instead of failing.
+pub const WIN64_SKIP_FILE: &str = "win64-skipped.txt";
+
+impl Platform {
+    /// Path of the model's binary inside the FMU archive.
+    pub fn archive_path(&self, model_identifier: &str) -> String {
+        format!(
+            "binaries/{}/{model_identifier}.{}",
+            self.fmi_name, self.extension
+        )
+    }
+
+    /// Where `cargo rustc --release [--target]` leaves the cdylib of `crate_name`.
+    pub fn cargo_output(&self, target_dir: &Path, crate_name: &str) -> PathBuf {
+        let mut dir = target_dir.to_path_buf();
+        if let Some(triple) = self.rust_target {
+            dir.push(triple);
+        }
+        dir.join("release").join(format!(
+            "{}{}.{}",
+            self.lib_prefix,
+            crate_name.replace('-', "_"),
+            self.extension
+        ))
+    }
+}
+
+/// Why the win64 binaries cannot be built here, or `None` when they can: the
+/// windows-gnu standard library must be installed for this very `rustc` (rustup
+/// installs the matching one; a std of another compiler version is unusable) and the
+/// MinGW-w64 linker must be on `PATH`.
+pub fn win64_unavailable() -> Option<String> {
+    let rustc = std::env::var("RUSTC").unwrap_or_else(|_| "rustc".into());
+    let libdir = Command::new(&rustc)
+        .args(["--print", "target-libdir", "--target", WIN64_TARGET])
+        .output();
+    let libdir = match libdir {
+        Ok(out) if out.status.success() => {
+            PathBuf::from(String::from_utf8_lossy(&out.stdout).trim())
+        }
+        Ok(out) => {
+            return Some(format!(
+                "`{rustc}` does not know the target {WIN64_TARGET}: {}",
+                String::from_utf8_lossy(&out.stderr).trim()
+            ));
+        }
+        Err(e) => return Some(format!("cannot run `{rustc}`: {e}")),
+    };
+    if let Some(reason) = missing_std(&libdir) {
+        return Some(reason);
+    }
+    let linker_var = "CARGO_TARGET_X86_64_PC_WINDOWS_GNU_LINKER";
+    let linker = std::env::var(linker_var).unwrap_or_else(|_| WIN64_LINKER.into());
+    let path = std::env::var_os("PATH").unwrap_or_default();
+    if find_program(&linker, &path).is_none() {
+        return Some(format!(
+            "the MinGW-w64 linker `{linker}` is not on PATH \
+             (Debian package gcc-mingw-w64-x86-64, installed by `make deps`)"
+        ));
+    }
+    None
+}
+
+/// `None` when `libdir` (rustc's target-libdir for [`WIN64_TARGET`]) holds the
+/// standard library, else the reason, with how to get it.
+pub fn missing_std(libdir: &Path) -> Option<String> {
+    let has_std = std::fs::read_dir(libdir).is_ok_and(|entries| {
+        entries.flatten().any(|e| {
+            let name = e.file_name();
+            let name = name.to_string_lossy();
+            name.starts_with("libstd-") && name.ends_with(".rlib")
+        })
+    });
+    (!has_std).then(|| {
+        format!(
+            "the Rust standard library for {WIN64_TARGET} is not installed for this rustc \
+             (no libstd in {}; `rustup target add {WIN64_TARGET}` downloads it from the Rust \
+             distribution server)",
+            libdir.display()
+        )
+    })
+}
+
+/// The first executable file named `name` in the directories of `path` (a `PATH`
+/// value), or `name` itself when it contains a `/`.
+pub fn find_program(name: &str, path: &std::ffi::OsStr) -> Option<PathBuf> {
+    let is_file = |p: &Path| p.is_file();
+    if name.contains('/') {
+        let p = PathBuf::from(name);
+        return is_file(&p).then_some(p);
+    }
+    std::env::split_paths(path)
+        .map(|dir| dir.join(name))
+        .find(|p| is_file(p))
 }
 
 /// Write a zip archive with `/` separators, deflate, and fixed timestamps so that the

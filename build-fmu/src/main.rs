@@ -4,11 +4,16 @@
 //!
 //! The model descriptions come from the model crates, used as libraries; nothing is
 //! loaded at run time. The lint runs first, so an illegal description never ships.
+//! Every FMU carries `binaries/linux64` and, when the windows-gnu std and MinGW-w64
+//! are installed, `binaries/win64`, cross-compiled from the same sources; otherwise
+//! the packager says why in one line and packages linux64 only.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
-use build_fmu::{Fmu, docs, ssp, write_zip};
+use build_fmu::{
+    Fmu, LINUX64, Platform, WIN64, WIN64_SKIP_FILE, docs, ssp, win64_unavailable, write_zip,
+};
 
 fn main() -> ExitCode {
     match run() {
@@ -42,24 +47,43 @@ fn run() -> Result<(), String> {
             ));
         }
     }
+    let mut platforms = vec![LINUX64];
+    let skip_file = out.join(WIN64_SKIP_FILE);
+    match win64_unavailable() {
+        None => {
+            platforms.push(WIN64);
+            remove_if_present(&skip_file)?;
+        }
+        Some(reason) => {
+            println!("build-fmu: no win64 binaries, packaging linux64 only: {reason}");
+            std::fs::write(&skip_file, format!("{reason}\n"))
+                .map_err(|e| format!("{}: {e}", skip_file.display()))?;
+        }
+    }
     for fmu in &fmus {
-        let so = build_shared_library(&root, &target, fmu.crate_name)?;
-        let binary = std::fs::read(&so).map_err(|e| format!("{}: {e}", so.display()))?;
         let id = fmu.model_identifier();
+        let mut files = vec![(
+            "modelDescription.xml".to_owned(),
+            fmu.description.to_xml().into_bytes(),
+        )];
+        for platform in &platforms {
+            let lib = build_shared_library(&root, &target, fmu.crate_name, platform)?;
+            let binary = std::fs::read(&lib).map_err(|e| format!("{}: {e}", lib.display()))?;
+            files.push((platform.archive_path(id), binary));
+        }
+        files.push((
+            "documentation/index.html".to_owned(),
+            docs::index_html(fmu).into_bytes(),
+        ));
         let path = out.join(format!("{id}.fmu"));
-        let files = vec![
-            (
-                "modelDescription.xml".to_owned(),
-                fmu.description.to_xml().into_bytes(),
-            ),
-            (format!("binaries/linux64/{id}.so"), binary),
-            (
-                "documentation/index.html".to_owned(),
-                docs::index_html(fmu).into_bytes(),
-            ),
-        ];
         write_zip(&path, &files)?;
-        println!("wrote {} (GUID {})", path.display(), fmu.description.guid);
+        let names: Vec<_> = platforms.iter().map(|p| p.fmi_name).collect();
+        println!(
+            "wrote {} ({}; GUID {})",
+            path.display(),
+            names.join(", "),
+            fmu.description.guid
+        );
     }
     let plant = std::fs::read(out.join("BpvPlant.fmu")).map_err(|e| e.to_string())?;
     let controller = std::fs::read(out.join("BpvController.fmu")).map_err(|e| e.to_string())?;
@@ -77,26 +101,51 @@ fn run() -> Result<(), String> {
     Ok(())
 }
 
-/// `cargo rustc --release -p <crate> --features export --crate-type cdylib`: the model
-/// crates are plain rlibs otherwise, so both can be linked into one test binary.
-fn build_shared_library(root: &Path, target: &Path, crate_name: &str) -> Result<PathBuf, String> {
+/// `cargo rustc --release -p <crate> --features export --crate-type cdylib [--target]`:
+/// the model crates are plain rlibs otherwise, so both can be linked into one test
+/// binary. Only the one cdylib is built per target, none of the workspace's tests.
+fn build_shared_library(
+    root: &Path,
+    target: &Path,
+    crate_name: &str,
+    platform: &Platform,
+) -> Result<PathBuf, String> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let status = Command::new(cargo)
+    let mut command = Command::new(cargo);
+    command
         .current_dir(root)
         .args(["rustc", "--release", "--lib", "-p", crate_name])
         .args(["--features", "export", "--crate-type", "cdylib"])
-        .env("CARGO_TARGET_DIR", target)
+        .env("CARGO_TARGET_DIR", target);
+    if let Some(triple) = platform.rust_target {
+        command.args(["--target", triple]);
+    }
+    if !platform.link_args.is_empty() {
+        // After `--`: for the cdylib's own rustc only, so dependencies are not rebuilt.
+        command.arg("--").args(platform.link_args);
+    }
+    let status = command
         .status()
         .map_err(|e| format!("cannot run cargo: {e}"))?;
     if !status.success() {
-        return Err(format!("building {crate_name} failed ({status})"));
+        return Err(format!(
+            "building {crate_name} for {} failed ({status})",
+            platform.fmi_name
+        ));
     }
-    let so = target
-        .join("release")
-        .join(format!("lib{}.so", crate_name.replace('-', "_")));
-    if so.is_file() {
-        Ok(so)
+    let lib = platform.cargo_output(target, crate_name);
+    if lib.is_file() {
+        Ok(lib)
     } else {
-        Err(format!("{} was not produced", so.display()))
+        Err(format!("{} was not produced", lib.display()))
+    }
+}
+
+fn remove_if_present(path: &Path) -> Result<(), String> {
+    match std::fs::remove_file(path) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+            Err(format!("{}: {e}", path.display()))
+        }
+        _ => Ok(()),
     }
 }
