@@ -174,7 +174,7 @@ pub fn missing_std(libdir: &Path) -> Option<String> {
     })
 }
 
-/// The first executable file named `name` in the directories of `path` (a `PATH`
+/// The first file named `name` in the directories of `path` (a `PATH`
 /// value), or `name` itself when it contains a `/`.
 pub fn find_program(name: &str, path: &std::ffi::OsStr) -> Option<PathBuf> {
     let is_file = |p: &Path| p.is_file();
@@ -204,4 +204,72 @@ pub fn write_zip(path: &Path, files: &[(String, Vec<u8>)]) -> Result<(), String>
     }
     zip.finish().map_err(|e| err(&e))?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A fresh, empty directory of this test's own.
+    fn scratch(name: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("build-fmu-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
+    #[test]
+    fn archive_and_cargo_paths_per_platform() {
+        assert_eq!(
+            LINUX64.archive_path("BpvPlant"),
+            "binaries/linux64/BpvPlant.so"
+        );
+        assert_eq!(
+            WIN64.archive_path("BpvPlant"),
+            "binaries/win64/BpvPlant.dll"
+        );
+        let t = Path::new("/t");
+        assert_eq!(
+            LINUX64.cargo_output(t, "fmu-plant"),
+            Path::new("/t/release/libfmu_plant.so")
+        );
+        assert_eq!(
+            WIN64.cargo_output(t, "fmu-plant"),
+            Path::new("/t/x86_64-pc-windows-gnu/release/fmu_plant.dll")
+        );
+    }
+
+    #[test]
+    fn a_libdir_without_std_gives_the_reason_and_the_remedy() {
+        let dir = scratch("nostd");
+        std::fs::write(dir.join("libcore-0123.rlib"), b"").unwrap();
+        let reason = missing_std(&dir).expect("no libstd there");
+        assert!(reason.contains(WIN64_TARGET), "{reason}");
+        assert!(reason.contains(&dir.display().to_string()), "{reason}");
+        assert!(
+            reason.contains("rustup target add x86_64-pc-windows-gnu"),
+            "{reason}"
+        );
+        assert!(!reason.contains('\n'), "one line: {reason}");
+        assert!(missing_std(&dir.join("absent")).is_some());
+        std::fs::write(dir.join("libstd-0123.rlib"), b"").unwrap();
+        assert_eq!(missing_std(&dir), None);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn programs_are_found_on_the_given_path_only() {
+        let dir = scratch("path");
+        let exe = dir.join("x86_64-w64-mingw32-gcc");
+        std::fs::write(&exe, b"").unwrap();
+        let path = std::env::join_paths([dir.join("empty"), dir.clone()]).unwrap();
+        assert_eq!(find_program(WIN64_LINKER, &path), Some(exe.clone()));
+        assert_eq!(find_program("no-such-linker", &path), None);
+        assert_eq!(find_program(WIN64_LINKER, std::ffi::OsStr::new("")), None);
+        assert_eq!(
+            find_program(exe.to_str().unwrap(), std::ffi::OsStr::new("")),
+            Some(exe)
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }
