@@ -12,7 +12,7 @@ FMUS    := target/fmu/BpvPlant.fmu target/fmu/BpvController.fmu
 WIN_TARGET := x86_64-pc-windows-gnu
 SUDO    := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all run paper test bench fuzz fmus deps venv lint rust-test py-test clean
+.PHONY: all run paper test bench fuzz windows fmus deps venv lint rust-test py-test clean
 
 all: fmus
 
@@ -40,6 +40,11 @@ fuzz: deps fmus
 	PROPTEST_CASES=20000 $(CARGO) test --release -p fmu-export --test fuzz_sequences
 	PROPTEST_CASES=10000 $(CARGO) test --release -p importer-tests --test fuzz_models
 
+## The win64 binaries only: package the FMUs and run the Windows tests (PE tables, the
+## C master under Wine). They are part of `make test` too.
+windows: deps venv fmus
+	$(PY) -m pytest tests/test_windows.py -q -rs
+
 fmus: deps
 	$(CARGO) run --release -p build-fmu
 
@@ -53,7 +58,7 @@ deps:
 	@# build-fmu packages linux64 only and says why, so this never fails the build.
 	@if command -v rustup >/dev/null 2>&1 && ! rustup target list --installed | grep -qx $(WIN_TARGET); then \
 	  echo "adding the Rust target $(WIN_TARGET)"; \
-	  rustup target add $(WIN_TARGET) || echo "rustup could not add $(WIN_TARGET): the FMUs get linux64 binaries only"; \
+	  timeout 600 rustup target add $(WIN_TARGET) || echo "rustup could not add $(WIN_TARGET): the FMUs get linux64 binaries only"; \
 	fi
 
 venv: $(VENV)/.installed
@@ -71,7 +76,7 @@ rust-test: fmus
 	$(CARGO) test --workspace
 
 py-test: venv fmus
-	$(PY) -m pytest tests -q
+	$(PY) -m pytest tests -q -rs
 
 clean:
 	$(CARGO) clean
