@@ -229,6 +229,7 @@ def masters() -> Masters:
     # the prefix the first time) starts the services with no terminal or pipe of ours,
     # so that they do not hold the masters' output pipes open.
     wineserver = str(WINE.with_name("wineserver64"))
+    (BUILD / "wineprefix").mkdir(exist_ok=True)     # the server starts in it
     subprocess.run([wineserver, "-p"], env=env, check=True)
     try:
         subprocess.run([str(WINE), "wineboot"], env=env, check=True, timeout=600,
