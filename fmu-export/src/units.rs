@@ -23,6 +23,13 @@ const fn si(kg: i32, m: i32, s: i32, rad: i32, factor: f64) -> BaseUnit {
     }
 }
 
+/// `base` times K^k, with an offset (value_SI = factor · value + offset).
+const fn kelvin(mut base: BaseUnit, k: i32, offset: f64) -> BaseUnit {
+    base.k = k;
+    base.offset = offset;
+    base
+}
+
 const fn unit(name: &'static str, base: BaseUnit) -> UnitDef {
     UnitDef {
         name,
@@ -68,3 +75,13 @@ pub const N_M: UnitDef = unit("N.m", si(1, 2, -2, 0, 1.0));
 pub const N_M_S_PER_DEG: UnitDef = unit("N.m.s/deg", si(1, 2, -1, -1, 180.0 / PI));
 /// `kg.m2`.
 pub const KG_M2: UnitDef = unit("kg.m2", si(1, 2, 0, 0, 1.0));
+/// `m`.
+pub const M: UnitDef = unit("m", si(0, 1, 0, 0, 1.0));
+/// `m/s`.
+pub const M_PER_S: UnitDef = unit("m/s", si(0, 1, -1, 0, 1.0));
+/// `degC`: K with factor 1 and offset 273.15 (a temperature, not a difference).
+pub const DEG_C: UnitDef = unit("degC", kelvin(si(0, 0, 0, 0, 1.0), 1, 273.15));
+/// `W/K` = kg·m²·s⁻³·K⁻¹.
+pub const W_PER_K: UnitDef = unit("W/K", kelvin(si(1, 2, -3, 0, 1.0), -1, 0.0));
+/// `J/K` = kg·m²·s⁻²·K⁻¹.
+pub const J_PER_K: UnitDef = unit("J/K", kelvin(si(1, 2, -2, 0, 1.0), -1, 0.0));

@@ -1,5 +1,6 @@
 //! The BpvThermal model: parameters, inputs, state and outputs around the heat
-//! balance of [`crate::physics`]. No FMI types except [`fmu_export::Problem`].
+//! balance of [`crate::physics`]. No FMI types except [`fmu_export::Problem`]; the
+//! variables themselves are declared in [`crate::fmu`].
 //!
 //! One communication step is cut into RK4 substeps aligned to `startTime + k·h`, as
 //! the plant does: a step that ends off the grid ends with one shorter substep and the
@@ -12,6 +13,8 @@ use fmu_export::Problem;
 use serde::{Deserialize, Serialize};
 
 use crate::physics::{Cooling, Drive, HeatBalance, RK4_STABLE, SIGMA, f_t, surface_area};
+
+pub use crate::fmu::{ThermalInputs, ThermalParams};
 
 /// Physical range of the input `I_eff`, W/m² (the plant's I_eff is at most a few
 /// hundred; ten suns leaves room for any concentrator).
@@ -29,77 +32,6 @@ pub const H_RANGE: (f64, f64) = (1e-3, 86_400.0);
 /// stiffness, K (100 °C: beyond it the culture boils and the model does not apply;
 /// a hotter state is checked at run time, see [`Thermal::do_step`]).
 pub const T_STIFF_REF: f64 = 373.15;
-
-/// Every parameter of INTERFACE.md's BpvThermal table, named after the FMI variable
-/// (`.` → `_`), units as there (°C, mm, m, …).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct ThermalParams {
-    /// `T_start`, initial culture temperature when not `start_at_ambient`, °C.
-    pub T_start: f64,
-    /// `start_at_ambient`: start at the input `t_amb`.
-    pub start_at_ambient: bool,
-    /// `C`, heat capacity, J/K.
-    pub C: f64,
-    /// `absorptance` α.
-    pub absorptance: f64,
-    /// `emissivity` ε.
-    pub emissivity: f64,
-    /// `F_sky`, view factor to the sky.
-    pub F_sky: f64,
-    /// `area`, aperture A, m².
-    pub area: f64,
-    /// `tubes`, N.
-    pub tubes: i32,
-    /// `D`, tube outer diameter, mm.
-    pub D: f64,
-    /// `L_tube`, tube length, m.
-    pub L_tube: f64,
-    /// `T_min`, °C.
-    pub T_min: f64,
-    /// `T_opt`, °C.
-    pub T_opt: f64,
-    /// `T_max`, °C.
-    pub T_max: f64,
-    /// `cool.enabled`.
-    pub cool_enabled: bool,
-    /// `cool.T_set`, °C.
-    pub cool_T_set: f64,
-    /// `cool.K`, W/K.
-    pub cool_K: f64,
-    /// `cool.Q_max`, W.
-    pub cool_Q_max: f64,
-    /// `cool.COP`.
-    pub cool_COP: f64,
-    /// `h`, RK4 substep, s.
-    pub h: f64,
-}
-
-impl Default for ThermalParams {
-    /// The INTERFACE.md defaults.
-    fn default() -> Self {
-        Self {
-            T_start: 25.0,
-            start_at_ambient: true,
-            C: 1.0e6,
-            absorptance: 0.80,
-            emissivity: 0.90,
-            F_sky: 0.5,
-            area: 8.0,
-            tubes: 77,
-            D: 50.0,
-            L_tube: 1.5,
-            T_min: 5.0,
-            T_opt: 30.0,
-            T_max: 42.0,
-            cool_enabled: false,
-            cool_T_set: 32.0,
-            cool_K: 2000.0,
-            cool_Q_max: 5000.0,
-            cool_COP: 3.0,
-            h: 1.0,
-        }
-    }
-}
 
 impl ThermalParams {
     /// Outer tube surface A_s, m².
@@ -131,27 +63,6 @@ impl ThermalParams {
         let hb = self.heat_balance();
         let d = hb.drive(0.0, 0.0, WIND_RANGE.1);
         RK4_STABLE / hb.stiffness(T_STIFF_REF - crate::physics::KELVIN, &d)
-    }
-}
-
-/// The inputs, held over a communication step.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct ThermalInputs {
-    /// `I_eff`, effective irradiance from the plant, W/m².
-    pub I_eff: f64,
-    /// `t_amb`, ambient (dry-bulb) temperature, °C.
-    pub t_amb: f64,
-    /// `wind_speed`, m/s.
-    pub wind_speed: f64,
-}
-
-impl Default for ThermalInputs {
-    fn default() -> Self {
-        Self {
-            I_eff: 0.0,
-            t_amb: 25.0,
-            wind_speed: 1.0,
-        }
     }
 }
 
@@ -291,9 +202,15 @@ impl Thermal {
         m
     }
 
-    /// Check the whole parameter set; every problem, each naming the variable and value.
+    /// Check the parameters and inputs: every problem, each naming the variable and
+    /// value. Each variable's own range and finiteness come from its declaration
+    /// ([`fmu_export::declared_problems`]); [`relations`] adds what no single
+    /// declaration can say.
     pub fn validate(&self) -> Vec<Problem> {
-        validate(&self.params)
+        let mut v = fmu_export::declared_problems(self);
+        let each_ok = v.is_empty();
+        v.extend(relations(&self.params, each_ok));
+        v
     }
 
     /// The initial state at `start_time`: T = `t_amb` (input) when
@@ -456,84 +373,18 @@ impl Thermal {
     }
 }
 
-/// Check a parameter set: every problem, each naming the FMI variable and its value.
-/// Conditions are written so that NaN fails them; the upper bounds keep every
-/// quantity far from overflow (Q_sun ≤ 10⁹ W, dT/dt ≤ 10⁹ K/s).
+/// Check a parameter set (with default inputs): [`Thermal::validate`].
 pub fn validate(p: &ThermalParams) -> Vec<Problem> {
+    Thermal::new(p.clone()).validate()
+}
+
+/// The problems of `p` that involve more than one parameter, each naming the variable
+/// and value to change: the cardinal temperatures' order and the RK4 stability bound
+/// on h. Conditions are written so that NaN fails them. The bound on h reads most of
+/// the set, so it is checked only when `each_ok` says every variable passed its own
+/// declaration.
+pub fn relations(p: &ThermalParams, each_ok: bool) -> Vec<Problem> {
     let mut v = Vec::new();
-    let within = |x: f64, lo: f64, hi: f64| (lo..=hi).contains(&x);
-    let (tlo, thi) = T_PARAM_RANGE;
-    for (name, x) in [
-        ("T_start", p.T_start),
-        ("T_min", p.T_min),
-        ("T_opt", p.T_opt),
-        ("T_max", p.T_max),
-        ("cool.T_set", p.cool_T_set),
-    ] {
-        check(
-            &mut v,
-            within(x, tlo, thi),
-            name,
-            x,
-            format!("must lie in [{tlo}, {thi}] degC"),
-        );
-    }
-    check(
-        &mut v,
-        within(p.C, 1.0, 1e12),
-        "C",
-        p.C,
-        "must lie in [1, 1e12] J/K".into(),
-    );
-    check(
-        &mut v,
-        p.absorptance > 0.0 && p.absorptance <= 1.0,
-        "absorptance",
-        p.absorptance,
-        "must lie in (0, 1]".into(),
-    );
-    check(
-        &mut v,
-        p.emissivity > 0.0 && p.emissivity <= 1.0,
-        "emissivity",
-        p.emissivity,
-        "must lie in (0, 1]".into(),
-    );
-    check(
-        &mut v,
-        within(p.F_sky, 0.0, 1.0),
-        "F_sky",
-        p.F_sky,
-        "must lie in [0, 1]".into(),
-    );
-    check(
-        &mut v,
-        p.area > 0.0 && p.area <= 1e5,
-        "area",
-        p.area,
-        "must lie in (0, 1e5] m2".into(),
-    );
-    check(
-        &mut v,
-        (1..=1_000_000).contains(&p.tubes),
-        "tubes",
-        f64::from(p.tubes),
-        "must lie in 1..1000000".into(),
-    );
-    check(
-        &mut v,
-        p.D > 0.0 && p.D <= 1e4,
-        "D",
-        p.D,
-        "must lie in (0, 1e4] mm".into(),
-    );
-    check(
-        &mut v,
-        p.L_tube > 0.0 && p.L_tube <= 1e4,
-        "L_tube",
-        p.L_tube,
-        "must lie in (0, 1e4] m".into(),
-    );
     if p.T_min.is_finite() && p.T_opt.is_finite() && p.T_max.is_finite() {
         check(
             &mut v,
@@ -561,41 +412,7 @@ pub fn validate(p: &ThermalParams) -> Vec<Problem> {
             ),
         );
     }
-    check(
-        &mut v,
-        within(p.cool_K, 0.0, 1e9),
-        "cool.K",
-        p.cool_K,
-        "must lie in [0, 1e9] W/K".into(),
-    );
-    check(
-        &mut v,
-        within(p.cool_Q_max, 0.0, 1e9),
-        "cool.Q_max",
-        p.cool_Q_max,
-        "must lie in [0, 1e9] W".into(),
-    );
-    check(
-        &mut v,
-        p.cool_COP > 0.0 && p.cool_COP <= 100.0,
-        "cool.COP",
-        p.cool_COP,
-        "must lie in (0, 100]".into(),
-    );
-    let h_ok = within(p.h, H_RANGE.0, H_RANGE.1);
-    check(
-        &mut v,
-        h_ok,
-        "h",
-        p.h,
-        format!(
-            "must lie in [{}, {}] s (the lower bound bounds a step's work)",
-            H_RANGE.0, H_RANGE.1
-        ),
-    );
-    // The stability bound needs the rest of the set to be meaningful.
-    let rest_ok = v.is_empty();
-    if h_ok && rest_ok {
+    if each_ok {
         let h_max = p.h_stable();
         check(
             &mut v,

@@ -459,11 +459,12 @@ fn validation_reports_every_problem_with_its_value() {
         ("tubes", "0"),
         ("D", "-50"),
         ("L_tube", "inf"),
-        ("T_opt", "30"),
         ("cool.K", "-1"),
         ("cool.Q_max", "-5"),
         ("cool.COP", "0"),
         ("h", "0.0001"),
+        // Each variable's own checks first, then the relations between them.
+        ("T_opt", "30"),
     ]
     .iter()
     .map(|(a, b)| (*a, b.to_string()))

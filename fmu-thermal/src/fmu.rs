@@ -1,0 +1,194 @@
+//! The FMI face of [`Thermal`]: every variable of INTERFACE.md's BpvThermal table
+//! declared once (field, default, value reference, table row, bounds, description),
+//! the model facts, and the [`FmuModel`] glue. Nothing but mapping; the physics is in
+//! [`crate::physics`] and [`crate::thermal`].
+// Field names are the FMI names (`T_start`, `I_eff`; `cool.T_set` → `cool_T_set`).
+#![allow(non_snake_case)]
+
+use serde::{Deserialize, Serialize};
+
+use fmu_export::{FmuModel, ModelInfo, Problem, StepError, Variable, units};
+
+use crate::thermal::{
+    H_RANGE, I_EFF_RANGE, StepFailure, T_AMB_RANGE, T_PARAM_RANGE, Thermal, WIND_RANGE,
+};
+
+const T_LO: f64 = T_PARAM_RANGE.0;
+const T_HI: f64 = T_PARAM_RANGE.1;
+/// Ceiling of the heat capacity, J/K; with the other ceilings it keeps every flow and
+/// rate far from overflow (Q_sun ≤ 10⁹ W, dT/dt ≤ 10⁹ K/s).
+const MAX_C: f64 = 1e12;
+/// Ceiling of the cooling gain (W/K) and capacity (W).
+const MAX_COOL: f64 = 1e9;
+
+// Value references: inputs 1–9, parameters 100–199 (by group in tens), outputs
+// 300–399.
+fmu_export::declare_variables! {
+    model Thermal;
+
+    /// The inputs, held over a communication step.
+    #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+    pub struct ThermalInputs at (inputs) {
+        /// Effective irradiance on the array, from the plant's I_eff
+        I_EFF = 1 => I_eff: f64 = 0.0, "I_eff"
+            .unit("W/m2").range(I_EFF_RANGE.0, I_EFF_RANGE.1).input();
+        /// Ambient (dry-bulb) air temperature, from the weather FMU
+        T_AMB = 2 => t_amb: f64 = 25.0, "t_amb"
+            .unit("degC").range(T_AMB_RANGE.0, T_AMB_RANGE.1).input();
+        /// Wind speed, from the weather FMU
+        WIND_SPEED = 3 => wind_speed: f64 = 1.0, "wind_speed"
+            .unit("m/s").range(WIND_RANGE.0, WIND_RANGE.1).input();
+    }
+
+    /// Every parameter of INTERFACE.md's BpvThermal table, in its units there (°C, mm,
+    /// m, …); `cool.*` are the `cool_` fields.
+    #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+    pub struct ThermalParams at (params) {
+        /// Initial culture temperature, used when start_at_ambient is false
+        T_START = 100 => T_start: f64 = 25.0, "T_start"
+            .unit("degC").range(T_LO, T_HI).parameter();
+        /// Start at the input t_amb (at the start time) instead of T_start
+        START_AT_AMBIENT = 101 => start_at_ambient: bool = true, "start_at_ambient"
+            .parameter();
+        /// Heat capacity of culture, tubes and manifold
+        C = 102 => C: f64 = 1.0e6, "C" .unit("J/K").range(1.0, MAX_C).parameter();
+        /// Solar absorptance of the culture (0 < absorptance <= 1)
+        ABSORPTANCE = 103 => absorptance: f64 = 0.80, "absorptance"
+            .unit("1").range(0.0, 1.0).above(0.0).parameter();
+        /// Long-wave emissivity of the tube surface (0 < emissivity <= 1)
+        EMISSIVITY = 104 => emissivity: f64 = 0.90, "emissivity"
+            .unit("1").range(0.0, 1.0).above(0.0).parameter();
+        /// View factor from the tube surface to the sky
+        F_SKY = 105 => F_sky: f64 = 0.5, "F_sky" .unit("1").range(0.0, 1.0).parameter();
+        /// Aperture area A that receives I_eff (> 0)
+        AREA = 106 => area: f64 = 8.0, "area"
+            .unit("m2").range(0.0, 1e5).above(0.0).parameter();
+        /// Number of tubes N (outer surface A_s = N pi D L_tube)
+        TUBES = 107 => tubes: i32 = 77, "tubes" .int_range(1, 1_000_000).parameter();
+        /// Tube outer diameter (> 0)
+        D = 108 => D: f64 = 50.0, "D" .unit("mm").range(0.0, 1e4).above(0.0).parameter();
+        /// Tube length (> 0)
+        L_TUBE = 109 => L_tube: f64 = 1.5, "L_tube"
+            .unit("m").range(0.0, 1e4).above(0.0).parameter();
+        /// Minimum cardinal temperature: f_T = 0 at and below it
+        T_MIN = 110 => T_min: f64 = 5.0, "T_min" .unit("degC").range(T_LO, T_HI).parameter();
+        /// Optimum temperature: f_T = 1 (T_min < T_opt < T_max, T_opt >= (T_min + T_max)/2)
+        T_OPT = 111 => T_opt: f64 = 30.0, "T_opt" .unit("degC").range(T_LO, T_HI).parameter();
+        /// Maximum cardinal temperature: f_T = 0 at and above it
+        T_MAX = 112 => T_max: f64 = 42.0, "T_max" .unit("degC").range(T_LO, T_HI).parameter();
+        /// Proportional cooling on
+        COOL_ENABLED = 120 => cool_enabled: bool = false, "cool.enabled" .parameter();
+        /// Cooling set point: Q_cool = min(cool.Q_max, max(0, cool.K (T - cool.T_set)))
+        COOL_T_SET = 121 => cool_T_set: f64 = 32.0, "cool.T_set"
+            .unit("degC").range(T_LO, T_HI).parameter();
+        /// Cooling gain
+        COOL_K = 122 => cool_K: f64 = 2000.0, "cool.K"
+            .unit("W/K").range(0.0, MAX_COOL).parameter();
+        /// Cooling capacity
+        COOL_Q_MAX = 123 => cool_Q_max: f64 = 5000.0, "cool.Q_max"
+            .unit("W").range(0.0, MAX_COOL).parameter();
+        /// Coefficient of performance: P_cool = Q_cool / cool.COP (> 0)
+        COOL_COP = 124 => cool_COP: f64 = 3.0, "cool.COP"
+            .unit("1").range(0.0, 100.0).above(0.0).parameter();
+        /// RK4 substep, aligned to startTime + k h (within RK4's stability limit)
+        H = 130 => h: f64 = 1.0, "h" .unit("s").range(H_RANGE.0, H_RANGE.1).parameter();
+    }
+
+    // T and the integrals change only in fmi2DoStep; the heat flows are evaluated at
+    // the current T with the current inputs, so Q_sun, Q_conv and Q_rad follow an
+    // input set after the step (direct feedthrough), while Q_cool, P_cool and f_T are
+    // functions of T alone.
+    computed {
+        /// Culture temperature
+        T = 300 => f64 |m| m.outputs().T, "T" .unit("degC").output().depends_on(&[]);
+        /// Highest culture temperature so far (at substep ends)
+        T_PEAK = 301 => f64 |m| m.outputs().T_peak, "T_peak"
+            .unit("degC").output().depends_on(&[]);
+        /// Cardinal temperature factor f_T(T), for the plant's bio_scale
+        F_T = 302 => f64 |m| m.outputs().f_T, "f_T" .unit("1").output().depends_on(&[]);
+        /// Absorbed sunlight, absorptance * area * I_eff
+        Q_SUN = 310 => f64 |m| m.outputs().Q_sun, "Q_sun"
+            .unit("W").output().depends_on(&[vr::I_EFF]);
+        /// Convection to the air, McAdams h_c = 5.7 + 3.8 wind_speed over A_s
+        Q_CONV = 311 => f64 |m| m.outputs().Q_conv, "Q_conv"
+            .unit("W").output().depends_on(&[vr::T_AMB, vr::WIND_SPEED]);
+        /// Long-wave exchange with the Swinbank sky
+        Q_RAD = 312 => f64 |m| m.outputs().Q_rad, "Q_rad"
+            .unit("W").output().depends_on(&[vr::T_AMB]);
+        /// Heat removed by cooling (0 unless cool.enabled)
+        Q_COOL = 313 => f64 |m| m.outputs().Q_cool, "Q_cool"
+            .unit("W").output().depends_on(&[]);
+        /// Cooling electricity Q_cool / cool.COP
+        P_COOL = 314 => f64 |m| m.outputs().P_cool, "P_cool"
+            .unit("W").output().depends_on(&[]);
+        /// Cooling electricity since startTime (subtract from the plant's E_net)
+        E_COOL = 320 => f64 |m| m.outputs().E_cool, "E_cool"
+            .unit("J").display_unit("kJ").output().depends_on(&[]);
+        /// Time with T >= T_max (culture at risk), counted by substep
+        T_ABOVE_T_MAX = 330 => f64 |m| m.outputs().t_above_T_max, "t_above_T_max"
+            .unit("s").output().depends_on(&[]);
+    }
+}
+
+static INFO: ModelInfo = ModelInfo {
+    model_name: "BpvThermal",
+    model_identifier: "BpvThermal",
+    description: "Lumped heat balance of a bio-photovoltaic array's culture: absorbed \
+                  sunlight, McAdams convection, Swinbank sky radiation, optional proportional \
+                  cooling (RK4 at h), and the cardinal temperature factor f_T for the plant's \
+                  bio_scale",
+    author: "BPV FMU project",
+    version: env!("CARGO_PKG_VERSION"),
+    default_experiment: (28800.0, 64800.0, 1.0),
+    units: &[
+        units::ONE,
+        units::DEG_C,
+        units::W_PER_M2,
+        units::M_PER_S,
+        units::W,
+        units::W_PER_K,
+        units::J,
+        units::J_PER_K,
+        units::S,
+        units::M,
+        units::MM,
+        units::M2,
+    ],
+    enumerations: &[],
+};
+
+impl FmuModel for Thermal {
+    fn info() -> &'static ModelInfo {
+        &INFO
+    }
+
+    fn variables() -> &'static [Variable<Self>] {
+        VARIABLES
+    }
+
+    fn validate(&self) -> Vec<Problem> {
+        Thermal::validate(self)
+    }
+
+    fn initialize(&mut self, start_time: f64) {
+        Thermal::initialize(self, start_time);
+    }
+
+    fn do_step(&mut self, t: f64, h: f64) -> Result<(), StepError> {
+        Thermal::do_step(self, t, h).map_err(|e| match e {
+            // fmi2SetReal refuses these inputs before they arrive: this is the model's
+            // own guard. An error, not a discard: a shorter step would not help.
+            StepFailure::Input(_) => StepError::Error(e.to_string()),
+            StepFailure::Numerical {
+                message,
+                last_successful_time,
+            } => StepError::Discard {
+                message,
+                last_successful_time,
+            },
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests;
