@@ -196,8 +196,8 @@ mod tests {
     use super::*;
 
     #[test]
-    fn both_pages_say_how_to_run_the_design_day() {
-        for fmu in [Fmu::plant(), Fmu::controller()] {
+    fn every_page_says_how_to_run_the_design_day() {
+        for fmu in [Fmu::plant(), Fmu::controller(), Fmu::thermal()] {
             let html = index_html(&fmu);
             for needle in [
                 "<h2>Running a window of the day</h2>",
@@ -212,6 +212,23 @@ mod tests {
                     fmu.model_identifier()
                 );
             }
+        }
+    }
+
+    #[test]
+    fn the_thermal_page_gives_its_equations_and_coupling() {
+        let html = index_html(&Fmu::thermal());
+        for needle in [
+            "C · dT/dt = Q_sun − Q_conv − Q_rad − Q_cool",
+            "h_c = 5.7 + 3.8 · wind_speed",
+            "T_sky  = 0.0552 · (t_amb + 273.15)^1.5",
+            "f_T(T_opt) = 1",
+            "<code>f_T</code> to the BpvPlant input\n<code>bio_scale</code>",
+            "<code>E_net</code> minus the thermal FMU's <code>E_cool</code>",
+            "<h2>Variables</h2>",
+            "<td><code>cool.T_set</code></td>",
+        ] {
+            assert!(html.contains(needle), "{needle:?} missing");
         }
     }
 }

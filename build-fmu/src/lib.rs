@@ -40,6 +40,15 @@ impl Fmu {
         }
     }
 
+    /// BpvThermal.
+    pub fn thermal() -> Self {
+        Self {
+            crate_name: "fmu-thermal",
+            description: fmu_export::model_description::<fmu_thermal::Thermal>(),
+            documentation: include_str!("../../fmu-thermal/doc/model.html"),
+        }
+    }
+
     /// `modelIdentifier`.
     pub fn model_identifier(&self) -> &str {
         &self.description.co_simulation.model_identifier

@@ -1,6 +1,6 @@
-//! `cargo run --release -p build-fmu`: builds both FMUs' shared libraries and
-//! packages `target/fmu/BpvPlant.fmu`, `target/fmu/BpvController.fmu` and the SSP
-//! system `target/fmu/BpvSystem.ssp`.
+//! `cargo run --release -p build-fmu`: builds the FMUs' shared libraries and
+//! packages `target/fmu/BpvPlant.fmu`, `target/fmu/BpvController.fmu`,
+//! `target/fmu/BpvThermal.fmu` and the SSP system `target/fmu/BpvSystem.ssp`.
 //!
 //! The model descriptions come from the model crates, used as libraries; nothing is
 //! loaded at run time. The lint runs first, so an illegal description never ships.
@@ -31,7 +31,7 @@ fn run() -> Result<(), String> {
     let out = target.join("fmu");
     std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
 
-    let fmus = [Fmu::plant(), Fmu::controller()];
+    let fmus = [Fmu::plant(), Fmu::controller(), Fmu::thermal()];
     for fmu in &fmus {
         let problems = model_description::lint(&fmu.description);
         if !problems.is_empty() {

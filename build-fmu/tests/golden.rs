@@ -42,10 +42,16 @@ fn controller_description_matches_golden_file() {
 }
 
 #[test]
+fn thermal_description_matches_golden_file() {
+    check(&Fmu::thermal(), "fmu-thermal/modelDescription.xml");
+}
+
+#[test]
 fn descriptions_are_lint_clean_and_deterministic() {
     for (a, b) in [
         (Fmu::plant(), Fmu::plant()),
         (Fmu::controller(), Fmu::controller()),
+        (Fmu::thermal(), Fmu::thermal()),
     ] {
         assert_eq!(
             model_description::lint(&a.description),
@@ -54,9 +60,10 @@ fn descriptions_are_lint_clean_and_deterministic() {
         assert_eq!(a.description.guid, b.description.guid);
         assert_eq!(a.description.to_xml(), b.description.to_xml());
     }
-    assert_ne!(
-        Fmu::plant().description.guid,
-        Fmu::controller().description.guid
+    let guids = [Fmu::plant(), Fmu::controller(), Fmu::thermal()].map(|f| f.description.guid);
+    assert!(
+        guids[0] != guids[1] && guids[1] != guids[2] && guids[0] != guids[2],
+        "{guids:?}"
     );
 }
 
