@@ -12,7 +12,7 @@ from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
 ROOT = Path(__file__).resolve().parents[1]
-FMUS = {"BpvPlant": "fmu-plant", "BpvController": "fmu-controller"}
+FMUS = {"BpvPlant": "fmu-plant", "BpvController": "fmu-controller", "BpvThermal": "fmu-thermal"}
 
 #: The 34 functions of FMI 2.0: 25 common, 9 co-simulation.
 FMI2_FUNCTIONS = {
