@@ -28,7 +28,7 @@ paper: deps venv fmus
 ## Every test: formatting, lints, Rust unit and black-box tests, FMPy tests.
 test: deps venv lint fmus rust-test py-test
 
-## Performance figures (issue 7): Rust benchmarks through the fmi crate (plant, controller,
+## Performance figures: Rust benchmarks through the fmi crate (plant, controller,
 ## coupled design day, year-long run), then the Python side (reference vs FMUs, FMPy split,
 ## speed-up measured side by side, make paper's wall time). Prints figures, asserts nothing.
 bench: deps venv fmus

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="BpvController" guid="{3a272eb3-38f5-3a7d-06bb-689fc45cd4f5}" description="Dual-mode tilt controller of a bio-photovoltaic tube array: sampled PID on the tilt with irradiance-triggered defocusing (hysteresis), anti-windup, slew-rate limit and rigid dead zone" author="BPV FMU project" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="BpvController" guid="{235cff9a-f96e-f4fa-cf4d-1fc79b447444}" description="Dual-mode tilt controller of a bio-photovoltaic tube array: sampled PID on the tilt with irradiance-triggered defocusing (hysteresis), anti-windup, slew-rate limit and rigid dead zone" author="BPV FMU project" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="BpvController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -27,20 +27,21 @@
   <LogCategories>
     <Category name="logEvents" description="Mode switches, limits reached, initialisation"/>
     <Category name="logStatusWarning" description="Messages with status fmi2Warning"/>
+    <Category name="logStatusDiscard" description="Messages with status fmi2Discard (failed steps)"/>
     <Category name="logStatusError" description="Messages with status fmi2Error (always reported)"/>
     <Category name="logStatusFatal" description="Messages with status fmi2Fatal (always reported)"/>
-    <Category name="logAll" description="Every message, including call traces"/>
+    <Category name="logAll" description="Every message, including a trace of every call"/>
   </LogCategories>
   <DefaultExperiment startTime="28800" stopTime="64800" stepSize="1"/>
   <ModelVariables>
     <ScalarVariable name="I_av" valueReference="1" description="Reference-sensor beam irradiance inside the array (the switching signal)" causality="input" variability="continuous">
-      <Real unit="W/m2" start="0"/>
+      <Real unit="W/m2" min="-100000" max="100000" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="beta" valueReference="2" description="Encoder tilt of the array" causality="input" variability="continuous">
-      <Real unit="deg" start="0"/>
+      <Real unit="deg" min="-360" max="360" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="sun_zenith" valueReference="3" description="Solar zenith angle, the Mode I target" causality="input" variability="continuous">
-      <Real unit="deg" start="0"/>
+      <Real unit="deg" min="-360" max="360" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="I_dif" valueReference="4" description="Diffuse share of I_av, from the plant's I_dif_av: tilting attenuates only the rest (0: the paper's clear-sky law)" causality="input" variability="continuous">
       <Real unit="W/m2" min="0" max="10000" start="0"/>
@@ -49,28 +50,28 @@
       <Integer min="1" max="2" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="I_sat" valueReference="101" description="Saturation irradiance: the defocusing setpoint (must be &gt; 0)" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="W/m2" min="0" start="450"/>
+      <Real unit="W/m2" min="1" max="10000" start="450"/>
     </ScalarVariable>
     <ScalarVariable name="dI_hys" valueReference="102" description="Hysteresis half-band: Mode II above I_sat + dI_hys, Mode I below I_sat - dI_hys" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="W/m2" min="0" start="20"/>
+      <Real unit="W/m2" min="0" max="10000" start="20"/>
     </ScalarVariable>
     <ScalarVariable name="K_p" valueReference="103" description="Proportional gain" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="1/s" min="0" start="1.25"/>
+      <Real unit="1/s" min="0" max="1000000" start="1.25"/>
     </ScalarVariable>
     <ScalarVariable name="K_i" valueReference="104" description="Integral gain" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="1/s2" min="0" start="0.05"/>
+      <Real unit="1/s2" min="0" max="1000000" start="0.05"/>
     </ScalarVariable>
     <ScalarVariable name="K_d" valueReference="105" description="Derivative gain (derivative on the measured tilt)" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="1" min="0" start="0.1"/>
+      <Real unit="1" min="0" max="1000000" start="0.1"/>
     </ScalarVariable>
-    <ScalarVariable name="Ts" valueReference="106" description="Sample period; samples at startTime + k*Ts (must be &gt; 0)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0" start="1"/>
+    <ScalarVariable name="Ts" valueReference="106" description="Sample period; samples at startTime + k*Ts (at least 1 ms: the work of a step grows with 1/Ts)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.001" max="86400" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="tau_f" valueReference="107" description="Time constant of the first-order filter on I_av (0: no filter)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0" start="15"/>
+      <Real unit="s" min="0" max="1000000" start="15"/>
     </ScalarVariable>
     <ScalarVariable name="omega_max" valueReference="108" description="Slew-rate limit on the commanded tilt rate (must be &gt; 0)" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="deg/s" min="0" start="1.4"/>
+      <Real unit="deg/s" min="0" max="1000" start="1.4"/>
     </ScalarVariable>
     <ScalarVariable name="beta_min" valueReference="109" description="Lower clamp on beta_ref: the plant's linkage.beta_min (within -beta_hw)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="deg" min="-90" max="90" start="-55.636"/>

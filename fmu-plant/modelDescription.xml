@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="BpvPlant" guid="{62a349a8-d880-1053-3e1e-c44f165c19e9}" description="Bio-photovoltaic tube array on a tilt tracker: sun position, clear-sky DNI, canyon factor, Steele biology, linkage limits, velocity servo with Stribeck friction (RK4 at mech.h), energy accounting" author="BPV FMU project" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="BpvPlant" guid="{32a0257f-e5fa-e61f-fa6a-748de74dd0a0}" description="Bio-photovoltaic tube array on a tilt tracker: sun position, clear-sky DNI, canyon factor, Steele biology, linkage limits, velocity servo with Stribeck friction (RK4 at mech.h), energy accounting" author="BPV FMU project" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="BpvPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -50,9 +50,10 @@
   <LogCategories>
     <Category name="logEvents" description="Mode switches, limits reached, initialisation"/>
     <Category name="logStatusWarning" description="Messages with status fmi2Warning"/>
+    <Category name="logStatusDiscard" description="Messages with status fmi2Discard (failed steps)"/>
     <Category name="logStatusError" description="Messages with status fmi2Error (always reported)"/>
     <Category name="logStatusFatal" description="Messages with status fmi2Fatal (always reported)"/>
-    <Category name="logAll" description="Every message, including call traces"/>
+    <Category name="logAll" description="Every message, including a trace of every call"/>
   </LogCategories>
   <DefaultExperiment startTime="28800" stopTime="64800" stepSize="0.1"/>
   <ModelVariables>
@@ -60,7 +61,7 @@
       <Real unit="deg/s" min="-1000" max="1000" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="dni_in" valueReference="2" description="External DNI, used when sky.source = 2 (input); a negative value reads as 0" causality="input" variability="continuous">
-      <Real unit="W/m2" start="0"/>
+      <Real unit="W/m2" max="10000" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="tau_ext" valueReference="3" description="External torque on the tilt axis (wind, imbalance)" causality="input" variability="continuous">
       <Real unit="N.m" min="-1000000" max="1000000" start="0"/>
@@ -96,10 +97,10 @@
       <Real unit="1" min="0" max="10" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="array.D" valueReference="120" description="Tube outer diameter (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="mm" min="0" start="50"/>
+      <Real unit="mm" min="0" max="1000000" start="50"/>
     </ScalarVariable>
     <ScalarVariable name="array.P" valueReference="121" description="Tube centre-to-centre pitch (must exceed array.D)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="mm" min="0" start="69"/>
+      <Real unit="mm" min="0" max="1000000" start="69"/>
     </ScalarVariable>
     <ScalarVariable name="array.area" valueReference="122" description="Aperture area A (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m2" min="0" max="1000000" start="8"/>
@@ -108,13 +109,13 @@
       <Real unit="1" min="0" max="1" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="linkage.L" valueReference="130" description="Link length (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="mm" min="0" start="300"/>
+      <Real unit="mm" min="0" max="1000000" start="300"/>
     </ScalarVariable>
     <ScalarVariable name="linkage.stroke" valueReference="131" description="Actuator stroke each way (0 &lt; stroke &lt;= 2 linkage.L)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="mm" min="0" start="280"/>
+      <Real unit="mm" min="0" max="1000000" start="280"/>
     </ScalarVariable>
     <ScalarVariable name="linkage.e" valueReference="132" description="Eccentricity (stroke + |e| &lt;= 2 linkage.L)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="mm" start="0"/>
+      <Real unit="mm" min="-1000000" max="1000000" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="linkage.beta_offset" valueReference="133" description="Mounting angle added to the linkage tilt" causality="parameter" variability="fixed" initial="exact">
       <Real unit="deg" min="-90" max="90" start="0"/>
@@ -132,7 +133,7 @@
       <Real unit="deg" min="0" max="360" start="180"/>
     </ScalarVariable>
     <ScalarVariable name="bio.I_sat" valueReference="150" description="Saturation irradiance of the Steele response (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="W/m2" min="0" start="450"/>
+      <Real unit="W/m2" min="1" max="10000" start="450"/>
     </ScalarVariable>
     <ScalarVariable name="bio.P_max" valueReference="151" description="Peak areal electrical power density of the biofilm" causality="parameter" variability="fixed" initial="exact">
       <Real unit="W/m2" min="0" max="10000" start="7.7"/>
@@ -156,7 +157,7 @@
       <Real unit="N.m" min="0" max="1000000000" start="40"/>
     </ScalarVariable>
     <ScalarVariable name="mech.omega_s" valueReference="164" description="Stribeck velocity (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="deg/s" min="0" start="0.1"/>
+      <Real unit="deg/s" min="0.000001" max="1000" start="0.1"/>
     </ScalarVariable>
     <ScalarVariable name="mech.b" valueReference="165" description="Viscous friction coefficient" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m.s/deg" min="0" max="1000000000" start="5"/>
@@ -168,7 +169,7 @@
       <Real unit="W" min="0" max="1000000" start="3.5"/>
     </ScalarVariable>
     <ScalarVariable name="mech.h" valueReference="168" description="RK4 substep, aligned to startTime + k h (&gt; 0, within RK4's stability limit)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0" start="0.1"/>
+      <Real unit="s" min="0.0001" start="0.1"/>
     </ScalarVariable>
     <ScalarVariable name="mech.start_aligned" valueReference="169" description="Start with the tilt aligned to the sun (clamped to the limits), else mech.beta_start" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
@@ -183,7 +184,7 @@
       <Integer min="1" max="2" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="sensor.noise_sigma" valueReference="180" description="Standard deviation of the Gaussian noise on I_av (0: none)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="W/m2" min="0" start="0"/>
+      <Real unit="W/m2" min="0" max="10000" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="sensor.noise_seed" valueReference="181" description="Seed of the counter-based noise generator" causality="parameter" variability="fixed" initial="exact">
       <Integer start="7"/>
@@ -195,7 +196,7 @@
       <Real unit="s" start="45000"/>
     </ScalarVariable>
     <ScalarVariable name="sensor.noise_period" valueReference="184" description="Hold period of a noise draw (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0" start="1"/>
+      <Real unit="s" min="0.0001" max="86400" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="linkage.beta_min" valueReference="200" description="Lower tilt limit g(-stroke), clamped to -beta_hw" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="deg"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="BpvThermal" guid="{bbf2004b-89c1-a129-e484-6e3c1b43ac55}" description="Lumped heat balance of a bio-photovoltaic array's culture: absorbed sunlight, McAdams convection, Swinbank sky radiation, optional proportional cooling (RK4 at h), and the cardinal temperature factor f_T for the plant's bio_scale" author="BPV FMU project" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="BpvThermal" guid="{429f70cf-811a-c820-164b-bbf4e0aa4f50}" description="Lumped heat balance of a bio-photovoltaic array's culture: absorbed sunlight, McAdams convection, Swinbank sky radiation, optional proportional cooling (RK4 at h), and the cardinal temperature factor f_T for the plant's bio_scale" author="BPV FMU project" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="BpvThermal" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -43,9 +43,10 @@
   <LogCategories>
     <Category name="logEvents" description="Mode switches, limits reached, initialisation"/>
     <Category name="logStatusWarning" description="Messages with status fmi2Warning"/>
+    <Category name="logStatusDiscard" description="Messages with status fmi2Discard (failed steps)"/>
     <Category name="logStatusError" description="Messages with status fmi2Error (always reported)"/>
     <Category name="logStatusFatal" description="Messages with status fmi2Fatal (always reported)"/>
-    <Category name="logAll" description="Every message, including call traces"/>
+    <Category name="logAll" description="Every message, including a trace of every call"/>
   </LogCategories>
   <DefaultExperiment startTime="28800" stopTime="64800" stepSize="1"/>
   <ModelVariables>

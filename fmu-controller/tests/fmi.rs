@@ -177,3 +177,29 @@ fn fmu_state_round_trip_reproduces_the_run() {
     assert_eq!(other.set_state(&restored.unwrap()), OK);
     assert_eq!(drive(&mut other, 41, 200), first);
 }
+
+#[test]
+fn a_vanishing_sample_period_is_refused_and_a_huge_step_too() {
+    // Ts = 1e-300 passed validation and the next step never returned.
+    for ts in [1e-300, 5e-324, 1e-9] {
+        let mut fmu = Harness::<Controller>::new("ctrl");
+        assert_eq!(fmu.set_real(&[vr::TS], &[ts]), ERROR, "Ts = {ts}");
+        assert!(
+            fmu.log()
+                .iter()
+                .any(|r| r.message.contains(&format!("Ts = {ts}"))),
+            "{:?}",
+            fmu.log()
+        );
+    }
+    let mut fmu = Harness::<Controller>::new("ctrl");
+    fmu.init(T0, None);
+    assert_eq!(fmu.do_step(T0, 1e308), ERROR);
+    assert!(
+        fmu.log()
+            .iter()
+            .any(|r| r.message.contains("samples of Ts")),
+        "{:?}",
+        fmu.log()
+    );
+}

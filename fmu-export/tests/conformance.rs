@@ -1,4 +1,4 @@
-//! FMI.md items 21 and 23 details found by the abuse tests of issue 6, on the toy
+//! FMI.md items 21 and 23 details found by abuse testing, on the toy
 //! model: fmi2SetDebugLogging with categories enables only those; FMU states can be
 //! freed after a caught panic; a serialized state claiming the error or fatal state
 //! (which fmi2GetFMUstate never saves) is refused.

@@ -164,3 +164,45 @@ fn tracker_through_the_c_boundary() {
     // Out-of-range input is refused by the export layer.
     assert_ne!(h.set_real(&[vr::U_CMD], &[5000.0]), 0);
 }
+
+/// What integrators tripped on: values that passed validation and then overflowed, hung
+/// or named the wrong cause. Each is now refused at fmi2SetReal naming the variable.
+#[test]
+fn values_that_overflowed_or_hung_are_refused_naming_the_variable() {
+    for (vr, name, x) in [
+        (vr::SENSOR_NOISE_SIGMA, "sensor.noise_sigma", 1e308),
+        (vr::BIO_I_SAT, "bio.I_sat", 1e-310),
+        (vr::DNI_IN, "dni_in", 1e308),
+        (vr::SENSOR_NOISE_PERIOD, "sensor.noise_period", 1e-300),
+        (vr::MECH_H, "mech.h", 1e-6),
+        // 2 linkage.L overflowed and was reported as an empty tilt range.
+        (vr::LINKAGE_L, "linkage.L", 1e308),
+        (vr::LINKAGE_STROKE, "linkage.stroke", 1e308),
+    ] {
+        let mut h = Harness::<Plant>::new("plant");
+        assert_ne!(h.set_real(&[vr], &[x]), 0, "{name} = {x} accepted");
+        let log: Vec<String> = h.log().into_iter().map(|r| r.message).collect();
+        assert!(
+            log.iter().any(|m| m.contains(&format!("{name} = {x}"))),
+            "{name}: {log:?}"
+        );
+    }
+}
+
+#[test]
+fn the_work_of_one_step_is_bounded() {
+    // A step of 1e308 s (or one needing more than the layer's limit of substeps) is
+    // refused at once, naming the limit, instead of running for good.
+    let mut h = Harness::<Plant>::new("plant");
+    h.init(28_800.0, None);
+    assert_ne!(h.do_step(28_800.0, 1e308), 0);
+    let log: Vec<String> = h.log().into_iter().map(|r| r.message).collect();
+    assert!(
+        log.iter().any(|m| m.contains("RK4 substeps of mech.h")),
+        "{log:?}"
+    );
+    // A long but affordable step still runs.
+    let mut h = Harness::<Plant>::new("plant");
+    h.init(28_800.0, None);
+    assert_eq!(h.do_step(28_800.0, 3_600.0), 0);
+}

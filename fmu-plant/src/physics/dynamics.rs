@@ -22,18 +22,13 @@
 //!
 //! Tilt β in degrees, rate ω in deg/s, torques in N·m, J in kg·m².
 
-use nalgebra::{SVector, Vector2, Vector3, Vector4, Vector5};
+use nalgebra::{SVector, Vector2, Vector3, Vector5};
 
 /// The augmented state `[β, ω, E_bio, E_drive, H_over]` (deg, deg/s, J, J, J/m²) that
 /// one RK4 step advances; the energies and the dose ride along so they are integrated to
 /// the same order. Every operation on it is componentwise, so the first four components
 /// come out bit for bit as they would without the fifth.
 pub type Augmented5 = Vector5<f64>;
-
-/// The plant's current four-component state `[β, ω, E_bio, E_drive]`, i.e.
-/// [`Augmented5`] without the dose, for [`substep`], [`rk4_at_rest`] and
-/// [`energies_only`], which adapt the five-component functions to it.
-pub type Augmented = Vector4<f64>;
 
 /// Index of β in [`Augmented5`] and [`Augmented`].
 pub const BETA: usize = 0;
@@ -183,23 +178,6 @@ pub fn hard_stop(beta: f64, omega: f64, beta_min: f64, beta_max: f64) -> (f64, f
         (beta, omega)
     }
 }
-
-/// Where in a substep an RK4 stage is evaluated, for the four-component adapters
-/// ([`substep`], [`energies_only`]): its start, its midpoint (stages 2 and 3) or its
-/// end. The caller precomputes the sun and optics for these three times (`stage as
-/// usize` indexes them in that order).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Stage {
-    /// `t`.
-    Start = 0,
-    /// `t + h/2`.
-    Mid = 1,
-    /// `t + h`.
-    End = 2,
-}
-
-/// The stages in the order [`rk4`] evaluates them.
-const STAGE_ORDER: [Stage; 4] = [Stage::Start, Stage::Mid, Stage::Mid, Stage::End];
 
 /// One classical RK4 step from `ta` to `tb` on `y' = f(t, y)`: step length
 /// `h = tb − ta`, stages at `ta`, `ta + 0.5 · (tb − ta)` (twice) and `tb`, in that order.
@@ -587,77 +565,6 @@ pub fn held_rk4(
     rest_piece(y0, t0, t1, y0[BETA], &mut rates)
 }
 
-/// The four-component state with a zero dose appended.
-#[inline]
-fn widen(y: &Augmented) -> Augmented5 {
-    Vector5::new(y[BETA], y[OMEGA], y[E_BIO], y[E_DRIVE], 0.0)
-}
-
-/// The first four components.
-#[inline]
-fn narrow(y: &Augmented5) -> Augmented {
-    Vector4::new(y[BETA], y[OMEGA], y[E_BIO], y[E_DRIVE])
-}
-
-/// A rate callback for the five-component functions from a four-component one that
-/// takes the stage instead of the time: the stages of a step come in [`STAGE_ORDER`].
-fn by_stage(mut p_bio: impl FnMut(Stage, f64) -> f64) -> impl FnMut(f64, f64) -> Rates {
-    let mut call = 0;
-    move |_, beta| {
-        let stage = STAGE_ORDER[call % 4];
-        call += 1;
-        Rates {
-            p_bio: p_bio(stage, beta),
-            dose: 0.0,
-        }
-    }
-}
-
-/// What a four-component substep did.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SubstepOutcome {
-    /// The state at the end of the substep.
-    pub y: Augmented,
-    /// The axis was stuck for the substep.
-    pub stuck: bool,
-    /// The axis counted as moving (not stuck and ω ≠ 0 at either end).
-    pub moving: bool,
-}
-
-/// [`capture_substep`] on the four-component state, a substep of length `h` with
-/// `p_bio(stage, β)` the biological power at that stage's time and tilt.
-pub fn substep(
-    mech: &Mechanics,
-    y0: &Augmented,
-    h: f64,
-    input: &SubstepInput,
-    p_bio: impl FnMut(Stage, f64) -> f64,
-) -> SubstepOutcome {
-    let out = capture_substep(mech, &widen(y0), 0.0, h, input, by_stage(p_bio));
-    SubstepOutcome {
-        y: narrow(&out.y),
-        stuck: out.stuck,
-        moving: !out.stuck && (y0[OMEGA] != 0.0 || out.y[OMEGA] != 0.0),
-    }
-}
-
-/// [`rest_rk4`] on the four-component state, with the biological power
-/// `p = [p0, pm, p1]` at the step's start, midpoint and end.
-#[inline]
-pub fn rk4_at_rest(y0: &Augmented, h: f64, p: [f64; 3]) -> Augmented {
-    narrow(&rest_rk4(
-        &widen(y0),
-        h,
-        p.map(|p_bio| Rates { p_bio, dose: 0.0 }),
-    ))
-}
-
-/// [`held_rk4`] on the four-component state: one RK4 substep of length `h` of the
-/// fixed mount, only the biological energy integrates `p_bio(stage, β)`.
-pub fn energies_only(y0: &Augmented, h: f64, p_bio: impl FnMut(Stage, f64) -> f64) -> Augmented {
-    narrow(&held_rk4(&widen(y0), 0.0, h, by_stage(p_bio)))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -686,13 +593,13 @@ mod tests {
     }
 
     /// Run `n` substeps of 0.1 s with no biology.
-    fn run(y: &mut Augmented, n: usize, inp: &SubstepInput) -> (usize, usize) {
+    fn run(y: &mut Augmented5, n: usize, inp: &SubstepInput) -> (usize, usize) {
         let (mut stuck, mut moving) = (0, 0);
         for _ in 0..n {
-            let o = substep(&mech(), y, 0.1, inp, |_, _| 0.0);
+            let o = capture_substep(&mech(), y, 0.0, 0.1, inp, |_, _| Rates::default());
             *y = o.y;
             stuck += usize::from(o.stuck);
-            moving += usize::from(o.moving);
+            moving += usize::from(o.t_moving > 0.0);
         }
         (stuck, moving)
     }
@@ -729,8 +636,10 @@ mod tests {
     #[test]
     fn rk4_matches_its_taylor_polynomial() {
         // y' = −y, one step of h = 0.1: RK4 gives exactly 1 − h + h²/2 − h³/6 + h⁴/24.
-        let y0 = Vector4::new(1.0, 0.0, 0.0, 0.0);
-        let y = rk4(&y0, 0.0, 0.1, |_, y| Vector4::new(-y[0], 0.0, 0.0, 0.0));
+        let y0 = Vector5::new(1.0, 0.0, 0.0, 0.0, 0.0);
+        let y = rk4(&y0, 0.0, 0.1, |_, y| {
+            Vector5::new(-y[0], 0.0, 0.0, 0.0, 0.0)
+        });
         let h: f64 = 0.1;
         let expect = 1.0 - h + h * h / 2.0 - h.powi(3) / 6.0 + h.powi(4) / 24.0;
         assert!((y[0] - expect).abs() < 1e-15);
@@ -778,9 +687,6 @@ mod tests {
                     r[usize::from(t != t0) + usize::from(t == t1)]
                 });
                 assert_eq!(bits(by_rk4), bits(by_callback));
-                // The four-component adapter gives the same first four components.
-                let four = rk4_at_rest(&narrow(&y0), h, p);
-                assert_eq!(four.map(f64::to_bits), narrow(&by_rk4).map(f64::to_bits));
             }
         }
     }
@@ -788,10 +694,10 @@ mod tests {
     #[test]
     fn below_breakaway_stays_stuck() {
         // |K_v · u + τ_ext| = |100 · 0.6 + 0| = 60 ≤ 65: stuck.
-        let mut y = Vector4::new(10.0, 0.0, 0.0, 0.0);
+        let mut y = Vector5::new(10.0, 0.0, 0.0, 0.0, 0.0);
         let (stuck, moving) = run(&mut y, 600, &input(0.6, 0.0));
         assert_eq!((stuck, moving), (600, 0));
-        assert_eq!(y, Vector4::new(10.0, 0.0, 0.0, 0.0));
+        assert_eq!(y, Vector5::new(10.0, 0.0, 0.0, 0.0, 0.0));
         // 100 · 0.6 − 10 = 50 and 100 · (−0.3) + 90 = 60: still stuck.
         assert_eq!(run(&mut y, 10, &input(0.6, -10.0)).0, 10);
         assert_eq!(run(&mut y, 10, &input(-0.3, 90.0)).0, 10);
@@ -803,7 +709,7 @@ mod tests {
     #[test]
     fn above_breakaway_moves_to_steady_rate() {
         // 100 · 0.6 + 10 = 70 > 65: breaks away.
-        let mut y = Vector4::new(0.0, 0.0, 0.0, 0.0);
+        let mut y = Vector5::new(0.0, 0.0, 0.0, 0.0, 0.0);
         let (stuck, _) = run(&mut y, 1, &input(0.6, 10.0));
         assert_eq!(stuck, 0);
         assert!(y[OMEGA] > 0.0 && y[BETA] > 0.0);
@@ -818,7 +724,7 @@ mod tests {
             w -= g / dg;
         }
         assert!((w - 0.5706).abs() < 1e-3);
-        let mut y = Vector4::new(-40.0, 0.0, 0.0, 0.0);
+        let mut y = Vector5::new(-40.0, 0.0, 0.0, 0.0, 0.0);
         let (_, moving) = run(&mut y, 300, &input(1.0, 0.0));
         assert_eq!(moving, 300);
         assert!((y[OMEGA] - w).abs() < 1e-9, "{} vs {w}", y[OMEGA]);
@@ -832,15 +738,17 @@ mod tests {
 
     #[test]
     fn stiction_capture_stops_the_axis() {
-        let mut y = Vector4::new(0.0, 0.0, 0.0, 0.0);
+        let mut y = Vector5::new(0.0, 0.0, 0.0, 0.0, 0.0);
         run(&mut y, 100, &input(1.0, 0.0));
         assert!((y[OMEGA] - 0.5706).abs() < 1e-3);
         // Command u = −0.5: dω/dt ≈ (100·(−0.5 − 0.57) − 43.4) / 770 · 57.3 ≈ −11 deg/s²,
         // so ω crosses zero inside the next substep (RK4 lands at ≈ −0.15 deg/s) and is
         // captured at exactly 0 ...
         let beta = {
-            let o = substep(&mech(), &y, 0.1, &input(-0.5, 0.0), |_, _| 0.0);
-            assert!(!o.stuck && o.moving);
+            let o = capture_substep(&mech(), &y, 0.0, 0.1, &input(-0.5, 0.0), |_, _| {
+                Rates::default()
+            });
+            assert!(!o.stuck && o.t_moving > 0.0);
             assert_eq!(o.y[OMEGA], 0.0);
             y = o.y;
             y[BETA]
@@ -850,7 +758,7 @@ mod tests {
         assert_eq!((stuck, moving), (100, 0));
         assert_eq!(y[BETA], beta);
         // A reversal command beyond break-away: captured, then slips the other way.
-        let mut y = Vector4::new(0.0, 0.0, 0.0, 0.0);
+        let mut y = Vector5::new(0.0, 0.0, 0.0, 0.0, 0.0);
         run(&mut y, 100, &input(1.0, 0.0));
         run(&mut y, 1, &input(-1.0, 0.0));
         assert_eq!(y[OMEGA], 0.0);
@@ -863,7 +771,7 @@ mod tests {
 
     #[test]
     fn hard_stop_holds() {
-        let mut y = Vector4::new(50.0, 0.0, 0.0, 0.0);
+        let mut y = Vector5::new(50.0, 0.0, 0.0, 0.0, 0.0);
         run(&mut y, 200, &input(1.4, 0.0));
         assert_eq!(y[BETA], LIMITS.1);
         assert_eq!(y[OMEGA], 0.0);
@@ -880,7 +788,7 @@ mod tests {
         run(&mut y, 20, &input(-1.4, 0.0));
         assert!(y[BETA] < LIMITS.1 && y[OMEGA] < 0.0);
         // And the lower stop.
-        let mut y = Vector4::new(-50.0, 0.0, 0.0, 0.0);
+        let mut y = Vector5::new(-50.0, 0.0, 0.0, 0.0, 0.0);
         run(&mut y, 200, &input(-1.4, 0.0));
         assert_eq!((y[BETA], y[OMEGA]), (LIMITS.0, 0.0));
         assert_eq!(hard_stop(60.0, 1.0, -55.0, 55.0), (55.0, 0.0));
@@ -890,22 +798,26 @@ mod tests {
     #[test]
     fn energies_integrate_when_stuck() {
         // Constant 10 W biology for 1 s while stuck: exactly 10 J.
-        let mut y = Vector4::new(0.0, 0.0, 0.0, 0.0);
+        let mut y = Vector5::new(0.0, 0.0, 0.0, 0.0, 0.0);
         for _ in 0..10 {
-            y = substep(&mech(), &y, 0.1, &input(0.0, 0.0), |_, _| 10.0).y;
+            y = capture_substep(&mech(), &y, 0.0, 0.1, &input(0.0, 0.0), |_, _| Rates {
+                p_bio: 10.0,
+                dose: 0.0,
+            })
+            .y;
         }
         assert!((y[E_BIO] - 10.0).abs() < 1e-12);
         // RK4 on a pure quadrature is Simpson's rule, exact for cubics in t; checked with
         // P(stage) = t² on [0, 0.1]: ∫ t² dt = 0.1³/3 = 3.3333e−4.
-        let y = substep(
+        let y = capture_substep(
             &mech(),
-            &Vector4::zeros(),
+            &Vector5::zeros(),
+            0.0,
             0.1,
             &input(0.0, 0.0),
-            |s, _| match s {
-                Stage::Start => 0.0,
-                Stage::Mid => 0.05 * 0.05,
-                Stage::End => 0.01,
+            |t, _| Rates {
+                p_bio: t * t,
+                dose: 0.0,
             },
         )
         .y;
@@ -1297,7 +1209,7 @@ mod tests {
     #[test]
     fn the_dose_leaves_the_other_components_alone() {
         // The same substeps with and without a dose rate: the first four components
-        // agree bit for bit under both rules, and the four-component adapter gives them.
+        // agree bit for bit under both rules.
         let m = mech();
         let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
         for rule in [Stiction::Capture, Stiction::EventLocated] {
@@ -1310,21 +1222,13 @@ mod tests {
                     dose: 0.0,
                     ..some_rates(t, b)
                 });
-                assert_eq!(
-                    narrow(&with.y).map(f64::to_bits),
-                    narrow(&without.y).map(f64::to_bits)
-                );
+                let first_four = |y: &Augmented5| [y[0], y[1], y[2], y[3]].map(f64::to_bits);
+                assert_eq!(first_four(&with.y), first_four(&without.y));
                 assert_eq!(
                     (with.stuck, with.t_moving),
                     (without.stuck, without.t_moving)
                 );
                 assert_eq!(without.y[H_OVER], 0.0);
-                if rule == Stiction::Capture {
-                    let four = substep(&m, &narrow(&y), t1 - t0, &inp, |s, b| {
-                        some_rates([t0, t0 + 0.5 * (t1 - t0), t1][s as usize], b).p_bio
-                    });
-                    assert_eq!(four.y.map(f64::to_bits), narrow(&with.y).map(f64::to_bits));
-                }
                 (y, z) = (with.y, without.y);
             }
             assert!(y[H_OVER] > 0.0);

@@ -72,20 +72,18 @@ pub fn relations(p: &PlantParams) -> Vec<Problem> {
             format!("must be >= mech.tau_c = {} N.m", m.tau_c),
         );
     }
-    if positive(m.h) {
-        if positive(m.j) && positive(m.k_v) && m.b >= 0.0 {
-            // Classical RK4 is stable for h·λ ≤ 2.78 on the real axis; the servo and the
-            // viscous term give λ = (K_v + b)·(180/π)/J. Beyond it the tilt oscillates.
-            let h_max = 2.78 * m.j / ((m.k_v + m.b) * 180.0 / std::f64::consts::PI);
-            check(
-                m.h <= h_max,
-                "mech.h",
-                m.h,
-                format!(
-                    "RK4 is unstable for the servo beyond h = 2.78 J / ((K_v + b) 180/pi) = {h_max:.4} s"
-                ),
-            );
-        }
+    if positive(m.h) && positive(m.j) && positive(m.k_v) && m.b >= 0.0 {
+        // Classical RK4 is stable for h·λ ≤ 2.78 on the real axis; the servo and the
+        // viscous term give λ = (K_v + b)·(180/π)/J. Beyond it the tilt oscillates.
+        let h_max = 2.78 * m.j / ((m.k_v + m.b) * 180.0 / std::f64::consts::PI);
+        check(
+            m.h <= h_max,
+            "mech.h",
+            m.h,
+            format!(
+                "RK4 is unstable for the servo beyond h = 2.78 J / ((K_v + b) 180/pi) = {h_max:.4} s"
+            ),
+        );
     }
     // The limits come out clamped to ±beta_hw even for an invalid geometry (reported
     // above), which still bounds where a start tilt can be.

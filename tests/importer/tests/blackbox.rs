@@ -58,7 +58,7 @@ fn coupled_design_day_meets_model_md_section_10() {
         run(Config::DualMode),
     );
     eprintln!("A: {a:?}\nB: {b:?}\ndual: {dual:?}");
-    // Tolerances of MODEL.md section 10 (and issue 3 for Baseline A).
+    // Tolerances of MODEL.md section 10.
     assert!(
         (dual.e_net / 1e3 - 1482.6).abs() <= 0.01 * 1482.6,
         "dual E_net {}",

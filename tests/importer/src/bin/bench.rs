@@ -534,7 +534,7 @@ fn run() -> Res<()> {
 
     let load1 = loadavg();
     println!();
-    println!("-- against the targets of issue 7 (Rust side) --");
+    println!("-- against the performance targets (Rust side) --");
     println!(
         "  plant <= 250 ns per substep (worst lit regime above):        {worst_lit:6.1} ns   {}",
         mark(worst_lit <= 250.0)
