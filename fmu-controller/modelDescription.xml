@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="BpvController" guid="{235cff9a-f96e-f4fa-cf4d-1fc79b447444}" description="Dual-mode tilt controller of a bio-photovoltaic tube array: sampled PID on the tilt with irradiance-triggered defocusing (hysteresis), anti-windup, slew-rate limit and rigid dead zone" author="BPV FMU project" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="BpvController" guid="{212ab826-1b0e-5a26-2b1a-121a16a1fbb1}" description="Dual-mode tilt controller of a bio-photovoltaic tube array: sampled PID on the tilt with irradiance-triggered defocusing (hysteresis), anti-windup, slew-rate limit and rigid dead zone" author="BPV FMU project" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="BpvController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -35,13 +35,13 @@
   <DefaultExperiment startTime="28800" stopTime="64800" stepSize="1"/>
   <ModelVariables>
     <ScalarVariable name="I_av" valueReference="1" description="Reference-sensor beam irradiance inside the array (the switching signal)" causality="input" variability="continuous">
-      <Real unit="W/m2" min="-100000" max="100000" start="0"/>
+      <Real unit="W/m2" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="beta" valueReference="2" description="Encoder tilt of the array" causality="input" variability="continuous">
-      <Real unit="deg" min="-360" max="360" start="0"/>
+      <Real unit="deg" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="sun_zenith" valueReference="3" description="Solar zenith angle, the Mode I target" causality="input" variability="continuous">
-      <Real unit="deg" min="-360" max="360" start="0"/>
+      <Real unit="deg" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="I_dif" valueReference="4" description="Diffuse share of I_av, from the plant's I_dif_av: tilting attenuates only the rest (0: the paper's clear-sky law)" causality="input" variability="continuous">
       <Real unit="W/m2" min="0" max="10000" start="0"/>

@@ -126,8 +126,9 @@ def test_logging_through_fmpys_logger_proxy(controller_fmu, tmp_path):
     assert lib.fmi2DoStep(c, t0 + h, h, 1) == OK
     assert any(cat == "logAll" and f"fmi2DoStep(t = {t0 + h:g}" in m
                for (i, _, cat, m) in _LOG if i == f"{lib.name}:cats")
-    assert lib.fmi2SetDebugLogging(c, 1, 1, (c_char_p * 1)(b"%s%n%x%p")) == ERROR
-    assert 'unknown log category "%s%n%x%p"' in lib.messages("cats", ERROR)[-1]
+    # An undeclared category: fmi2Warning naming it verbatim, the known ones applied.
+    assert lib.fmi2SetDebugLogging(c, 1, 1, (c_char_p * 1)(b"%s%n%x%p")) == WARNING
+    assert 'unknown log category "%s%n%x%p"' in lib.messages("cats", WARNING)[-1]
     assert lib.fmi2SetDebugLogging(c, 1, 1, (c_char_p * 1)(None)) == ERROR
     assert all(cat in categories for (i, _, cat, _) in _LOG if i.startswith(lib.name))
     assert all(i != "(NULL)" for (i, _, _, _) in _LOG)

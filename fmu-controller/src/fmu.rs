@@ -28,12 +28,11 @@ fmu_export::declare_variables! {
     #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
     pub struct ControllerInputs at (inputs) {
         /// Reference-sensor beam irradiance inside the array (the switching signal)
-        I_AV = 1 => i_av: f64 = 0.0, "I_av" .unit("W/m2").range(-1e5, 1e5).input();
+        I_AV = 1 => i_av: f64 = 0.0, "I_av" .unit("W/m2").input();
         /// Encoder tilt of the array
-        BETA = 2 => beta: f64 = 0.0, "beta" .unit("deg").range(-360.0, 360.0).input();
+        BETA = 2 => beta: f64 = 0.0, "beta" .unit("deg").input();
         /// Solar zenith angle, the Mode I target
-        SUN_ZENITH = 3 => sun_zenith: f64 = 0.0, "sun_zenith"
-            .unit("deg").range(-360.0, 360.0).input();
+        SUN_ZENITH = 3 => sun_zenith: f64 = 0.0, "sun_zenith" .unit("deg").input();
         /// Diffuse share of I_av, from the plant's I_dif_av: tilting attenuates only the
         /// rest (0: the paper's clear-sky law)
         I_DIF = 4 => i_dif: f64 = 0.0, "I_dif" .unit("W/m2").range(0.0, 1e4).input();

@@ -826,14 +826,22 @@ impl<M: FmuModel> Instance<M> {
         // them in a Vec, so that a set does not allocate: it sits in every
         // communication step of a co-simulation.
         let mut tunes = false;
+        // Every refused value of the call is named (a String allocates only then).
+        let mut refused = String::new();
         for (&vr, &x) in vrs.iter().zip(values) {
             let Some(v) = self.lookup(vr) else {
                 return Err(self.fail(func, &format!("unknown value reference {vr}")));
             };
             if let Err(why) = self.settable(v).and_then(|()| check(v, x)) {
-                return Err(self.fail(func, &format!("refused {} = {x}: {why}", v.name)));
+                if !refused.is_empty() {
+                    refused.push_str("; ");
+                }
+                refused.push_str(&format!("{} = {x}: {why}", v.name));
             }
             tunes |= v.causality == Causality::Parameter;
+        }
+        if !refused.is_empty() {
+            return Err(self.fail(func, &format!("refused {refused}")));
         }
         let stepping = self.s.state == State::StepComplete;
         // Only a tunable changed between steps needs the copy: inputs, the common

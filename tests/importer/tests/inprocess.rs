@@ -359,7 +359,7 @@ fn plant_takes_absurd_inputs_within_its_bounds() {
         h.init(T0, None);
     }
     // The edges of the declared ranges, switching every few seconds, with external
-    // DNI from -5 (read as 0) to 1e6 W/m2.
+    // DNI from -5 (read as 0) to its ceiling of 1e4 W/m2.
     assert_eq!(h.reset(), OK);
     assert_eq!(h.set_integer(&[pvr::SKY_SOURCE], &[2]), OK);
     h.init(T0, None);
@@ -377,7 +377,7 @@ fn plant_takes_absurd_inputs_within_its_bounds() {
         let phase = k / 7 % 4;
         let u = [1000.0, -1000.0, 0.0, 1000.0][phase as usize];
         let tau = [1e6, -1e6, 1e6, 0.0][(k / 11 % 4) as usize];
-        let dni = [-5.0, 1e6, 0.0, 900.0][(k / 13 % 4) as usize];
+        let dni = [-5.0, 1e4, 0.0, 900.0][(k / 13 % 4) as usize];
         let bio = [1000.0, 0.0, 1.0, 1000.0][(k / 17 % 4) as usize];
         assert_eq!(
             h.set_real(
