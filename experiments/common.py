@@ -27,7 +27,8 @@ CLEAR_SKY, EXTERNAL = 1, 2     # plant sky.source
 #: Plant and controller outputs the reference model records.
 PLANT_OUTPUTS = ("beta", "omega", "s_actuator", "sun_zenith", "sun_azimuth", "sun_altitude",
                  "dni", "xi", "I_av", "I_eff", "f_bio", "P_bio", "P_drive", "P_standby",
-                 "P_net", "E_bio", "E_drive", "E_standby", "E_net", "t_over", "t_moving")
+                 "P_net", "E_bio", "E_drive", "E_standby", "E_net", "t_over", "t_moving",
+                 "t_over_band", "H_over")
 CONTROLLER_OUTPUTS = ("u_cmd", "beta_ref", "I_filt", "error", "mode", "switches")
 
 #: Configurations (MODEL.md section 9) by choice name: plant choices, controller choices
@@ -51,7 +52,9 @@ LABELS = {"A": "Baseline A (fixed mount)", "B": "Baseline B (tracking)", "dual":
 class Result:
     """Outcome of one day simulation, from either the reference model or the FMUs.
 
-    Energies in J, times in s.  ``traj`` maps signal names (``"time"``, plant and
+    Energies in J, times in s, the exposure dose ``H_over`` in J/m² (MODEL.md section 7:
+    ``t_over`` is the knife-edge count of time above I_sat, ``t_over_band`` the time above
+    I_sat + bio.exposure_band, ``H_over`` the integral of max(0, I_eff - I_sat)).  ``traj`` maps signal names (``"time"``, plant and
     controller outputs) to arrays sampled at the communication points; empty when the
     run was not recorded.
     """
@@ -62,6 +65,8 @@ class Result:
     E_net: float
     t_over: float
     t_moving: float
+    t_over_band: float
+    H_over: float
     switches: int
     mode2_time: float
     I_eff_peak: float
@@ -82,6 +87,7 @@ class Result:
             "E_net_kJ": self.E_net / 1e3, "E_bio_kJ": self.E_bio / 1e3,
             "E_drive_kJ": self.E_drive / 1e3, "E_standby_kJ": self.E_standby / 1e3,
             "t_over_h": self.t_over / 3600.0, "t_moving_s": self.t_moving,
+            "t_over_band_h": self.t_over_band / 3600.0, "H_over_kJm2": self.H_over / 1e3,
             "switches": int(self.switches), "mode2_h": self.mode2_time / 3600.0,
             "I_eff_peak": self.I_eff_peak, "P_drive_peak_W": self.P_drive_peak,
             "duty_cycle_pct": 100.0 * self.duty_cycle,
@@ -93,8 +99,11 @@ def gain_pct(new: float, base: float) -> float:
     return 100.0 * (new / base - 1.0)
 
 
-#: The paper's numbers (MODEL.md section 10): value, absolute tolerance, unit.
+#: The paper's numbers (MODEL.md section 10): value, absolute tolerance, unit.  Where
+#: each comes from is in PROVENANCE.
 PAPER = {
+    "E_net_A_implied": (1394.7, 0.01 * 1394.7, "kJ"),
+    # This model's Baseline A (the paper prints none), checked tighter than the implied row.
     "E_net_A": (1393.7, 0.005 * 1393.7, "kJ"),
     "t_over_A": (4.24, 0.05, "h"),
     "E_net_dual": (1482.6, 0.01 * 1482.6, "kJ"),
@@ -117,3 +126,10 @@ PAPER = {
     "duty_cycle": (0.21, None, "%"),
     "P_mech_peak": (9.5, None, "W"),
 }
+#: Where a PAPER figure comes from (MODEL.md section 10): "paper" = printed in the paper,
+#: "implied" = follows from printed figures (the paper prints no Baseline A energy; its
+#: +6.3 % over A implies 1482.6 / 1.063 = 1394.7 kJ), "ours" = this model's own figure,
+#: which the paper does not print (Baseline A's 1393.7 kJ and 4.24 h), kept as checks.
+PROVENANCE = {k: "paper" for k in PAPER} | {"E_net_A_implied": "implied", "E_net_A": "ours",
+                                            "t_over_A": "ours"}
+PROVENANCE_TEXT = {"paper": "paper", "implied": "implied by the paper", "ours": "ours"}

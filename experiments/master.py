@@ -39,7 +39,7 @@ from .interface import Interface
 #: Plant outputs wired to the controller's inputs of the same name, in this order.
 COUPLED = ("I_av", "beta", "sun_zenith")
 #: Plant totals read at the end of a run.
-TOTALS = ("E_bio", "E_drive", "E_standby", "E_net", "t_over", "t_moving")
+TOTALS = ("E_bio", "E_drive", "E_standby", "E_net", "t_over", "t_moving", "t_over_band", "H_over")
 
 
 class FmuError(RuntimeError):
@@ -391,7 +391,8 @@ def _result(files: FmuFiles, plant: FMU2Slave, ctrl: FMU2Slave | None, config: s
     return Result(
         config=config, E_bio=totals["E_bio"], E_drive=totals["E_drive"],
         E_standby=totals["E_standby"], E_net=totals["E_net"], t_over=totals["t_over"],
-        t_moving=totals["t_moving"], switches=int(switches), mode2_time=mode2_time,
+        t_moving=totals["t_moving"], t_over_band=totals["t_over_band"], H_over=totals["H_over"],
+        switches=int(switches), mode2_time=mode2_time,
         I_eff_peak=float(traj["I_eff"].max()) if traj else math.nan,
         P_drive_peak=float(traj["P_drive"].max()) if traj else math.nan,
         run_length=opt.stop - opt.start, traj=traj)

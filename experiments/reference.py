@@ -22,7 +22,6 @@ vectorised sun-position helper.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
@@ -683,21 +682,9 @@ PLANT_RECORD = PLANT_OUTPUTS
 CONTROLLER_RECORD = CONTROLLER_OUTPUTS
 
 
-@dataclass
-class ReferenceResult(Result):
-    """A :class:`Result` with the exposure figures of section 7 the FMU results do not
-    carry yet: the dose H_over (J/m2) and the banded exposure t_over_band (s)."""
-    H_over: float = float("nan")
-    t_over_band: float = float("nan")
-
-    def summary(self) -> dict[str, float]:
-        return {**super().summary(), "H_over_kJ_m2": self.H_over / 1e3,
-                "t_over_band_h": self.t_over_band / 3600.0}
-
-
 def simulate(config: str = "dual", plant: dict | None = None, controller: dict | None = None,
              start: float = START, stop: float = STOP, comm_step: float = 1.0,
-             plant_step: float | None = None, record: bool = True) -> ReferenceResult:
+             plant_step: float | None = None, record: bool = True) -> Result:
     """Co-simulate one configuration ("A", "B" or "dual") from start to stop.
 
     Gauss-Seidel at every communication point: controller inputs from the plant's
@@ -750,16 +737,16 @@ def simulate(config: str = "dual", plant: dict | None = None, controller: dict |
         rec(n_steps, stop, po, co)
     else:
         traj = {}
-    return ReferenceResult(config=config, E_bio=pl.E_bio, E_drive=pl.E_drive,
-                           E_standby=pl.E_standby, E_net=po["E_net"], t_over=pl.t_over,
-                           t_moving=pl.t_moving, switches=ctrl.switches if ctrl else 0,
-                           mode2_time=mode2, I_eff_peak=i_eff_peak, P_drive_peak=p_drive_peak,
-                           run_length=stop - start, limits=(pl.beta_min, pl.beta_max), traj=traj,
-                           H_over=pl.H_over, t_over_band=pl.t_over_band)
+    return Result(config=config, E_bio=pl.E_bio, E_drive=pl.E_drive,
+                  E_standby=pl.E_standby, E_net=po["E_net"], t_over=pl.t_over,
+                  t_moving=pl.t_moving, t_over_band=pl.t_over_band, H_over=pl.H_over,
+                  switches=ctrl.switches if ctrl else 0,
+                  mode2_time=mode2, I_eff_peak=i_eff_peak, P_drive_peak=p_drive_peak,
+                  run_length=stop - start, limits=(pl.beta_min, pl.beta_max), traj=traj)
 
 
 def design_day(plant: dict | None = None, controller: dict | None = None,
-               **kw) -> dict[str, ReferenceResult]:
+               **kw) -> dict[str, Result]:
     """All three configurations on the design day."""
     return {c: simulate(c, plant, controller, **kw) for c in CONFIGS}
 

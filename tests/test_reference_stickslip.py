@@ -206,6 +206,6 @@ def test_design_day_exposure_figures(reference_day):
     for r in reference_day.values():
         assert 0.0 <= r.t_over_band <= r.t_over
         assert r.H_over > 0.0
-        assert r.summary()["H_over_kJ_m2"] == r.H_over / 1e3
+        assert r.summary()["H_over_kJm2"] == r.H_over / 1e3
     assert reference_day["dual"].H_over < 0.05 * reference_day["B"].H_over
     assert reference_day["dual"].t_moving > 0.0
