@@ -39,6 +39,7 @@ PLANT_MAP = {
     "mount.fixed_azimuth": "mount.fixed_azimuth",
     "bio.I_sat": "bio.I_sat",
     "bio.P_max": "bio.P_max",
+    "bio.exposure_band": "bio.exposure_band",
     "mech.J": "mech.J",
     "mech.K_v": "mech.K_v",
     "mech.tau_s": "mech.tau_s",
@@ -50,6 +51,7 @@ PLANT_MAP = {
     "mech.h": "mech.h",
     "mech.start_aligned": "mech.start_aligned",
     "mech.beta_start": "mech.beta_start",
+    "mech.stiction": "mech.stiction",
     "sensor.noise_sigma": "sensor.noise_sigma",
     "sensor.noise_seed": "sensor.noise_seed",
     "sensor.noise_start": "sensor.noise_start",
@@ -76,7 +78,11 @@ INPUT_MAP = {"u_cmd": "u_cmd", "dni_in": "dni_in", "tau_ext": "tau_ext", "bio_sc
 
 #: Known exceptions: parameters (and plant inputs) on one side only, name -> why.
 ONLY_IN_REFERENCE: dict[str, dict[str, str]] = {"plant": {}, "controller": {}, "inputs": {}}
-ONLY_IN_FMU: dict[str, dict[str, str]] = {"plant": {}, "controller": {}, "inputs": {}}
+ONLY_IN_FMU: dict[str, dict[str, str]] = {
+    "plant": {}, "controller": {},
+    "inputs": {"dhi_in": "diffuse light (MODEL.md section 3) is not in the reference model; "
+                         "at its default 0 the FMU's equations are the reference's"},
+}
 
 #: The reference model's choice values (experiments/common.py) -> (FMU, parameter, item).
 REFERENCE_CHOICES = {
@@ -87,6 +93,10 @@ REFERENCE_CHOICES = {
     "DUAL_MODE": ("controller", "strategy", "dual_mode"),
     "TRACKING": ("controller", "strategy", "tracking"),
 }
+
+
+#: The reference model's stick-slip rules (experiments/reference.py) -> mech.stiction item.
+REFERENCE_STICTION = {"CAPTURE": "capture", "EVENT_LOCATED": "event_located"}
 
 
 def reference_inputs() -> dict:
@@ -123,6 +133,9 @@ def test_reference_defaults_are_the_fmus(plant_fmu, controller_fmu, fmu, ref_val
 def test_reference_choice_values_are_the_fmus(plant_fmu, controller_fmu):
     for constant, (fmu, name, item) in REFERENCE_CHOICES.items():
         assert getattr(common, constant) == interface.choice(fmu, name, item), constant
+    for constant, item in REFERENCE_STICTION.items():
+        assert getattr(reference, constant) == interface.choice("plant", "mech.stiction", item), constant
+    assert set(REFERENCE_STICTION.values()) == set(interface.choices("plant", "mech.stiction"))
     # The reference's configurations are the master's, value for value.
     for config, (plant, ctrl) in common.CONFIGURATIONS.items():
         ref_plant, ref_ctrl = common.CONFIGS[config]
