@@ -26,13 +26,15 @@ RTOL = 1e-3
 #: angles 1e-3 deg (100x below the 0.1 deg sun-position requirement), rates 1e-3 deg/s
 #: (0.07 % of the slew rate), 0.01 mm of a 280 mm stroke, 0.5 W/m2 of ~1000 W/m2,
 #: 1e-4 on dimensionless factors, 1e-3 W on powers of up to ~60 W, 1 J on energies of
-#: up to ~200 kJ, and 0.2 s (two 0.1 s substeps) on the exposure and moving-time
-#: counters, which add whole substeps when a threshold test at a substep start flips.
+#: up to ~200 kJ, 1 J/m2 on the exposure dose (of up to ~200 kJ/m2), and 0.2 s (two
+#: 0.1 s substeps) on the exposure and moving-time counters, which add whole substeps
+#: when a threshold test at a substep start flips.
 ATOL = {
     "beta": 1e-3, "omega": 1e-3, "s_actuator": 1e-2, "sun_zenith": 1e-3, "sun_azimuth": 1e-3,
     "sun_altitude": 1e-3, "dni": 0.5, "xi": 1e-4, "I_av": 0.5, "I_eff": 0.5, "f_bio": 1e-4,
     "P_bio": 1e-3, "P_drive": 1e-3, "P_standby": 1e-3, "P_net": 1e-3,
     "E_bio": 1.0, "E_drive": 1.0, "E_standby": 1.0, "E_net": 1.0, "t_over": 0.2, "t_moving": 0.2,
+    "t_over_band": 0.2, "H_over": 1.0,
 }
 
 
