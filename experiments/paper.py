@@ -2,8 +2,12 @@
 
 Runs the nominal day, Fig. 9 (canyon factor for three pitches), the 7 x 9 (P, L) grid
 (Fig. 10), the Monte Carlo study (Fig. 12), the sensor-noise run and the P_max = 0.54
-bound, on a pool of two workers, then writes ``results/paper/REPORT.md``,
-``results/paper/summary.json`` and the figures.
+bound, and, for both stick-slip rules (mech.stiction, MODEL.md section 6), the nominal
+day, its conditioning (K_v, J, tau_s perturbed by round-off-sized amounts) and its
+convergence in the substep, on a pool of two workers; then writes
+``results/paper/REPORT.md``, ``results/paper/summary.json`` and the figures.  The report
+leads with the exposure figures that mean something (dose, banded hours) and labels
+every figure as the paper's, implied by the paper, or ours.
 """
 
 from __future__ import annotations
@@ -17,9 +21,10 @@ from pathlib import Path
 
 import numpy as np
 
-from . import figures
-from .common import PAPER, REPO, gain_pct
-from .design_day import eta_drive, i_sat, value
+from . import figures, interface
+from .common import PAPER, PROVENANCE, PROVENANCE_TEXT, REPO, gain_pct
+from .design_day import (DOSE_LABEL, T_BAND_LABEL, T_OVER_LABEL, dose_reduction_pct, eta_drive,
+                         i_sat, value)
 from .master import Options, merge
 from .sweep import run_tasks, tasks_for_all
 
@@ -35,9 +40,17 @@ PMAX_LOW = 0.54
 #: "Flat for L <= 275": spread of E_net over L in {200..275} at each P, relative to its
 #: mean, no larger than the +-1 % that MODEL.md allows on the grid optimum itself.
 FLAT_L, FLAT_REL = 275.0, 0.01
-#: Round-off-sized perturbations of the servo gain K_v (relative) to measure how well
-#: conditioned each nominal dual-mode figure is.
+#: Round-off-sized perturbations (relative) of K_v, J and tau_s to measure how well
+#: conditioned each nominal dual-mode figure is, under both stick-slip rules.
 SENSITIVITY_EPS = (-1e-8, -1e-10, -1e-12, 1e-12, 1e-10, 1e-8)
+COND_PARAMS = ("mech.K_v", "mech.J", "mech.tau_s")
+#: The two stick-slip rules of MODEL.md section 6 (mech.stiction), by the FMU's choice names.
+VERSIONS = {"v1": "capture", "v2": "event_located"}
+SYMBOLS = {"mech.K_v": "K_v", "mech.J": "J", "mech.tau_s": "τ_s"}
+#: Substeps of the convergence study (mech.h), s.
+CONV_H = (0.1, 0.05, 0.025)
+#: The figures the conditioning and convergence tables show.
+COND_FIGURES = ("E_net_kJ", "t_over_h", "t_over_band_h", "H_over_kJm2", "t_moving_s")
 
 
 @dataclass
@@ -47,6 +60,9 @@ class Study:
     grid_l: tuple = tuple(GRID_L)
     mc_n: int = MC_N
     mc_seed: int = MC_SEED
+    cond_params: tuple = COND_PARAMS
+    cond_eps: tuple = SENSITIVITY_EPS
+    conv_h: tuple = CONV_H
 
 
 # --------------------------------------------------------------------------- tasks
@@ -67,11 +83,30 @@ def monte_carlo_overrides(n: int, seed: int, base: dict) -> list[dict]:
     return out
 
 
+def stiction(version: str) -> int:
+    """mech.stiction of a version ("v1", "v2"), from the plant's description."""
+    return interface.choice("plant", "mech.stiction", VERSIONS[version])
+
+
+def base_version(base: dict) -> str:
+    """The version the nominal runs use (the plant's default unless overridden)."""
+    st = int(value(base, "plant", "mech.stiction"))
+    return next(v for v in VERSIONS if stiction(v) == st)
+
+
 def build_tasks(base: dict, study: Study, window: Options) -> list:
     """Every simulation of the paper, long ones first so the two workers stay busy."""
     sweep = Options(window.start, window.stop, window.comm_step, plant_substeps=1, record=False)
     recorded = Options(window.start, window.stop, window.comm_step, plant_substeps=1, record=True)
-    tasks = tasks_for_all("nominal", base, recorded)
+    nominal_v, h0 = base_version(base), value(base, "plant", "mech.h")
+    # Convergence in the substep (the finest first), then the nominal day under the other
+    # stick-slip rule; the base rule's h0 runs are the nominal ones.
+    tasks = [(("conv", v, h), "dual", merge(base, {"plant": {"mech.h": h}}, version_overrides(v)), sweep)
+             for h in sorted(study.conv_h) if h != h0 for v in VERSIONS]
+    tasks += tasks_for_all("nominal", base, recorded)
+    for v in VERSIONS:
+        if v != nominal_v:
+            tasks += tasks_for_all(("version", v), merge(base, version_overrides(v)), recorded)
     tasks += [(("grid", p, l), "dual", merge(base, {"plant": {"array.P": p, "linkage.L": l}}), sweep)
               for p in study.grid_p for l in study.grid_l]
     mc = monte_carlo_overrides(study.mc_n, study.mc_seed, base)
@@ -79,12 +114,27 @@ def build_tasks(base: dict, study: Study, window: Options) -> list:
         tasks += [(("mc", i, c), c, o, sweep) for i, o in enumerate(mc)]
     tasks.append((("noise",), "dual", merge(base, {"plant": NOISE}), sweep))
     tasks += tasks_for_all("pmax", merge(base, {"plant": {"bio.P_max": PMAX_LOW}}), sweep)
-    k_v = value(base, "plant", "mech.K_v")
-    tasks += [(("sens", eps), "dual", merge(base, {"plant": {"mech.K_v": k_v * (1 + eps)}}), recorded)
-              for eps in SENSITIVITY_EPS]
+    for v in VERSIONS:
+        vb = merge(base, version_overrides(v))
+        for name in study.cond_params:
+            x0 = value(base, "plant", name)
+            # K_v under the base rule is recorded: summary.json's "sensitivity" keeps the
+            # Mode II duration and the noon peak beside the totals.
+            opt = recorded if (v == nominal_v and name == "mech.K_v") else sweep
+            tasks += [(("cond", v, name, eps), "dual", merge(vb, {"plant": {name: x0 * (1 + eps)}}), opt)
+                      for eps in study.cond_eps]
     fig9 = Options(window.start, window.stop, comm_step=60.0, record=True)
     tasks += [(("fig9", p), "A", merge(base, {"plant": {"array.P": p}}), fig9) for p in FIG9_P]
     return tasks
+
+
+def version_overrides(version: str) -> dict:
+    return {"plant": {"mech.stiction": stiction(version)}}
+
+
+def version_result(res: dict, base: dict, version: str, config: str):
+    """The nominal day of ``config`` under ``version`` (the nominal run for the base rule)."""
+    return res[("nominal", config)] if version == base_version(base) else res[(("version", version), config)]
 
 
 # --------------------------------------------------------------------------- analysis
@@ -94,10 +144,11 @@ def stats(x: np.ndarray) -> dict[str, float]:
             "min": float(x.min()), "max": float(x.max())}
 
 
-def summarise(res: dict, study: Study) -> dict:
+def summarise(res: dict, study: Study, base: dict | None = None) -> dict:
     """summary.json content from the task results."""
+    base = merge(base)
     nominal = {c: res[("nominal", c)] for c in ("A", "B", "dual")}
-    keys = ("E_net_kJ", "E_bio_kJ", "E_drive_kJ", "E_standby_kJ", "t_over_h")
+    keys = ("E_net_kJ", "E_bio_kJ", "E_drive_kJ", "E_standby_kJ", "t_over_h", "t_over_band_h", "H_over_kJm2")
     s: dict = {"nominal": {c: {k: r.summary()[k] for k in keys} for c, r in nominal.items()}}
     d = nominal["dual"].summary()
     s["nominal"]["dual"].update({k: d[k] for k in ("switches", "mode2_h", "I_eff_peak", "t_moving_s",
@@ -106,6 +157,11 @@ def summarise(res: dict, study: Study) -> dict:
                               for k in ("switches", "t_moving_s", "P_drive_peak_W", "duty_cycle_pct")})
     s["gain_vs_A_pct"] = gain_pct(nominal["dual"].E_net, nominal["A"].E_net)
     s["gain_vs_B_pct"] = gain_pct(nominal["dual"].E_net, nominal["B"].E_net)
+    s["exposure"] = {
+        "band_W_m2": value(base, "plant", "bio.exposure_band"),
+        "dose_reduction_dual_vs_B_pct": dose_reduction_pct(nominal["dual"], nominal["B"]),
+        "dose_reduction_dual_vs_A_pct": dose_reduction_pct(nominal["dual"], nominal["A"]),
+    }
     grid = [{"P": p, "L": l, "E_net_kJ": res[("grid", p, l)].E_net / 1e3}
             for p in study.grid_p for l in study.grid_l]
     s["grid"] = grid
@@ -119,12 +175,57 @@ def summarise(res: dict, study: Study) -> dict:
     noise = res[("noise",)]
     s["noise"] = {"switches": noise.switches, "E_net_kJ": noise.E_net / 1e3, **NOISE}
     s["pmax_low"] = {c: res[("pmax", c)].E_net / 1e3 for c in ("A", "B", "dual")}
-    runs = [nominal["dual"]] + [res[("sens", eps)] for eps in SENSITIVITY_EPS]
-    s["sensitivity"] = {"K_v_rel_perturbation": [0.0, *SENSITIVITY_EPS],
+    nominal_v = base_version(base)
+    s["stiction"] = {"nominal": nominal_v, "values": {v: stiction(v) for v in VERSIONS}}
+    runs = [nominal["dual"]] + [res[("cond", nominal_v, "mech.K_v", eps)] for eps in study.cond_eps]
+    s["sensitivity"] = {"K_v_rel_perturbation": [0.0, *study.cond_eps], "stiction": nominal_v,
                         **{k: [r.summary()[k] for r in runs]
-                           for k in ("E_net_kJ", "t_over_h", "t_moving_s", "mode2_h", "switches",
-                                     "I_eff_peak")}}
+                           for k in ("E_net_kJ", "t_over_h", "t_over_band_h", "H_over_kJm2",
+                                     "t_moving_s", "mode2_h", "switches", "I_eff_peak")}}
+    version_keys = (*COND_FIGURES, "E_bio_kJ", "E_drive_kJ", "switches", "mode2_h", "I_eff_peak",
+                    "duty_cycle_pct")
+    s["versions"] = {v: {c: {k: version_result(res, base, v, c).summary()[k] for k in version_keys}
+                         for c in ("A", "B", "dual")} for v in VERSIONS}
+    for v in VERSIONS:
+        s["versions"][v]["gain_vs_A_pct"] = gain_pct(*(version_result(res, base, v, c).E_net for c in ("dual", "A")))
+        s["versions"][v]["gain_vs_B_pct"] = gain_pct(*(version_result(res, base, v, c).E_net for c in ("dual", "B")))
+        s["versions"][v]["dose_reduction_dual_vs_B_pct"] = dose_reduction_pct(
+            version_result(res, base, v, "dual"), version_result(res, base, v, "B"))
+    s["conditioning"] = conditioning(res, base, study)
+    s["convergence"] = convergence(res, base, study)
     return s
+
+
+def conditioning(res: dict, base: dict, study: Study) -> dict:
+    """Per version and parameter: the dual-mode figures at 0 and every perturbation, and
+    their spread (max - min); E_net's and H_over's also relative to the nominal value, in %."""
+    params = study.cond_params
+    out: dict = {"rel_perturbation": [0.0, *study.cond_eps], "parameters": list(params)}
+    for v in VERSIONS:
+        nominal = version_result(res, base, v, "dual")
+        out[v] = {}
+        for name in params:
+            runs = [nominal] + [res[("cond", v, name, eps)] for eps in study.cond_eps]
+            values = {k: [r.summary()[k] for r in runs] for k in (*COND_FIGURES, "switches")}
+            spread = {k: max(x) - min(x) for k, x in values.items()}
+            max_dev = {k: max(abs(y - x[0]) for y in x) for k, x in values.items()}
+            for k in ("E_net_kJ", "H_over_kJm2", "t_moving_s"):
+                spread[k + "_rel_pct"] = 100.0 * spread[k] / abs(values[k][0])
+                max_dev[k + "_rel_pct"] = 100.0 * max_dev[k] / abs(values[k][0])
+            out[v][name] = {"values": values, "spread": spread, "max_dev": max_dev}
+        out[v]["all"] = {"spread": {k: max(out[v][n]["spread"][k] for n in params)
+                                    for k in out[v][params[0]]["spread"]}}
+    return out
+
+
+def convergence(res: dict, base: dict, study: Study) -> dict:
+    """Per version: the dual-mode figures at each substep h of CONV_H."""
+    h0 = value(base, "plant", "mech.h")
+    out: dict = {"h": list(study.conv_h)}
+    for v in VERSIONS:
+        runs = [version_result(res, base, v, "dual") if h == h0 else res[("conv", v, h)] for h in study.conv_h]
+        out[v] = {k: [r.summary()[k] for r in runs] for k in (*COND_FIGURES, "switches")}
+    return out
 
 
 def grid_shape(study: Study, grid: list[dict]) -> dict:
@@ -144,7 +245,8 @@ def grid_shape(study: Study, grid: list[dict]) -> dict:
 # --------------------------------------------------------------------------- report
 
 def report_rows(s: dict) -> list[tuple]:
-    """(quantity, paper, ours, tolerance, within) for every row of MODEL.md section 10."""
+    """(quantity, paper, ours, tolerance, within) for every row of MODEL.md section 10; the
+    paper column says where its figure comes from (printed, implied, or this model's)."""
     n, mc = s["nominal"], s["monte_carlo"]
 
     def row(label, key, ours, fmt="{:.1f}", unit=None):
@@ -153,49 +255,219 @@ def report_rows(s: dict) -> list[tuple]:
         ok = abs(ours - paper) <= tol + 1e-12
         tol_unit = "pp" if unit == "%" else unit      # tolerances on percentages are points
         tol_txt = "exactly" if tol == 0 else f"±{tol:.{2 if tol < 1 else 1}f} {tol_unit}".rstrip()
-        return (label, f"{fmt.format(paper)} {unit}".rstrip(), f"{fmt.format(ours)} {unit}".rstrip(),
-                tol_txt, "yes" if ok else "**no**")
+        given = f"{fmt.format(paper)} {unit}".rstrip()
+        given = (f"not printed (ours: {given})" if PROVENANCE[key] == "ours"
+                 else f"{given} ({PROVENANCE_TEXT[PROVENANCE[key]]})")
+        note = "" if ok else f"outside by {abs(ours - paper) - tol:.3g} {tol_unit}".rstrip()
+        return (label, given, f"{fmt.format(ours)} {unit}".rstrip(), tol_txt, "yes" if ok else "**no**", note)
 
     best, shape = s["grid_best"], s["grid_shape"]
+    ke = "(knife-edge count)"
     rows = [
-        row("daily net energy, Baseline A (fixed)", "E_net_A", n["A"]["E_net_kJ"]),
-        row("exposure above I_sat, Baseline A", "t_over_A", n["A"]["t_over_h"], "{:.2f}"),
+        row("daily net energy, Baseline A (fixed)", "E_net_A_implied", n["A"]["E_net_kJ"]),
+        row(f"time above I_sat {ke}, Baseline A", "t_over_A", n["A"]["t_over_h"], "{:.2f}"),
         row("daily net energy, dual-mode", "E_net_dual", n["dual"]["E_net_kJ"]),
         row("gain over Baseline A (fixed)", "gain_vs_A", s["gain_vs_A_pct"], "{:+.1f}", "%"),
         row("gain over Baseline B (tracking)", "gain_vs_B", s["gain_vs_B_pct"], "{:+.1f}", "%"),
         row("standby loss, Baseline B", "E_standby", n["B"]["E_standby_kJ"]),
         row("standby loss, dual-mode", "E_standby", n["dual"]["E_standby_kJ"]),
-        row("exposure above I_sat, Baseline B", "t_over_B", n["B"]["t_over_h"], "{:.2f}"),
-        row("exposure above I_sat, dual-mode", "t_over_dual", n["dual"]["t_over_h"], "{:.2f}"),
+        row(f"exposure above I_sat {ke}, Baseline B", "t_over_B", n["B"]["t_over_h"], "{:.2f}"),
+        row(f"exposure above I_sat {ke}, dual-mode", "t_over_dual", n["dual"]["t_over_h"], "{:.2f}"),
         row("Mode II duration", "mode2", n["dual"]["mode2_h"], "{:.2f}"),
         row("mode switches per day (clean)", "switches", n["dual"]["switches"], "{:d}"),
         row("mode switches per day (σ = 50 W/m² noise)", "switches_noise", s["noise"]["switches"], "{:d}"),
         row("noon peak of I_eff, dual-mode", "I_eff_peak", n["dual"]["I_eff_peak"], "{:.0f}"),
         row("grid optimum, net energy", "grid_best", best["E_net_kJ"]),
-        ("grid optimum, location", "P = 75, L = 250", f"P = {best['P']:g}, L = {best['L']:g}",
+        ("grid optimum, location", "P = 75, L = 250 (paper)", f"P = {best['P']:g}, L = {best['L']:g}",
          "P = 75 with L ≤ 275", "yes" if best["P"] == 75 and best["L"] <= 275 else "**no**"),
-        ("grid: surface rises with P", "yes", "yes" if shape["rises_with_P"] else "no", "at every L",
+        ("grid: surface rises with P", "yes (paper)", "yes" if shape["rises_with_P"] else "no", "at every L",
          "yes" if shape["rises_with_P"] else "**no**"),
-        ("grid: flat for L ≤ 275", "yes", f"max spread {100 * shape['flat_max_rel_spread']:.2f} %",
+        ("grid: flat for L ≤ 275", "yes (paper)", f"max spread {100 * shape['flat_max_rel_spread']:.2f} %",
          f"spread ≤ {100 * FLAT_REL:.0f} %", "yes" if shape["flat_for_small_L"] else "**no**"),
-        ("grid: falls beyond L = 275", "yes", "yes" if shape["falls_beyond_L"] else "no",
+        ("grid: falls beyond L = 275", "yes (paper)", "yes" if shape["falls_beyond_L"] else "no",
          "strictly, at every P", "yes" if shape["falls_beyond_L"] else "**no**"),
         row("Monte Carlo gain over A, mean", "mc_vs_A_mean", mc["vs_A"]["mean"], "{:+.1f}", "%"),
-        ("Monte Carlo gain over A, std (min…max)", "1.8 % (2.9…10.0)",
+        ("Monte Carlo gain over A, std (min…max)", "1.8 % (2.9…10.0) (paper)",
          f"{mc['vs_A']['std']:.1f} % ({mc['vs_A']['min']:.1f}…{mc['vs_A']['max']:.1f})",
          "positive in every trial", "yes" if mc["all_positive_A"] else "**no**"),
         row("Monte Carlo gain over B, mean", "mc_vs_B_mean", mc["vs_B"]["mean"], "{:+.1f}", "%"),
-        ("Monte Carlo gain over B, std (min…max)", "3.1 % (10.0…20.7)",
+        ("Monte Carlo gain over B, std (min…max)", "3.1 % (10.0…20.7) (paper)",
          f"{mc['vs_B']['std']:.1f} % ({mc['vs_B']['min']:.1f}…{mc['vs_B']['max']:.1f})",
          "positive in every trial", "yes" if mc["all_positive_B"] else "**no**"),
         row("P_max = 0.54 W/m², dual-mode", "pmax_dual", s["pmax_low"]["dual"]),
         row("P_max = 0.54 W/m², Baseline B", "pmax_B", s["pmax_low"]["B"]),
         row("P_max = 0.54 W/m², Baseline A", "pmax_A", s["pmax_low"]["A"]),
-        ("duty cycle (dual-mode)", "0.21 %", f"{n['dual']['duty_cycle_pct']:.2f} %", "not a target", "n/a"),
-        ("peak mechanical driving power (dual-mode)", "9.5 W",
+        ("duty cycle (dual-mode)", "0.21 % (paper)", f"{n['dual']['duty_cycle_pct']:.2f} %", "not a target", "n/a"),
+        ("peak mechanical driving power (dual-mode)", "9.5 W (paper)",
          f"{s['P_mech_peak_W']:.2f} W", "not a target", "n/a"),
     ]
     return rows
+
+
+def exposure_lines(s: dict) -> list[str]:
+    """The exposure figures the report leads with: dose and banded hours (ours; the paper
+    prints neither), the knife-edge count beside the paper's."""
+    n, band = s["nominal"], s["exposure"]["band_W_m2"]
+    paper_t = {"A": "not printed (ours: 4.24 h)", "B": f"{PAPER['t_over_B'][0]:.2f} h (paper)",
+               "dual": f"{PAPER['t_over_dual'][0]:.2f} h (paper)"}
+    lines = [
+        "## Exposure", "",
+        "The paper judges exposure by the time with I_eff above I_sat. In Mode II the controller "
+        "holds I_eff at exactly I_sat, so that count sits on a knife-edge (MODEL.md section 7); the "
+        f"figures to judge exposure by are the dose H_over = ∫ max(0, I_eff − I_sat) dt and the time "
+        f"above I_sat + {band:g} W/m² (the paper's regulation band). The paper prints neither: every "
+        "figure in the first two columns is ours.", "",
+        f"| configuration | {DOSE_LABEL} (ours) | {T_BAND_LABEL.format(band=band)} (ours) | "
+        f"{T_OVER_LABEL} (ours) | {T_OVER_LABEL}, paper |",
+        "|---|---|---|---|---|",
+    ]
+    names = {"A": "Baseline A (fixed)", "B": "Baseline B (tracking)", "dual": "dual-mode"}
+    for c in ("A", "B", "dual"):
+        r = n[c]
+        lines.append(f"| {names[c]} | {r['H_over_kJm2']:.1f} kJ/m² | {r['t_over_band_h']:.2f} h | "
+                     f"{r['t_over_h']:.2f} h | {paper_t[c]} |")
+    e = s["exposure"]
+    lines += ["", f"Dose reduction of the dual mode (ours): **{e['dose_reduction_dual_vs_B_pct']:.1f} %** "
+              f"against Baseline B, {e['dose_reduction_dual_vs_A_pct']:.1f} % against Baseline A.", ""]
+    return lines
+
+
+def version_lines(s: dict) -> list[str]:
+    """The nominal day under both stick-slip rules, side by side (all figures ours)."""
+    v = s["versions"]
+    lines = [
+        "## The two stick-slip rules side by side", "",
+        "`mech.stiction` = 2 (event-located stops, the default, v2) and = 1 (end-of-substep capture, "
+        "this model's first version, v1); MODEL.md section 6. Every figure is ours. The report above "
+        f"uses {s['stiction']['nominal']}.", "",
+        "| figure | A, v1 | A, v2 | B, v1 | B, v2 | dual, v1 | dual, v2 |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    rows = (("net energy E_net (kJ)", "E_net_kJ", "{:.2f}"),
+            (f"{T_OVER_LABEL} (h)", "t_over_h", "{:.3f}"),
+            (T_BAND_LABEL.format(band=s["exposure"]["band_W_m2"]) + " (h)", "t_over_band_h", "{:.3f}"),
+            ("dose H_over (kJ/m²)", "H_over_kJm2", "{:.1f}"),
+            ("moving time t_moving (s)", "t_moving_s", "{:.0f}"),
+            ("mode switches", "switches", "{:d}"),
+            ("Mode II duration (h)", "mode2_h", "{:.3f}"))
+    for label, k, fmt in rows:
+        cells = [fmt.format(v[ver][c][k]) for c in ("A", "B", "dual") for ver in ("v1", "v2")]
+        lines.append(f"| {label} | {' | '.join(cells)} |")
+    lines.append(f"| gain over A / over B (%) | | | | | {v['v1']['gain_vs_A_pct']:+.2f} / "
+                 f"{v['v1']['gain_vs_B_pct']:+.2f} | {v['v2']['gain_vs_A_pct']:+.2f} / "
+                 f"{v['v2']['gain_vs_B_pct']:+.2f} |")
+    lines.append("")
+    return lines
+
+
+def conditioning_lines(s: dict) -> list[str]:
+    """The conditioning and convergence tables."""
+    c, cv = s["conditioning"], s["convergence"]
+    band = s["exposure"]["band_W_m2"]
+    eps = ", ".join(f"{e:+.0e}" for e in c["rel_perturbation"][1:])
+    lines = [
+        "## Conditioning", "",
+        f"The nominal dual-mode design day with {' or '.join(SYMBOLS.get(n, n) for n in c['parameters'])} "
+        f"scaled by (1 + ε), ε = {eps} — perturbations far below any physical meaning, of the size of "
+        "round-off in a different implementation. Each cell is the spread (largest minus smallest "
+        f"value) over the nominal run and the {len(c['rel_perturbation']) - 1} perturbed ones; E_net, "
+        "H_over and t_moving also relative to the nominal value. All figures ours.", "",
+        f"| rule | perturbed | E_net | {T_OVER_LABEL} | time above I_sat + {band:g} W/m² | dose H_over | "
+        "t_moving | switches |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for v in VERSIONS:
+        for name in (*c["parameters"], "all"):
+            sp = c[v][name]["spread"]
+            label = "any of the three" if name == "all" else name
+            lines.append(
+                f"| {v} | {label} | {sp['E_net_kJ'] * 1e3:.3g} J ({sp['E_net_kJ_rel_pct'] / 100:.1e}) | "
+                f"{sp['t_over_h']:.3f} h | {sp['t_over_band_h']:.3f} h | "
+                f"{sp['H_over_kJm2'] * 1e3:.3g} J/m² ({sp['H_over_kJm2_rel_pct']:.3g} %) | "
+                f"{sp['t_moving_s']:.1f} s ({sp['t_moving_s_rel_pct']:.2g} %) | {sp['switches']:.0f} |")
+    all1, all2 = c["v1"]["all"]["spread"], c["v2"]["all"]["spread"]
+    lines += [
+        "",
+        f"Under v1 the knife-edge count moves by up to {all1['t_over_h']:.2f} h and t_moving by "
+        f"{all1['t_moving_s_rel_pct']:.0f} %: which of two regimes the Mode II loop takes (stick-slip "
+        "bursts, or sliding just behind β_ref with I_eff a fraction of a W/m² above I_sat) depends on "
+        "round-off at the breakaway threshold, because a stop is only recognised at the end of a "
+        f"substep. Under v2 the same perturbations move it by {all2['t_over_h']:.3f} h, t_moving by "
+        f"{all2['t_moving_s_rel_pct']:.2g} %, the dose by {all2['H_over_kJm2_rel_pct']:.2g} % and E_net by "
+        f"{all2['E_net_kJ_rel_pct'] / 100:.1e} (relative).", "",
+    ]
+    if "mech.K_v" in c["parameters"]:
+        lines += [model_bounds_text(c["v2"]["mech.K_v"]["max_dev"]), ""]
+    lines += [
+        "### Convergence in the substep", "",
+        "The nominal dual-mode day at `mech.h` = " + ", ".join(f"{h:g}" for h in cv["h"]) +
+        " s (1 s communication step). All figures ours.", "",
+        f"| rule | h (s) | E_net (kJ) | {T_OVER_LABEL} (h) | time above I_sat + {band:g} W/m² (h) | "
+        "dose H_over (kJ/m²) | t_moving (s) | switches |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for v in VERSIONS:
+        for i, h in enumerate(cv["h"]):
+            r = {k: x[i] for k, x in cv[v].items()}
+            lines.append(f"| {v} | {h:g} | {r['E_net_kJ']:.3f} | {r['t_over_h']:.3f} | "
+                         f"{r['t_over_band_h']:.3f} | {r['H_over_kJm2']:.2f} | {r['t_moving_s']:.0f} | "
+                         f"{r['switches']} |")
+    lines += ["", convergence_text(cv, c), ""]
+    return lines
+
+
+#: The time counters add whole substeps where a threshold is crossed, a handful of times a
+#: day: a change of up to ten 0.1 s substeps with h is their resolution, not a trend.
+COUNTER_RESOLUTION_S = 1.0
+FIGURE_NAMES = {"E_net_kJ": "E_net", "t_over_h": "the knife-edge count", "t_over_band_h": "the banded time",
+                "H_over_kJm2": "the dose", "t_moving_s": "t_moving"}
+#: What MODEL.md section 6 says K_v * (1 + 1e-12 ... 1e-8) moves the nominal dual-mode
+#: figures by under the event-located rule (in an independent implementation of its text).
+MODEL_K_V_BOUNDS = {"t_over_h": (0.01, "h", "the knife-edge count"),
+                    "t_moving_s_rel_pct": (2.0, "%", "t_moving"),
+                    "H_over_kJm2_rel_pct": (0.01, "%", "the dose"),
+                    "E_net_kJ_rel_pct": (1e-4, "%", "E_net")}
+
+
+def model_bounds_text(max_dev: dict) -> str:
+    """The largest change from nominal under a K_v perturbation (v2) against MODEL.md's."""
+    parts = []
+    for k, (bound, unit, name) in MODEL_K_V_BOUNDS.items():
+        x = max_dev[k]
+        verdict = "within" if x <= bound else f"**above it by {x - bound:.2g} {unit}**"
+        shown = f"{x:.2g} {unit}" if k != "E_net_kJ_rel_pct" else f"{x / 100:.2g} relative"
+        limit = f"{bound:g} {unit}" if k != "E_net_kJ_rel_pct" else f"{bound / 100:g} relative"
+        parts.append(f"{name} {shown} (MODEL.md: ≤ {limit}; {verdict})")
+    return ("Against MODEL.md section 6 (v2, K_v, largest change from the nominal run): " +
+            "; ".join(parts) + ". Not tuned.")
+
+
+def convergence_text(cv: dict, c: dict | None = None) -> str:
+    """How far each figure moves from one h to the next, in words."""
+    parts = []
+    for v in VERSIONS:
+        d = {k: np.abs(np.diff(cv[v][k])) for k in COND_FIGURES}
+        parts.append(
+            f"{v}: between successive h, E_net moves by {' and '.join(f'{x * 1e3:.3g} J' for x in d['E_net_kJ'])}, "
+            f"the knife-edge count by {' and '.join(f'{x:.3f}' for x in d['t_over_h'])} h, "
+            f"the banded time by {' and '.join(f'{x:.3f}' for x in d['t_over_band_h'])} h, "
+            f"the dose by {' and '.join(f'{x * 1e3:.3g}' for x in d['H_over_kJm2'])} J/m² and "
+            f"t_moving by {' and '.join(f'{x:.0f}' for x in d['t_moving_s'])} s")
+        if c is not None:
+            spread = c[v]["all"]["spread"]
+            floor = {"t_over_h": COUNTER_RESOLUTION_S / 3600.0, "t_over_band_h": COUNTER_RESOLUTION_S / 3600.0,
+                     "t_moving_s": COUNTER_RESOLUTION_S}
+            inside = [k for k in COND_FIGURES if d[k].size and d[k].max() <= max(spread[k], floor.get(k, 0.0))]
+            wide = spread["t_moving_s_rel_pct"] > 10.0
+            parts[-1] += ((" — every change within that rule's round-off spread above (time counters: "
+                           f"or within {COUNTER_RESOLUTION_S:g} s)" +
+                           (f" (which is {spread['t_moving_s_rel_pct']:.0f} % of t_moving and "
+                            f"{spread['t_over_h']:.2f} h of the knife-edge count, so these figures "
+                            "cannot show convergence)" if wide else ""))
+                          if len(inside) == len(COND_FIGURES) else
+                          " — changes larger than that rule's round-off spread in " +
+                          ", ".join(FIGURE_NAMES[k] for k in COND_FIGURES if k not in inside))
+    return "; ".join(parts) + "."
 
 
 def differences(s: dict, rows: list[tuple]) -> list[str]:
@@ -205,6 +477,11 @@ def differences(s: dict, rows: list[tuple]) -> list[str]:
     b_paper = PAPER["E_net_dual"][0] / (1 + PAPER["gain_vs_B"][0] / 100)
     a_paper = PAPER["E_net_dual"][0] / (1 + PAPER["gain_vs_A"][0] / 100)
     out = [
+        f"**Provenance.** \"paper\" marks a figure printed in the paper's text or tables; \"implied by "
+        f"the paper\" one that follows from printed figures; everything else is ours. The paper prints "
+        f"no Baseline A energy or exposure: its +6.3 % over A implies A = {a_paper:.1f} kJ, and "
+        f"{PAPER['E_net_A'][0]:.1f} kJ and {PAPER['t_over_A'][0]:.2f} h are this model's figures "
+        f"(ours now: {e_a:.1f} kJ, {n['A']['t_over_h']:.2f} h). The doses and banded hours are ours.",
         f"**Gain over Baseline B.** Ours is {s['gain_vs_B_pct']:+.2f} % against the paper's +14.9 % "
         f"(MODEL.md expects about 1.3 pp less). The dual-mode yield ({e_d:.1f} kJ) and Baseline A "
         f"({e_a:.1f} kJ) match the paper (its figures imply A = {a_paper:.1f} kJ), so the gap sits in "
@@ -216,31 +493,21 @@ def differences(s: dict, rows: list[tuple]) -> list[str]:
         f"{n['dual']['t_moving_s']:.0f} s) and {n['B']['duty_cycle_pct']:.2f} % (Baseline B), against the "
         f"paper's 0.21 %. The velocity servo with Stribeck stiction moves in short stick-slip bursts whenever "
         f"the PID command exceeds the breakaway torque (|K_v u| > τ_s, i.e. an error of about "
-        f"{s['breakaway_error_deg']:.2f}°), and t_moving counts every substep with ω ≠ 0 — the paper does not say how "
-        f"its duty cycle was measured. The driving energy is tiny either way.",
+        f"{s['breakaway_error_deg']:.2f}°), and t_moving is the total length of the slipping pieces — the "
+        f"paper does not say how its duty cycle was measured. The driving energy is tiny either way.",
         f"**Peak driving power.** Ours is {s['P_mech_peak_W']:.2f} W mechanical "
         f"({n['dual']['P_drive_peak_W']:.2f} W electrical at η_drive = {s['eta_drive']:.2f}), sampled at the "
         f"1 s communication points, against the paper's 9.5 W. The paper does not state its drive-power law; "
         f"this model's P_drive = max(0, τ_drive·ω)/η with a velocity servo gives a lower peak (MODEL.md "
         f"section 10 says so). Not tuned.",
+        f"**Knife-edge exposure.** The paper's dual-mode exposure (3.08 h) counts time with I_eff > I_sat "
+        f"while the controller regulates I_eff to I_sat; ours is {n['dual']['t_over_h']:.2f} h, but only "
+        f"{n['dual']['t_over_band_h']:.2f} h of it is more than {s['exposure']['band_W_m2']:g} W/m² above "
+        f"I_sat, and the dose is {n['dual']['H_over_kJm2']:.1f} kJ/m² against {n['B']['H_over_kJm2']:.0f} "
+        f"kJ/m² for Baseline B. Under the first stick-slip rule (v1) the count is ill-conditioned "
+        f"(section Conditioning); under v2 it is stable, but it still weighs 0.1 W/m² above I_sat like "
+        f"400 W/m², so it is reported, not used to judge exposure.",
     ]
-    sens = s["sensitivity"]
-    spread = {k: (min(v), max(v)) for k, v in sens.items()}
-    out.append(
-        f"**Conditioning of the dual-mode exposure and duty cycle.** Perturbing the servo gain K_v by "
-        f"{', '.join(f'{e:+.0e}' for e in SENSITIVITY_EPS)} (relative; far below any physical meaning) "
-        f"moves the dual-mode exposure above I_sat over "
-        f"{spread['t_over_h'][0]:.2f}…{spread['t_over_h'][1]:.2f} h and t_moving over "
-        f"{spread['t_moving_s'][0]:.0f}…{spread['t_moving_s'][1]:.0f} s, while E_net stays within "
-        f"{spread['E_net_kJ'][0]:.2f}…{spread['E_net_kJ'][1]:.2f} kJ and the Mode II duration within "
-        f"{spread['mode2_h'][0]:.3f}…{spread['mode2_h'][1]:.3f} h (switches "
-        f"{', '.join(str(x) for x in sens['switches'])}). In Mode II the loop regulates I_eff to exactly "
-        f"I_sat through a stick-slip axis; depending on round-off at the breakaway threshold the axis "
-        f"either moves in stick-slip bursts or slides continuously just behind β_ref, and in the sliding "
-        f"regime I_eff sits a fraction of a W/m² above I_sat, which the exposure counts in full. "
-        f"The dual-mode exposure (paper 3.08 h) and the duty cycle are therefore not robust figures of "
-        f"this model: the spread above, not the tolerance band, is the measure of how far two correct "
-        f"implementations may differ. E_net, the switches and the Mode II window are robust. Not tuned.")
     mc = s["monte_carlo"]
     out.append(
         f"**Monte Carlo spread.** Means {mc['vs_A']['mean']:+.2f} % (A) and {mc['vs_B']['mean']:+.2f} % (B), "
@@ -249,7 +516,8 @@ def differences(s: dict, rows: list[tuple]) -> list[str]:
         f"numpy default_rng({mc['seed']}) here, so the individual trials cannot match the paper's).")
     flagged = [r for r in rows if r[4] == "**no**"]
     for r in flagged:
-        out.append(f"**Outside tolerance: {r[0]}.** Paper {r[1]}, ours {r[2]}, tolerance {r[3]}. "
+        by = f" ({r[5]})" if len(r) > 5 and r[5] else ""
+        out.append(f"**Outside tolerance: {r[0]}.** Paper {r[1]}, ours {r[2]}, tolerance {r[3]}{by}. "
                    f"Not tuned; to be investigated.")
     return out
 
@@ -277,15 +545,22 @@ def write_report(s: dict, out: Path, elapsed: float, n_sims: int, backend: str, 
         "# Reproduction of the paper's numbers (MODEL.md section 10)",
         "",
         f"Generated by `python -m experiments paper` (backend: {backend}; {n_sims} day simulations "
-        f"in {elapsed:.0f} s on {platform.machine()}). Energies per day, {nominal}",
+        f"in {elapsed:.0f} s on {platform.machine()}, {s['workers']} workers). Energies per day, {nominal} "
+        f"Stick-slip rule: `mech.stiction` = {s['stiction']['values'][s['stiction']['nominal']]} "
+        f"({s['stiction']['nominal']}, event-located stops) unless stated.",
         "",
-        "| quantity | paper | ours | tolerance | within |",
-        "|---|---|---|---|---|",
     ]
-    lines += [f"| {' | '.join(r)} |" for r in rows]
+    lines += exposure_lines(s)
+    lines += ["## MODEL.md section 10", "",
+              "| quantity | paper | ours | tolerance | within |",
+              "|---|---|---|---|---|"]
+    lines += [f"| {' | '.join(r[:5])} |" for r in rows]
     lines += ["", "Figures: `fig7_tracking.png`, `fig8_irradiance.png`, `fig9_canyon.png`, "
-              "`fig10_grid.png`, `fig11_energy_budget.png`, `fig12_monte_carlo.png`. "
-              "Numbers: `summary.json`.", "", "## Differences from the paper", ""]
+              "`fig10_grid.png`, `fig11_energy_budget.png`, `fig12_monte_carlo.png` (all ours, drawn after "
+              "the paper's Figs. 7-12). Numbers: `summary.json`.", ""]
+    lines += version_lines(s)
+    lines += conditioning_lines(s)
+    lines += ["## Differences from the paper", ""]
     for para in differences(s, rows):
         lines += [para, ""]
     path = out / "REPORT.md"
@@ -304,7 +579,8 @@ def main(base: dict | None = None, window: Options | None = None, backend: str =
     tasks = build_tasks(base, study, window)
     res = run_tasks(tasks, backend, workers, label="paper")
     elapsed = time.perf_counter() - t0
-    s = summarise(res, study)
+    s = summarise(res, study, base)
+    s["workers"] = workers
     s["eta_drive"] = eta_drive(base)
     s["P_mech_peak_W"] = s["eta_drive"] * s["nominal"]["dual"]["P_drive_peak_W"]
     # The tracking error at which the servo torque K_v K_p e breaks the static friction.

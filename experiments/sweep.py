@@ -137,7 +137,7 @@ def run_tasks(tasks: list, backend: str = "fmu", workers: int = 2, label: str = 
     return results
 
 
-def tasks_for_all(key: str, overrides: dict | None, opt: Options,
+def tasks_for_all(key, overrides: dict | None, opt: Options,
                   configs: Iterable[str] = ("A", "B", "dual")) -> list:
     """Tasks for several configurations with the same overrides; keys ``(key, config)``."""
     return [((key, c), c, overrides, opt) for c in configs]

@@ -1,8 +1,9 @@
 """MODEL.md section 10 through FMPy and the packaged FMUs, with the paper's tolerances.
 
-One module fixture runs a reduced paper study on two workers (nominal day, a 2 x 2
-(P, L) grid, an 8-trial Monte Carlo, the sensor-noise run and the P_max = 0.54 bound)
-through the same code path as `python -m experiments paper`.
+One module fixture runs a reduced paper study on two workers (nominal day under both
+stick-slip rules, a 2 x 2 (P, L) grid, an 8-trial Monte Carlo, the sensor-noise run, the
+P_max = 0.54 bound, one K_v perturbation and one finer substep) through the same code path
+as `python -m experiments paper`.
 """
 
 from __future__ import annotations
@@ -14,7 +15,8 @@ from experiments.common import PAPER
 from experiments.master import Options
 from experiments.sweep import run_tasks
 
-REDUCED = paper.Study(grid_p=(63.0, 75.0), grid_l=(250.0, 400.0), mc_n=8, mc_seed=42)
+REDUCED = paper.Study(grid_p=(63.0, 75.0), grid_l=(250.0, 400.0), mc_n=8, mc_seed=42,
+                      cond_params=("mech.K_v",), cond_eps=(1e-10,), conv_h=(0.1, 0.05))
 
 
 @pytest.fixture(scope="module")
@@ -32,6 +34,7 @@ def within(value, key):
 
 @pytest.mark.parametrize("key, path", [
     ("E_net_A", ("A", "E_net_kJ")),
+    ("E_net_A_implied", ("A", "E_net_kJ")),
     ("t_over_A", ("A", "t_over_h")),
     ("E_net_dual", ("dual", "E_net_kJ")),
     ("t_over_B", ("B", "t_over_h")),
@@ -111,3 +114,34 @@ def test_monte_carlo_factors():
         for name, x0 in nominal.items():
             assert lo * x0 <= o["plant"][name] <= hi * x0, name
     assert sets == paper.monte_carlo_overrides(50, 42, paper.merge({}))   # reproducible
+
+
+def test_exposure_figures(summary):
+    """Dose and banded exposure for every configuration; the dual mode cuts the dose."""
+    n = summary["nominal"]
+    for c in ("A", "B", "dual"):
+        r = n[c]
+        assert r["H_over_kJm2"] > 0, c
+        assert 0 < r["t_over_band_h"] < r["t_over_h"], c
+    # Mode II holds I_eff at I_sat: the dose falls far more than the knife-edge count.
+    reduction = summary["exposure"]["dose_reduction_dual_vs_B_pct"]
+    assert reduction == pytest.approx(100 * (1 - n["dual"]["H_over_kJm2"] / n["B"]["H_over_kJm2"]))
+    assert reduction > 90
+    assert n["dual"]["t_over_band_h"] < 0.25 * n["B"]["t_over_band_h"]
+
+
+def test_versions_conditioning_and_convergence_are_reported(summary):
+    v, c, cv = summary["versions"], summary["conditioning"], summary["convergence"]
+    assert summary["stiction"]["nominal"] == "v2"
+    assert v["v2"]["dual"]["E_net_kJ"] == summary["nominal"]["dual"]["E_net_kJ"]
+    assert v["v1"]["dual"]["t_moving_s"] != v["v2"]["dual"]["t_moving_s"]   # the rule reached the plant
+    for ver in paper.VERSIONS:
+        assert c[ver]["mech.K_v"]["values"]["E_net_kJ"][0] == v[ver]["dual"]["E_net_kJ"]
+        assert len(c[ver]["mech.K_v"]["values"]["t_over_h"]) == 1 + len(REDUCED.cond_eps)
+        assert cv[ver]["E_net_kJ"][0] == v[ver]["dual"]["E_net_kJ"]
+        assert len(cv[ver]["H_over_kJm2"]) == len(REDUCED.conv_h)
+    # Halving h under the event-located rule barely moves the energy and the dose.
+    assert cv["v2"]["E_net_kJ"][1] == pytest.approx(cv["v2"]["E_net_kJ"][0], rel=1e-5)
+    assert cv["v2"]["H_over_kJm2"][1] == pytest.approx(cv["v2"]["H_over_kJm2"][0], rel=1e-3)
+    rows = paper.conditioning_lines(summary) + paper.version_lines(summary) + paper.exposure_lines(summary)
+    assert any("knife-edge count" in line for line in rows)
