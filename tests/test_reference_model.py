@@ -1,15 +1,15 @@
 """The independent Python reference model against the FMUs on the nominal design day.
 
-Conditioning matters here.  The dual-mode closed loop regulates I_eff to exactly
-I_sat through a stick-slip axis, and under end-of-substep capture (mech.stiction = 1)
-which of two valid regimes it takes in Mode II (stick-slip bursts, or continuous
-sliding just behind beta_ref) depends on round-off at the breakaway threshold:
-perturbing K_v by 1e-12 relative in the reference model with that rule moves
-the dual-mode exposure above I_sat from 3.00 h to 3.64 h and t_moving from 1430 s to
-7357 s, while E_net changes by 3e-5 and the Mode II window not at all.  So E_net,
-switches, the Mode II duration and the well-conditioned exposures (A, B: I_eff crosses
-I_sat transversally) are compared tightly; the dual-mode exposure and t_moving are not
-(test_design_day checks the exposure against the paper's band).
+Conditioning matters here.  The dual-mode closed loop regulates I_eff to exactly I_sat
+through a stick-slip axis.  Under end-of-substep capture (mech.stiction = 1) which of two
+valid regimes it takes in Mode II (stick-slip bursts, or continuous sliding just behind
+beta_ref) depends on round-off at the breakaway threshold: a 1e-10 relative change of K_v
+moves the dual-mode exposure above I_sat by up to 0.7 h and t_moving by a factor of two,
+so under that rule two implementations cannot be compared on those figures at all.  Under
+the default event-located rule (mech.stiction = 2) the same perturbations move them by
+hundredths of an hour and a few per cent (tests/test_conditioning.py), and that is the
+band in which the two implementations must agree here.  E_net, switches, the Mode II
+window, the banded exposure and the dose are compared tightly in every configuration.
 """
 
 from __future__ import annotations
@@ -44,10 +44,32 @@ def test_mode2_window_agrees(fmu_day, reference_day):
     assert fmu_day["dual"].mode2_time == pytest.approx(reference_day["dual"].mode2_time, abs=5.0)
 
 
+#: The dual-mode figures that stay sensitive to round-off under the event-located rule,
+#: with the band a 1e-10 relative change of K_v is allowed to move them by in one
+#: implementation (tests/test_conditioning.py): two implementations may differ as much.
+DUAL_T_OVER_ABS, DUAL_T_MOVING_REL, DUAL_H_OVER_REL = 0.02 * 3600.0, 0.03, 5e-4
+
+
 @pytest.mark.parametrize("config", ["A", "B"])
 def test_exposure_agrees(fmu_day, reference_day, config):
     """Exposure above I_sat where it is well conditioned: within one minute of 4-5 h."""
     assert fmu_day[config].t_over == pytest.approx(reference_day[config].t_over, abs=60.0)
+
+
+@pytest.mark.parametrize("config", CONFIGS)
+def test_dose_and_banded_exposure_agree(fmu_day, reference_day, config):
+    """The exposure figures of MODEL.md section 7 that do not sit on the knife-edge."""
+    f, r = fmu_day[config], reference_day[config]
+    assert f.H_over > 0 and f.t_over_band > 0
+    assert f.H_over == pytest.approx(r.H_over, rel=DUAL_H_OVER_REL if config == "dual" else E_REL)
+    assert f.t_over_band == pytest.approx(r.t_over_band, abs=60.0)
+
+
+def test_dual_mode_knife_edge_figures_agree(fmu_day, reference_day):
+    """Under the event-located rule the dual-mode t_over and t_moving are comparable."""
+    f, r = fmu_day["dual"], reference_day["dual"]
+    assert f.t_over == pytest.approx(r.t_over, abs=DUAL_T_OVER_ABS)
+    assert f.t_moving == pytest.approx(r.t_moving, rel=DUAL_T_MOVING_REL)
 
 
 def test_fixed_mount_is_exact(fmu_day, reference_day):

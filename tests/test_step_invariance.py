@@ -22,13 +22,25 @@ def assert_same(a: np.ndarray, b: np.ndarray, name: str) -> None:
     np.testing.assert_allclose(a, b, rtol=RTOL, atol=RTOL * scale, err_msg=name)
 
 
-@pytest.mark.parametrize("config", ["dual", "B"])
-def test_plant_at_0_1_s_equals_plant_at_1_s(fmu_files, fmu_day, config):
-    fine = run(fmu_files, config, None, Options(plant_substeps=10, record=True))
-    coarse = fmu_day[config]                       # plant stepped at 1 s
-    assert fine.E_net == pytest.approx(coarse.E_net, rel=RTOL)
+#: Plant totals read at the end of a run, each of which must not depend on the slicing.
+TOTALS = ("E_bio", "E_drive", "E_standby", "E_net", "t_over", "t_over_band", "H_over", "t_moving")
+
+
+@pytest.mark.parametrize("config, rule", [("dual", None), ("B", None), ("dual", "capture")])
+def test_plant_at_0_1_s_equals_plant_at_1_s(fmu_files, fmu_day, config, rule):
+    """The default rule against the session's design day; the first version's rule
+    (mech.stiction = capture) as well, both step sizes run here."""
+    overrides = None if rule is None else {"plant": {
+        "mech.stiction": interface.choice("plant", "mech.stiction", rule)}}
+    fine = run(fmu_files, config, overrides, Options(plant_substeps=10, record=True))
+    coarse = fmu_day[config] if rule is None else run(fmu_files, config, overrides, Options(record=True))
+    for attr in TOTALS:
+        assert getattr(fine, attr) == pytest.approx(getattr(coarse, attr), rel=RTOL, abs=1e-12), attr
+    assert coarse.H_over > 0 and coarse.t_over_band > 0 and coarse.t_moving > 0
     assert fine.switches == coarse.switches
     assert fine.traj.keys() == coarse.traj.keys()
+    # Every Real output is recorded, the exposure figures of MODEL.md section 7 included.
+    assert set(interface.outputs("plant", "Real")) | {"H_over", "t_over_band"} <= fine.traj.keys()
     np.testing.assert_array_equal(fine.traj["time"], coarse.traj["time"])
     for name in fine.traj.keys() - {"time"}:
         assert_same(fine.traj[name], coarse.traj[name], name)
@@ -40,7 +52,8 @@ def test_fixed_mount_one_step_per_day(fmu_files, fmu_day):
     whole.comm_step = whole.stop - whole.start
     one = run(fmu_files, "A", None, whole)
     ref = fmu_day["A"]
-    for attr in ("E_bio", "E_net", "t_over"):
+    assert ref.H_over > 0 and ref.t_over_band > 0
+    for attr in ("E_bio", "E_net", "t_over", "t_over_band", "H_over"):
         assert getattr(one, attr) == pytest.approx(getattr(ref, attr), rel=RTOL), attr
 
 
