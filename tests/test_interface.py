@@ -79,7 +79,14 @@ INPUT_MAP = {"u_cmd": "u_cmd", "dni_in": "dni_in", "tau_ext": "tau_ext", "bio_sc
 #: Known exceptions: parameters (and plant inputs) on one side only, name -> why.
 ONLY_IN_REFERENCE: dict[str, dict[str, str]] = {"plant": {}, "controller": {}, "inputs": {}}
 ONLY_IN_FMU: dict[str, dict[str, str]] = {
-    "plant": {}, "controller": {},
+    "plant": {
+        "sky.diffuse_factor": "diffuse light is not in the reference model",
+        "array.glass_transmittance": "not in the reference model; its default 1 is no loss",
+        "bio.eta_ext": "not in the reference model; its default 1 is the paper's numbers",
+        "mech.standby_mode": "not in the reference model; its default 1 is the paper's "
+                             "standby over the whole run",
+    },
+    "controller": {},
     "inputs": {"dhi_in": "diffuse light (MODEL.md section 3) is not in the reference model; "
                          "at its default 0 the FMU's equations are the reference's"},
 }
