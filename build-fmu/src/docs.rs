@@ -62,6 +62,13 @@ fn columns(v: &ScalarVariable, enums: &[(String, Vec<(i32, String)>)]) -> [Strin
                 String::new(),
             ]
         }
+        TypeElement::String(s) => [
+            "String".into(),
+            String::new(),
+            s.start.clone().unwrap_or_default(),
+            String::new(),
+            String::new(),
+        ],
     }
 }
 

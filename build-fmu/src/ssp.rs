@@ -90,6 +90,7 @@ fn connectors(element: &str, md: &ModelDescription) -> String {
             },
             TypeElement::Integer(_) | TypeElement::Enumeration(_) => "<ssc:Integer/>".into(),
             TypeElement::Boolean(_) => "<ssc:Boolean/>".into(),
+            TypeElement::String(_) => "<ssc:String/>".into(),
         };
         s.push_str(&format!(
             "          <ssd:Connector name=\"{}\" kind=\"{}\">{ty}</ssd:Connector>\n",

@@ -26,7 +26,8 @@
 /// ```
 ///
 /// A field row is `CONST = vr => field: type [= start], "fmi.name" .builder()…;` with
-/// `type` one of `f64`, `i32`, `bool`; the struct lives at the given path from the
+/// `type` one of `f64`, `i32`, `bool`, `String` (its start a string literal:
+/// `file: String = ""`); the struct lives at the given path from the
 /// model, in parentheses (`at (inputs)`, `at (params.mech)`). The builder calls are those of
 /// [`Variable`](crate::Variable) (`.unit`, `.range`, `.above`, `.choices`, `.parameter`,
 /// `.input`, `.output`, …); `.output()` and `.calculated_parameter()` drop the setter.
@@ -110,12 +111,14 @@ macro_rules! declare_variables {
     };
 
     (@default $ty:ident) => { <$ty as ::core::default::Default>::default() };
+    (@default String, $start:expr) => { ::std::string::String::from($start) };
     (@default $ty:ident, $start:expr) => { $start };
 
     (@start $ty:ident, $row:expr) => { $row };
     (@start f64, $row:expr, $start:expr) => { $row.start($start) };
     (@start i32, $row:expr, $start:expr) => { $row.start_int($start) };
     (@start bool, $row:expr, $start:expr) => { $row.start_bool($start) };
+    (@start String, $row:expr, $start:expr) => { $row.start_str($start) };
 
     (@field f64, $model:ty, $vr:expr, $name:literal, ($($at:tt)*), $field:ident) => {
         $crate::Variable::<$model>::real($vr, $name, |m: &$model| m.$($at)*.$field)
@@ -130,6 +133,11 @@ macro_rules! declare_variables {
             .set_bool(|m: &mut $model, v: bool| m.$($at)*.$field = v)
     };
 
+    (@field String, $model:ty, $vr:expr, $name:literal, ($($at:tt)*), $field:ident) => {
+        $crate::Variable::<$model>::string($vr, $name, |m: &$model| m.$($at)*.$field.as_str())
+            .set_str(|m: &mut $model, v: &str| m.$($at)*.$field = v.into())
+    };
+
     (@computed f64, $model:ty, $vr:expr, $name:literal, $get:expr) => {
         $crate::Variable::<$model>::real($vr, $name, $get)
     };
@@ -138,5 +146,8 @@ macro_rules! declare_variables {
     };
     (@computed bool, $model:ty, $vr:expr, $name:literal, $get:expr) => {
         $crate::Variable::<$model>::boolean($vr, $name, $get)
+    };
+    (@computed String, $model:ty, $vr:expr, $name:literal, $get:expr) => {
+        $crate::Variable::<$model>::string($vr, $name, $get)
     };
 }

@@ -242,5 +242,8 @@ fn type_element(ty: VarType) -> md::TypeElement {
             declared_type: declared_type.into(),
             start,
         }),
+        VarType::String { start } => md::TypeElement::String(md::StringAttrs {
+            start: start.map(Into::into),
+        }),
     }
 }

@@ -512,7 +512,7 @@ pub unsafe fn get_string<M: FmuModel>(
     unsafe {
         with_instance::<M>(c, F, fmu, |inst| {
             match (slice(vr, nvr), slice_mut(value, nvr)) {
-                (Some(vrs), Some(_)) => status(inst.get_string(vrs)),
+                (Some(vrs), Some(out)) => status(inst.get_string(vrs, out)),
                 _ => null_arg(inst, F, "vr or value"),
             }
         })
@@ -604,7 +604,16 @@ pub unsafe fn set_string<M: FmuModel>(
     unsafe {
         with_instance::<M>(c, F, fmu, |inst| {
             match (slice(vr, nvr), slice(value, nvr)) {
-                (Some(vrs), Some(_)) => status(inst.set_string(vrs)),
+                (Some(vrs), Some(values)) => {
+                    let texts: Vec<Option<&CStr>> = values
+                        .iter()
+                        // SAFETY: module contract: each pointer is NULL or a
+                        // NUL-terminated string valid for the duration of the call;
+                        // the borrows end before it returns (the model copies).
+                        .map(|&p| (!p.is_null()).then(|| CStr::from_ptr(p)))
+                        .collect();
+                    status(inst.set_string(vrs, &texts))
+                }
                 _ => null_arg(inst, F, "vr or value"),
             }
         })

@@ -352,11 +352,34 @@ impl<M: FmuModel> Harness<M> {
         (s, out.into_iter().map(|b| b != 0).collect())
     }
 
-    /// `fmi2GetString` (these models have no String variables).
+    /// `fmi2GetString`, the values not read (for status checks).
     pub fn get_string(&mut self, vrs: &[u32]) -> fmi2Status {
+        self.get_string_ptrs(vrs).0
+    }
+
+    /// `fmi2GetString`: the pointers as returned (NULL where nothing was written).
+    /// They are the FMU's and valid until the next call into the instance.
+    pub fn get_string_ptrs(&mut self, vrs: &[u32]) -> (fmi2Status, Vec<fmi2String>) {
         let mut out = vec![std::ptr::null(); vrs.len()];
         // SAFETY: both arrays hold `vrs.len()` elements.
-        unsafe { ffi::get_string::<M>(self.fmu, self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) }
+        let s = unsafe {
+            ffi::get_string::<M>(self.fmu, self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
+        };
+        (s, out)
+    }
+
+    /// `fmi2GetString`, each value copied out (`None` where nothing was written).
+    pub fn get_strings(&mut self, vrs: &[u32]) -> (fmi2Status, Vec<Option<String>>) {
+        let (s, ptrs) = self.get_string_ptrs(vrs);
+        let texts = ptrs
+            .into_iter()
+            .map(|p| {
+                // SAFETY: NULL, or a NUL-terminated string the FMU keeps until the next
+                // call into the instance; it is copied before any such call.
+                (!p.is_null()).then(|| unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned())
+            })
+            .collect();
+        (s, texts)
     }
 
     /// `fmi2SetReal`.
@@ -382,8 +405,30 @@ impl<M: FmuModel> Harness<M> {
     /// `fmi2SetString` with empty strings.
     pub fn set_string(&mut self, vrs: &[u32]) -> fmi2Status {
         let v = vec![c"".as_ptr(); vrs.len()];
-        // SAFETY: both arrays hold `vrs.len()` elements.
-        unsafe { ffi::set_string::<M>(self.fmu, self.c, vrs.as_ptr(), vrs.len(), v.as_ptr()) }
+        // SAFETY: every pointer is a static C string.
+        unsafe { self.set_string_raw(vrs, &v) }
+    }
+
+    /// `fmi2SetString` of these texts (each must be free of NUL bytes).
+    pub fn set_strings(&mut self, vrs: &[u32], values: &[&str]) -> fmi2Status {
+        let owned: Vec<CString> = values
+            .iter()
+            .map(|t| CString::new(*t).expect("no NUL in test strings"))
+            .collect();
+        let ptrs: Vec<fmi2String> = owned.iter().map(|c| c.as_ptr()).collect();
+        // SAFETY: every pointer is one of `owned`, alive until this returns.
+        unsafe { self.set_string_raw(vrs, &ptrs) }
+    }
+
+    /// `fmi2SetString` of raw pointers (NULL, or bytes that are not UTF-8).
+    ///
+    /// # Safety
+    /// Each pointer is NULL or a NUL-terminated string that lives until this returns.
+    pub unsafe fn set_string_raw(&mut self, vrs: &[u32], values: &[fmi2String]) -> fmi2Status {
+        assert_eq!(vrs.len(), values.len());
+        // SAFETY: both arrays hold `vrs.len()` elements; each string pointer is NULL or
+        // valid for the call (the caller's contract).
+        unsafe { ffi::set_string::<M>(self.fmu, self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
     }
 
     /// `fmi2SetDebugLogging`.

@@ -2,7 +2,7 @@
 //! access through the model's table, stepping, and FMU state snapshots. The C
 //! functions in [`crate::ffi`] only convert pointers and call into this.
 
-use std::ffi::{CStr, CString};
+use std::ffi::{CStr, CString, c_char};
 
 use serde::{Deserialize, Serialize};
 
@@ -299,6 +299,10 @@ pub struct Instance<M: FmuModel> {
     /// so each keeps its address (the `fmi2FMUstate`) while the vector grows; dropped
     /// with the instance, so fmi2FreeInstance frees them all.
     states: Vec<Box<Snapshot<M>>>,
+    /// The strings the last fmi2GetString returned: the FMU owns them, and they stay
+    /// valid until the next fmi2GetString or fmi2FreeInstance (FMI 2.0 only promises
+    /// until the next call into the instance).
+    strings_out: Vec<CString>,
 }
 
 /// A computed Real: value reference, getter, name, and whether it is an output.
@@ -367,6 +371,7 @@ impl<M: FmuModel> Instance<M> {
             by_vr: Self::vr_table(),
             computed,
             states: Vec::new(),
+            strings_out: Vec::new(),
         }
     }
 
@@ -752,22 +757,80 @@ impl<M: FmuModel> Instance<M> {
         )
     }
 
-    /// fmi2GetString: these models have no String variables.
-    pub fn get_string(&mut self, vrs: &[u32]) -> CallResult {
-        self.prepare_get("fmi2GetString", vrs.len(), vrs.len())?;
-        match vrs.first() {
-            Some(&vr) => Err(self.unknown_vr("fmi2GetString", vr, "String")),
-            None => Ok(()),
+    /// fmi2GetString: each value as a pointer to a NUL-terminated copy that this
+    /// instance owns (see `strings_out`). The previous call's copies are dropped
+    /// first; a refused call leaves `values` unwritten.
+    pub fn get_string(&mut self, vrs: &[u32], values: &mut [*const c_char]) -> CallResult {
+        const F: &str = "fmi2GetString";
+        self.prepare_get(F, vrs.len(), values.len())?;
+        self.strings_out.clear();
+        for &vr in vrs {
+            let Some((v, get)) = self.lookup(vr).and_then(|v| match v.access {
+                Access::String { get, .. } => Some((v, get)),
+                _ => None,
+            }) else {
+                self.strings_out.clear();
+                return Err(self.unknown_vr(F, vr, "String"));
+            };
+            match CString::new(get(&self.s.model)) {
+                Ok(c) => self.strings_out.push(c),
+                Err(_) => {
+                    self.strings_out.clear();
+                    let msg = format!(
+                        "{} holds a NUL character, which a C string cannot hold",
+                        v.name
+                    );
+                    return Err(self.fail(F, &msg));
+                }
+            }
         }
+        for (out, c) in values.iter_mut().zip(&self.strings_out) {
+            *out = c.as_ptr();
+        }
+        Ok(())
     }
 
-    /// fmi2SetString: these models have no String variables.
-    pub fn set_string(&mut self, vrs: &[u32]) -> CallResult {
-        self.check(Call::Set, "fmi2SetString")?;
-        match vrs.first() {
-            Some(&vr) => Err(self.unknown_vr("fmi2SetString", vr, "String")),
-            None => Ok(()),
+    /// fmi2SetString, from the master's C strings (`None`: a NULL pointer). Every
+    /// string is checked (not NULL, UTF-8, settable now) before any is applied; the
+    /// model keeps its own copy.
+    pub fn set_string(&mut self, vrs: &[u32], values: &[Option<&CStr>]) -> CallResult {
+        const F: &str = "fmi2SetString";
+        self.check(Call::Set, F)?;
+        if vrs.len() != values.len() {
+            return Err(self.fail(F, "value and reference arrays differ in length"));
         }
+        let mut texts = Vec::with_capacity(values.len());
+        for (&vr, value) in vrs.iter().zip(values) {
+            let Some(v) = self.lookup(vr) else {
+                return Err(self.fail(F, &format!("unknown value reference {vr}")));
+            };
+            let text = match value.map(|c| c.to_str()) {
+                Some(Ok(text)) => text,
+                Some(Err(e)) => {
+                    let msg = format!(
+                        "refused {} = {:?}: not UTF-8 ({e})",
+                        v.name,
+                        value.map(|c| c.to_string_lossy()).unwrap_or_default()
+                    );
+                    return Err(self.fail(F, &msg));
+                }
+                None => {
+                    return Err(self.fail(F, &format!("refused {}: the value is NULL", v.name)));
+                }
+            };
+            texts.push(Quoted(text));
+        }
+        self.set_values(
+            F,
+            vrs,
+            &texts,
+            |v, x| v.check_string(x.0),
+            |v, m, x| {
+                if let Access::String { set: Some(set), .. } = v.access {
+                    set(m, x.0)
+                }
+            },
+        )
     }
 
     fn unknown_vr(&mut self, func: &str, vr: u32, ty: &str) -> Status {
@@ -1152,6 +1215,11 @@ impl<M: FmuModel> Instance<M> {
                     check_integer(v, x).map_err(|why| format!("{} = {x}: {why}", v.name))
                 }
                 Access::Boolean { .. } => Ok(()),
+                Access::String { get, .. } => {
+                    let x = get(&s.model);
+                    v.check_string(x)
+                        .map_err(|why| format!("{} = {x:?}: {why}", v.name))
+                }
             };
             out.extend(verdict.err());
         }
@@ -1197,6 +1265,16 @@ impl<M: FmuModel> Instance<M> {
     }
 }
 
+/// A string value in messages: quoted, so that an empty or padded value shows.
+#[derive(Clone, Copy)]
+struct Quoted<'a>(&'a str);
+
+impl std::fmt::Display for Quoted<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{:?}", self.0)
+    }
+}
+
 fn check_real<M: FmuModel>(v: &Variable<M>, x: f64) -> Result<(), String> {
     v.check_real(x)
 }
@@ -1223,6 +1301,9 @@ fn apply_start_values<M: FmuModel>(model: &mut M) {
                 Access::Integer { set: Some(set), .. },
             ) => set(model, x),
             (VarType::Boolean { start: Some(x) }, Access::Boolean { set: Some(set), .. }) => {
+                set(model, x)
+            }
+            (VarType::String { start: Some(x) }, Access::String { set: Some(set), .. }) => {
                 set(model, x)
             }
             _ => {}

@@ -89,6 +89,11 @@ pub enum VarType {
         /// Start value (an item value).
         start: Option<i32>,
     },
+    /// `<String>`: text (a file name), never continuous.
+    String {
+        /// Start value.
+        start: Option<&'static str>,
+    },
 }
 
 /// One legal value of a choice parameter: value, name, meaning.
@@ -119,6 +124,14 @@ pub enum Access<M> {
         get: fn(&M) -> bool,
         /// Write a value (`None`: read-only).
         set: Option<fn(&mut M, bool)>,
+    },
+    /// String variable. The setter gets a borrowed string and keeps its own copy, so
+    /// the master's buffer may be reused as soon as fmi2SetString returns.
+    String {
+        /// Read the current value.
+        get: fn(&M) -> &str,
+        /// Write a value (`None`: read-only).
+        set: Option<fn(&mut M, &str)>,
     },
 }
 
@@ -373,6 +386,15 @@ impl<M> Variable<M> {
         v
     }
 
+    /// A String variable read by `get` (discrete: FMI allows only Reals to be
+    /// continuous).
+    pub const fn string(vr: u32, name: &'static str, get: fn(&M) -> &str) -> Self {
+        let ty = VarType::String { start: None };
+        let mut v = Self::base(vr, name, ty, Access::String { get, set: None });
+        v.variability = Variability::Discrete;
+        v
+    }
+
     /// An Enumeration variable of type `declared_type`, accessed as Integer.
     pub const fn enumeration(
         vr: u32,
@@ -505,6 +527,15 @@ impl<M> Variable<M> {
         self
     }
 
+    /// Set the start value of a String.
+    pub const fn start_str(mut self, value: &'static str) -> Self {
+        match &mut self.ty {
+            VarType::String { start } => *start = Some(value),
+            _ => panic!("start_str() on a non-String variable"),
+        }
+        self
+    }
+
     /// Make a Real writable.
     pub const fn set_real(mut self, set: fn(&mut M, f64)) -> Self {
         match self.access {
@@ -543,6 +574,20 @@ impl<M> Variable<M> {
                 }
             }
             _ => panic!("set_bool() on a non-Boolean variable"),
+        }
+        self
+    }
+
+    /// Make a String writable.
+    pub const fn set_str(mut self, set: fn(&mut M, &str)) -> Self {
+        match self.access {
+            Access::String { get, .. } => {
+                self.access = Access::String {
+                    get,
+                    set: Some(set),
+                }
+            }
+            _ => panic!("set_str() on a non-String variable"),
         }
         self
     }
@@ -599,6 +644,7 @@ impl<M> Variable<M> {
             Access::Real { get, .. } => Access::Real { get, set: None },
             Access::Integer { get, .. } => Access::Integer { get, set: None },
             Access::Boolean { get, .. } => Access::Boolean { get, set: None },
+            Access::String { get, .. } => Access::String { get, set: None },
         };
         self
     }
@@ -681,6 +727,18 @@ impl<M: FmuModel> Variable<M> {
             _ => Err("it is not a Boolean variable".into()),
         }
     }
+
+    /// May `x` be given to this String variable? `Err(reason)` if not. A NUL byte is
+    /// refused: fmi2GetString could not hand the value back whole.
+    pub fn check_string(&self, x: &str) -> Result<(), String> {
+        match self.ty {
+            VarType::String { .. } if x.contains('\0') => {
+                Err("it contains a NUL character, which a C string cannot hold".into())
+            }
+            VarType::String { .. } => Ok(()),
+            _ => Err("it is not a String variable".into()),
+        }
+    }
 }
 
 /// `1 (clear_sky), 2 (input)`: the legal values of a choice, for messages.
@@ -718,6 +776,10 @@ pub fn declared_problems<M: FmuModel>(model: &M) -> Vec<Problem> {
             Access::Boolean { get, .. } => {
                 let x = get(model);
                 (x.to_string(), v.check_boolean(x))
+            }
+            Access::String { get, .. } => {
+                let x = get(model);
+                (format!("{x:?}"), v.check_string(x))
             }
         };
         if let Err(reason) = verdict {
@@ -793,6 +855,7 @@ pub fn check_table<M: FmuModel>() -> Vec<String> {
             Access::Real { set, .. } => set.is_some(),
             Access::Integer { set, .. } => set.is_some(),
             Access::Boolean { set, .. } => set.is_some(),
+            Access::String { set, .. } => set.is_some(),
         };
         if settable != has_setter {
             bad.push(format!(
@@ -825,6 +888,12 @@ pub fn check_table<M: FmuModel>() -> Vec<String> {
                 }
                 Some((v.check_boolean(x), get(&reference) == x))
             }
+            (VarType::String { start: Some(x) }, Access::String { get, set }) => {
+                if let Some(set) = set {
+                    set(&mut applied, x);
+                }
+                Some((v.check_string(x), get(&reference) == x))
+            }
             _ => None,
         };
         match start {
@@ -848,6 +917,7 @@ pub fn check_table<M: FmuModel>() -> Vec<String> {
             Access::Real { get, .. } => get(&applied).to_bits() == get(&reference).to_bits(),
             Access::Integer { get, .. } => get(&applied) == get(&reference),
             Access::Boolean { get, .. } => get(&applied) == get(&reference),
+            Access::String { get, .. } => get(&applied) == get(&reference),
         };
         if !same {
             bad.push(format!(
@@ -887,6 +957,13 @@ fn scramble<M: FmuModel>(m: &mut M) {
             } => {
                 let x = get(m);
                 set(m, !x);
+            }
+            Access::String {
+                get,
+                set: Some(set),
+            } => {
+                let x = format!("{}~", get(m));
+                set(m, &x);
             }
             _ => {}
         }

@@ -317,6 +317,8 @@ pub enum TypeElement {
     Boolean(BooleanAttrs),
     /// `<Enumeration>`.
     Enumeration(EnumerationAttrs),
+    /// `<String>`.
+    String(StringAttrs),
 }
 
 /// Attributes of `<Real>`.
@@ -359,6 +361,14 @@ pub struct BooleanAttrs {
     /// Start value.
     #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
     pub start: Option<bool>,
+}
+
+/// Attributes of `<String>`.
+#[derive(Debug, Clone, PartialEq, Serialize, Default)]
+pub struct StringAttrs {
+    /// Start value.
+    #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+    pub start: Option<String>,
 }
 
 /// Attributes of `<Enumeration>` in a variable.

@@ -122,6 +122,7 @@ fn start_present(ty: &TypeElement) -> bool {
         TypeElement::Integer(i) => i.start.is_some(),
         TypeElement::Boolean(b) => b.start.is_some(),
         TypeElement::Enumeration(e) => e.start.is_some(),
+        TypeElement::String(s) => s.start.is_some(),
     }
 }
 
@@ -171,6 +172,14 @@ fn type_problems(
             i.start.map(f64::from),
         )),
         TypeElement::Boolean(_) => {}
+        TypeElement::String(s) => {
+            if s.start.as_deref().is_some_and(|x| x.contains('\0')) {
+                p.push(format!(
+                    "{}: the start value contains a NUL character",
+                    v.name
+                ));
+            }
+        }
         TypeElement::Enumeration(e) => {
             let ty = md
                 .type_definitions

@@ -124,6 +124,20 @@ fn renders_attributes_children_and_numbers() {
 }
 
 #[test]
+fn renders_a_string_start_escaped() {
+    let mut md = sample();
+    md.model_variables.variables[1].ty = TypeElement::String(StringAttrs {
+        start: Some("a<b>&\"c\".csv".into()),
+    });
+    let xml = md.to_xml();
+    assert!(
+        xml.contains(r#"<String start="a&lt;b&gt;&amp;&quot;c&quot;.csv"/>"#),
+        "{xml}"
+    );
+    assert_eq!(lint(&md), Vec::<String>::new());
+}
+
+#[test]
 fn sample_is_lint_clean() {
     assert_eq!(lint(&sample()), Vec::<String>::new());
 }
@@ -194,6 +208,11 @@ fn lint_catches_each_rule() {
             md.model_variables.variables[1].ty = TypeElement::Enumeration(EnumerationAttrs {
                 declared_type: "Nope".into(),
                 start: Some(1),
+            })
+        }),
+        ("the start value contains a NUL character", |md| {
+            md.model_variables.variables[1].ty = TypeElement::String(StringAttrs {
+                start: Some("a\0b".into()),
             })
         }),
         ("Outputs must list", |md| {

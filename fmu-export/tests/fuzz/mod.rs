@@ -425,6 +425,27 @@ fn set_each_ok<M: FmuModel>(s: State, items: &[SetItem]) -> bool {
     })
 }
 
+/// As [`set_verdict`], for fmi2SetString of empty strings.
+fn string_set_verdict<M: FmuModel>(s: State, vrs: &[u32]) -> Option<bool> {
+    let each = vrs.iter().all(|&vr| {
+        M::variables().iter().any(|v| {
+            v.vr == vr
+                && matches!(v.access, Access::String { .. })
+                && matches!(v.causality, Causality::Parameter | Causality::Input)
+                && !(s == State::StepComplete
+                    && v.causality == Causality::Parameter
+                    && v.variability != Variability::Tunable)
+        })
+    });
+    let tunes = vrs.iter().any(|&vr| {
+        M::variables()
+            .iter()
+            .any(|v| v.vr == vr && v.causality == Causality::Parameter)
+    });
+    // A tunable change while stepping also passes through `validate`.
+    (!(each && tunes && s == State::StepComplete)).then_some(each)
+}
+
 fn get_verdict<M: FmuModel>(vrs: &[u32], kind: u8) -> bool {
     vrs.iter().all(|vr| {
         M::variables().iter().any(|v| {
@@ -434,6 +455,7 @@ fn get_verdict<M: FmuModel>(vrs: &[u32], kind: u8) -> bool {
                     (0, Access::Real { .. })
                         | (1, Access::Integer { .. })
                         | (2, Access::Boolean { .. })
+                        | (3, Access::String { .. })
                 )
         })
     })
@@ -624,7 +646,9 @@ pub fn run<M: FmuModel>(t: &Target, ops: &[Op]) -> Result<(), TestCaseError> {
                 h.set_boolean(&vrs, &xs)
             }
             Op::SetString(vrs) => {
-                expect_ok = Some(vrs.is_empty());
+                // Empty strings: legal for a String variable, refused by the toy's
+                // validation later, which fmi2ExitInitializationMode must then name.
+                expect_ok = string_set_verdict::<M>(s0, vrs);
                 h.set_string(vrs)
             }
             Op::GetReal(vrs) => {
@@ -644,8 +668,12 @@ pub fn run<M: FmuModel>(t: &Target, ops: &[Op]) -> Result<(), TestCaseError> {
                 h.get_boolean(vrs).0
             }
             Op::GetString(vrs) => {
-                expect_ok = Some(vrs.is_empty());
-                h.get_string(vrs)
+                expect_ok = Some(get_verdict::<M>(vrs, 3));
+                let (st, texts) = h.get_strings(vrs);
+                if st == OK {
+                    prop_assert!(texts.iter().all(Option::is_some), "{:?}", texts);
+                }
+                st
             }
             Op::GetState => {
                 expect_ok = Some(true);

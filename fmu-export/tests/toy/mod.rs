@@ -22,6 +22,7 @@ pub struct Toy {
     pub n: i32,
     pub flag: bool,
     pub mode: i32,
+    pub file: FileName,
     pub panic_at: f64,
     pub nan_at: f64,
     pub k2: f64,
@@ -39,6 +40,7 @@ pub const GAIN: u32 = 101;
 pub const N: u32 = 102;
 pub const FLAG: u32 = 103;
 pub const MODE: u32 = 104;
+pub const FILE: u32 = 107;
 pub const PANIC_AT: u32 = 105;
 pub const NAN_AT: u32 = 106;
 pub const K2: u32 = 200;
@@ -47,7 +49,20 @@ pub const COUNT: u32 = 301;
 pub const POSITIVE: u32 = 302;
 pub const T_SEEN: u32 = 303;
 
-static VARIABLES: [Variable<Toy>; 13] = [
+/// The start value of `p.file`: characters the XML must escape, and non-ASCII text.
+pub const FILE_START: &str = "in/<toy> & \"data\" é.csv";
+
+/// A String parameter whose default is its (non-empty) start value.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FileName(pub String);
+
+impl Default for FileName {
+    fn default() -> Self {
+        Self(FILE_START.into())
+    }
+}
+
+static VARIABLES: [Variable<Toy>; 14] = [
     Variable::real(U, "u", |m: &Toy| m.u)
         .set_real(|m, v| m.u = v)
         .input()
@@ -84,6 +99,10 @@ static VARIABLES: [Variable<Toy>; 13] = [
         .set_real(|m, v| m.nan_at = v)
         .parameter()
         .start(-1.0),
+    Variable::string(FILE, "p.file", |m: &Toy| &m.file.0)
+        .set_str(|m, v| m.file.0 = v.into())
+        .parameter()
+        .start_str(FILE_START),
     Variable::real(K2, "k2", |m: &Toy| m.k2)
         .calculated_parameter()
         .unit("deg"),
@@ -158,6 +177,9 @@ impl FmuModel for Toy {
                 self.gain,
                 "p.gain · p.n must not exceed 25",
             ));
+        }
+        if self.file.0.is_empty() {
+            p.push(Problem::new("p.file", "\"\"", "must name a file"));
         }
         if self.flag && self.mode == 2 {
             p.push(Problem::new(

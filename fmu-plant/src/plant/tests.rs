@@ -106,6 +106,7 @@ fn fields(o: &PlantOutputs) -> Vec<(&'static str, f64)> {
             Access::Real { get, .. } => (v.name, get(&p)),
             Access::Integer { get, .. } => (v.name, f64::from(get(&p))),
             Access::Boolean { get, .. } => (v.name, f64::from(u8::from(get(&p)))),
+            Access::String { .. } => unreachable!("{} is a String; the plant has none", v.name),
         })
         .collect()
 }

@@ -137,7 +137,7 @@ fn bad_values_are_refused<M: FmuModel>() -> usize {
                         cases += 1;
                     }
                 }
-                VarType::Boolean { .. } => {}
+                VarType::Boolean { .. } | VarType::String { .. } => {}
             }
         }
     }
@@ -185,12 +185,13 @@ fn misuse_is_refused<M: FmuModel>() {
         let is_real = matches!(v.access, Access::Real { .. });
         let is_int = matches!(v.access, Access::Integer { .. });
         let is_bool = matches!(v.access, Access::Boolean { .. });
+        let is_str = matches!(v.access, Access::String { .. });
         // Getters of the wrong type.
         for (wrong, get) in [
             (!is_real, 0usize),
             (!is_int, 1),
             (!is_bool, 2),
-            (true, 3), // no String variables at all
+            (!is_str, 3),
         ] {
             if !wrong {
                 continue;
@@ -206,7 +207,12 @@ fn misuse_is_refused<M: FmuModel>() {
             assert_refusal(&h, v.name, &[v.name, "is not a"]);
         }
         // Setters of the wrong type, and setters of what cannot be set.
-        for (wrong, set) in [(!is_real, 0usize), (!is_int, 1), (!is_bool, 2), (true, 3)] {
+        for (wrong, set) in [
+            (!is_real, 0usize),
+            (!is_int, 1),
+            (!is_bool, 2),
+            (!is_str, 3),
+        ] {
             if !wrong && settable(v) {
                 continue;
             }
@@ -228,6 +234,7 @@ fn misuse_is_refused<M: FmuModel>() {
                 VarType::Integer { start: Some(x), .. }
                 | VarType::Enumeration { start: Some(x), .. } => h.set_integer(&[v.vr], &[x]),
                 VarType::Boolean { start: Some(x) } => h.set_boolean(&[v.vr], &[x]),
+                VarType::String { start: Some(x) } => h.set_strings(&[v.vr], &[x]),
                 _ => panic!("{} has no start value", v.name),
             };
             let may = v.causality == Causality::Input || v.variability == Variability::Tunable;
