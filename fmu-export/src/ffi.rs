@@ -245,7 +245,7 @@ pub unsafe fn instantiate<M: FmuModel>(
     instance_name: fmi2String,
     fmu_type: fmi2Type,
     fmu_guid: fmi2String,
-    _resource_location: fmi2String,
+    resource_location: fmi2String,
     functions: *const fmi2CallbackFunctions,
     _visible: fmi2Boolean,
     logging_on: fmi2Boolean,
@@ -297,7 +297,11 @@ pub unsafe fn instantiate<M: FmuModel>(
             }
             None => return refuse("fmuGUID is NULL".into()),
         }
-        let instance = Instance::<M>::new(&name, Box::new(clog), logging_on != 0);
+        let resources = string(resource_location)
+            .and_then(|c| c.to_str().ok())
+            .map(str::to_owned);
+        let instance = Instance::<M>::new(&name, Box::new(clog), logging_on != 0)
+            .with_resource_location(resources);
         let comp = Box::new(Component {
             tag: fmu.tag,
             instance,

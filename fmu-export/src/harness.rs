@@ -171,6 +171,31 @@ impl<M: FmuModel> Harness<M> {
         fmu_type: fmi2Type,
         logging_on: bool,
     ) -> Result<Self, Vec<LogRecord>> {
+        Self::try_instantiate_with(name, guid, fmu_type, logging_on, None)
+    }
+
+    /// A co-simulation instance with logging on and this `fmuResourceLocation`.
+    pub fn with_resources(name: &str, resource_location: &str) -> Self {
+        let name = name.as_bytes();
+        Self::try_instantiate_with(
+            name,
+            None,
+            FMI2_CO_SIMULATION,
+            true,
+            Some(resource_location),
+        )
+        .unwrap_or_else(|log| panic!("fmi2Instantiate refused: {log:?}"))
+    }
+
+    fn try_instantiate_with(
+        name: &[u8],
+        guid: Option<&str>,
+        fmu_type: fmi2Type,
+        logging_on: bool,
+        resource_location: Option<&str>,
+    ) -> Result<Self, Vec<LogRecord>> {
+        let resources_c =
+            resource_location.map(|r| CString::new(r).expect("no NUL in resource locations"));
         let real_guid = leak_guid::<M>();
         let log = Arc::new(Sink::default());
         let (env, callbacks) = Self::callbacks(&log);
@@ -188,7 +213,9 @@ impl<M: FmuModel> Harness<M> {
                 },
                 fmu_type,
                 guid_c.as_ptr(),
-                std::ptr::null(),
+                resources_c
+                    .as_ref()
+                    .map_or(std::ptr::null(), |c| c.as_ptr()),
                 &*callbacks,
                 0,
                 c_int::from(logging_on),

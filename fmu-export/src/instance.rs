@@ -303,6 +303,9 @@ pub struct Instance<M: FmuModel> {
     /// valid until the next fmi2GetString or fmi2FreeInstance (FMI 2.0 only promises
     /// until the next call into the instance).
     strings_out: Vec<CString>,
+    /// `fmuResourceLocation` from fmi2Instantiate, for
+    /// [`FmuModel::exit_initialization`]; kept over fmi2Reset like the logger.
+    resource_location: Option<String>,
 }
 
 /// A computed Real: value reference, getter, name, and whether it is an output.
@@ -372,6 +375,7 @@ impl<M: FmuModel> Instance<M> {
             computed,
             states: Vec::new(),
             strings_out: Vec::new(),
+            resource_location: None,
         }
     }
 
@@ -410,6 +414,12 @@ impl<M: FmuModel> Instance<M> {
             dirty: true,
             held: vec![0.0; n_computed],
         }
+    }
+
+    /// Remember `fmuResourceLocation` (fmi2Instantiate).
+    pub fn with_resource_location(mut self, location: Option<String>) -> Self {
+        self.resource_location = location;
+        self
     }
 
     /// The instance name given to fmi2Instantiate.
@@ -624,6 +634,15 @@ impl<M: FmuModel> Instance<M> {
         let problems = self.s.model.validate();
         if !problems.is_empty() {
             return Err(self.refuse_problems("fmi2ExitInitializationMode", &problems));
+        }
+        let start = self.s.start_time;
+        match (self.s.model).exit_initialization(start, self.resource_location.as_deref()) {
+            Ok(warnings) => {
+                for w in warnings {
+                    self.log(Status::Warning, &format!("fmi2ExitInitializationMode: {w}"));
+                }
+            }
+            Err(message) => return Err(self.fail("fmi2ExitInitializationMode", &message)),
         }
         self.s.dirty = true;
         self.refresh();

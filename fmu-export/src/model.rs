@@ -299,6 +299,20 @@ pub trait FmuModel: Clone + Default + Serialize + DeserializeOwned + Send + 'sta
     /// Return every problem, not just the first.
     fn validate(&self) -> Vec<Problem>;
 
+    /// Work that may fail and ends initialisation, called by
+    /// `fmi2ExitInitializationMode` once [`FmuModel::validate`] passed and before the
+    /// last [`FmuModel::initialize`]: reading the data file a parameter names, say.
+    /// `resource_location` is `fmuResourceLocation` as given to fmi2Instantiate
+    /// (`None`: NULL or not UTF-8). `Ok` holds warnings, each logged as fmi2Warning;
+    /// `Err` a message that fails the call with fmi2Error. The default does nothing.
+    fn exit_initialization(
+        &mut self,
+        _start_time: f64,
+        _resource_location: Option<&str>,
+    ) -> Result<Vec<String>, String> {
+        Ok(Vec::new())
+    }
+
     /// Compute the initial state and outputs at `start_time` from parameters and inputs.
     ///
     /// Called on entering initialisation mode, before any `fmi2Get*` during

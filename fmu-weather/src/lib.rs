@@ -21,6 +21,7 @@
 #![forbid(unsafe_code)]
 
 pub mod error;
+pub mod fmu;
 mod readers;
 pub mod series;
 
@@ -30,8 +31,14 @@ use fmu_export::Problem;
 use serde::{Deserialize, Serialize};
 
 pub use error::{Warning, WeatherError};
+pub use fmu::BpvWeather;
 pub use readers::{CSV_COLUMNS, EPW_FIELDS};
 pub use series::{HOURS, OutOfRange, Sample, Series, YEAR};
+
+// The 34 FMI 2.0 C symbols, only when the packager builds the cdylib; their `unsafe`
+// lives in fmu-export.
+#[cfg(feature = "export")]
+fmu_export::export_fmu!(BpvWeather);
 
 /// The site of the weather data, from the file header (TMY3, EPW).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

@@ -1,0 +1,191 @@
+//! The FMI face of the weather reader, BpvWeather (INTERFACE.md's table): `file` and
+//! `format` are fixed parameters, the file is read by fmi2ExitInitializationMode
+//! (against the FMU's `resources/` folder), and each step reads the weather at its end.
+//!
+//! `site.*` are calculated parameters, as INTERFACE.md says: the file header's site for
+//! TMY3 and EPW. The plain CSV has no header; for it they report the project's default
+//! site (23.5° N, 120° E, UTC+8, sea level). They are not settable, because FMI fixes a
+//! variable's causality once for every file format, and a parameter that a header
+//! overwrote would break `initial="exact"`.
+
+use serde::{Deserialize, Serialize};
+
+use fmu_export::{Choice, FmuModel, ModelInfo, Problem, StepError, Variable, units};
+
+use crate::{Format, Sample, Site, Weather, WeatherParams, resources_dir};
+
+/// The model: parameters, what was read, and the weather now.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct BpvWeather {
+    /// `file` and `format`.
+    pub params: WeatherFmuParams,
+    /// The weather file read at the end of initialisation (`None` before).
+    pub weather: Option<Weather>,
+    /// `site.*` once the file is read.
+    pub site: Option<Site>,
+    /// The outputs: the weather at the current time.
+    pub now: Sample,
+}
+
+const FORMATS: &[Choice] = &[
+    (0, "auto", "by extension and content"),
+    (1, "tmy3", "NREL TMY3 CSV"),
+    (2, "epw", "EnergyPlus EPW"),
+    (
+        3,
+        "csv",
+        "plain CSV time,dni,dhi,ghi,t_amb,wind_speed[,wind_dir]",
+    ),
+];
+
+fn site(m: &BpvWeather) -> Site {
+    m.site.unwrap_or(WeatherParams::default().site)
+}
+
+// Value references: parameters 100–199, calculated parameters 200–299, outputs 300–399.
+fmu_export::declare_variables! {
+    model BpvWeather;
+
+    /// The parameters.
+    #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+    pub struct WeatherFmuParams at (params) {
+        /// Weather file: an absolute path, or relative to the FMU's resources folder
+        FILE = 100 => file: String = "", "file" .parameter();
+        /// File format
+        FORMAT = 101 => format: i32 = 0, "format" .choices(FORMATS).parameter();
+    }
+    computed {
+        /// Site latitude, north positive (file header; for CSV the default site)
+        SITE_LATITUDE = 200 => f64 |m: &BpvWeather| site(m).latitude, "site.latitude"
+            .unit("deg").calculated_parameter();
+        /// Site longitude, east positive (file header; for CSV the default site)
+        SITE_LONGITUDE = 201 => f64 |m: &BpvWeather| site(m).longitude, "site.longitude"
+            .unit("deg").calculated_parameter();
+        /// Local standard time minus UTC (file header; for CSV the default site)
+        SITE_UTC_OFFSET = 202 => f64 |m: &BpvWeather| site(m).utc_offset, "site.utc_offset"
+            .unit("h").calculated_parameter();
+        /// Site elevation (file header; for CSV the default site)
+        SITE_ELEVATION = 203 => f64 |m: &BpvWeather| site(m).elevation, "site.elevation"
+            .unit("m").calculated_parameter();
+        /// Direct normal irradiance
+        DNI = 300 => f64 |m: &BpvWeather| m.now.dni, "dni"
+            .unit("W/m2").output().depends_on(&[]);
+        /// Diffuse horizontal irradiance
+        DHI = 301 => f64 |m: &BpvWeather| m.now.dhi, "dhi"
+            .unit("W/m2").output().depends_on(&[]);
+        /// Global horizontal irradiance
+        GHI = 302 => f64 |m: &BpvWeather| m.now.ghi, "ghi"
+            .unit("W/m2").output().depends_on(&[]);
+        /// Dry-bulb air temperature
+        T_AMB = 303 => f64 |m: &BpvWeather| m.now.t_amb, "t_amb"
+            .unit("degC").output().depends_on(&[]);
+        /// Wind speed
+        WIND_SPEED = 304 => f64 |m: &BpvWeather| m.now.wind_speed, "wind_speed"
+            .unit("m/s").output().depends_on(&[]);
+        /// Wind direction, clockwise from north
+        WIND_DIR = 305 => f64 |m: &BpvWeather| m.now.wind_dir, "wind_dir"
+            .unit("deg").output().depends_on(&[]);
+    }
+}
+
+static INFO: ModelInfo = ModelInfo {
+    model_name: "BpvWeather",
+    model_identifier: "BpvWeather",
+    description: "Weather from an NREL TMY3, EnergyPlus EPW or plain CSV file: irradiance, \
+                  air temperature and wind, linear between the hourly midpoints and periodic \
+                  over the year (MODEL.md section 11)",
+    author: "BPV FMU project",
+    version: env!("CARGO_PKG_VERSION"),
+    default_experiment: (0.0, crate::YEAR, 60.0),
+    units: &[
+        units::DEG_ANGLE,
+        units::H,
+        units::M,
+        units::W_PER_M2,
+        units::DEG_C,
+        units::M_PER_S,
+    ],
+    enumerations: &[],
+};
+
+impl BpvWeather {
+    fn weather_params(&self) -> WeatherParams {
+        WeatherParams {
+            file: self.params.file.clone(),
+            format: self.params.format,
+            ..WeatherParams::default()
+        }
+    }
+}
+
+impl FmuModel for BpvWeather {
+    fn info() -> &'static ModelInfo {
+        &INFO
+    }
+
+    fn variables() -> &'static [Variable<Self>] {
+        VARIABLES
+    }
+
+    fn validate(&self) -> Vec<Problem> {
+        let mut p = fmu_export::declared_problems(self);
+        // `format` is also a declared choice: report it once.
+        p.extend(
+            self.weather_params()
+                .validate()
+                .into_iter()
+                .filter(|q| q.variable != "format"),
+        );
+        p
+    }
+
+    fn exit_initialization(
+        &mut self,
+        start_time: f64,
+        resource_location: Option<&str>,
+    ) -> Result<Vec<String>, String> {
+        let params = self.weather_params();
+        let resources = resource_location.and_then(resources_dir);
+        let (weather, warnings) = params
+            .load(resources.as_deref())
+            .map_err(|e| e.to_string())?;
+        // A plain CSV covers a range only: a start outside it fails here, not in the
+        // first step.
+        let now = weather.at(start_time).map_err(|e| e.to_string())?;
+        self.site = Some(params.site_of(&weather));
+        self.now = now;
+        self.weather = Some(weather);
+        Ok(warnings.iter().map(ToString::to_string).collect())
+    }
+
+    fn initialize(&mut self, start_time: f64) {
+        // Before the file is read (initialisation mode) the outputs stay zero.
+        if let Some(now) = self.weather.as_ref().and_then(|w| w.at(start_time).ok()) {
+            self.now = now;
+        }
+    }
+
+    fn do_step(&mut self, t: f64, h: f64) -> Result<(), StepError> {
+        let Some(w) = &self.weather else {
+            return Err(StepError::Error("no weather file has been read".into()));
+        };
+        self.now = w.at(t + h).map_err(|e| StepError::Error(e.to_string()))?;
+        Ok(())
+    }
+
+    fn validate_state(&self) -> Vec<Problem> {
+        match &self.weather {
+            Some(w)
+                if Format::from_i32(self.params.format) != Some(w.format())
+                    && self.params.format != Format::Auto as i32 =>
+            {
+                vec![Problem::new(
+                    "format",
+                    self.params.format,
+                    "differs from the format of the weather read",
+                )]
+            }
+            _ => Vec::new(),
+        }
+    }
+}
