@@ -223,6 +223,21 @@ mod tests {
     }
 
     #[test]
+    fn the_weather_page_gives_its_time_base_and_coupling() {
+        let html = index_html(&Fmu::weather());
+        for needle in [
+            "placed at (k − 0.5)·3600 s",
+            "<code>fmi2ExitInitializationMode</code>",
+            "Weather <code>dni</code> → plant <code>dni_in</code>",
+            "<h2>Variables</h2>",
+            "<td><code>site.latitude</code></td>",
+            "<td><code>file</code></td>",
+        ] {
+            assert!(html.contains(needle), "{needle:?} missing");
+        }
+    }
+
+    #[test]
     fn the_thermal_page_gives_its_equations_and_coupling() {
         let html = index_html(&Fmu::thermal());
         for needle in [

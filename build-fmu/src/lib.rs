@@ -50,6 +50,15 @@ impl Fmu {
         }
     }
 
+    /// BpvWeather.
+    pub fn weather() -> Self {
+        Self {
+            crate_name: "fmu-weather",
+            description: fmu_export::model_description::<fmu_weather::BpvWeather>(),
+            documentation: include_str!("../../fmu-weather/doc/model.html"),
+        }
+    }
+
     /// `modelIdentifier`.
     pub fn model_identifier(&self) -> &str {
         &self.description.co_simulation.model_identifier

@@ -1,6 +1,7 @@
 //! `cargo run --release -p build-fmu`: builds the FMUs' shared libraries and
 //! packages `target/fmu/BpvPlant.fmu`, `target/fmu/BpvController.fmu`,
-//! `target/fmu/BpvThermal.fmu` and the SSP system `target/fmu/BpvSystem.ssp`.
+//! `target/fmu/BpvThermal.fmu`, `target/fmu/BpvWeather.fmu` and the SSP system
+//! `target/fmu/BpvSystem.ssp`.
 //!
 //! The model descriptions come from the model crates, used as libraries; nothing is
 //! loaded at run time. The lint runs first, so an illegal description never ships.
@@ -36,7 +37,12 @@ fn run() -> Result<(), String> {
     let out = target.join("fmu");
     std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
 
-    let fmus = [Fmu::plant(), Fmu::controller(), Fmu::thermal()];
+    let fmus = [
+        Fmu::plant(),
+        Fmu::controller(),
+        Fmu::thermal(),
+        Fmu::weather(),
+    ];
     for fmu in &fmus {
         let problems = model_description::lint(&fmu.description);
         if !problems.is_empty() {

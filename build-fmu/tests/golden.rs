@@ -47,11 +47,17 @@ fn thermal_description_matches_golden_file() {
 }
 
 #[test]
+fn weather_description_matches_golden_file() {
+    check(&Fmu::weather(), "fmu-weather/modelDescription.xml");
+}
+
+#[test]
 fn descriptions_are_lint_clean_and_deterministic() {
     for (a, b) in [
         (Fmu::plant(), Fmu::plant()),
         (Fmu::controller(), Fmu::controller()),
         (Fmu::thermal(), Fmu::thermal()),
+        (Fmu::weather(), Fmu::weather()),
     ] {
         assert_eq!(
             model_description::lint(&a.description),
@@ -60,11 +66,16 @@ fn descriptions_are_lint_clean_and_deterministic() {
         assert_eq!(a.description.guid, b.description.guid);
         assert_eq!(a.description.to_xml(), b.description.to_xml());
     }
-    let guids = [Fmu::plant(), Fmu::controller(), Fmu::thermal()].map(|f| f.description.guid);
-    assert!(
-        guids[0] != guids[1] && guids[1] != guids[2] && guids[0] != guids[2],
-        "{guids:?}"
-    );
+    let guids = [
+        Fmu::plant(),
+        Fmu::controller(),
+        Fmu::thermal(),
+        Fmu::weather(),
+    ]
+    .map(|f| f.description.guid);
+    for (i, a) in guids.iter().enumerate() {
+        assert!(!guids[i + 1..].contains(a), "{guids:?}");
+    }
 }
 
 #[test]
