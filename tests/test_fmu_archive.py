@@ -12,7 +12,8 @@ from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
 ROOT = Path(__file__).resolve().parents[1]
-FMUS = {"BpvPlant": "fmu-plant", "BpvController": "fmu-controller", "BpvThermal": "fmu-thermal"}
+FMUS = {"BpvPlant": "fmu-plant", "BpvController": "fmu-controller", "BpvThermal": "fmu-thermal",
+        "BpvWeather": "fmu-weather"}
 
 #: The 34 functions of FMI 2.0: 25 common, 9 co-simulation.
 FMI2_FUNCTIONS = {
@@ -97,8 +98,11 @@ def test_description_declares_what_fmi_md_asks(fmu):
         c.name for c in md.logCategories}
     # Item 9.
     de = md.defaultExperiment
-    assert (float(de.startTime), float(de.stopTime)) == (28800, 64800)
-    assert float(de.stepSize) == (0.1 if name == "BpvPlant" else 1.0)
+    if name == "BpvWeather":    # a year (MODEL.md section 11)
+        assert (float(de.startTime), float(de.stopTime), float(de.stepSize)) == (0, 31536000, 60)
+    else:
+        assert (float(de.startTime), float(de.stopTime)) == (28800, 64800)
+        assert float(de.stepSize) == (0.1 if name == "BpvPlant" else 1.0)
     # Item 7: every unit used is declared, also display units.
     units = {u.name: {d.name for d in u.displayUnits} for u in md.unitDefinitions}
     for v in md.modelVariables:

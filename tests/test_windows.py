@@ -287,8 +287,18 @@ def assert_agree(fmu: Packaged, results: dict[str, dict[str, str]], kinds: dict[
     print(f"{fmu.id}: largest relative difference win64 vs linux64 {worst:.1e}")
 
 
-def alone_runs(fmu: Packaged) -> dict[str, dict[str, float]]:
-    return {"default experiment": {}, **ALONE_RUNS.get(fmu.id, {})}
+def required(fmu: Packaged) -> dict:
+    """Values an FMU needs in every run: BpvWeather a weather file (pvlib's TMY3 file, as
+    a Path, so that the master under Wine gets its Z: form)."""
+    if fmu.id != "BpvWeather":
+        return {}
+    import pvlib
+    return {"file": Path(pvlib.__file__).parent / "data" / "723170TYA.CSV"}
+
+
+def alone_runs(fmu: Packaged) -> dict[str, dict]:
+    runs = {"default experiment": {}, **ALONE_RUNS.get(fmu.id, {})}
+    return {label: {**required(fmu), **values} for label, values in runs.items()}
 
 
 def test_each_fmu_alone_agrees_with_linux64(fmu, masters):
@@ -300,7 +310,8 @@ def test_each_fmu_alone_agrees_with_linux64(fmu, masters):
         sets = []
         for name, value in values.items():
             v = fmu.variables[name]
-            sets += ["set-real" if v.kind == "Real" else "set-int", v.vr, value]
+            kind = {"Real": "set-real", "String": "set-string"}.get(v.kind, "set-int")
+            sets += [kind, v.vr, value]
         gets = []
         for v in outputs:
             gets += ["get-real" if v.kind == "Real" else "get-int", v.name, v.vr]

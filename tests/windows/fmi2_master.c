@@ -10,7 +10,8 @@
  * modelDescription.xml and passes them as arguments.
  *
  *   fmi2_master alone LIB GUID START STOP STEP ARG...
- *       ARG: set-int VR VALUE | set-real VR VALUE | get-int NAME VR | get-real NAME VR
+ *       ARG: set-int VR VALUE | set-real VR VALUE | set-string VR TEXT | get-int NAME VR
+ *            | get-real NAME VR
  *       Sets are applied in initialization mode; gets are read after the last step.
  *   fmi2_master coupled PLANT_LIB PLANT_GUID CONTROLLER_LIB CONTROLLER_GUID START STOP KEY=VR...
  *       The design-day loop (see run_coupled); KEY as in COUPLED_KEYS below.
@@ -61,6 +62,7 @@ typedef struct {
     fmi2GetIntegerTYPE *get_integer;
     fmi2SetRealTYPE *set_real;
     fmi2SetIntegerTYPE *set_integer;
+    fmi2SetStringTYPE *set_string;
     fmi2DoStepTYPE *do_step;
 } Fmu;
 
@@ -113,6 +115,7 @@ static void load(Fmu *f, const char *path) {
     f->get_integer = (fmi2GetIntegerTYPE *)need(f, "fmi2GetInteger");
     f->set_real = (fmi2SetRealTYPE *)need(f, "fmi2SetReal");
     f->set_integer = (fmi2SetIntegerTYPE *)need(f, "fmi2SetInteger");
+    f->set_string = (fmi2SetStringTYPE *)need(f, "fmi2SetString");
     f->do_step = (fmi2DoStepTYPE *)need(f, "fmi2DoStep");
 }
 
@@ -183,6 +186,10 @@ static int run_alone(int argc, char **argv) {
             fmi2ValueReference vr = (fmi2ValueReference)parse_ulong(argv[a + 1]);
             fmi2Real v = parse_double(argv[a + 2]);
             check(f.set_real(c, &vr, 1, &v), "fmi2SetReal");
+        } else if (!strcmp(argv[a], "set-string")) {
+            fmi2ValueReference vr = (fmi2ValueReference)parse_ulong(argv[a + 1]);
+            fmi2String v = argv[a + 2];
+            check(f.set_string(c, &vr, 1, &v), "fmi2SetString");
         } else if (strcmp(argv[a], "get-int") && strcmp(argv[a], "get-real")) {
             return usage();
         }
