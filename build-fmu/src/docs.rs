@@ -62,6 +62,13 @@ fn columns(v: &ScalarVariable, enums: &[(String, Vec<(i32, String)>)]) -> [Strin
                 String::new(),
             ]
         }
+        TypeElement::String(s) => [
+            "String".into(),
+            String::new(),
+            s.start.clone().unwrap_or_default(),
+            String::new(),
+            String::new(),
+        ],
     }
 }
 
@@ -212,6 +219,21 @@ mod tests {
                     fmu.model_identifier()
                 );
             }
+        }
+    }
+
+    #[test]
+    fn the_weather_page_gives_its_time_base_and_coupling() {
+        let html = index_html(&Fmu::weather());
+        for needle in [
+            "placed at (k − 0.5)·3600 s",
+            "<code>fmi2ExitInitializationMode</code>",
+            "Weather <code>dni</code> → plant <code>dni_in</code>",
+            "<h2>Variables</h2>",
+            "<td><code>site.latitude</code></td>",
+            "<td><code>file</code></td>",
+        ] {
+            assert!(html.contains(needle), "{needle:?} missing");
         }
     }
 

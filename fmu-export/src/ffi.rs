@@ -245,7 +245,7 @@ pub unsafe fn instantiate<M: FmuModel>(
     instance_name: fmi2String,
     fmu_type: fmi2Type,
     fmu_guid: fmi2String,
-    _resource_location: fmi2String,
+    resource_location: fmi2String,
     functions: *const fmi2CallbackFunctions,
     _visible: fmi2Boolean,
     logging_on: fmi2Boolean,
@@ -297,7 +297,11 @@ pub unsafe fn instantiate<M: FmuModel>(
             }
             None => return refuse("fmuGUID is NULL".into()),
         }
-        let instance = Instance::<M>::new(&name, Box::new(clog), logging_on != 0);
+        let resources = string(resource_location)
+            .and_then(|c| c.to_str().ok())
+            .map(str::to_owned);
+        let instance = Instance::<M>::new(&name, Box::new(clog), logging_on != 0)
+            .with_resource_location(resources);
         let comp = Box::new(Component {
             tag: fmu.tag,
             instance,
@@ -512,7 +516,7 @@ pub unsafe fn get_string<M: FmuModel>(
     unsafe {
         with_instance::<M>(c, F, fmu, |inst| {
             match (slice(vr, nvr), slice_mut(value, nvr)) {
-                (Some(vrs), Some(_)) => status(inst.get_string(vrs)),
+                (Some(vrs), Some(out)) => status(inst.get_string(vrs, out)),
                 _ => null_arg(inst, F, "vr or value"),
             }
         })
@@ -604,7 +608,16 @@ pub unsafe fn set_string<M: FmuModel>(
     unsafe {
         with_instance::<M>(c, F, fmu, |inst| {
             match (slice(vr, nvr), slice(value, nvr)) {
-                (Some(vrs), Some(_)) => status(inst.set_string(vrs)),
+                (Some(vrs), Some(values)) => {
+                    let texts: Vec<Option<&CStr>> = values
+                        .iter()
+                        // SAFETY: module contract: each pointer is NULL or a
+                        // NUL-terminated string valid for the duration of the call;
+                        // the borrows end before it returns (the model copies).
+                        .map(|&p| (!p.is_null()).then(|| CStr::from_ptr(p)))
+                        .collect();
+                    status(inst.set_string(vrs, &texts))
+                }
                 _ => null_arg(inst, F, "vr or value"),
             }
         })
