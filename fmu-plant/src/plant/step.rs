@@ -33,25 +33,27 @@ pub(super) struct State {
 }
 
 impl State {
+    /// Every field, as bits.
+    pub(super) fn bits(&self) -> [u64; 10] {
+        [
+            self.time,
+            self.beta,
+            self.omega,
+            self.e_bio,
+            self.e_drive,
+            self.t_over,
+            self.t_moving,
+            self.t_over_band,
+            self.h_over,
+            self.e_standby,
+        ]
+        .map(f64::to_bits)
+    }
+
     /// Equal bit for bit (unlike `==`, which equates ±0 and never NaN).
     pub(super) fn same_bits(&self, o: &Self) -> bool {
-        let bits = |s: &Self| {
-            [
-                s.time,
-                s.beta,
-                s.omega,
-                s.e_bio,
-                s.e_drive,
-                s.t_over,
-                s.t_moving,
-                s.t_over_band,
-                s.h_over,
-                s.e_standby,
-            ]
-            .map(f64::to_bits)
-        };
         // OR of the XORs rather than `==` on the arrays, which is a memcmp call.
-        let (a, b) = (bits(self), bits(o));
+        let (a, b) = (self.bits(), o.bits());
         a.iter().zip(&b).fold(0, |acc, (x, y)| acc | (x ^ y)) == 0
     }
 }

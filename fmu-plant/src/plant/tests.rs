@@ -733,25 +733,7 @@ fn fast_equals_plain(
     let mut fast = Plant::new(params);
     fast.initialize(start);
     let mut plain = fast.clone();
-    let bits = |p: &Plant| -> Vec<u64> {
-        let s = &p.state;
-        fields(p.outputs())
-            .into_iter()
-            .map(|(_, x)| x)
-            .chain([
-                s.time,
-                s.beta,
-                s.omega,
-                s.e_bio,
-                s.e_drive,
-                s.t_over,
-                s.t_moving,
-                s.t_over_band,
-                s.h_over,
-            ])
-            .map(f64::to_bits)
-            .collect()
-    };
+    let bits = state_bits;
     assert_eq!(bits(&fast), bits(&plain), "{what}: after initialisation");
     let mut seen = FastPathsSeen::default();
     let n = ((stop - start) / dt - 1e-9).ceil() as i64;
@@ -1060,22 +1042,10 @@ fn dark_window_bounds() {
 
 /// Every output and state value of `p`, as bits.
 fn state_bits(p: &Plant) -> Vec<u64> {
-    let s = &p.state;
     fields(p.outputs())
         .into_iter()
-        .map(|(_, x)| x)
-        .chain([
-            s.time,
-            s.beta,
-            s.omega,
-            s.e_bio,
-            s.e_drive,
-            s.t_over,
-            s.t_moving,
-            s.t_over_band,
-            s.h_over,
-        ])
-        .map(f64::to_bits)
+        .map(|(_, x)| x.to_bits())
+        .chain(p.state.bits())
         .collect()
 }
 
