@@ -14,7 +14,11 @@ import pvlib
 import pytest
 from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
-from fmpy.fmi2 import FMU2Slave
+from ctypes import byref
+from fmpy.fmi2 import (FMU2Slave, fmi2CallbackFreeMemoryTYPE, fmi2CallbackFunctions,
+                       fmi2CallbackLoggerTYPE, fmi2CallbackAllocateMemoryTYPE)
+from fmpy.fmi2 import calloc, free
+from fmpy.logging import addLoggerProxy
 from fmpy.validation import validate_fmu
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -51,7 +55,20 @@ class Weather:
         self.slave = FMU2Slave(guid=self.md.guid, unzipDirectory=self.dir,
                                modelIdentifier=self.md.coSimulation.modelIdentifier,
                                instanceName=name)
-        self.slave.instantiate(loggingOn=True)
+        # Own callbacks through FMPy's C logger proxy (which formats the variadic call):
+        # the messages are collected here, whatever another test did to the default ones.
+        self.messages: list[str] = []
+
+        def logger(env, instance, status, category, message):
+            self.messages.append(message.decode(errors="replace"))
+
+        cb = fmi2CallbackFunctions()
+        cb.logger = fmi2CallbackLoggerTYPE(logger)
+        cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+        cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+        addLoggerProxy(byref(cb))
+        self._keep = (cb, logger)
+        self.slave.instantiate(callbacks=cb, loggingOn=True)
 
     def init(self, file: str, fmt: int = 0, start: float = 0.0):
         self.slave.setupExperiment(startTime=start)
@@ -115,13 +132,12 @@ def test_relative_file_is_read_from_the_resources_folder(weather_fmu, pvlib_tmy3
     w.close()
 
 
-def test_missing_file_is_an_error_naming_it(weather_fmu, tmp_path, capsys):
+def test_missing_file_is_an_error_naming_it(weather_fmu, tmp_path):
     w = Weather(weather_fmu, tmp_path / "fmu", "missing")
     missing = tmp_path / "nowhere" / "x.epw"
     with pytest.raises(FMICallException) as e:
         w.init(str(missing))
     assert "fmi2ExitInitializationMode" in str(e.value)
-    # FMPy's default logger prints the FMU's messages.
-    log = capsys.readouterr().out
+    log = "\n".join(w.messages)
     assert str(missing) in log and "no such file" in log, log
     w.slave.freeInstance()
