@@ -10,25 +10,12 @@ from pathlib import Path
 import pytest
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
+from fmi2_functions import FMI2_FUNCTIONS
 
 ROOT = Path(__file__).resolve().parents[1]
 FMUS = {"BpvPlant": "fmu-plant", "BpvController": "fmu-controller", "BpvThermal": "fmu-thermal",
         "BpvWeather": "fmu-weather"}
 
-#: The 34 functions of FMI 2.0: 25 common, 9 co-simulation.
-FMI2_FUNCTIONS = {
-    "fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2SetDebugLogging", "fmi2Instantiate",
-    "fmi2FreeInstance", "fmi2SetupExperiment", "fmi2EnterInitializationMode",
-    "fmi2ExitInitializationMode", "fmi2Terminate", "fmi2Reset", "fmi2GetReal",
-    "fmi2GetInteger", "fmi2GetBoolean", "fmi2GetString", "fmi2SetReal", "fmi2SetInteger",
-    "fmi2SetBoolean", "fmi2SetString", "fmi2GetFMUstate", "fmi2SetFMUstate",
-    "fmi2FreeFMUstate", "fmi2SerializedFMUstateSize", "fmi2SerializeFMUstate",
-    "fmi2DeSerializeFMUstate", "fmi2GetDirectionalDerivative",
-    "fmi2SetRealInputDerivatives", "fmi2GetRealOutputDerivatives", "fmi2DoStep",
-    "fmi2CancelStep", "fmi2GetStatus", "fmi2GetRealStatus", "fmi2GetIntegerStatus",
-    "fmi2GetBooleanStatus", "fmi2GetStringStatus",
-}
-assert len(FMI2_FUNCTIONS) == 34
 
 #: Libraries the shared objects may need: the C runtime, and libgcc_s, GCC's
 #: unwinder, which catch_unwind at the boundary requires (FMI.md item 20); every

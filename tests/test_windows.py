@@ -24,6 +24,7 @@ from pathlib import Path
 import pytest
 
 from experiments.master import run as fmpy_run
+from fmi2_functions import FMI2_FUNCTIONS
 
 ROOT = Path(__file__).resolve().parents[1]
 FMU_DIR = ROOT / "target" / "fmu"
@@ -35,20 +36,6 @@ MINGW_OBJDUMP = "x86_64-w64-mingw32-objdump"
 WINE = Path("/usr/lib/wine/wine64")        # the 64-bit loader, run directly
 RTOL = 1e-6
 
-#: The 34 functions of FMI 2.0: 25 common, 9 co-simulation.
-FMI2_FUNCTIONS = {
-    "fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2SetDebugLogging", "fmi2Instantiate",
-    "fmi2FreeInstance", "fmi2SetupExperiment", "fmi2EnterInitializationMode",
-    "fmi2ExitInitializationMode", "fmi2Terminate", "fmi2Reset", "fmi2GetReal",
-    "fmi2GetInteger", "fmi2GetBoolean", "fmi2GetString", "fmi2SetReal", "fmi2SetInteger",
-    "fmi2SetBoolean", "fmi2SetString", "fmi2GetFMUstate", "fmi2SetFMUstate",
-    "fmi2FreeFMUstate", "fmi2SerializedFMUstateSize", "fmi2SerializeFMUstate",
-    "fmi2DeSerializeFMUstate", "fmi2GetDirectionalDerivative",
-    "fmi2SetRealInputDerivatives", "fmi2GetRealOutputDerivatives", "fmi2DoStep",
-    "fmi2CancelStep", "fmi2GetStatus", "fmi2GetRealStatus", "fmi2GetIntegerStatus",
-    "fmi2GetBooleanStatus", "fmi2GetStringStatus",
-}
-assert len(FMI2_FUNCTIONS) == 34
 
 #: DLLs that every 64-bit Windows (8 and later) has in System32 and that Rust's std may
 #: import (lower case; Windows compares names case-insensitively). MinGW's runtime DLLs
