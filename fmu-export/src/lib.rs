@@ -17,6 +17,7 @@ pub mod harness;
 pub mod instance;
 mod macros;
 pub mod model;
+pub mod substeps;
 pub mod units;
 
 pub use description::{guid, model_description};

@@ -3,13 +3,14 @@
 //! variables themselves are declared in [`crate::fmu`].
 //!
 //! One communication step is cut into RK4 substeps aligned to `startTime + k·h`, as
-//! the plant does: a step that ends off the grid ends with one shorter substep and the
+//! the plant does ([`fmu_export::substeps`]): a step that ends off the grid ends with one shorter substep and the
 //! next step completes it, so steps that are multiples of h give bit-identical
 //! trajectories however the master slices time.
 // Field names mirror the FMI names (`cool.T_set` → `cool_T_set`, `I_eff`).
 #![allow(non_snake_case)]
 
 use fmu_export::Problem;
+use fmu_export::substeps::SubstepGrid;
 use serde::{Deserialize, Serialize};
 
 use crate::physics::{Cooling, Drive, HeatBalance, RK4_STABLE, SIGMA, f_t, surface_area};
@@ -149,10 +150,6 @@ impl std::fmt::Display for StepFailure {
         }
     }
 }
-
-/// Relative tolerance, in units of h, within which a time counts as a grid point
-/// `startTime + k·h` (round-off of a master's time arithmetic), as in the plant.
-const GRID_SNAP: f64 = 1e-6;
 
 /// The BpvThermal model.
 ///
@@ -296,43 +293,14 @@ impl Thermal {
             self.state.time = t + dt;
             return Ok(());
         }
-        let grid = |k: i64| start + k as f64 * h;
-        let tol = GRID_SNAP * h + 8.0 * f64::EPSILON * (t + dt).abs().max(start.abs());
-        let near_grid = |x: f64| {
-            let k = ((x - start) / h).round() as i64;
-            ((x - grid(k)).abs() <= tol).then_some(k)
-        };
-        let end = near_grid(t + dt).map_or(t + dt, grid);
-        // cur, and k: the last grid point at or before cur.
-        let (mut cur, mut k) = match near_grid(t) {
-            Some(k) => (grid(k), k),
-            None => {
-                let mut k = ((t - start) / h).floor() as i64;
-                if grid(k) > t {
-                    k = k.saturating_sub(1);
-                } else if grid(k.saturating_add(1)) <= t {
-                    k = k.saturating_add(1);
-                }
-                (t, k)
-            }
-        };
-        while cur < end {
-            let next = grid(k.saturating_add(1));
-            let mut t1 = if next <= end {
-                k = k.saturating_add(1);
-                next
-            } else {
-                end
-            };
-            if t1 <= cur {
-                // h below the time's round-off: no grid progress possible.
-                t1 = end;
-            }
+        let mut substeps = SubstepGrid::new(start, h).substeps(t, dt);
+        let mut cur = substeps.current();
+        for t1 in substeps.by_ref() {
             self.substep(cur, t1, &d)?;
             cur = t1;
             self.state.time = cur;
         }
-        self.state.time = cur;
+        self.state.time = substeps.current();
         Ok(())
     }
 

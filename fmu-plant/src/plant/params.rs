@@ -145,8 +145,6 @@ impl PlantParams {
 pub(super) struct Derived {
     pub(super) start_time: f64,
     pub(super) h: f64,
-    /// 1/h, for substep-index estimates.
-    pub(super) inv_h: f64,
     pub(super) mount: MountType,
     pub(super) source: SkySource,
     pub(super) site: Site,
@@ -179,7 +177,6 @@ impl Derived {
         Self {
             start_time,
             h: p.mech.h,
-            inv_h: 1.0 / p.mech.h,
             mount,
             source: p.source(),
             site: p.site(),

@@ -2,6 +2,7 @@
 //! substep itself: blocks of substeps whose optics are computed together, the rest
 //! block, the dark substep, and the plain path the tests hold them to.
 
+use fmu_export::substeps::SubstepGrid;
 use nalgebra::Vector5;
 use serde::{Deserialize, Serialize};
 
@@ -58,18 +59,6 @@ impl State {
     }
 }
 
-/// Relative tolerance, in units of h, within which a time counts as a substep grid
-/// point `startTime + k·h` (round-off of a master's time arithmetic).
-pub(super) const GRID_SNAP: f64 = 1e-6;
-
-/// `floor(x)` as an integer without a libm call (baseline x86-64 has no rounding
-/// instruction, and this runs on every step); saturates, NaN gives 0.
-#[inline]
-pub(super) fn floor_i64(x: f64) -> i64 {
-    let k = x as i64; // truncates toward zero
-    if (k as f64) > x { k - 1 } else { k }
-}
-
 /// Substeps per block of [`Plant::run_block`]: 10 stage times at once is where the
 /// overlap of their libm calls stops paying, and 1 s communication steps (10
 /// substeps) split into two whole blocks.
@@ -123,66 +112,27 @@ impl Plant {
             self.update_outputs();
             return;
         }
-        let grid = |k: i64| start + k as f64 * h;
-        let tol = GRID_SNAP * h + 8.0 * f64::EPSILON * (t + dt).abs().max(start.abs());
-        // The index estimates multiply by 1/h (no division on every step); the grid
-        // values themselves always come from `grid(k)`, and k is corrected below.
-        let inv_h = self.derived.inv_h;
-        // A time within `tol` of a grid point is that grid point (round-off of the
-        // master's time arithmetic must not create sliver substeps).
-        let near_grid = |x: f64| {
-            let k = floor_i64((x - start) * inv_h + 0.5);
-            ((x - grid(k)).abs() <= tol).then_some(k)
-        };
-        let end = match near_grid(t + dt) {
-            Some(k) => grid(k),
-            None => t + dt,
-        };
-        // cur, and k: the last grid point at or before cur.
-        let (mut cur, mut k) = match near_grid(t) {
-            Some(k) => (grid(k), k),
-            None => {
-                let mut k = floor_i64((t - start) * inv_h);
-                if grid(k) > t {
-                    k = k.saturating_sub(1);
-                } else if grid(k.saturating_add(1)) <= t {
-                    k = k.saturating_add(1);
-                }
-                (t, k)
-            }
-        };
+        let mut substeps = SubstepGrid::new(start, h).substeps(t, dt);
 
         // The substep boundaries go into blocks of up to `block` substeps; each block
         // computes the optics of all its stage times together (see `run_block`).
         let block = if path == Path::Plain { 1 } else { BLOCK };
         let mut bounds = [0.0; BLOCK + 1];
-        bounds[0] = cur;
+        bounds[0] = substeps.current();
         let mut n = 0;
-        while cur < end {
-            let next = grid(k.saturating_add(1));
-            let mut t1 = if next <= end {
-                k = k.saturating_add(1);
-                next
-            } else {
-                end
-            };
-            if t1 <= cur {
-                // h below the time's round-off: no grid progress possible.
-                t1 = end;
-            }
+        for t1 in substeps.by_ref() {
             n += 1;
             bounds[n] = t1;
-            cur = t1;
             if n == block {
                 self.run_block(&bounds[..=n], path);
-                bounds[0] = cur;
+                bounds[0] = t1;
                 n = 0;
             }
         }
         if n > 0 {
             self.run_block(&bounds[..=n], path);
         }
-        self.state.time = cur;
+        self.state.time = substeps.current();
         self.update_outputs();
     }
 

@@ -2,7 +2,6 @@
 //! slicing, robustness by day and night, validation.
 
 use super::cache::Dark;
-use super::step::floor_i64;
 use super::*;
 
 fn fixed() -> Plant {
@@ -682,24 +681,6 @@ fn tiny_and_off_grid_steps_integrate_everything() {
     let (ea, eb) = (a.outputs().e_bio, b.outputs().e_bio);
     assert!((ea - eb).abs() < 1e-9 * eb, "{ea} vs {eb}");
     assert!((a.outputs().t_over - b.outputs().t_over).abs() < 1e-9);
-}
-
-#[test]
-fn floor_without_libm() {
-    for x in [
-        0.0,
-        0.5,
-        1.0,
-        -0.5,
-        -1.0,
-        -1.5,
-        2.999_999_999,
-        1e12 + 0.5,
-        -3.0,
-    ] {
-        assert_eq!(floor_i64(x), x.floor() as i64, "{x}");
-    }
-    assert_eq!(floor_i64(f64::NAN), 0);
 }
 
 // ---------------------------------------------------------------------------------
