@@ -6,8 +6,6 @@
 //! the plant does ([`fmu_export::substeps`]): a step that ends off the grid ends with one shorter substep and the
 //! next step completes it, so steps that are multiples of h give bit-identical
 //! trajectories however the master slices time.
-// Field names mirror the FMI names (`cool.T_set` → `cool_T_set`, `I_eff`).
-#![allow(non_snake_case)]
 
 use fmu_export::Problem;
 use fmu_export::substeps::SubstepGrid;
@@ -37,22 +35,22 @@ pub const T_STIFF_REF: f64 = 373.15;
 impl ThermalParams {
     /// Outer tube surface A_s, m².
     pub fn surface(&self) -> f64 {
-        surface_area(self.tubes, self.D, self.L_tube)
+        surface_area(self.tubes, self.d, self.l_tube)
     }
 
     /// The heat-balance constants.
     pub fn heat_balance(&self) -> HeatBalance {
         let a_s = self.surface();
         HeatBalance {
-            c: self.C,
+            c: self.c,
             alpha_area: self.absorptance * self.area,
             a_s,
-            rad: self.emissivity * SIGMA * self.F_sky * a_s,
+            rad: self.emissivity * SIGMA * self.f_sky * a_s,
             cooling: self.cool_enabled.then_some(Cooling {
-                t_set: self.cool_T_set,
-                k: self.cool_K,
-                q_max: self.cool_Q_max,
-                cop: self.cool_COP,
+                t_set: self.cool_t_set,
+                k: self.cool_k,
+                q_max: self.cool_q_max,
+                cop: self.cool_cop,
             }),
         }
     }
@@ -73,7 +71,7 @@ impl ThermalInputs {
     pub fn check(&self) -> Vec<Problem> {
         let mut v = Vec::new();
         for (name, x, (lo, hi), unit) in [
-            ("I_eff", self.I_eff, I_EFF_RANGE, "W/m2"),
+            ("I_eff", self.i_eff, I_EFF_RANGE, "W/m2"),
             ("t_amb", self.t_amb, T_AMB_RANGE, "degC"),
             ("wind_speed", self.wind_speed, WIND_RANGE, "m/s"),
         ] {
@@ -93,34 +91,34 @@ impl ThermalInputs {
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct ThermalOutputs {
     /// Culture temperature T, °C.
-    pub T: f64,
+    pub temp: f64,
     /// Temperature factor f_T(T) → plant `bio_scale`.
-    pub f_T: f64,
+    pub f_t: f64,
     /// Absorbed sunlight, W.
-    pub Q_sun: f64,
+    pub q_sun: f64,
     /// Convection to the air, W.
-    pub Q_conv: f64,
+    pub q_conv: f64,
     /// Long-wave exchange with the sky, W.
-    pub Q_rad: f64,
+    pub q_rad: f64,
     /// Heat removed by cooling, W.
-    pub Q_cool: f64,
+    pub q_cool: f64,
     /// Cooling electricity, W.
-    pub P_cool: f64,
+    pub p_cool: f64,
     /// Cooling electricity since startTime, J.
-    pub E_cool: f64,
+    pub e_cool: f64,
     /// Highest T so far (at substep boundaries), °C.
-    pub T_peak: f64,
+    pub t_peak: f64,
     /// Time with T ≥ T_max (at substep starts), s.
-    pub t_above_T_max: f64,
+    pub t_above_t_max: f64,
 }
 
 /// The integrated state.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 struct State {
     time: f64,
-    T: f64,
-    E_cool: f64,
-    T_peak: f64,
+    temp: f64,
+    e_cool: f64,
+    t_peak: f64,
     t_above: f64,
 }
 
@@ -189,9 +187,9 @@ impl Thermal {
             start_time: Self::DEFAULT_START,
             state: State {
                 time: Self::DEFAULT_START,
-                T: 0.0,
-                E_cool: 0.0,
-                T_peak: 0.0,
+                temp: 0.0,
+                e_cool: 0.0,
+                t_peak: 0.0,
                 t_above: 0.0,
             },
         };
@@ -219,13 +217,13 @@ impl Thermal {
         let t0 = if self.params.start_at_ambient {
             self.inputs.t_amb
         } else {
-            self.params.T_start
+            self.params.t_start
         };
         self.state = State {
             time: start_time,
-            T: t0,
-            E_cool: 0.0,
-            T_peak: t0,
+            temp: t0,
+            e_cool: 0.0,
+            t_peak: t0,
             t_above: 0.0,
         };
     }
@@ -248,24 +246,24 @@ impl Thermal {
         let s = &self.state;
         let p = &self.params;
         let d = self.drive();
-        let f = self.hb.flows(s.T, &d);
+        let f = self.hb.flows(s.temp, &d);
         ThermalOutputs {
-            T: s.T,
-            f_T: f_t(s.T, p.T_min, p.T_opt, p.T_max),
-            Q_sun: f.q_sun,
-            Q_conv: f.q_conv,
-            Q_rad: f.q_rad,
-            Q_cool: f.q_cool,
-            P_cool: f.p_cool,
-            E_cool: s.E_cool,
-            T_peak: s.T_peak,
-            t_above_T_max: s.t_above,
+            temp: s.temp,
+            f_t: f_t(s.temp, p.t_min, p.t_opt, p.t_max),
+            q_sun: f.q_sun,
+            q_conv: f.q_conv,
+            q_rad: f.q_rad,
+            q_cool: f.q_cool,
+            p_cool: f.p_cool,
+            e_cool: s.e_cool,
+            t_peak: s.t_peak,
+            t_above_t_max: s.t_above,
         }
     }
 
     fn drive(&self) -> Drive {
         let i = &self.inputs;
-        self.hb.drive(i.I_eff, i.t_amb, i.wind_speed)
+        self.hb.drive(i.i_eff, i.t_amb, i.wind_speed)
     }
 
     /// Advance from `t` to `t + dt` with the inputs held.
@@ -308,7 +306,7 @@ impl Thermal {
     fn substep(&mut self, t0: f64, t1: f64, d: &Drive) -> Result<(), StepFailure> {
         let hs = t1 - t0;
         let s = &mut self.state;
-        let lambda = self.hb.stiffness(s.T, d);
+        let lambda = self.hb.stiffness(s.temp, d);
         let fail = |message: String| StepFailure::Numerical {
             message,
             last_successful_time: t0,
@@ -319,24 +317,24 @@ impl Thermal {
             return Err(fail(format!(
                 "h = {hs} s is too long for RK4 at T = {} degC with wind_speed = {} m/s \
                  (stiffness {lambda:e} 1/s: h must be <= {} s); reduce h",
-                s.T,
+                s.temp,
                 self.inputs.wind_speed,
                 RK4_STABLE / lambda
             )));
         }
-        let (t_new, e_new) = self.hb.rk4(s.T, s.E_cool, hs, d);
+        let (t_new, e_new) = self.hb.rk4(s.temp, s.e_cool, hs, d);
         if !(t_new.is_finite() && e_new.is_finite()) {
             return Err(fail(format!(
                 "the heat balance gave T = {t_new}, E_cool = {e_new} from T = {} degC",
-                s.T
+                s.temp
             )));
         }
-        if s.T >= self.params.T_max {
+        if s.temp >= self.params.t_max {
             s.t_above += hs;
         }
-        s.T = t_new;
-        s.E_cool = e_new;
-        s.T_peak = s.T_peak.max(t_new);
+        s.temp = t_new;
+        s.e_cool = e_new;
+        s.t_peak = s.t_peak.max(t_new);
         Ok(())
     }
 }
@@ -353,27 +351,27 @@ pub fn validate(p: &ThermalParams) -> Vec<Problem> {
 /// declaration.
 pub fn relations(p: &ThermalParams, each_ok: bool) -> Vec<Problem> {
     let mut v = Vec::new();
-    if p.T_min.is_finite() && p.T_opt.is_finite() && p.T_max.is_finite() {
+    if p.t_min.is_finite() && p.t_opt.is_finite() && p.t_max.is_finite() {
         check(
             &mut v,
-            p.T_min < p.T_opt,
+            p.t_min < p.t_opt,
             "T_opt",
-            p.T_opt,
-            format!("must exceed T_min = {} degC", p.T_min),
+            p.t_opt,
+            format!("must exceed T_min = {} degC", p.t_min),
         );
         check(
             &mut v,
-            p.T_opt < p.T_max,
+            p.t_opt < p.t_max,
             "T_opt",
-            p.T_opt,
-            format!("must be below T_max = {} degC", p.T_max),
+            p.t_opt,
+            format!("must be below T_max = {} degC", p.t_max),
         );
-        let mid = 0.5 * (p.T_min + p.T_max);
+        let mid = 0.5 * (p.t_min + p.t_max);
         check(
             &mut v,
-            !(p.T_min < p.T_opt && p.T_opt < p.T_max) || p.T_opt >= mid,
+            !(p.t_min < p.t_opt && p.t_opt < p.t_max) || p.t_opt >= mid,
             "T_opt",
-            p.T_opt,
+            p.t_opt,
             format!(
                 "must be >= (T_min + T_max)/2 = {mid} degC: below it the cardinal temperature \
                  model's denominator vanishes between T_min and T_opt (f_T has a pole)"
@@ -389,7 +387,7 @@ pub fn relations(p: &ThermalParams, each_ok: bool) -> Vec<Problem> {
             p.h,
             format!(
                 "RK4 is unstable beyond h = 2.78 C / ((5.7 + 3.8 wind_max) A_s + 4 eps sigma \
-                 F_sky A_s T_ref^3 + cool.K) = {h_max:.4} s (wind_max = {} m/s, T_ref = {} K)",
+                 f_sky a_s t_ref^3 + cool.K) = {h_max:.4} s (wind_max = {} m/s, t_ref = {} K)",
                 WIND_RANGE.1, T_STIFF_REF
             ),
         );

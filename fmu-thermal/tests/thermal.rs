@@ -11,13 +11,13 @@ const SIGMA: f64 = 5.670_374_419e-8;
 
 /// C·dT/dt written out from MODEL.md §12, independently of the crate.
 fn net_heat(p: &ThermalParams, t: f64, i_eff: f64, t_amb: f64, wind: f64) -> f64 {
-    let a_s = p.tubes as f64 * std::f64::consts::PI * p.D / 1000.0 * p.L_tube;
+    let a_s = p.tubes as f64 * std::f64::consts::PI * p.d / 1000.0 * p.l_tube;
     let q_sun = p.absorptance * p.area * i_eff;
     let q_conv = (5.7 + 3.8 * wind) * a_s * (t - t_amb);
     let t_sky = 0.0552 * (t_amb + 273.15_f64).powf(1.5);
-    let q_rad = p.emissivity * SIGMA * p.F_sky * a_s * ((t + 273.15).powi(4) - t_sky.powi(4));
+    let q_rad = p.emissivity * SIGMA * p.f_sky * a_s * ((t + 273.15).powi(4) - t_sky.powi(4));
     let q_cool = if p.cool_enabled {
-        (p.cool_K * (t - p.cool_T_set)).clamp(0.0, p.cool_Q_max)
+        (p.cool_k * (t - p.cool_t_set)).clamp(0.0, p.cool_q_max)
     } else {
         0.0
     };
@@ -37,7 +37,7 @@ fn bisect(g: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
 /// A model with `params` and inputs, initialised at `start`.
 fn model(params: ThermalParams, i_eff: f64, t_amb: f64, wind: f64, start: f64) -> Thermal {
     let mut m = Thermal::new(params);
-    m.inputs.I_eff = i_eff;
+    m.inputs.i_eff = i_eff;
     m.inputs.t_amb = t_amb;
     m.inputs.wind_speed = wind;
     m.initialize(start);
@@ -68,30 +68,30 @@ fn steady_state_balances_the_heat_flows() {
         let root = bisect(|t| net_heat(&p, t, i_eff, t_amb, wind), t_amb - 20.0, 150.0);
         let o = m.outputs();
         assert!(
-            (o.T - root).abs() < 1e-6,
+            (o.temp - root).abs() < 1e-6,
             "cooling {cool}: T {} vs root {root}",
-            o.T
+            o.temp
         );
         // The outputs are the flows at that temperature, and they balance.
-        let residual = o.Q_sun - o.Q_conv - o.Q_rad - o.Q_cool;
+        let residual = o.q_sun - o.q_conv - o.q_rad - o.q_cool;
         assert!(
-            residual.abs() < 1e-6 * o.Q_sun,
+            residual.abs() < 1e-6 * o.q_sun,
             "cooling {cool}: residual {residual} W"
         );
         if cool {
-            assert!(o.Q_cool > 0.0 && o.Q_cool < p.cool_Q_max);
-            assert!((o.P_cool - o.Q_cool / p.cool_COP).abs() < 1e-9);
+            assert!(o.q_cool > 0.0 && o.q_cool < p.cool_q_max);
+            assert!((o.p_cool - o.q_cool / p.cool_cop).abs() < 1e-9);
             // E_cool integrates P_cool: constant now, so it grows by P_cool·Δt.
-            let e0 = o.E_cool;
+            let e0 = o.e_cool;
             run(&mut m, 600.0, 160_000.0 + 3600.0);
-            let de = m.outputs().E_cool - e0;
+            let de = m.outputs().e_cool - e0;
             assert!(
-                (de - o.P_cool * 3600.0).abs() < 1e-9 * de,
+                (de - o.p_cool * 3600.0).abs() < 1e-9 * de,
                 "{de} vs {}",
-                o.P_cool * 3600.0
+                o.p_cool * 3600.0
             );
         } else {
-            assert_eq!((o.Q_cool, o.P_cool, o.E_cool), (0.0, 0.0, 0.0));
+            assert_eq!((o.q_cool, o.p_cool, o.e_cool), (0.0, 0.0, 0.0));
             assert!(root > 40.0, "the uncooled culture runs hot: {root}");
         }
     }
@@ -102,26 +102,30 @@ fn transient_without_radiation_is_first_order() {
     // F_sky = 0 switches the sky exchange off (validation allows it), so the balance
     // is linear: T → T_eq = t_amb + Q_sun/(h_c A_s) with τ = C/(h_c A_s).
     let p = ThermalParams {
-        F_sky: 0.0,
+        f_sky: 0.0,
         ..ThermalParams::default()
     };
     assert!(fmu_thermal::validate(&p).is_empty());
     let (t_amb, wind, start) = (20.0, 1.5, 28_800.0);
     let mut m = model(p.clone(), 0.0, t_amb, wind, start);
     run(&mut m, 60.0, start + 3600.0);
-    assert_eq!(m.outputs().T, t_amb, "at rest at ambient before the step");
+    assert_eq!(
+        m.outputs().temp,
+        t_amb,
+        "at rest at ambient before the step"
+    );
     let t0 = m.time();
-    m.inputs.I_eff = 750.0;
+    m.inputs.i_eff = 750.0;
     let a_s = 77.0 * std::f64::consts::PI * 0.05 * 1.5;
     let ha = (5.7 + 3.8 * wind) * a_s;
-    let tau = p.C / ha;
+    let tau = p.c / ha;
     let rise = 0.8 * 8.0 * 750.0 / ha;
     let mut worst: f64 = 0.0;
     for k in 1..=40 {
         run(&mut m, 7.0, t0 + k as f64 * 900.0);
         let el = m.time() - t0;
         let want = rise * (1.0 - (-el / tau).exp());
-        let got = m.outputs().T - t_amb;
+        let got = m.outputs().temp - t_amb;
         worst = worst.max(((got - want) / want).abs());
     }
     assert!(worst < 1e-6, "relative deviation {worst:e}");
@@ -178,9 +182,9 @@ fn cardinal_temperatures_that_give_a_pole_are_refused() {
     let den = |t: f64| (topt - tmin) * (t - topt) - (topt - tmax) * (topt + tmin - 2.0 * t);
     assert!(den(tmin + 1e-6) > 0.0 && den(topt) < 0.0);
     let p = ThermalParams {
-        T_min: tmin,
-        T_opt: topt,
-        T_max: tmax,
+        t_min: tmin,
+        t_opt: topt,
+        t_max: tmax,
         ..ThermalParams::default()
     };
     let v = fmu_thermal::validate(&p);
@@ -197,7 +201,7 @@ fn cooling_holds_the_culture_near_its_set_point() {
         let s = ((t - 21_600.0) / 43_200.0 * std::f64::consts::PI)
             .sin()
             .max(0.0);
-        m.inputs.I_eff = 900.0 * s;
+        m.inputs.i_eff = 900.0 * s;
         m.inputs.t_amb = 28.0 + 6.0 * s;
     };
     let simulate = |cool: bool| {
@@ -213,27 +217,27 @@ fn cooling_holds_the_culture_near_its_set_point() {
         while m.time() < 86_400.0 {
             let t = m.time();
             day(&mut m, t);
-            let p0 = m.outputs().P_cool;
+            let p0 = m.outputs().p_cool;
             m.do_step(t, 60.0).unwrap();
-            e_trap += 30.0 * (p0 + m.outputs().P_cool);
-            t_high = t_high.max(m.outputs().T);
+            e_trap += 30.0 * (p0 + m.outputs().p_cool);
+            t_high = t_high.max(m.outputs().temp);
         }
         (m.outputs(), t_high, e_trap)
     };
     let (hot, hot_high, _) = simulate(false);
     assert!(hot_high > 42.0, "uncooled peak {hot_high}");
-    assert!(hot.t_above_T_max > 0.0);
+    assert!(hot.t_above_t_max > 0.0);
     let (cool, cool_high, e_trap) = simulate(true);
     let band = 0.8 * 8.0 * 900.0 / 2000.0;
     assert!(
         cool_high > 32.0 && cool_high < 32.0 + band,
         "cooled peak {cool_high}"
     );
-    assert!(cool.Q_cool < 5000.0);
-    assert_eq!(cool.t_above_T_max, 0.0);
-    assert!(cool.E_cool > 1e6, "{}", cool.E_cool);
-    let rel = (cool.E_cool - e_trap).abs() / cool.E_cool;
-    assert!(rel < 1e-3, "E_cool {} vs trapezoid {e_trap}", cool.E_cool);
+    assert!(cool.q_cool < 5000.0);
+    assert_eq!(cool.t_above_t_max, 0.0);
+    assert!(cool.e_cool > 1e6, "{}", cool.e_cool);
+    let rel = (cool.e_cool - e_trap).abs() / cool.e_cool;
+    assert!(rel < 1e-3, "E_cool {} vs trapezoid {e_trap}", cool.e_cool);
 }
 
 #[test]
@@ -251,7 +255,7 @@ fn slicing_does_not_change_the_trajectory() {
         let p = ThermalParams {
             h,
             cool_enabled: cool,
-            cool_T_set: 30.0,
+            cool_t_set: 30.0,
             ..ThermalParams::default()
         };
         let start = 28_800.0;
@@ -259,7 +263,7 @@ fn slicing_does_not_change_the_trajectory() {
         let mut out = Vec::new();
         for k in 0..600 {
             let t_minute = start + 60.0 * k as f64;
-            (m.inputs.I_eff, m.inputs.t_amb, m.inputs.wind_speed) = input(t_minute - start);
+            (m.inputs.i_eff, m.inputs.t_amb, m.inputs.wind_speed) = input(t_minute - start);
             run(&mut m, dt, t_minute + 60.0);
             out.push(m.outputs());
         }
@@ -292,13 +296,13 @@ fn slicing_does_not_change_the_trajectory() {
                 let c = trajectory(h, dt, cool);
                 for (x, y) in a.iter().zip(&c) {
                     assert!(
-                        (x.T - y.T).abs() < 1e-9,
+                        (x.temp - y.temp).abs() < 1e-9,
                         "h {h}, dt {dt}, cooling {cool}: {} vs {}",
-                        x.T,
-                        y.T
+                        x.temp,
+                        y.temp
                     );
-                    assert!((x.E_cool - y.E_cool).abs() <= 1e-9 * x.E_cool.max(1.0));
-                    assert_eq!(x.t_above_T_max, y.t_above_T_max);
+                    assert!((x.e_cool - y.e_cool).abs() <= 1e-9 * x.e_cool.max(1.0));
+                    assert_eq!(x.t_above_t_max, y.t_above_t_max);
                 }
             }
         }
@@ -312,42 +316,42 @@ fn time_above_t_max_and_the_peak() {
     // counted are those starting at or after the crossing: t_above_T_max at time t is
     // t − ceil(t_c) (to the substep just before the crossing, within RK4's error).
     let p = ThermalParams {
-        F_sky: 0.0,
+        f_sky: 0.0,
         start_at_ambient: false,
-        T_start: 20.0,
+        t_start: 20.0,
         ..ThermalParams::default()
     };
     let (i_eff, t_amb, wind) = (1000.0, 30.0, 1.0);
     let ha = (5.7 + 3.8 * wind) * p.surface();
     let t_eq = t_amb + 0.8 * 8.0 * i_eff / ha;
-    let t_c = p.C / ha * ((t_eq - 20.0) / (t_eq - p.T_max)).ln();
+    let t_c = p.c / ha * ((t_eq - 20.0) / (t_eq - p.t_max)).ln();
     assert!(
         t_c > 100.0 && t_c.fract() > 0.01 && t_c.fract() < 0.99,
         "{t_c}"
     );
     let mut m = model(p.clone(), i_eff, t_amb, wind, 0.0);
-    assert_eq!(m.outputs().T, 20.0);
+    assert_eq!(m.outputs().temp, 20.0);
     let mut peak_seen: f64 = 20.0;
     while m.time() < 20_000.0 {
         let t = m.time();
         m.do_step(t, 10.0).unwrap();
-        peak_seen = peak_seen.max(m.outputs().T);
+        peak_seen = peak_seen.max(m.outputs().temp);
     }
     let o = m.outputs();
-    assert_eq!(o.t_above_T_max, 20_000.0 - t_c.ceil());
+    assert_eq!(o.t_above_t_max, 20_000.0 - t_c.ceil());
     // Heating is monotone: the peak is the last value.
-    assert_eq!(o.T_peak, o.T);
-    assert_eq!(o.T_peak, peak_seen);
+    assert_eq!(o.t_peak, o.temp);
+    assert_eq!(o.t_peak, peak_seen);
     // Now the sun goes: T falls, the peak stays, the clock of time above stops
     // once T is below T_max.
-    m.inputs.I_eff = 0.0;
+    m.inputs.i_eff = 0.0;
     run(&mut m, 10.0, 200_000.0);
     let o2 = m.outputs();
-    assert_eq!(o2.T_peak, o.T_peak);
-    assert!(o2.T < p.T_max && o2.t_above_T_max > o.t_above_T_max);
-    let frozen = o2.t_above_T_max;
+    assert_eq!(o2.t_peak, o.t_peak);
+    assert!(o2.temp < p.t_max && o2.t_above_t_max > o.t_above_t_max);
+    let frozen = o2.t_above_t_max;
     run(&mut m, 10.0, 210_000.0);
-    assert_eq!(m.outputs().t_above_T_max, frozen);
+    assert_eq!(m.outputs().t_above_t_max, frozen);
 }
 
 #[test]
@@ -355,25 +359,25 @@ fn initial_state_and_outputs() {
     let m = model(ThermalParams::default(), 400.0, 17.5, 3.0, 100.0);
     let o = m.outputs();
     assert_eq!(
-        (o.T, o.T_peak, o.E_cool, o.t_above_T_max),
+        (o.temp, o.t_peak, o.e_cool, o.t_above_t_max),
         (17.5, 17.5, 0.0, 0.0)
     );
-    assert_eq!(o.f_T, f_t(17.5, 5.0, 30.0, 42.0));
-    assert!((o.Q_sun - 0.8 * 8.0 * 400.0).abs() < 1e-9);
-    assert_eq!(o.Q_conv, 0.0);
+    assert_eq!(o.f_t, f_t(17.5, 5.0, 30.0, 42.0));
+    assert!((o.q_sun - 0.8 * 8.0 * 400.0).abs() < 1e-9);
+    assert_eq!(o.q_conv, 0.0);
     // Sky colder than the air: the culture loses heat by radiation.
-    assert!(o.Q_rad > 0.0);
+    assert!(o.q_rad > 0.0);
     assert_eq!(m.time(), 100.0);
     let p = ThermalParams {
         start_at_ambient: false,
-        T_start: 12.0,
+        t_start: 12.0,
         ..ThermalParams::default()
     };
-    assert_eq!(model(p, 0.0, 30.0, 1.0, 0.0).outputs().T, 12.0);
+    assert_eq!(model(p, 0.0, 30.0, 1.0, 0.0).outputs().temp, 12.0);
     // An input set after the step shows in the flows at once (direct feedthrough).
     let mut m = model(ThermalParams::default(), 0.0, 25.0, 1.0, 0.0);
-    m.inputs.I_eff = 500.0;
-    assert!((m.outputs().Q_sun - 3200.0).abs() < 1e-9);
+    m.inputs.i_eff = 500.0;
+    assert!((m.outputs().q_sun - 3200.0).abs() < 1e-9);
 }
 
 #[test]
@@ -381,7 +385,7 @@ fn inputs_out_of_range_are_refused_and_nothing_moves() {
     let mut m = model(ThermalParams::default(), 0.0, 25.0, 1.0, 0.0);
     let before = m.clone();
     m.inputs.wind_speed = -1.0;
-    m.inputs.I_eff = f64::NAN;
+    m.inputs.i_eff = f64::NAN;
     match m.do_step(0.0, 1.0) {
         Err(StepFailure::Input(p)) => {
             let names: Vec<_> = p.iter().map(|p| (p.variable, p.value.as_str())).collect();
@@ -390,7 +394,7 @@ fn inputs_out_of_range_are_refused_and_nothing_moves() {
         other => panic!("{other:?}"),
     }
     assert_eq!(m.time(), 0.0);
-    assert_eq!(m.outputs().T, before.outputs().T);
+    assert_eq!(m.outputs().temp, before.outputs().temp);
 }
 
 #[test]
@@ -399,8 +403,8 @@ fn a_state_beyond_the_validated_stiffness_is_reported() {
     // the strongest wind: the substep would be unstable, and says so.
     let mut p = ThermalParams {
         start_at_ambient: false,
-        T_start: 150.0,
-        C: 1e4,
+        t_start: 150.0,
+        c: 1e4,
         ..ThermalParams::default()
     };
     p.h = p.h_stable();
@@ -423,26 +427,26 @@ fn a_state_beyond_the_validated_stiffness_is_reported() {
         }
         other => panic!("{other:?}"),
     }
-    assert_eq!((m.time(), m.outputs().T), (0.0, 150.0));
+    assert_eq!((m.time(), m.outputs().temp), (0.0, 150.0));
 }
 
 #[test]
 fn validation_reports_every_problem_with_its_value() {
     assert!(fmu_thermal::validate(&ThermalParams::default()).is_empty());
     let p = ThermalParams {
-        C: 0.0,
+        c: 0.0,
         absorptance: 1.5,
         emissivity: 0.0,
-        F_sky: -0.1,
+        f_sky: -0.1,
         area: f64::NAN,
         tubes: 0,
-        D: -50.0,
-        L_tube: f64::INFINITY,
-        T_min: 30.0,
-        T_opt: 30.0,
-        cool_K: -1.0,
-        cool_Q_max: -5.0,
-        cool_COP: 0.0,
+        d: -50.0,
+        l_tube: f64::INFINITY,
+        t_min: 30.0,
+        t_opt: 30.0,
+        cool_k: -1.0,
+        cool_q_max: -5.0,
+        cool_cop: 0.0,
         h: 1e-4,
         ..ThermalParams::default()
     };
@@ -472,9 +476,9 @@ fn validation_reports_every_problem_with_its_value() {
     assert_eq!(got, want);
     // Temperatures out of range, and T_opt not below T_max.
     let p = ThermalParams {
-        T_start: 500.0,
-        T_max: 29.0,
-        cool_T_set: f64::NAN,
+        t_start: 500.0,
+        t_max: 29.0,
+        cool_t_set: f64::NAN,
         ..ThermalParams::default()
     };
     let got: Vec<_> = fmu_thermal::validate(&p)
@@ -484,7 +488,7 @@ fn validation_reports_every_problem_with_its_value() {
     assert_eq!(got, vec!["T_start", "cool.T_set", "T_opt"]);
     // The RK4 bound: a small heat capacity makes h = 1 s too long.
     let p = ThermalParams {
-        C: 2000.0,
+        c: 2000.0,
         ..ThermalParams::default()
     };
     let h_max = p.h_stable();
@@ -515,7 +519,7 @@ fn state_round_trips_through_clone_and_serde() {
     }
     assert_eq!(restored.outputs(), m.outputs());
     assert_eq!(cloned.outputs(), m.outputs());
-    assert!(m.outputs().E_cool > 0.0);
+    assert!(m.outputs().e_cool > 0.0);
 }
 
 #[test]

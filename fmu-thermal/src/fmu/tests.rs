@@ -163,8 +163,8 @@ fn a_run_through_the_c_boundary_matches_the_model() {
     let mut direct = Thermal::new(ThermalParams {
         cool_enabled: true,
         start_at_ambient: false,
-        T_start: 27.0,
-        cool_T_set: 31.0,
+        t_start: 27.0,
+        cool_t_set: 31.0,
         ..ThermalParams::default()
     });
     direct.initialize(28_800.0);
@@ -176,7 +176,7 @@ fn a_run_through_the_c_boundary_matches_the_model() {
         let u = minute_inputs(k);
         assert_eq!(h.set_real(&[vr::I_EFF, vr::T_AMB, vr::WIND_SPEED], &u), 0);
         [
-            direct.inputs.I_eff,
+            direct.inputs.i_eff,
             direct.inputs.t_amb,
             direct.inputs.wind_speed,
         ] = u;
@@ -189,20 +189,20 @@ fn a_run_through_the_c_boundary_matches_the_model() {
     assert_eq!(
         v,
         vec![
-            o.T,
-            o.T_peak,
-            o.f_T,
-            o.Q_sun,
-            o.Q_conv,
-            o.Q_rad,
-            o.Q_cool,
-            o.P_cool,
-            o.E_cool,
-            o.t_above_T_max
+            o.temp,
+            o.t_peak,
+            o.f_t,
+            o.q_sun,
+            o.q_conv,
+            o.q_rad,
+            o.q_cool,
+            o.p_cool,
+            o.e_cool,
+            o.t_above_t_max
         ]
     );
     // The afternoon warms the culture past the set point: cooling ran.
-    assert!(o.T_peak > 31.0 && o.E_cool > 0.0, "{o:?}");
+    assert!(o.t_peak > 31.0 && o.e_cool > 0.0, "{o:?}");
 }
 
 #[test]
@@ -327,8 +327,8 @@ fn an_unstable_substep_is_a_discard_at_the_last_good_time() {
     // strongest wind: the first substep would be unstable (see the model's tests).
     let mut p = ThermalParams {
         start_at_ambient: false,
-        T_start: 150.0,
-        C: 1e4,
+        t_start: 150.0,
+        c: 1e4,
         ..ThermalParams::default()
     };
     p.h = p.h_stable();
