@@ -14,6 +14,8 @@ REPO = Path(__file__).resolve().parent.parent
 FMU_DIR = REPO / "target" / "fmu"
 PLANT_FMU = FMU_DIR / "BpvPlant.fmu"
 CONTROLLER_FMU = FMU_DIR / "BpvController.fmu"
+WEATHER_FMU = FMU_DIR / "BpvWeather.fmu"
+THERMAL_FMU = FMU_DIR / "BpvThermal.fmu"
 
 #: The reference model's own copy of part of the interface: reference.py imports these and
 #: stays independent of the FMUs on purpose.  The FMU side reads the same things from the
@@ -74,7 +76,25 @@ class Result:
     run_length: float
     #: The plant's linkage limits (beta_min, beta_max) in deg, for plots.
     limits: tuple[float, float] = (float("nan"), float("nan"))
+    #: Thermal totals (MODEL.md section 12) when a thermal FMU was coupled, else NaN:
+    #: highest culture temperature (°C), time at or above T_max (s), the mean of the
+    #: f_T held over the communication steps, and the cooling electricity (J).
+    T_peak: float = float("nan")
+    t_above_T_max: float = float("nan")
+    f_T_mean: float = float("nan")
+    E_cool: float = float("nan")
     traj: dict[str, np.ndarray] = field(default_factory=dict, repr=False)
+
+    @property
+    def thermal(self) -> bool:
+        """Whether a thermal FMU was coupled."""
+        return self.E_cool == self.E_cool
+
+    @property
+    def E_system(self) -> float:
+        """Net energy of the coupled system: the plant's E_net minus the cooling
+        electricity (MODEL.md section 12); E_net without a thermal FMU."""
+        return self.E_net - self.E_cool if self.thermal else self.E_net
 
     @property
     def duty_cycle(self) -> float:
@@ -91,7 +111,9 @@ class Result:
             "switches": int(self.switches), "mode2_h": self.mode2_time / 3600.0,
             "I_eff_peak": self.I_eff_peak, "P_drive_peak_W": self.P_drive_peak,
             "duty_cycle_pct": 100.0 * self.duty_cycle,
-        }
+        } | ({"T_peak_C": self.T_peak, "t_above_T_max_h": self.t_above_T_max / 3600.0,
+              "f_T_mean": self.f_T_mean, "E_cool_kJ": self.E_cool / 1e3,
+              "E_system_kJ": self.E_system / 1e3} if self.thermal else {})
 
 
 def gain_pct(new: float, base: float) -> float:

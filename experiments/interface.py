@@ -28,10 +28,11 @@ from pathlib import Path
 
 from fmpy import read_model_description
 
-from .common import CONTROLLER_FMU, PLANT_FMU
+from .common import CONTROLLER_FMU, PLANT_FMU, THERMAL_FMU, WEATHER_FMU
 
 #: The FMUs by key.
-PATHS = {"plant": PLANT_FMU, "controller": CONTROLLER_FMU}
+PATHS = {"plant": PLANT_FMU, "controller": CONTROLLER_FMU, "weather": WEATHER_FMU,
+         "thermal": THERMAL_FMU}
 
 #: "<value> <name>", optionally "<value> = <name>" or "<value>: <name>", in a description.
 _CHOICE = re.compile(r"(?<![\w.])(-?\d+)\s*[=:]?\s*[`'\"]?([A-Za-z_][\w-]*)")

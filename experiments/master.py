@@ -1,20 +1,43 @@
-"""FMPy-based co-simulation master for BpvPlant and BpvController.
+"""FMPy-based co-simulation master for BpvPlant and BpvController, optionally with
+BpvWeather and BpvThermal.
 
 Gauss-Seidel coupling at a fixed communication step (MODEL.md section 8): at each
-communication point t the controller's inputs (I_av, beta, sun_zenith) are set from
-the plant's outputs, the controller steps [t, t+dt), the plant's u_cmd is set from the
-controller's output and the plant steps [t, t+dt) (optionally in several doSteps).
+communication point t the controller's inputs (I_av, beta, sun_zenith, I_dif) are set
+from the plant's outputs, the controller steps [t, t+dt), the plant's u_cmd is set from
+the controller's output and the plant steps [t, t+dt) (optionally in several doSteps).
+
+With a weather FMU (MODEL.md section 11) and/or a thermal FMU (section 12) one step
+from t is, in this order:
+
+1. weather outputs at t -> plant ``dni_in``, ``dhi_in`` and thermal ``t_amb``,
+   ``wind_speed`` (without a weather FMU the thermal inputs keep the values given as
+   thermal overrides, by default the design day's 30 °C and 2 m/s);
+2. thermal ``f_T`` at t -> plant ``bio_scale`` (held over the step);
+3. plant outputs at t -> controller inputs; the controller steps; ``u_cmd`` -> plant;
+4. plant ``I_eff`` at t -> thermal; the thermal FMU steps [t, t+dt);
+5. the plant steps [t, t+dt); then the weather FMU steps [t, t+dt).
+
+The plant's outputs have no direct feedthrough (they are computed at the end of its
+steps), so its outputs at t come from the inputs held over the step before.  The
+master copies the weather file's site (calculated parameters ``site.*``) into the
+plant, with ``site.day_of_year = 1`` and ``sky.source = input``: t = 0 is 1 January
+00:00 local standard time for both.
 
 The inner loop calls the FMI functions through FMPy's loaded ctypes function pointers
 with pre-built value-reference and value arrays: the plant's output array for
-(I_av, beta, sun_zenith) is passed unchanged as the controller's input array, so one
-step costs six foreign calls and no Python-level list or dict building.
+(I_av, beta, sun_zenith, I_dif_av) is passed unchanged as the controller's input array,
+so one plant + controller step costs six foreign calls and no Python-level list or dict
+building.  Without weather and thermal FMUs the loop is exactly the two-FMU one.
 
 Usage::
 
     files = FmuFiles()                       # extracts both FMUs once
     res = run(files, "dual", {"plant": {"array.P": 75}})
     files.cleanup()
+    files = FmuFiles(weather=WEATHER_FMU, thermal=THERMAL_FMU)
+    res = run(files, "dual", {"weather": {"file": "/path/to/723170TYA.CSV"},
+                              "thermal": {"cool.enabled": True}},
+              Options(start=171 * 86400 + 28800, stop=171 * 86400 + 64800))
 """
 
 from __future__ import annotations
@@ -38,6 +61,19 @@ from .interface import Interface
 
 #: Plant outputs wired to the controller's inputs of the same name, in this order.
 COUPLED = ("I_av", "beta", "sun_zenith")
+#: Further (plant output, controller input) pairs, coupled when both FMUs have them.
+COUPLED_OPTIONAL = (("I_dif_av", "I_dif"),)
+#: The override groups, one per FMU.
+GROUPS = ("plant", "controller", "weather", "thermal")
+#: Weather outputs -> plant inputs, and -> thermal inputs (MODEL.md section 11).
+WEATHER_TO_PLANT = (("dni", "dni_in"), ("dhi", "dhi_in"))
+WEATHER_TO_THERMAL = (("t_amb", "t_amb"), ("wind_speed", "wind_speed"))
+#: The weather file's site (calculated parameters) copied into the plant's parameters.
+SITE = ("site.latitude", "site.longitude", "site.utc_offset", "site.elevation")
+#: Thermal inputs without a weather FMU: the design day's constant ambient.
+DESIGN_DAY_AMBIENT = {"t_amb": 30.0, "wind_speed": 2.0}
+#: Thermal totals read at the end of a run.
+THERMAL_TOTALS = ("T_peak", "t_above_T_max", "E_cool")
 #: Plant totals read at the end of a run.
 TOTALS = ("E_bio", "E_drive", "E_standby", "E_net", "t_over", "t_moving", "t_over_band", "H_over")
 
@@ -77,18 +113,23 @@ class FmuFile:
 
 
 class FmuFiles:
-    """The plant and controller FMUs, extracted once and reused for every run of a sweep."""
+    """The plant and controller FMUs (and optionally a weather and a thermal FMU),
+    extracted once and reused for every run of a sweep."""
 
     def __init__(self, plant: Path | str = PLANT_FMU, controller: Path | str = CONTROLLER_FMU,
-                 root: Path | str | None = None):
-        """Extract into temporary directories, or into ``root/plant`` and ``root/controller``."""
+                 root: Path | str | None = None, weather: Path | str | None = None,
+                 thermal: Path | str | None = None):
+        """Extract into temporary directories, or into ``root/<fmu>``."""
         sub = (lambda n: Path(root) / n) if root is not None else (lambda n: None)
         self.plant = FmuFile(plant, sub("plant"))
         self.controller = FmuFile(controller, sub("controller"))
+        self.weather = FmuFile(weather, sub("weather")) if weather is not None else None
+        self.thermal = FmuFile(thermal, sub("thermal")) if thermal is not None else None
 
     def cleanup(self) -> None:
-        self.plant.cleanup()
-        self.controller.cleanup()
+        for f in (self.plant, self.controller, self.weather, self.thermal):
+            if f is not None:
+                f.cleanup()
 
 
 # --------------------------------------------------------------------------- parameters
@@ -96,6 +137,8 @@ class FmuFiles:
 def coerce(var, value, choices: dict[str, int] | None = None):
     """Convert a value (possibly a string from the command line) to the variable's type;
     a choice parameter also takes the name of one of its ``choices``."""
+    if var.type == "String":
+        return str(value)
     if var.type == "Boolean":
         if isinstance(value, str):
             if value.lower() not in ("true", "false", "1", "0"):
@@ -125,21 +168,25 @@ def set_values(fmu: FMU2Slave, file: FmuFile, values: dict) -> None:
             fmu.setInteger([var.valueReference], [v])
         elif var.type == "Boolean":
             fmu.setBoolean([var.valueReference], [v])
+        elif var.type == "String":
+            fmu.setString([var.valueReference], [v])
         else:
             raise TypeError(f"{name}: unsupported type {var.type}")
 
 
 def parse_set(items: list[str]) -> dict[str, dict]:
-    """``["plant.array.P=75", "controller.K_p=1"]`` -> ``{"plant": {...}, "controller": {...}}``.
+    """``["plant.array.P=75", "controller.K_p=1", "thermal.cool.enabled=true"]`` ->
+    ``{"plant": {...}, "controller": {...}, "weather": {...}, "thermal": {...}}``.
 
     Values stay strings; they are converted with the variable's declared type when set.
     """
-    out: dict[str, dict] = {"plant": {}, "controller": {}}
+    out: dict[str, dict] = {g: {} for g in GROUPS}
     for item in items:
         key, sep, value = item.partition("=")
         fmu, dot, name = key.partition(".")
         if not sep or not dot or fmu not in out:
-            raise ValueError(f"--set expects plant.NAME=VALUE or controller.NAME=VALUE, got {item!r}")
+            raise ValueError(f"--set expects FMU.NAME=VALUE with FMU one of {', '.join(GROUPS)}, "
+                             f"got {item!r}")
         out[fmu][name] = value.strip()
     return out
 
@@ -154,6 +201,8 @@ _SECTIONS = {
     "geometry": ("plant", ("array.", "linkage.")),
     "plant": ("plant", ("",)),
     "controller": ("controller", ("",)),
+    "weather": ("weather", ("",)),
+    "thermal": ("thermal", ("",)),
 }
 
 
@@ -173,13 +222,13 @@ def load_scenario(path: Path | str) -> tuple[dict[str, dict], dict[str, float]]:
     Sections: ``site`` (latitude, longitude, utc_offset, day_of_year), ``geometry``
     (P, D, area -> array.*, L, stroke, e, ... -> linkage.*), ``gains`` (controller K_p ...),
     ``noise`` (sigma, seed, start, stop, period -> sensor.noise_*), ``plant`` and
-    ``controller`` (any variable by its full name), ``window`` (start, stop in s).
-    Returns (overrides, window).
+    ``controller``, ``weather`` and ``thermal`` (any variable by its full name),
+    ``window`` (start, stop in s).  Returns (overrides, window).
     """
     path = Path(path)
     text = path.read_bytes()
     data = tomllib.loads(text.decode()) if path.suffix == ".toml" else json.loads(text)
-    overrides: dict[str, dict] = {"plant": {}, "controller": {}}
+    overrides: dict[str, dict] = {g: {} for g in GROUPS}
     window = {}
     for section, content in data.items():
         if section == "window":
@@ -197,12 +246,20 @@ def load_scenario(path: Path | str) -> tuple[dict[str, dict], dict[str, float]]:
 
 
 def merge(*overrides: dict | None) -> dict[str, dict]:
-    """Merge override dicts ``{"plant": ..., "controller": ...}``; later ones win."""
-    out: dict[str, dict] = {"plant": {}, "controller": {}}
+    """Merge override dicts ``{"plant": ..., "controller": ..., "weather": ...,
+    "thermal": ...}``; later ones win."""
+    out: dict[str, dict] = {g: {} for g in GROUPS}
     for o in overrides:
-        for fmu in ("plant", "controller"):
+        for fmu in GROUPS:
             out[fmu].update((o or {}).get(fmu, {}))
     return out
+
+
+def baseline_a_mount(latitude: float) -> dict[str, float]:
+    """Baseline A's fixed mount at a site (MODEL.md section 9): tilt = |latitude|, facing
+    the equator (azimuth 180° north of it, 0° south of it)."""
+    return {"mount.fixed_tilt": abs(float(latitude)),
+            "mount.fixed_azimuth": 180.0 if latitude >= 0 else 0.0}
 
 
 # --------------------------------------------------------------------------- one run
@@ -249,25 +306,48 @@ def _free(fmu: FMU2Slave | None) -> None:
     fmu.freeInstance()
 
 
+def coupled_pairs(files: FmuFiles) -> tuple[tuple[str, str], ...]:
+    """(plant output, controller input) pairs the master couples: COUPLED, and each of
+    COUPLED_OPTIONAL that both FMUs have."""
+    return tuple((n, n) for n in COUPLED) + tuple(
+        (p, c) for p, c in COUPLED_OPTIONAL if p in files.plant.vars and c in files.controller.vars)
+
+
+def weather_site(files: FmuFiles, weather: FMU2Slave, config: str) -> dict:
+    """The plant parameters that follow from an initialised weather FMU: the file's site
+    (those site.* the plant has), day_of_year = 1, sky.source = input, and for
+    Baseline A the fixed mount of that site (MODEL.md sections 9 and 11)."""
+    wf, pf = files.weather, files.plant
+    names = [n for n in SITE if n in wf.vars and n in pf.vars]
+    values = dict(zip(names, weather.getReal([wf.vr(n) for n in names])))
+    values["site.day_of_year"] = 1
+    values["sky.source"] = pf.iface.choice("sky.source", "input")
+    if config == "A":
+        values.update(baseline_a_mount(values["site.latitude"]))
+    return values
+
+
 def run(files: FmuFiles, config: str = "dual", overrides: dict | None = None,
         opt: Options | None = None, name: str = "") -> Result:
-    """Co-simulate one configuration ("A", "B", "dual") and return its :class:`Result`."""
+    """Co-simulate one configuration ("A", "B", "dual") and return its :class:`Result`.
+
+    With a weather and/or thermal FMU in ``files`` they are coupled as the module says;
+    plant overrides win over the values copied from the weather file."""
     opt = opt or Options()
     overrides = overrides or {}
+    for g in ("weather", "thermal"):
+        if overrides.get(g) and getattr(files, g) is None:
+            raise ValueError(f"{g} overrides {sorted(overrides[g])} given, but no {g} FMU "
+                             f"(FmuFiles({g}=...))")
+    if files.weather is not None or files.thermal is not None:
+        return _run_coupled(files, config, overrides, opt, name)
     plant_cfg, ctrl_cfg = config_values(files, config)
     plant_values = {**overrides.get("plant", {}), **plant_cfg}
     plant = ctrl = None
     try:
         plant = files.plant.instantiate(f"plant{name}")
         _initialise(plant, files.plant, plant_values, opt)
-        if ctrl_cfg is not None:
-            pf = files.plant
-            beta_min, beta_max = plant.getReal([pf.vr("linkage.beta_min"), pf.vr("linkage.beta_max")])
-            ctrl_values = {"beta_min": beta_min, "beta_max": beta_max,
-                           **overrides.get("controller", {}), **ctrl_cfg}
-            coupled = dict(zip(COUPLED, plant.getReal([pf.vr(n) for n in COUPLED])))
-            ctrl = files.controller.instantiate(f"controller{name}")
-            _initialise(ctrl, files.controller, ctrl_values, opt, inputs=coupled)
+        ctrl = _controller(files, plant, ctrl_cfg, overrides, opt, name)
         res = _loop(files, plant, ctrl, config, opt)
         res.limits = tuple(plant.getReal([files.plant.vr("linkage.beta_min"),
                                           files.plant.vr("linkage.beta_max")]))
@@ -275,6 +355,72 @@ def run(files: FmuFiles, config: str = "dual", overrides: dict | None = None,
     finally:
         _free(ctrl)
         _free(plant)
+
+
+def _controller(files: FmuFiles, plant: FMU2Slave, ctrl_cfg: dict | None, overrides: dict,
+                opt: Options, name: str) -> FMU2Slave | None:
+    """The initialised controller (tilt clamps from the plant's linkage, inputs from the
+    plant's outputs at the start), or None for a configuration without one."""
+    if ctrl_cfg is None:
+        return None
+    pf = files.plant
+    beta_min, beta_max = plant.getReal([pf.vr("linkage.beta_min"), pf.vr("linkage.beta_max")])
+    ctrl_values = {"beta_min": beta_min, "beta_max": beta_max,
+                   **overrides.get("controller", {}), **ctrl_cfg}
+    pairs = coupled_pairs(files)
+    coupled = dict(zip([c for _, c in pairs], plant.getReal([pf.vr(p) for p, _ in pairs])))
+    ctrl = files.controller.instantiate(f"controller{name}")
+    try:
+        _initialise(ctrl, files.controller, ctrl_values, opt, inputs=coupled)
+    except Exception:
+        _free(ctrl)
+        raise
+    return ctrl
+
+
+def _run_coupled(files: FmuFiles, config: str, overrides: dict, opt: Options, name: str) -> Result:
+    """:func:`run` with a weather and/or a thermal FMU."""
+    plant_cfg, ctrl_cfg = config_values(files, config)
+    wf, tf, pf = files.weather, files.thermal, files.plant
+    thermal_values = dict(overrides.get("thermal", {}))
+    ambient = {}
+    if tf is not None:
+        given = {k: thermal_values.pop(k) for k in DESIGN_DAY_AMBIENT if k in thermal_values}
+        if given and wf is not None:
+            raise ValueError(f"thermal inputs {sorted(given)} come from the weather FMU; "
+                             "give them only without one")
+        ambient = {**DESIGN_DAY_AMBIENT, **given}
+    plant = ctrl = weather = thermal = None
+    try:
+        site, plant_inputs = {}, {}
+        if wf is not None:
+            weather = wf.instantiate(f"weather{name}")
+            _initialise(weather, wf, overrides.get("weather", {}), opt)
+            site = weather_site(files, weather, config)
+            plant_inputs = dict(zip([b for _, b in WEATHER_TO_PLANT],
+                                    weather.getReal([wf.vr(a) for a, _ in WEATHER_TO_PLANT])))
+            ambient = dict(zip([b for _, b in WEATHER_TO_THERMAL],
+                               weather.getReal([wf.vr(a) for a, _ in WEATHER_TO_THERMAL])))
+        plant = pf.instantiate(f"plant{name}")
+        plant.setupExperiment(startTime=opt.start, stopTime=opt.stop)
+        set_values(plant, pf, {**site, **overrides.get("plant", {}), **plant_cfg})
+        plant.enterInitializationMode()
+        set_values(plant, pf, plant_inputs)
+        if tf is not None:
+            # The thermal FMU starts from the plant's initial I_eff; its initial f_T is
+            # the plant's bio_scale from the start.
+            i_eff = plant.getReal([pf.vr("I_eff")])[0]
+            thermal = tf.instantiate(f"thermal{name}")
+            _initialise(thermal, tf, thermal_values, opt, inputs={"I_eff": i_eff, **ambient})
+            plant.setReal([pf.vr("bio_scale")], thermal.getReal([tf.vr("f_T")]))
+        plant.exitInitializationMode()
+        ctrl = _controller(files, plant, ctrl_cfg, overrides, opt, name)
+        res = _loop_coupled(files, plant, ctrl, weather, thermal, config, opt)
+        res.limits = tuple(plant.getReal([pf.vr("linkage.beta_min"), pf.vr("linkage.beta_max")]))
+        return res
+    finally:
+        for fmu in (ctrl, thermal, plant, weather):
+            _free(fmu)
 
 
 def _arr(ctype, values):
@@ -294,15 +440,17 @@ def _loop(files: FmuFiles, plant: FMU2Slave, ctrl: FMU2Slave | None, config: str
     # built once: the loop below then makes only foreign calls.
     p_c, p_step, p_get, p_set = (plant.component, plant._functions["fmi2DoStep"],
                                  plant._functions["fmi2GetReal"], plant._functions["fmi2SetReal"])
-    vr_coupled_p = _arr(ctypes.c_uint, [pf.vr(n) for n in COUPLED])
-    val_coupled = (ctypes.c_double * len(COUPLED))()
+    pairs = coupled_pairs(files)
+    n_coupled = len(pairs)
+    vr_coupled_p = _arr(ctypes.c_uint, [pf.vr(p) for p, _ in pairs])
+    val_coupled = (ctypes.c_double * n_coupled)()
     vr_u_p = _arr(ctypes.c_uint, [pf.vr("u_cmd")])
     val_u = (ctypes.c_double * 1)()
     recorder = _Recorder(files, plant, ctrl, n_steps + 1) if record else None
     if ctrl is not None:
         c_c, c_step, c_get, c_set = (ctrl.component, ctrl._functions["fmi2DoStep"],
                                      ctrl._functions["fmi2GetReal"], ctrl._functions["fmi2SetReal"])
-        vr_coupled_c = _arr(ctypes.c_uint, [cf.vr(n) for n in COUPLED])
+        vr_coupled_c = _arr(ctypes.c_uint, [cf.vr(c) for _, c in pairs])
         vr_u_c = _arr(ctypes.c_uint, [cf.vr("u_cmd")])
 
     for i in range(n_steps):
@@ -311,8 +459,8 @@ def _loop(files: FmuFiles, plant: FMU2Slave, ctrl: FMU2Slave | None, config: str
         if ctrl is not None:
             # fmi2Status values OR together: the result is > 1 iff some call returned
             # discard/error/fatal, so one test per step suffices.
-            status = (p_get(p_c, vr_coupled_p, 3, val_coupled)     # plant outputs at t
-                      | c_set(c_c, vr_coupled_c, 3, val_coupled)   # -> controller inputs
+            status = (p_get(p_c, vr_coupled_p, n_coupled, val_coupled)    # plant outputs at t
+                      | c_set(c_c, vr_coupled_c, n_coupled, val_coupled)  # -> controller inputs
                       | c_step(c_c, t, dt, 1)                      # controller samples at t
                       | c_get(c_c, vr_u_c, 1, val_u)
                       | p_set(p_c, vr_u_p, 1, val_u))              # -> plant u_cmd, held
@@ -330,11 +478,121 @@ def _loop(files: FmuFiles, plant: FMU2Slave, ctrl: FMU2Slave | None, config: str
     return _result(files, plant, ctrl, config, opt, recorder)
 
 
+def _loop_coupled(files: FmuFiles, plant: FMU2Slave, ctrl: FMU2Slave | None,
+                  weather: FMU2Slave | None, thermal: FMU2Slave | None, config: str,
+                  opt: Options) -> Result:
+    """:func:`_loop` with a weather and/or thermal FMU, in the order the module gives."""
+    pf, cf, wf, tf = files.plant, files.controller, files.weather, files.thermal
+    n_steps = int(round((opt.stop - opt.start) / opt.comm_step))
+    if not math.isclose(opt.start + n_steps * opt.comm_step, opt.stop, rel_tol=1e-12, abs_tol=1e-9):
+        raise ValueError("the window must be a whole number of communication steps")
+    dt, n_sub, start, record = opt.comm_step, opt.plant_substeps, opt.start, opt.record
+    h = dt / n_sub
+    d = ctypes.c_double
+
+    p_c, p_step, p_get, p_set = (plant.component, plant._functions["fmi2DoStep"],
+                                 plant._functions["fmi2GetReal"], plant._functions["fmi2SetReal"])
+    pairs = coupled_pairs(files)
+    n_coupled = len(pairs)
+    vr_coupled_p = _arr(ctypes.c_uint, [pf.vr(p) for p, _ in pairs])
+    val_coupled = (d * n_coupled)()
+    vr_u_p = _arr(ctypes.c_uint, [pf.vr("u_cmd")])
+    val_u = (d * 1)()
+    extra = [(k, f, fmu) for k, f, fmu in (("weather", wf, weather), ("thermal", tf, thermal))
+             if fmu is not None]
+    recorder = _Recorder(files, plant, ctrl, n_steps + 1, extra) if record else None
+    if ctrl is not None:
+        c_c, c_step, c_get, c_set = (ctrl.component, ctrl._functions["fmi2DoStep"],
+                                     ctrl._functions["fmi2GetReal"], ctrl._functions["fmi2SetReal"])
+        vr_coupled_c = _arr(ctypes.c_uint, [cf.vr(c) for _, c in pairs])
+        vr_u_c = _arr(ctypes.c_uint, [cf.vr("u_cmd")])
+    if weather is not None:
+        # One buffer (dni, dhi, t_amb, wind_speed): the plant takes its first two
+        # values, the thermal FMU the last two (a view at an offset, no copy).
+        w_c, w_step, w_get = (weather.component, weather._functions["fmi2DoStep"],
+                              weather._functions["fmi2GetReal"])
+        w_out = WEATHER_TO_PLANT + WEATHER_TO_THERMAL
+        vr_w = _arr(ctypes.c_uint, [wf.vr(a) for a, _ in w_out])
+        val_w = (d * len(w_out))()
+        vr_w_p = _arr(ctypes.c_uint, [pf.vr(b) for _, b in WEATHER_TO_PLANT])
+        n_wp = len(WEATHER_TO_PLANT)
+        vr_w_t = _arr(ctypes.c_uint, [tf.vr(b) for _, b in WEATHER_TO_THERMAL]) if tf else None
+        val_w_t = (d * len(WEATHER_TO_THERMAL)).from_buffer(val_w, n_wp * ctypes.sizeof(d))
+        n_wt = len(WEATHER_TO_THERMAL)
+    f_sum = 0.0
+    if thermal is not None:
+        t_c, t_step, t_get, t_set = (thermal.component, thermal._functions["fmi2DoStep"],
+                                     thermal._functions["fmi2GetReal"], thermal._functions["fmi2SetReal"])
+        vr_f_t, vr_bio_p = _arr(ctypes.c_uint, [tf.vr("f_T")]), _arr(ctypes.c_uint, [pf.vr("bio_scale")])
+        vr_i_p, vr_i_t = _arr(ctypes.c_uint, [pf.vr("I_eff")]), _arr(ctypes.c_uint, [tf.vr("I_eff")])
+        val_f, val_i = (d * 1)(), (d * 1)()
+
+    def inputs_at_t() -> int:
+        """Steps 1 and 2, and the plant's I_eff at t -> thermal (for step 4): every input
+        that follows from the outputs at the current communication point (also set
+        before the last row is recorded)."""
+        status = 0
+        if weather is not None:
+            status |= w_get(w_c, vr_w, len(val_w), val_w) | p_set(p_c, vr_w_p, n_wp, val_w)
+            if thermal is not None:
+                status |= t_set(t_c, vr_w_t, n_wt, val_w_t)
+        if thermal is not None:
+            status |= (t_get(t_c, vr_f_t, 1, val_f) | p_set(p_c, vr_bio_p, 1, val_f)
+                       | p_get(p_c, vr_i_p, 1, val_i) | t_set(t_c, vr_i_t, 1, val_i))
+        return status
+
+    for i in range(n_steps):
+        t = start + i * dt
+        status = inputs_at_t()        # 1. weather at t -> plant, thermal; 2. f_T -> bio_scale
+        if thermal is not None:
+            f_sum += val_f[0]
+        if ctrl is not None:                                      # 3. controller
+            status |= (p_get(p_c, vr_coupled_p, n_coupled, val_coupled)
+                       | c_set(c_c, vr_coupled_c, n_coupled, val_coupled)
+                       | c_step(c_c, t, dt, 1)
+                       | c_get(c_c, vr_u_c, 1, val_u)
+                       | p_set(p_c, vr_u_p, 1, val_u))
+        if record:
+            recorder.row(i)           # every FMU's outputs at t (controller after its sample)
+        if thermal is not None:                                   # 4. thermal
+            status |= t_step(t_c, t, dt, 1)
+        if n_sub == 1:                                            # 5. plant, then weather
+            status |= p_step(p_c, t, dt, 1)
+        else:
+            for j in range(n_sub):
+                status |= p_step(p_c, t + j * h, h, 1)
+        if weather is not None:
+            status |= w_step(w_c, t, dt, 1)
+        if status > 1:
+            raise FmuError(f"an FMI call in the step from t = {t} returned status {status}")
+    if inputs_at_t() > 1:
+        raise FmuError(f"setting the inputs at t = {opt.stop} failed")
+    if record:
+        recorder.row(n_steps)
+    res = _result(files, plant, ctrl, config, opt, recorder)
+    if thermal is not None:
+        totals = dict(zip(THERMAL_TOTALS, thermal.getReal([tf.vr(n) for n in THERMAL_TOTALS])))
+        res.T_peak, res.t_above_T_max, res.E_cool = (totals["T_peak"], totals["t_above_T_max"],
+                                                     totals["E_cool"])
+        res.f_T_mean = f_sum / n_steps if n_steps else math.nan
+    return res
+
+
 class _Recorder:
     """Trajectory buffers: one row per communication point, filled from ctypes buffers."""
 
-    def __init__(self, files: FmuFiles, plant: FMU2Slave, ctrl: FMU2Slave | None, rows: int):
+    def __init__(self, files: FmuFiles, plant: FMU2Slave, ctrl: FMU2Slave | None, rows: int,
+                 extra: list | None = None):
+        """``extra``: (prefix, FmuFile, slave) of further FMUs whose Real outputs are
+        recorded as ``<prefix>.<name>`` (e.g. ``thermal.T``)."""
         pf, cf = files.plant, files.controller
+        self.extra = []
+        for prefix, file, fmu in extra or ():
+            names = file.iface.outputs("Real")
+            buf = (ctypes.c_double * len(names))()
+            self.extra.append((prefix, names, fmu._functions["fmi2GetReal"], fmu.component,
+                               _arr(ctypes.c_uint, [file.vr(n) for n in names]), buf,
+                               np.ctypeslib.as_array(buf), np.empty((rows, len(names)))))
         self.plant, self.ctrl = plant, ctrl
         self.p_get, self.p_c = plant._functions["fmi2GetReal"], plant.component
         # Every Real output of the plant; the controller's Real and Integer outputs.
@@ -362,6 +620,9 @@ class _Recorder:
             status |= self.c_geti(self.c_c, self.vr_ci, len(self.buf_ci), self.buf_ci)
             self.ctrl_rows[i, :self.n_cr] = self.buf_cr
             self.ctrl_rows[i, self.n_cr:] = self.buf_ci
+        for _, names, get, c, vr, buf, view, rows in self.extra:
+            status |= get(c, vr, len(buf), buf)
+            rows[i] = view
         if status > 1:
             raise FmuError(f"reading outputs for row {i} returned status {status}")
 
@@ -371,6 +632,8 @@ class _Recorder:
         if self.ctrl is not None:
             names = self.ctrl_real + self.ctrl_int
             traj.update({k: self.ctrl_rows[:, i] for i, k in enumerate(names)})
+        for prefix, names, *_, rows in self.extra:
+            traj.update({f"{prefix}.{k}": rows[:, i] for i, k in enumerate(names)})
         return traj
 
 

@@ -14,7 +14,10 @@ from experiments.master import coerce, load_scenario, merge, parse_set
 
 def test_parse_set():
     o = parse_set(["plant.array.P=75", "controller.K_p=1.0", "plant.mech.start_aligned=false"])
-    assert o == {"plant": {"array.P": "75", "mech.start_aligned": "false"}, "controller": {"K_p": "1.0"}}
+    assert o == {"plant": {"array.P": "75", "mech.start_aligned": "false"}, "controller": {"K_p": "1.0"},
+                 "weather": {}, "thermal": {}}
+    o = parse_set(["weather.file=/data/x.epw", "thermal.cool.enabled=true"])
+    assert o["weather"] == {"file": "/data/x.epw"} and o["thermal"] == {"cool.enabled": "true"}
     for bad in ("array.P=75", "plant.array.P", "model.x=1"):
         with pytest.raises(ValueError):
             parse_set([bad])
@@ -39,14 +42,27 @@ def test_scenario_json_and_errors(tmp_path, plant_fmu):
     overrides, window = load_scenario(f)
     assert overrides["plant"] == {"array.D": 48, "linkage.stroke": 250}
     assert window == {"start": 43200.0, "stop": 45000.0}
-    f.write_text(json.dumps({"weather": {"x": 1}}))
+    f.write_text(json.dumps({"climate": {"x": 1}}))
     with pytest.raises(ValueError, match="unknown section"):
         load_scenario(f)
 
 
 def test_merge_later_wins():
     m = merge({"plant": {"a": 1, "b": 2}}, {"plant": {"b": 3}, "controller": {"K_p": 1}}, None)
-    assert m == {"plant": {"a": 1, "b": 3}, "controller": {"K_p": 1}}
+    assert m == {"plant": {"a": 1, "b": 3}, "controller": {"K_p": 1}, "weather": {}, "thermal": {}}
+    m = merge(m, {"thermal": {"C": 2e6}}, {"thermal": {"C": 3e6}, "weather": {"file": "a.csv"}})
+    assert m["thermal"] == {"C": 3e6} and m["weather"] == {"file": "a.csv"}
+
+
+def test_scenario_weather_and_thermal_sections(tmp_path, plant_fmu):
+    f = tmp_path / "s.toml"
+    f.write_text('[weather]\nfile = "/data/x.epw"\n[thermal]\n"cool.enabled" = true\nT_max = 40\n')
+    overrides, _ = load_scenario(f)
+    assert overrides["weather"] == {"file": "/data/x.epw"}
+    assert overrides["thermal"] == {"cool.enabled": True, "T_max": 40}
+    f.write_text('[thermal]\nT_maximum = 40\n')
+    with pytest.raises(ValueError, match="BpvThermal has no variable for scenario key 'T_maximum'"):
+        load_scenario(f)
 
 
 def test_coerce_types(plant_fmu):
