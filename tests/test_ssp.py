@@ -145,3 +145,199 @@ def test_simulated_by_fmpy_ssp_close_to_the_gauss_seidel_master(fmu_files):
     # Unconnected inputs keep their start values (bio_scale = 1): the energy is that
     # of a working array, not of one with bio_scale forced to 0.
     assert r["plant.E_bio"][-1] == pytest.approx(gs.E_bio, rel=0.02)
+
+
+# --------------------------------------------------------------------------- systems with weather
+
+WEATHER_SSP = ROOT / "target" / "fmu" / "BpvSystemWeather.ssp"
+THERMAL_SSP = ROOT / "target" / "fmu" / "BpvSystemThermal.ssp"
+#: 21 June 00:00 local standard time in the weather FMU's year (t = 0: 1 January 00:00).
+JUNE21 = 171 * 86400.0
+WEEK = 7 * 86400.0
+
+
+def _ssd(path: Path):
+    assert path.is_file(), f"{path} is missing: run `cargo run --release -p build-fmu`"
+    with zipfile.ZipFile(path) as z:
+        return etree.fromstring(z.read("SystemStructure.ssd")), set(z.namelist())
+
+
+def bound_parameters(ssd) -> dict[str, object]:
+    """The SSD's ParameterBindings as ``{"element.variable": value}``."""
+    kinds = {"Real": float, "Integer": int, "String": str, "Boolean": lambda s: s == "true"}
+    out = {}
+    for c in ssd.iterfind(".//ssd:Component", NS):
+        for p in c.iterfind("ssd:ParameterBindings//ssv:Parameter", NS):
+            v = p[0]
+            out[f"{c.get('name')}.{p.get('name')}"] = kinds[etree.QName(v).localname](v.get("value"))
+    return out
+
+
+class _ParameterSet:
+    """What fmpy.ssp.simulation.set_parameters reads: ``.parameters`` with name, value."""
+
+    def __init__(self, values: dict):
+        self.parameters = [type("P", (), {"name": k, "value": v})() for k, v in values.items()]
+
+
+@pytest.fixture
+def fmpy_ssp_with_bindings(monkeypatch):
+    """simulate_ssp with the SSD's ParameterBindings applied.  fmpy.ssp does not read
+    an SSD's bindings (only a ``parameter_set`` argument) and cannot set a String, so
+    the bindings are passed as that argument and String support is added to its
+    setter; everything else is fmpy.ssp's own master (Jacobi, connectors start at 0)."""
+    import fmpy.ssp.simulation as sim
+    plain = sim.set_value
+
+    def set_value(component, name, value):
+        var = component.variables[name]
+        if var.type == "String":
+            component.fmu.setString([var.valueReference], [value])
+        else:
+            plain(component, name, value)
+    monkeypatch.setattr(sim, "set_value", set_value)
+
+    def simulate(path: Path, extra: dict | None = None, **kw):
+        ssd, _ = _ssd(path)
+        values = {**bound_parameters(ssd), **(extra or {})}
+        return sim.simulate_ssp(str(path), parameter_set=_ParameterSet(values), **kw)
+    return simulate
+
+
+@pytest.fixture(scope="module")
+def weather_files(plant_fmu, controller_fmu, tmp_path_factory):
+    from experiments.common import THERMAL_FMU, WEATHER_FMU
+    from experiments.master import FmuFiles
+    f = FmuFiles(plant_fmu, controller_fmu, root=tmp_path_factory.mktemp("ssp_sys"),
+                 weather=WEATHER_FMU, thermal=THERMAL_FMU)
+    yield f
+    f.cleanup()
+
+
+@pytest.mark.parametrize("path", [WEATHER_SSP, THERMAL_SSP], ids=["weather", "thermal"])
+def test_weather_systems_valid_and_complete(path):
+    ssd, names = _ssd(path)
+    assert {"SystemStructure.ssd", "resources/BpvWeather.fmu", "resources/BpvPlant.fmu",
+            "resources/BpvController.fmu"} <= names
+    assert ("resources/BpvThermal.fmu" in names) == (path == THERMAL_SSP)
+    schema = etree.XMLSchema(etree.parse(str(SCHEMA)))
+    assert schema.validate(ssd), schema.error_log
+    read_ssd(str(path), validate=True)
+    pschema = etree.XMLSchema(etree.parse(str(SCHEMAS / "SystemStructureParameterValues.xsd")))
+    for pset in ssd.findall(".//ssd:ParameterBinding/ssd:ParameterValues/ssv:ParameterSet", NS):
+        assert pschema.validate(etree.ElementTree(pset)), pschema.error_log
+    experiment = ssd.find("ssd:DefaultExperiment", NS)
+    assert (float(experiment.get("startTime")), float(experiment.get("stopTime"))) == (0.0, 31536000.0)
+    algorithms = experiment.findall(
+        "ssd:Annotations/ssc:Annotation[@type='com.opensimulationplatform']/osp:Algorithm/*", NS)
+    assert [(a.tag, float(a.get("baseStepSize"))) for a in algorithms] == \
+        [(f"{{{NS['osp']}}}FixedStepAlgorithm", 1.0)]
+    steps = {c.get("name"): float(c.get("stepSize"))
+             for c in ssd.iterfind(".//{urn:bpv-fmu:step-sizes}Component")}
+    expected = {"weather": 60.0, "plant": 0.1, "controller": 1.0}
+    if path == THERMAL_SSP:
+        expected["thermal"] = 1.0
+    assert steps == expected
+    connections = {(c.get("startElement"), c.get("startConnector"), c.get("endElement"),
+                    c.get("endConnector")) for c in ssd.iterfind(".//ssd:Connection", NS)}
+    want = {("plant", "I_av", "controller", "I_av"), ("plant", "beta", "controller", "beta"),
+            ("plant", "sun_zenith", "controller", "sun_zenith"), ("controller", "u_cmd", "plant", "u_cmd"),
+            ("plant", "I_dif_av", "controller", "I_dif"), ("weather", "dni", "plant", "dni_in"),
+            ("weather", "dhi", "plant", "dhi_in")}
+    if path == THERMAL_SSP:
+        want |= {("plant", "I_eff", "thermal", "I_eff"), ("weather", "t_amb", "thermal", "t_amb"),
+                 ("weather", "wind_speed", "thermal", "wind_speed"), ("thermal", "f_T", "plant", "bio_scale")}
+    assert connections == want
+
+
+@pytest.mark.parametrize("path", [WEATHER_SSP, THERMAL_SSP], ids=["weather", "thermal"])
+def test_bindings_are_what_the_weather_fmu_reports(path, weather_files):
+    """The plant's site is the header of the weather file bound to `file`, which ships
+    in the weather FMU's resources: read back through the FMU itself."""
+    from experiments.master import weather_site
+    ssd, _ = _ssd(path)
+    bound = bound_parameters(ssd)
+    file = bound["weather.file"]
+    with zipfile.ZipFile(path) as z, zipfile.ZipFile(z.open("resources/BpvWeather.fmu")) as w:
+        assert f"resources/{file}" in w.namelist()
+    weather = weather_files.weather.instantiate("bindings")
+    try:
+        weather.setupExperiment(startTime=0.0)
+        weather.setString([weather_files.weather.vr("file")], [file])   # relative: resources/
+        weather.enterInitializationMode()
+        weather.exitInitializationMode()
+        site = weather_site(weather_files, weather, "dual")
+    finally:
+        weather.terminate()
+        weather.freeInstance()
+    plant = {k.removeprefix("plant."): v for k, v in bound.items() if k.startswith("plant.")}
+    assert plant == site
+    assert plant["site.day_of_year"] == 1 and plant["sky.source"] == 2
+    assert bound["controller.beta_max"] == pytest.approx(55.636, abs=1e-3)
+
+
+@pytest.mark.parametrize("path", [WEATHER_SSP, THERMAL_SSP], ids=["weather", "thermal"])
+def test_weather_systems_run_in_fmpy_ssp(path, fmpy_ssp_with_bindings):
+    """The dual-mode system at the SSD's 1 s step through a summer noon hour: the
+    weather file's light reaches the plant, and the controller defocuses."""
+    start = JUNE21 + 12 * 3600.0
+    r = fmpy_ssp_with_bindings(path, start_time=start, stop_time=start + 3600.0, step_size=1.0)
+    assert len(r) == 3600
+    for name in r.dtype.names:
+        assert np.all(np.isfinite(r[name].astype(float))), name
+    assert np.array_equal(r["plant.dni"][1:], r["weather.dni"][:-1])
+    assert r["weather.dni"].min() > 0 and r["plant.I_dif_av"].max() > 0
+    assert r["plant.E_net"][-1] > 0
+    if path == THERMAL_SSP:
+        assert 0 < r["thermal.f_T"].min() < 1 and r["thermal.T"].max() > r["weather.t_amb"].max()
+
+
+def _master_week(files, config, path, opt_start, opt_stop, step, thermal=None):
+    from experiments.master import Options, run
+    overrides = {"weather": {"file": "723170TYA.CSV"}, "thermal": thermal or {}}
+    if path == WEATHER_SSP:
+        files = type(files)(files.plant.path, files.controller.path, weather=files.weather.path)
+    else:
+        files = type(files)(files.plant.path, files.controller.path, weather=files.weather.path,
+                            thermal=files.thermal.path)
+    try:
+        return run(files, config, overrides, Options(start=opt_start, stop=opt_stop, comm_step=step,
+                                                     record=False))
+    finally:
+        files.cleanup()
+
+
+@pytest.mark.parametrize("path", [WEATHER_SSP, THERMAL_SSP], ids=["weather", "thermal"])
+def test_a_week_in_fmpy_ssp_agrees_with_the_master(path, weather_files, fmpy_ssp_with_bindings):
+    """A summer week at the weather file's site, Baseline A (fixed mount, tilt
+    |latitude| facing the equator, as the master sets it) at a 60 s step: fmpy.ssp's
+    Jacobi stepping and the master's Gauss-Seidel order agree within 0.5 % in E_net.
+    (The fixed mount ignores u_cmd, the one signal the Jacobi master delays; its other
+    differences are the connectors' zero start (at midnight, in the dark) and, with the
+    thermal FMU, the culture's start at the input's default 25 °C instead of t_amb.)"""
+    from experiments.master import baseline_a_mount
+    ssd, _ = _ssd(path)
+    lat = bound_parameters(ssd)["plant.site.latitude"]
+    mount = {"plant.mount.type": 2, **{f"plant.{k}": v for k, v in baseline_a_mount(lat).items()}}
+    r = fmpy_ssp_with_bindings(path, mount, start_time=JUNE21, stop_time=JUNE21 + WEEK, step_size=60.0)
+    assert len(r) == WEEK / 60
+    gs = _master_week(weather_files, "A", path, JUNE21, JUNE21 + WEEK, 60.0)
+    assert r["plant.E_net"][-1] == pytest.approx(gs.E_net, rel=5e-3)
+    assert gs.E_net > 5e6          # a week of summer sun at 36° N, not a dark one
+    if path == THERMAL_SSP:
+        assert r["thermal.T_peak"][-1] == pytest.approx(gs.T_peak, abs=0.5)
+
+
+def test_dual_mode_in_fmpy_ssp_agrees_with_the_master(weather_files, fmpy_ssp_with_bindings):
+    """The dual-mode system with the thermal FMU over a summer day (06:00-20:00) at
+    the controller's 1 s step: Jacobi (u_cmd one step late, zero first sample) against
+    Gauss-Seidel, within 0.5 % in E_net.  The culture starts at T_start in both: fmpy.ssp
+    sets no input before initialisation, so start_at_ambient would see the default
+    t_amb there and the weather's in the master."""
+    start, stop = JUNE21 + 6 * 3600.0, JUNE21 + 20 * 3600.0
+    t0 = {"start_at_ambient": False, "T_start": 22.0}
+    r = fmpy_ssp_with_bindings(THERMAL_SSP, {f"thermal.{k}": v for k, v in t0.items()},
+                               start_time=start, stop_time=stop, step_size=1.0)
+    gs = _master_week(weather_files, "dual", THERMAL_SSP, start, stop, 1.0, t0)
+    assert r["plant.E_net"][-1] == pytest.approx(gs.E_net, rel=5e-3)
+    assert r["controller.switches"][-1] == gs.switches

@@ -1,7 +1,8 @@
 //! `cargo run --release -p build-fmu`: builds the FMUs' shared libraries and
 //! packages `target/fmu/BpvPlant.fmu`, `target/fmu/BpvController.fmu`,
-//! `target/fmu/BpvThermal.fmu`, `target/fmu/BpvWeather.fmu` and the SSP system
-//! `target/fmu/BpvSystem.ssp`.
+//! `target/fmu/BpvThermal.fmu`, `target/fmu/BpvWeather.fmu` (with the weather file
+//! of `fmu-weather/resources/` in its `resources/`) and the SSP systems
+//! `target/fmu/BpvSystem.ssp`, `BpvSystemWeather.ssp` and `BpvSystemThermal.ssp`.
 //!
 //! The model descriptions come from the model crates, used as libraries; nothing is
 //! loaded at run time. The lint runs first, so an illegal description never ships.
@@ -81,6 +82,12 @@ fn run() -> Result<(), String> {
             "documentation/index.html".to_owned(),
             docs::index_html(fmu).into_bytes(),
         ));
+        if fmu.crate_name == "fmu-weather" {
+            let name = ssp::DEFAULT_WEATHER_FILE;
+            let src = ssp::weather_resources().join(name);
+            let data = std::fs::read(&src).map_err(|e| format!("{}: {e}", src.display()))?;
+            files.push((format!("resources/{name}"), data));
+        }
         let path = out.join(format!("{id}.fmu"));
         write_zip(&path, &files)?;
         let names: Vec<_> = platforms.iter().map(|p| p.fmi_name).collect();
@@ -99,11 +106,38 @@ fn run() -> Result<(), String> {
             "SystemStructure.ssd".to_owned(),
             ssp::system_structure(&fmus[0], &fmus[1]).into_bytes(),
         ),
-        ("resources/BpvPlant.fmu".to_owned(), plant),
-        ("resources/BpvController.fmu".to_owned(), controller),
+        ("resources/BpvPlant.fmu".to_owned(), plant.clone()),
+        ("resources/BpvController.fmu".to_owned(), controller.clone()),
     ];
     write_zip(&ssp_path, &files)?;
     println!("wrote {}", ssp_path.display());
+    let site = ssp::default_weather_site()?;
+    let weather = std::fs::read(out.join("BpvWeather.fmu")).map_err(|e| e.to_string())?;
+    let thermal = std::fs::read(out.join("BpvThermal.fmu")).map_err(|e| e.to_string())?;
+    for with_thermal in [false, true] {
+        let system = ssp::weather_system(
+            &fmus[3],
+            &fmus[0],
+            &fmus[1],
+            with_thermal.then_some(&fmus[2]),
+            &site,
+        );
+        let mut files = vec![
+            (
+                "SystemStructure.ssd".to_owned(),
+                ssp::ssd(&system).into_bytes(),
+            ),
+            ("resources/BpvWeather.fmu".to_owned(), weather.clone()),
+            ("resources/BpvPlant.fmu".to_owned(), plant.clone()),
+            ("resources/BpvController.fmu".to_owned(), controller.clone()),
+        ];
+        if with_thermal {
+            files.push(("resources/BpvThermal.fmu".to_owned(), thermal.clone()));
+        }
+        let path = out.join(format!("{}.ssp", system.name));
+        write_zip(&path, &files)?;
+        println!("wrote {}", path.display());
+    }
     Ok(())
 }
 

@@ -1,22 +1,56 @@
-//! `SystemStructure.ssd` (SSP 1.0) of the coupled pair: both FMUs as components,
-//! the four connections of MODEL.md section 8, the controller's `beta_min`/`beta_max`
-//! bound to the plant's linkage limits (an inline parameter set), and the
-//! DefaultExperiment with two annotations, since SSP 1.0 has no attribute for step
-//! sizes: the natural step sizes (0.1 s plant, 1 s controller) and OSP's fixed-step
+//! `SystemStructure.ssd` (SSP 1.0) of the coupled systems:
+//!
+//! - `BpvSystem.ssp`: plant + controller, the four connections of MODEL.md section 8,
+//!   the controller's `beta_min`/`beta_max` bound to the plant's linkage limits (an
+//!   inline parameter set), the plant's design-day DefaultExperiment;
+//! - `BpvSystemWeather.ssp`: + BpvWeather, with the connections of sections 8 and 11
+//!   (`I_dif_av` → `I_dif`, `dni` → `dni_in`, `dhi` → `dhi_in`), the weather FMU's
+//!   `file` bound to the TMY3 file that ships in its `resources/`, the plant's site
+//!   bound to that file's header with `site.day_of_year = 1` and `sky.source = 2`, and
+//!   the weather FMU's year-long DefaultExperiment;
+//! - `BpvSystemThermal.ssp`: + BpvThermal (`I_eff` → thermal, `t_amb`, `wind_speed` →
+//!   thermal, `f_T` → plant `bio_scale`).
+//!
+//! SSP 1.0 has no attribute for step sizes, so the DefaultExperiment carries two
+//! annotations: the natural step size of each component and OSP's fixed-step
 //! algorithm, without which libcosim's SSP loader has no step size and crashes.
+
+use std::path::PathBuf;
 
 use model_description::{ModelDescription, TypeElement};
 
 use crate::Fmu;
 use crate::docs::escape;
 
-/// The connections: (from element, connector) → (to element, connector).
-pub const CONNECTIONS: [(&str, &str, &str, &str); 4] = [
+/// A connection: (from element, connector) → (to element, connector).
+pub type Connection = (&'static str, &'static str, &'static str, &'static str);
+
+/// The connections of the pair (MODEL.md section 8).
+pub const CONNECTIONS: [Connection; 4] = [
     ("plant", "I_av", "controller", "I_av"),
     ("plant", "beta", "controller", "beta"),
     ("plant", "sun_zenith", "controller", "sun_zenith"),
     ("controller", "u_cmd", "plant", "u_cmd"),
 ];
+
+/// The further connections with a weather FMU (MODEL.md sections 8 and 11).
+pub const WEATHER_CONNECTIONS: [Connection; 3] = [
+    ("plant", "I_dif_av", "controller", "I_dif"),
+    ("weather", "dni", "plant", "dni_in"),
+    ("weather", "dhi", "plant", "dhi_in"),
+];
+
+/// The further connections with a thermal FMU (MODEL.md section 12).
+pub const THERMAL_CONNECTIONS: [Connection; 4] = [
+    ("plant", "I_eff", "thermal", "I_eff"),
+    ("weather", "t_amb", "thermal", "t_amb"),
+    ("weather", "wind_speed", "thermal", "wind_speed"),
+    ("thermal", "f_T", "plant", "bio_scale"),
+];
+
+/// The weather file that ships in BpvWeather's `resources/` (pvlib's copy of the NREL
+/// TMY3 file of Greensboro, NC), to which the systems with weather bind `file`.
+pub const DEFAULT_WEATHER_FILE: &str = "723170TYA.CSV";
 
 /// Annotation type for the step-size hints.
 pub const STEP_ANNOTATION: &str = "org.bpv-fmu.StepSizes";
@@ -31,6 +65,12 @@ pub const OSP_NS: &str = "http://opensimulationplatform.com/SSP/OSPAnnotations";
 /// in `init`, libcosim applies a component's first set.
 pub const PARAMETER_SET: &str = "linkage_limits";
 
+/// Name of the plant's parameter set in the systems with weather.
+pub const SITE_SET: &str = "weather_site";
+
+/// Name of the weather FMU's parameter set.
+pub const WEATHER_SET: &str = "weather_file";
+
 /// The plant's calculated parameters `linkage.beta_min`/`linkage.beta_max` at its
 /// default parameters, computed by the plant model itself, so that the binding
 /// follows any change of the default linkage geometry.
@@ -40,30 +80,154 @@ pub fn linkage_limits() -> (f64, f64) {
     (out.beta_min, out.beta_max)
 }
 
-/// The controller's ParameterBindings: its tilt clamps equal to the plant's limits
-/// (README: "copy beta_min/beta_max into the controller"). No attributes on
-/// `ssv:Parameters` (nor on `osp:Algorithm` below, hence the namespace declared at
-/// the root): libcosim's parser iterates their children and takes an attribute for
-/// one, then fails.
-fn controller_bindings(fmus: [&Fmu; 2]) -> String {
+/// The folder whose files the packager puts into BpvWeather's `resources/`.
+pub fn weather_resources() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../fmu-weather/resources")
+}
+
+/// The site in the header of [`DEFAULT_WEATHER_FILE`], read by the weather model
+/// itself, so that the plant's binding is what the weather FMU reports.
+pub fn default_weather_site() -> Result<fmu_weather::Site, String> {
+    let path = weather_resources().join(DEFAULT_WEATHER_FILE);
+    let (weather, _) =
+        fmu_weather::Weather::load(&path, fmu_weather::Format::Tmy3).map_err(|e| e.to_string())?;
+    weather
+        .site()
+        .ok_or_else(|| format!("{}: no site in the header", path.display()))
+}
+
+/// A bound parameter value.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Value {
+    /// A Real with its unit.
+    Real(f64, Option<&'static str>),
+    /// An Integer (also an Integer choice).
+    Integer(i64),
+    /// A String.
+    String(String),
+}
+
+/// One inline parameter set of a component: (set name, description, parameters).
+pub struct ParameterSet {
+    /// The set's name.
+    pub name: &'static str,
+    /// What the values are.
+    pub description: String,
+    /// Parameter name → value.
+    pub parameters: Vec<(&'static str, Value)>,
+}
+
+/// One element of a system.
+pub struct Component<'a> {
+    /// Element name (the connections use it).
+    pub name: &'static str,
+    /// The FMU.
+    pub fmu: &'a Fmu,
+    /// Its parameter binding, if any.
+    pub parameters: Option<ParameterSet>,
+}
+
+/// A system: its elements, connections and DefaultExperiment.
+pub struct System<'a> {
+    /// Name of the SSD and of its system.
+    pub name: &'static str,
+    /// The system's description.
+    pub description: &'static str,
+    /// The elements, in the order masters instantiate (and, Gauss-Seidel, step) them.
+    pub components: Vec<Component<'a>>,
+    /// The connections.
+    pub connections: Vec<Connection>,
+    /// DefaultExperiment (startTime, stopTime).
+    pub experiment: (f64, f64),
+    /// The communication step (OSP's base step).
+    pub communication_step: f64,
+}
+
+/// The controller's parameter set: its tilt clamps equal to the plant's limits
+/// (README: "copy beta_min/beta_max into the controller").
+pub fn linkage_limits_set() -> ParameterSet {
     let (lo, hi) = linkage_limits();
+    ParameterSet {
+        name: PARAMETER_SET,
+        description:
+            "The plant's linkage.beta_min/linkage.beta_max at its default linkage geometry".into(),
+        parameters: vec![
+            ("beta_min", Value::Real(lo, Some("deg"))),
+            ("beta_max", Value::Real(hi, Some("deg"))),
+        ],
+    }
+}
+
+/// The plant's parameter set in a system with weather: the weather file's site, the
+/// year-round time origin (day_of_year = 1) and the DNI from the input (sky.source = 2).
+pub fn weather_site_set(site: &fmu_weather::Site) -> ParameterSet {
+    ParameterSet {
+        name: SITE_SET,
+        description: format!(
+            "The site in the header of the weather file {DEFAULT_WEATHER_FILE}; t = 0 is 1 January 00:00 local standard time; DNI from dni_in"
+        ),
+        parameters: vec![
+            ("site.latitude", Value::Real(site.latitude, Some("deg"))),
+            ("site.longitude", Value::Real(site.longitude, Some("deg"))),
+            ("site.utc_offset", Value::Real(site.utc_offset, Some("h"))),
+            ("site.day_of_year", Value::Integer(1)),
+            ("sky.source", Value::Integer(2)),
+        ],
+    }
+}
+
+/// The weather FMU's parameter set: the weather file in its resources.
+pub fn weather_file_set() -> ParameterSet {
+    ParameterSet {
+        name: WEATHER_SET,
+        description: "The weather file that ships in the FMU's resources folder".into(),
+        parameters: vec![("file", Value::String(DEFAULT_WEATHER_FILE.into()))],
+    }
+}
+
+/// A component's ParameterBindings. No attributes on `ssv:Parameters` (nor on
+/// `osp:Algorithm` below, hence the namespace declared at the root): libcosim's parser
+/// iterates their children and takes an attribute for one, then fails.
+fn bindings(set: &ParameterSet, fmus: &[&Fmu]) -> String {
+    let mut params = String::new();
+    let mut used = Vec::new();
+    for (name, value) in &set.parameters {
+        let v = match value {
+            Value::Real(x, Some(u)) => {
+                used.push(*u);
+                format!(r#"<ssv:Real value="{x}" unit="{}"/>"#, escape(u))
+            }
+            Value::Real(x, None) => format!(r#"<ssv:Real value="{x}"/>"#),
+            Value::Integer(i) => format!(r#"<ssv:Integer value="{i}"/>"#),
+            Value::String(s) => format!(r#"<ssv:String value="{}"/>"#, escape(s)),
+        };
+        params.push_str(&format!(
+            "                  <ssv:Parameter name=\"{}\">{v}</ssv:Parameter>\n",
+            escape(name)
+        ));
+    }
+    let units = if used.is_empty() {
+        String::new()
+    } else {
+        format!(
+            "                <ssv:Units>\n{}                </ssv:Units>\n",
+            units(fmus, Some(&used), "                  ")
+        )
+    };
     format!(
         r#"        <ssd:ParameterBindings>
           <ssd:ParameterBinding>
             <ssd:ParameterValues>
-              <ssv:ParameterSet version="1.0" name="{PARAMETER_SET}" description="The plant's linkage.beta_min/linkage.beta_max at its default linkage geometry">
+              <ssv:ParameterSet version="1.0" name="{name}" description="{description}">
                 <ssv:Parameters>
-                  <ssv:Parameter name="beta_min"><ssv:Real value="{lo}" unit="deg"/></ssv:Parameter>
-                  <ssv:Parameter name="beta_max"><ssv:Real value="{hi}" unit="deg"/></ssv:Parameter>
-                </ssv:Parameters>
-                <ssv:Units>
-{units}                </ssv:Units>
-              </ssv:ParameterSet>
+{params}                </ssv:Parameters>
+{units}              </ssv:ParameterSet>
             </ssd:ParameterValues>
           </ssd:ParameterBinding>
         </ssd:ParameterBindings>
 "#,
-        units = units(fmus, Some("deg"), "                  "),
+        name = set.name,
+        description = escape(&set.description),
     )
 }
 
@@ -71,8 +235,8 @@ fn controller_bindings(fmus: [&Fmu; 2]) -> String {
 /// (so that masters can record them). Unconnected inputs are left out on purpose:
 /// some masters (fmpy.ssp) set every input connector each step, starting from 0,
 /// which would override start values such as `bio_scale = 1`.
-fn connectors(element: &str, md: &ModelDescription) -> String {
-    let connected = |name: &str| CONNECTIONS.iter().any(|c| c.2 == element && c.3 == name);
+fn connectors(element: &str, md: &ModelDescription, connections: &[Connection]) -> String {
+    let connected = |name: &str| connections.iter().any(|c| c.2 == element && c.3 == name);
     let mut s = String::new();
     for v in &md.model_variables.variables {
         let listed = match v.causality {
@@ -101,13 +265,13 @@ fn connectors(element: &str, md: &ModelDescription) -> String {
     s
 }
 
-/// Units of both FMUs as `ssc:Unit` elements (SSP requires every unit used to be
-/// declared): all of them, or only the one named `only`.
-fn units(fmus: [&Fmu; 2], only: Option<&str>, indent: &str) -> String {
+/// Units of the FMUs as `ssc:Unit` elements (SSP requires every unit used to be
+/// declared): all of them, or only those named in `only`.
+fn units(fmus: &[&Fmu], only: Option<&[&str]>, indent: &str) -> String {
     let mut seen = std::collections::BTreeMap::new();
     for f in fmus {
         for u in &f.description.unit_definitions.units {
-            if only.is_none_or(|n| n == u.name) {
+            if only.is_none_or(|n| n.contains(&u.name.as_str())) {
                 seen.entry(u.name.clone())
                     .or_insert_with(|| u.base_unit.clone());
             }
@@ -144,16 +308,109 @@ fn units(fmus: [&Fmu; 2], only: Option<&str>, indent: &str) -> String {
     s
 }
 
-/// The SSD document.
+/// The SSD document of the pair (`BpvSystem.ssp`).
 pub fn system_structure(plant: &Fmu, controller: &Fmu) -> String {
-    let component = |name: &str, fmu: &Fmu, bindings: String| {
-        format!(
-            "      <ssd:Component name=\"{name}\" type=\"application/x-fmu-sharedlibrary\" source=\"resources/{id}.fmu\">\n        <ssd:Connectors>\n{connectors}        </ssd:Connectors>\n{bindings}      </ssd:Component>\n",
-            id = fmu.model_identifier(),
-            connectors = connectors(name, &fmu.description),
-        )
+    let de = &plant.description.default_experiment;
+    ssd(&System {
+        name: "BpvSystem",
+        description: "BPV array (0.1 s plant) coupled with the dual-mode controller (1 s), Gauss-Seidel: controller before plant",
+        components: vec![
+            Component {
+                name: "plant",
+                fmu: plant,
+                parameters: None,
+            },
+            Component {
+                name: "controller",
+                fmu: controller,
+                parameters: Some(linkage_limits_set()),
+            },
+        ],
+        connections: CONNECTIONS.to_vec(),
+        experiment: (de.start_time.0, de.stop_time.0),
+        communication_step: controller.description.default_experiment.step_size.0,
+    })
+}
+
+/// The system of weather, plant and controller (`BpvSystemWeather.ssp`), and with
+/// `thermal` also the thermal FMU (`BpvSystemThermal.ssp`): the weather FMU's
+/// year-long DefaultExperiment, the controller's sample period as communication step.
+pub fn weather_system<'a>(
+    weather: &'a Fmu,
+    plant: &'a Fmu,
+    controller: &'a Fmu,
+    thermal: Option<&'a Fmu>,
+    site: &fmu_weather::Site,
+) -> System<'a> {
+    let de = &weather.description.default_experiment;
+    let mut components = vec![
+        Component {
+            name: "weather",
+            fmu: weather,
+            parameters: Some(weather_file_set()),
+        },
+        Component {
+            name: "plant",
+            fmu: plant,
+            parameters: Some(weather_site_set(site)),
+        },
+        Component {
+            name: "controller",
+            fmu: controller,
+            parameters: Some(linkage_limits_set()),
+        },
+    ];
+    let mut connections = [&CONNECTIONS[..], &WEATHER_CONNECTIONS[..]].concat();
+    let (name, description) = match thermal {
+        None => (
+            "BpvSystemWeather",
+            "BPV array with the dual-mode controller, fed by a TMY3/EPW weather file (t = 0: 1 January 00:00 local standard time)",
+        ),
+        Some(fmu) => {
+            components.push(Component {
+                name: "thermal",
+                fmu,
+                parameters: None,
+            });
+            connections.extend_from_slice(&THERMAL_CONNECTIONS);
+            (
+                "BpvSystemThermal",
+                "BPV array with the dual-mode controller and the culture's heat balance (thermal f_T -> plant bio_scale), fed by a TMY3/EPW weather file (t = 0: 1 January 00:00 local standard time)",
+            )
+        }
     };
-    let connections: String = CONNECTIONS
+    System {
+        name,
+        description,
+        components,
+        connections,
+        experiment: (de.start_time.0, de.stop_time.0),
+        communication_step: controller.description.default_experiment.step_size.0,
+    }
+}
+
+/// The SSD document of a system.
+pub fn ssd(system: &System) -> String {
+    let fmus: Vec<&Fmu> = system.components.iter().map(|c| c.fmu).collect();
+    let elements: String = system
+        .components
+        .iter()
+        .map(|c| {
+            format!(
+                "      <ssd:Component name=\"{name}\" type=\"application/x-fmu-sharedlibrary\" source=\"resources/{id}.fmu\">\n        <ssd:Connectors>\n{connectors}        </ssd:Connectors>\n{bindings}      </ssd:Component>\n",
+                name = c.name,
+                id = c.fmu.model_identifier(),
+                connectors = connectors(c.name, &c.fmu.description, &system.connections),
+                bindings = c
+                    .parameters
+                    .as_ref()
+                    .map(|p| bindings(p, &fmus))
+                    .unwrap_or_default(),
+            )
+        })
+        .collect();
+    let connections: String = system
+        .connections
         .iter()
         .map(|(a, ac, b, bc)| {
             format!(
@@ -161,14 +418,22 @@ pub fn system_structure(plant: &Fmu, controller: &Fmu) -> String {
             )
         })
         .collect();
-    let de = &plant.description.default_experiment;
-    let step = |f: &Fmu| f.description.default_experiment.step_size.0;
+    let steps: String = system
+        .components
+        .iter()
+        .map(|c| {
+            format!(
+                "          <Component name=\"{}\" stepSize=\"{}\"/>\n",
+                c.name, c.fmu.description.default_experiment.step_size.0
+            )
+        })
+        .collect();
     format!(
         r#"<?xml version="1.0" encoding="UTF-8"?>
-<ssd:SystemStructureDescription xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" xmlns:osp="{OSP_NS}" version="1.0" name="BpvSystem">
-  <ssd:System name="BpvSystem" description="BPV array (0.1 s plant) coupled with the dual-mode controller (1 s), Gauss-Seidel: controller before plant">
+<ssd:SystemStructureDescription xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" xmlns:osp="{OSP_NS}" version="1.0" name="{name}">
+  <ssd:System name="{name}" description="{description}">
     <ssd:Elements>
-{plant}{controller}    </ssd:Elements>
+{elements}    </ssd:Elements>
     <ssd:Connections>
 {connections}    </ssd:Connections>
   </ssd:System>
@@ -183,26 +448,18 @@ pub fn system_structure(plant: &Fmu, controller: &Fmu) -> String {
       </ssc:Annotation>
       <ssc:Annotation type="{STEP_ANNOTATION}">
         <StepSizes xmlns="urn:bpv-fmu:step-sizes" communicationStepSize="{comm}">
-          <Component name="plant" stepSize="{plant_step}"/>
-          <Component name="controller" stepSize="{controller_step}"/>
-        </StepSizes>
+{steps}        </StepSizes>
       </ssc:Annotation>
     </ssd:Annotations>
   </ssd:DefaultExperiment>
 </ssd:SystemStructureDescription>
 "#,
-        plant = component("plant", plant, String::new()),
-        controller = component(
-            "controller",
-            controller,
-            controller_bindings([plant, controller])
-        ),
-        units = units([plant, controller], None, "    "),
-        start = de.start_time.0,
-        stop = de.stop_time.0,
-        comm = step(controller),
-        plant_step = step(plant),
-        controller_step = step(controller),
+        name = system.name,
+        description = escape(system.description),
+        units = units(&fmus, None, "    "),
+        start = system.experiment.0,
+        stop = system.experiment.1,
+        comm = system.communication_step,
     )
 }
 
@@ -237,5 +494,61 @@ mod tests {
         let binding = ssd.find("<ssd:ParameterBindings>").unwrap();
         assert!(binding > controller);
         assert_eq!(ssd.matches("<ssd:ParameterBinding>").count(), 1);
+    }
+
+    #[test]
+    fn weather_systems_bind_the_shipped_file_and_its_site() {
+        let (w, p, c, t) = (
+            Fmu::weather(),
+            Fmu::plant(),
+            Fmu::controller(),
+            Fmu::thermal(),
+        );
+        let site = default_weather_site().expect("the shipped weather file reads");
+        // pvlib's 723170TYA.CSV: Greensboro, NC.
+        assert_eq!(
+            (site.latitude, site.longitude, site.utc_offset),
+            (36.1, -79.95, -5.0)
+        );
+        for thermal in [None, Some(&t)] {
+            let system = weather_system(&w, &p, &c, thermal, &site);
+            let ssd = ssd(&system);
+            for needle in [
+                format!(
+                    r#"<ssv:Parameter name="file"><ssv:String value="{DEFAULT_WEATHER_FILE}"/>"#
+                ),
+                r#"<ssv:Parameter name="site.latitude"><ssv:Real value="36.1" unit="deg"/>"#.into(),
+                r#"<ssv:Parameter name="site.utc_offset"><ssv:Real value="-5" unit="h"/>"#.into(),
+                r#"<ssv:Parameter name="site.day_of_year"><ssv:Integer value="1"/>"#.into(),
+                r#"<ssv:Parameter name="sky.source"><ssv:Integer value="2"/>"#.into(),
+                r#"<ssd:DefaultExperiment startTime="0" stopTime="31536000">"#.into(),
+                r#"<osp:FixedStepAlgorithm baseStepSize="1"/>"#.into(),
+            ] {
+                assert!(ssd.contains(&needle), "{needle} missing in\n{ssd}");
+            }
+            // One set per component that has one (libcosim applies a component's first).
+            assert_eq!(ssd.matches("<ssd:ParameterBinding>").count(), 3);
+            let n =
+                4 + WEATHER_CONNECTIONS.len() + thermal.map_or(0, |_| THERMAL_CONNECTIONS.len());
+            assert_eq!(ssd.matches("<ssd:Connection ").count(), n);
+            assert_eq!(
+                system.name,
+                if thermal.is_some() {
+                    "BpvSystemThermal"
+                } else {
+                    "BpvSystemWeather"
+                }
+            );
+            // sky.source = 2 is the plant's "input" choice.
+            let source = p
+                .description
+                .model_variables
+                .variables
+                .iter()
+                .find(|v| v.name == "sky.source")
+                .map(|v| v.description.clone())
+                .unwrap_or_default();
+            assert!(source.contains("2 = input"), "{source}");
+        }
     }
 }

@@ -2,7 +2,7 @@
 //! the repository, so an interface change shows up in review as a diff. After an
 //! intended change: `UPDATE_GOLDEN=1 cargo test -p build-fmu --test golden`.
 
-use build_fmu::Fmu;
+use build_fmu::{Fmu, ssp};
 use std::path::Path;
 
 fn check(fmu: &Fmu, golden: &str) {
@@ -80,8 +80,14 @@ fn descriptions_are_lint_clean_and_deterministic() {
 
 #[test]
 fn ssd_names_existing_connectors_with_the_right_causality() {
-    let (plant, controller) = (Fmu::plant(), Fmu::controller());
-    let causality = |fmu: &Fmu, name: &str| {
+    let fmus = [
+        ("plant", Fmu::plant()),
+        ("controller", Fmu::controller()),
+        ("weather", Fmu::weather()),
+        ("thermal", Fmu::thermal()),
+    ];
+    let causality = |element: &str, name: &str| {
+        let fmu = &fmus.iter().find(|(e, _)| *e == element).expect(element).1;
         fmu.description
             .model_variables
             .variables
@@ -89,9 +95,12 @@ fn ssd_names_existing_connectors_with_the_right_causality() {
             .find(|v| v.name == name)
             .map(|v| v.causality)
     };
-    for (from, fc, to, tc) in build_fmu::ssp::CONNECTIONS {
-        let pick = |e: &str| if e == "plant" { &plant } else { &controller };
-        assert_eq!(causality(pick(from), fc), Some("output"), "{from}.{fc}");
-        assert_eq!(causality(pick(to), tc), Some("input"), "{to}.{tc}");
+    for (from, fc, to, tc) in ssp::CONNECTIONS
+        .iter()
+        .chain(&ssp::WEATHER_CONNECTIONS)
+        .chain(&ssp::THERMAL_CONNECTIONS)
+    {
+        assert_eq!(causality(from, fc), Some("output"), "{from}.{fc}");
+        assert_eq!(causality(to, tc), Some("input"), "{to}.{tc}");
     }
 }
