@@ -5,6 +5,8 @@ Examples::
     python -m experiments run
     python -m experiments run --set plant.array.P=75 --set controller.K_p=1.0
     python -m experiments run --scenario my_day.toml --plant-step 1
+    python -m experiments run --thermal --set thermal.cool.enabled=true
+    python -m experiments run --thermal --weather 723170TYA.CSV
     python -m experiments paper
     python -m experiments bench
 """
@@ -49,6 +51,10 @@ def main(argv: list[str] | None = None) -> int:
     p_run.add_argument("--plant-step", type=float,
                        help="plant doStep size inside each controller step (default: the "
                             "plant's DefaultExperiment step)")
+    p_run.add_argument("--thermal", action="store_true",
+                       help="couple BpvThermal (ambient 30 °C, 2 m/s unless --weather)")
+    p_run.add_argument("--weather", metavar="FILE",
+                       help="couple BpvWeather reading FILE (TMY3, EPW or CSV), on the design day's date")
     p_paper = sub.add_parser("paper", help="reproduce MODEL.md section 10 into results/paper/")
     _common_args(p_paper)
     p_paper.add_argument("--out", metavar="DIR", help="output directory (default results/paper)")
@@ -75,7 +81,7 @@ def main(argv: list[str] | None = None) -> int:
         if n_sub < 1 or abs(n_sub * plant_step - comm) > 1e-12 * comm:
             parser.error(f"--plant-step must divide the communication step {comm:g} s")
         design_day.main(overrides, Options(start, stop, comm, n_sub, True), args.backend,
-                        workers=args.workers)
+                        workers=args.workers, thermal=args.thermal, weather=args.weather)
         return 0
     from . import paper
     out = Path(args.out) if args.out else paper.OUT

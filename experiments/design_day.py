@@ -2,17 +2,25 @@
 
 Prints the daily energy budget in the spirit of the paper's Fig. 11 beside the paper's
 values, writes ``results/design_day/trajectories.csv`` and Figs. 7, 8 and 11.
+
+``run --thermal`` couples BpvThermal (MODEL.md section 12): constant ambient 30 °C and
+2 m/s, or with ``--weather FILE`` BpvWeather's (section 11) on the design day's date
+(the plant's ``site.day_of_year``) in the file's year at the file's site.  The budget
+gains the culture's peak temperature, the time at or above T_max, the mean f_T and,
+with cooling on, its electricity E_cool and the system's net E_net - E_cool; a figure
+of T(t) and f_T(t) is written beside the others.
 """
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import numpy as np
 
 from . import figures, interface
-from .common import PAPER, REPO, Result, gain_pct
-from .master import Options
+from .common import LABELS, PAPER, REPO, THERMAL_FMU, WEATHER_FMU, Result, gain_pct
+from .master import FmuFiles, Options, run
 from .sweep import run_tasks, tasks_for_all
 
 OUT = REPO / "results" / "design_day"
@@ -91,8 +99,30 @@ def budget_rows(res: dict[str, Result], eta: float, band: float | None = None) -
     return rows
 
 
-def print_budget(res: dict[str, Result], eta: float, band: float | None = None) -> None:
-    rows = budget_rows(res, eta, band)
+def thermal_rows(res: dict[str, Result], t_max: float) -> list[tuple[str, str, str]]:
+    """Budget rows of the coupled thermal FMU (none without it); E_cool and the system
+    net only when the culture was cooled."""
+    runs = [res[c] for c in ("A", "B", "dual")]
+    if not all(r.thermal for r in runs):
+        return []
+    beyond = "- (beyond the paper)"
+
+    def each(f, unit):
+        return " / ".join(f(r) for r in runs) + unit
+    rows = [("culture peak temperature T_peak (A / B / dual)", each(lambda r: f"{r.T_peak:.2f}", " °C"), beyond),
+            (f"time at or above T_max = {t_max:g} °C (A / B / dual)",
+             each(lambda r: f"{r.t_above_T_max / 3600:.2f}", " h"), beyond),
+            ("mean temperature factor f_T (A / B / dual)", each(lambda r: f"{r.f_T_mean:.4f}", ""), beyond)]
+    if any(r.E_cool > 0 for r in runs):
+        rows += [("cooling electricity E_cool (A / B / dual)", each(lambda r: f"{r.E_cool / 1e3:.1f}", " kJ"), beyond),
+                 ("system net E_net - E_cool (A / B / dual)", each(lambda r: f"{r.E_system / 1e3:.1f}", " kJ"),
+                  beyond)]
+    return rows
+
+
+def print_budget(res: dict[str, Result], eta: float, band: float | None = None,
+                 extra: list[tuple[str, str, str]] | None = None) -> None:
+    rows = budget_rows(res, eta, band) + (extra or [])
     w = max(len(r[0]) for r in rows)
     wo = max(len(r[1]) for r in rows)
     print(f"\nDaily energy budget, design day (cf. paper Fig. 11)\n{'quantity':<{w}}  {'ours':>{wo}}  paper")
@@ -124,12 +154,64 @@ def write_figures(res: dict[str, Result], out: Path, overrides: dict | None) -> 
             figures.fig11_budget(res, out / "fig11_energy_budget.png")]
 
 
+def simulate_coupled(overrides: dict | None, opt: Options, thermal: bool,
+                     weather: Path | str | None) -> dict[str, Result]:
+    """The three configurations with the thermal and/or weather FMU, one after the other
+    through the master.  With weather the window moves to the design day's date
+    (``site.day_of_year``) in the weather file's year (t = 0: 1 January 00:00)."""
+    overrides = {k: dict(v) for k, v in (overrides or {}).items()}
+    if weather is not None:
+        day = int(value(overrides, "plant", "site.day_of_year"))
+        shift = (day - 1) * 86400.0
+        opt = Options(opt.start + shift, opt.stop + shift, opt.comm_step, opt.plant_substeps, opt.record)
+        overrides.setdefault("weather", {})["file"] = str(Path(weather).resolve())
+        overrides["plant"] = {k: v for k, v in overrides.get("plant", {}).items() if k != "site.day_of_year"}
+    files = FmuFiles(weather=WEATHER_FMU if weather is not None else None,
+                     thermal=THERMAL_FMU if thermal else None)
+    try:
+        return {c: run(files, c, overrides, opt) for c in ("A", "B", "dual")}
+    finally:
+        files.cleanup()
+
+
+def fig_thermal(res: dict[str, Result], t_max: float, path: Path) -> Path:
+    """Culture temperature T(t) and temperature factor f_T(t) of the three strategies."""
+    import matplotlib.pyplot as plt
+    fig, (ax_t, ax_f) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    for c in ("A", "B", "dual"):
+        tr = res[c].traj
+        clock = (tr["time"] % 86400.0) / 3600.0
+        ax_t.plot(clock, tr["thermal.T"], label=LABELS[c])
+        ax_f.plot(clock, tr["thermal.f_T"], label=LABELS[c])
+        if "weather.t_amb" in tr and c == "A":
+            ax_t.plot(clock, tr["weather.t_amb"], color="grey", ls=":", label="ambient t_amb")
+    ax_t.axhline(t_max, color="red", ls="--", lw=0.8, label=f"T_max = {t_max:g} °C")
+    ax_t.set_ylabel("culture temperature T (°C)")
+    ax_f.set_ylabel("temperature factor f_T")
+    ax_f.set_xlabel("local clock time (h)")
+    ax_t.legend(fontsize=8)
+    ax_t.grid(alpha=0.3)
+    ax_f.grid(alpha=0.3)
+    return figures._save(fig, path)
+
+
 def main(overrides: dict | None = None, opt: Options | None = None, backend: str = "fmu",
-         out: Path = OUT, workers: int = 2) -> dict[str, Result]:
-    res = simulate_design_day(overrides, opt, backend, workers)
-    print_budget(res, eta_drive(overrides), value(overrides, "plant", "bio.exposure_band"))
+         out: Path = OUT, workers: int = 2, thermal: bool = False,
+         weather: Path | str | None = None) -> dict[str, Result]:
+    coupled = thermal or weather is not None
+    if coupled and backend != "fmu":
+        raise ValueError("--thermal and --weather need the FMU backend")
+    if coupled:
+        res = simulate_coupled(overrides, opt or Options(record=True), thermal, weather)
+    else:
+        res = simulate_design_day(overrides, opt, backend, workers)
+    t_max = value(overrides, "thermal", "T_max") if thermal else math.nan
+    print_budget(res, eta_drive(overrides), value(overrides, "plant", "bio.exposure_band"),
+                 thermal_rows(res, t_max) if thermal else None)
     csv = write_trajectories(res, out / "trajectories.csv")
     figs = write_figures(res, out, overrides)
+    if thermal:
+        figs.append(fig_thermal(res, t_max, out / "fig_thermal.png"))
     print(f"\nwrote {csv.relative_to(REPO) if csv.is_relative_to(REPO) else csv}")
     for f in figs:
         print(f"wrote {f.relative_to(REPO) if f.is_relative_to(REPO) else f}")

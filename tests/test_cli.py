@@ -95,3 +95,56 @@ def test_scenario_keys_are_checked_against_the_description(tmp_path, plant_fmu):
 def test_run_rejects_bad_plant_step():
     with pytest.raises(SystemExit):
         main(["run", "--plant-step", "0.3"])
+
+
+@pytest.fixture
+def run_into(tmp_path, monkeypatch):
+    """`main(["run", ...])` with design_day writing into tmp_path instead of results/."""
+    from experiments import design_day
+    plain = design_day.main
+    captured = {}
+
+    def wrapped(*a, **k):
+        captured["res"] = plain(*a, out=tmp_path, **k)
+        return captured["res"]
+    monkeypatch.setattr(design_day, "main", wrapped)
+
+    def call(args):
+        assert main(["run", *args]) == 0
+        return captured["res"]
+    return call
+
+
+def test_run_thermal_design_day_with_cooling(run_into, tmp_path, capsys, plant_fmu, controller_fmu):
+    res = run_into(["--thermal", "--start", "43200", "--stop", "43800",
+                    "--set", "thermal.cool.enabled=true", "--set", "thermal.cool.T_set=30.2"])
+    out = capsys.readouterr().out
+    for row in ("culture peak temperature T_peak (A / B / dual)", "time at or above T_max = 42 °C",
+                "mean temperature factor f_T", "cooling electricity E_cool", "system net E_net - E_cool"):
+        assert row in out, row
+    for c in ("A", "B", "dual"):
+        r = res[c]
+        assert r.E_cool > 0 and r.E_system == r.E_net - r.E_cool
+        assert r.traj["thermal.T"][0] == 30.0                     # constant 30 °C ambient
+        assert f"{r.T_peak:.2f}" in out
+    assert (tmp_path / "fig_thermal.png").stat().st_size > 0
+    header = (tmp_path / "trajectories.csv").read_text().splitlines()[0].split(",")
+    assert {"A.thermal.T", "dual.thermal.f_T"} <= set(header)
+
+
+def test_run_thermal_without_cooling_has_no_cooling_rows(run_into, capsys, plant_fmu, controller_fmu):
+    run_into(["--thermal", "--start", "43200", "--stop", "43260"])
+    out = capsys.readouterr().out
+    assert "mean temperature factor f_T" in out and "cooling electricity" not in out
+
+
+def test_run_thermal_with_weather_on_the_design_days_date(run_into, plant_fmu, controller_fmu):
+    import pvlib
+    from pathlib import Path
+    tmy3 = Path(pvlib.__file__).parent / "data" / "723170TYA.CSV"
+    res = run_into(["--thermal", "--weather", str(tmy3), "--start", "43200", "--stop", "43800"])
+    day = interface.default("plant", "site.day_of_year")
+    t = res["dual"].traj["time"]
+    assert t[0] == (day - 1) * 86400.0 + 43200.0 and t[-1] == (day - 1) * 86400.0 + 43800.0
+    assert res["dual"].traj["weather.dni"].max() > 0
+    assert res["A"].traj["thermal.T"][0] == res["A"].traj["weather.t_amb"][0]
