@@ -164,3 +164,33 @@ def test_what_libcosim_does_with_the_choice_parameters():
         else:
             assert run.vars[slave][name].causality == CosimVariableCausality.PARAMETER.value
             assert run.ex.integer_initial_value(run.index[slave], run.vr(slave, name), 1), name
+
+
+@pytest.mark.parametrize("name", ["BpvSystemWeather", "BpvSystemThermal"])
+def test_weather_systems_from_ssp(name, fmu_files):
+    """libcosim loads the systems with weather, applies their bindings (the String
+    `file` too: the weather FMU reads the TMY3 file in its resources) and starts at the
+    SSD's DefaultExperiment (1 January 00:00); the first hour agrees with the FMPy master."""
+    from experiments.common import THERMAL_FMU, WEATHER_FMU
+    from experiments.master import FmuFiles, Options, run as master_run
+    path = SSP.parent / f"{name}.ssp"
+    assert path.is_file(), f"{path} is missing: run `cargo run --release -p build-fmu`"
+    run = Run(CosimExecution.from_ssp_file(str(path)))
+    thermal = name == "BpvSystemThermal"
+    assert set(run.index) == {"weather", "plant", "controller"} | ({"thermal"} if thermal else set())
+    assert run.ex.status().current_time == 0
+    run.until(3600.0)
+    site = ("site.latitude", "site.longitude", "site.utc_offset")
+    assert run.real("plant", *site) == run.real("weather", *site)
+    assert run.real("plant", *site)["site.latitude"] == pytest.approx(36.1)
+    files = FmuFiles(PLANT_FMU, CONTROLLER_FMU, weather=WEATHER_FMU,
+                     thermal=THERMAL_FMU if thermal else None)
+    try:
+        ref = master_run(files, "dual", {"weather": {"file": "723170TYA.CSV"}}, Options(start=0.0, stop=3600.0))
+    finally:
+        files.cleanup()
+    outs = ("dni", "dhi", "t_amb", "wind_speed")
+    assert run.real("weather", *outs) == {k: ref.traj[f"weather.{k}"][-1] for k in outs}
+    assert run.real("plant", "E_net")["E_net"] == pytest.approx(ref.E_net, rel=1e-12)
+    if thermal:
+        assert 0.0 < run.real("thermal", "f_T")["f_T"] < 1.0    # a January night: cold culture
