@@ -14,7 +14,10 @@ from experiments.master import coerce, load_scenario, merge, parse_set
 
 def test_parse_set():
     o = parse_set(["plant.array.P=75", "controller.K_p=1.0", "plant.mech.start_aligned=false"])
-    assert o == {"plant": {"array.P": "75", "mech.start_aligned": "false"}, "controller": {"K_p": "1.0"}}
+    assert o == {"plant": {"array.P": "75", "mech.start_aligned": "false"}, "controller": {"K_p": "1.0"},
+                 "weather": {}, "thermal": {}}
+    o = parse_set(["weather.file=/data/x.epw", "thermal.cool.enabled=true"])
+    assert o["weather"] == {"file": "/data/x.epw"} and o["thermal"] == {"cool.enabled": "true"}
     for bad in ("array.P=75", "plant.array.P", "model.x=1"):
         with pytest.raises(ValueError):
             parse_set([bad])
@@ -39,14 +42,27 @@ def test_scenario_json_and_errors(tmp_path, plant_fmu):
     overrides, window = load_scenario(f)
     assert overrides["plant"] == {"array.D": 48, "linkage.stroke": 250}
     assert window == {"start": 43200.0, "stop": 45000.0}
-    f.write_text(json.dumps({"weather": {"x": 1}}))
+    f.write_text(json.dumps({"climate": {"x": 1}}))
     with pytest.raises(ValueError, match="unknown section"):
         load_scenario(f)
 
 
 def test_merge_later_wins():
     m = merge({"plant": {"a": 1, "b": 2}}, {"plant": {"b": 3}, "controller": {"K_p": 1}}, None)
-    assert m == {"plant": {"a": 1, "b": 3}, "controller": {"K_p": 1}}
+    assert m == {"plant": {"a": 1, "b": 3}, "controller": {"K_p": 1}, "weather": {}, "thermal": {}}
+    m = merge(m, {"thermal": {"C": 2e6}}, {"thermal": {"C": 3e6}, "weather": {"file": "a.csv"}})
+    assert m["thermal"] == {"C": 3e6} and m["weather"] == {"file": "a.csv"}
+
+
+def test_scenario_weather_and_thermal_sections(tmp_path, plant_fmu):
+    f = tmp_path / "s.toml"
+    f.write_text('[weather]\nfile = "/data/x.epw"\n[thermal]\n"cool.enabled" = true\nT_max = 40\n')
+    overrides, _ = load_scenario(f)
+    assert overrides["weather"] == {"file": "/data/x.epw"}
+    assert overrides["thermal"] == {"cool.enabled": True, "T_max": 40}
+    f.write_text('[thermal]\nT_maximum = 40\n')
+    with pytest.raises(ValueError, match="BpvThermal has no variable for scenario key 'T_maximum'"):
+        load_scenario(f)
 
 
 def test_coerce_types(plant_fmu):
@@ -79,3 +95,56 @@ def test_scenario_keys_are_checked_against_the_description(tmp_path, plant_fmu):
 def test_run_rejects_bad_plant_step():
     with pytest.raises(SystemExit):
         main(["run", "--plant-step", "0.3"])
+
+
+@pytest.fixture
+def run_into(tmp_path, monkeypatch):
+    """`main(["run", ...])` with design_day writing into tmp_path instead of results/."""
+    from experiments import design_day
+    plain = design_day.main
+    captured = {}
+
+    def wrapped(*a, **k):
+        captured["res"] = plain(*a, out=tmp_path, **k)
+        return captured["res"]
+    monkeypatch.setattr(design_day, "main", wrapped)
+
+    def call(args):
+        assert main(["run", *args]) == 0
+        return captured["res"]
+    return call
+
+
+def test_run_thermal_design_day_with_cooling(run_into, tmp_path, capsys, plant_fmu, controller_fmu):
+    res = run_into(["--thermal", "--start", "43200", "--stop", "43800",
+                    "--set", "thermal.cool.enabled=true", "--set", "thermal.cool.T_set=30.2"])
+    out = capsys.readouterr().out
+    for row in ("culture peak temperature T_peak (A / B / dual)", "time at or above T_max = 42 °C",
+                "mean temperature factor f_T", "cooling electricity E_cool", "system net E_net - E_cool"):
+        assert row in out, row
+    for c in ("A", "B", "dual"):
+        r = res[c]
+        assert r.E_cool > 0 and r.E_system == r.E_net - r.E_cool
+        assert r.traj["thermal.T"][0] == 30.0                     # constant 30 °C ambient
+        assert f"{r.T_peak:.2f}" in out
+    assert (tmp_path / "fig_thermal.png").stat().st_size > 0
+    header = (tmp_path / "trajectories.csv").read_text().splitlines()[0].split(",")
+    assert {"A.thermal.T", "dual.thermal.f_T"} <= set(header)
+
+
+def test_run_thermal_without_cooling_has_no_cooling_rows(run_into, capsys, plant_fmu, controller_fmu):
+    run_into(["--thermal", "--start", "43200", "--stop", "43260"])
+    out = capsys.readouterr().out
+    assert "mean temperature factor f_T" in out and "cooling electricity" not in out
+
+
+def test_run_thermal_with_weather_on_the_design_days_date(run_into, plant_fmu, controller_fmu):
+    import pvlib
+    from pathlib import Path
+    tmy3 = Path(pvlib.__file__).parent / "data" / "723170TYA.CSV"
+    res = run_into(["--thermal", "--weather", str(tmy3), "--start", "43200", "--stop", "43800"])
+    day = interface.default("plant", "site.day_of_year")
+    t = res["dual"].traj["time"]
+    assert t[0] == (day - 1) * 86400.0 + 43200.0 and t[-1] == (day - 1) * 86400.0 + 43800.0
+    assert res["dual"].traj["weather.dni"].max() > 0
+    assert res["A"].traj["thermal.T"][0] == res["A"].traj["weather.t_amb"][0]
