@@ -51,19 +51,34 @@ def _save(fig, path: Path) -> Path:
 
 
 def fig7_tracking(dual: Result, path: Path) -> Path:
-    """Zenith reference, commanded and actual tilt; Mode II shaded; linkage limits dotted."""
+    """Zenith reference, commanded and actual tilt; Mode II shaded; linkage limits dotted.
+    β_ref is drawn dashed over β (they lie within a fraction of a degree), and the lower
+    panel shows their difference."""
     tr = dual.traj
     t = _hours(tr["time"])
-    fig, ax = plt.subplots(figsize=(8, 4.5))
+    fig, (ax, ax2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True, gridspec_kw={"height_ratios": [3, 1]})
     _shade_mode2(ax, tr)
-    ax.plot(t, tr["sun_zenith"], "k--", lw=1.2, label="zenith reference θz")
-    ax.plot(t, tr["beta_ref"], color="tab:orange", lw=1.2, label="commanded β_ref")
-    ax.plot(t, tr["beta"], color="tab:red", lw=1.6, label="actual tilt β")
+    ax.plot(t, tr["sun_zenith"], "k:", lw=1.2, label="zenith reference θz")
+    ax.plot(t, tr["beta"], color="tab:red", lw=2.4, alpha=0.7, label="actual tilt β")
+    ax.plot(t, tr["beta_ref"], color="tab:blue", lw=1.2, ls=(0, (4, 3)), label="commanded β_ref (dashed)")
+    _shade_mode2(ax2, tr)
+    err = np.asarray(tr["beta_ref"]) - np.asarray(tr["beta"])
+    ax2.plot(t, err, color="tab:blue", lw=0.8)
+    # The steps at the mode switches would flatten the rest: clip them and say so.
+    lim = 1.0
+    ax2.set_ylim(-lim, lim)
+    k = int(np.argmax(np.abs(err)))
+    if abs(err[k]) > lim:
+        ax2.annotate(f"clipped: {err[k]:+.1f}° at the switch", xy=(t[k], np.sign(err[k]) * lim * 0.9),
+                     xytext=(t[k] + 0.3, -0.8 * np.sign(err[k]) * lim), fontsize=7,
+                     arrowprops={"arrowstyle": "->"})
+    ax2.set_ylabel("β_ref − β (deg)")
+    ax2.set_xlabel("local time (h)")
+    ax2.grid(alpha=0.3)
     lo, hi = dual.limits
     for i, b in enumerate((lo, hi)):
         ax.axhline(b, color="tab:purple", ls=":", lw=1.2,
                    label=f"linkage limits ±{abs(hi):.1f}°" if i == 0 else None)
-    ax.set_xlabel("local time (h)")
     ax.set_ylabel("angle (deg)")
     ax.set_title("Fig. 7 - tracking trajectories under dual-mode control")
     ax.legend(loc="lower left", fontsize=8)
@@ -71,13 +86,25 @@ def fig7_tracking(dual: Result, path: Path) -> Path:
     return _save(fig, path)
 
 
-def fig8_irradiance(results: dict[str, Result], i_sat: float, path: Path) -> Path:
-    """I_eff of the three strategies, the I_sat line and the Mode II window."""
-    fig, ax = plt.subplots(figsize=(8, 4.5))
+def fig8_irradiance(results: dict[str, Result], i_sat: float, path: Path,
+                    dose_mol: dict[str, float] | None = None) -> Path:
+    """I_eff of the three strategies, the I_sat line and the Mode II window; the area
+    above I_sat shaded per strategy (its integral is the dose H_over), with the banded
+    exposure hours and the doses in a box."""
+    fig, ax = plt.subplots(figsize=(8, 5))
     _shade_mode2(ax, results["dual"].traj)
+    text = []
     for c in ("A", "B", "dual"):
-        tr = results[c].traj
-        ax.plot(_hours(tr["time"]), tr["I_eff"], color=COLORS[c], lw=1.4, label=label(c))
+        r = results[c]
+        tr = r.traj
+        t, i_eff = _hours(tr["time"]), np.asarray(tr["I_eff"])
+        ax.plot(t, i_eff, color=COLORS[c], lw=1.4, label=label(c))
+        ax.fill_between(t, i_sat, i_eff, where=i_eff > i_sat, color=COLORS[c], alpha=0.18, lw=0)
+        mol = f", {dose_mol[c]:.2f} mol/m² PAR" if dose_mol else ""
+        text.append(f"{c}: dose {r.H_over / 1e3:.0f} kJ/m²{mol}; "
+                    f"{r.t_over_band / 3600:.2f} h banded, {r.t_over / 3600:.2f} h knife-edge")
+    ax.text(0.99, 0.98, "above I_sat (shaded):\n" + "\n".join(text), transform=ax.transAxes, ha="right",
+            va="top", fontsize=7, bbox={"boxstyle": "round", "fc": "w", "alpha": 0.85})
     ax.axhline(i_sat, color="k", ls="--", lw=1, label=f"I_sat = {i_sat:.0f} W/m²")
     peak = results["dual"].I_eff_peak
     ax.annotate(f"dual-mode peak {peak:.0f} W/m²", xy=(12, peak), xytext=(13.2, peak + 80),
@@ -108,7 +135,7 @@ def fig9_canyon(curves: dict[float, Result], path: Path) -> Path:
             for ax in (a1, a2):
                 for k in (lit[0], lit[-1]):
                     ax.axvline(t[k], color=color, ls=":", lw=1)
-    a1.set_ylabel("canyon factor ξ")
+    a1.set_ylabel("canyon factor ξ (dimensionless)")
     a2.set_ylabel("beam irradiance (W/m²)")
     for ax in (a1, a2):
         ax.set_xlabel("local time (h)")
@@ -155,10 +182,14 @@ def fig11_budget(results: dict[str, Result], path: Path) -> Path:
     for xi, n, d, g in zip(x, net, drive, net + standby + drive):
         ax.text(xi, n / 2, f"net\n{n:.1f} kJ", ha="center", va="center", color="w", fontsize=9)
         # The driving loss is far too thin to see as a bar segment: print it.
-        ax.text(xi, g + 15, f"gross {g:.1f}\n(drive {d:.2f})", ha="center", fontsize=8)
+        ax.text(xi, g + 15, f"gross {g:.1f} kJ\n(drive {d:.2f} kJ)", ha="center", fontsize=8)
+    # The dual mode's gains, the figures the budget is drawn for.
+    gains = [f"{100 * (net[2] / net[k] - 1):+.1f} % vs {configs[k]}" for k in (0, 1)]
+    ax.text(x[2], net[2] * 0.18, "\n".join(gains), ha="center", va="center", color="w", fontsize=9,
+            fontweight="bold")
     ax.set_xticks(x, [label(c) for c in configs], fontsize=8)
     ax.set_ylabel("daily energy (kJ)")
-    ax.set_ylim(0, 1.16 * (net + standby + drive).max())
+    ax.set_ylim(0, 1.2 * (net + standby + drive).max())
     ax.set_title("Fig. 11 - daily energy budget (gross = net + standby + drive)")
     ax.legend(loc="lower right", fontsize=8)
     return _save(fig, path)
@@ -178,4 +209,68 @@ def fig12_monte_carlo(gain_a: np.ndarray, gain_b: np.ndarray, seed: int, path: P
     ax.set_ylabel("daily net energy gain (%)")
     ax.set_title(f"Fig. 12 - Monte Carlo, N = {gain_a.size}, ±10 % on I_sat, η_drive, P")
     ax.grid(alpha=0.3, axis="y")
+    return _save(fig, path)
+
+
+def fig13_break_even(x: dict, nominal: dict[str, Result], path: Path) -> Path:
+    """Net energy vs P_max for A, B and dual (lines through the two simulated points), the
+    simulated points, the crossings (with their verification runs) and the paper's P_max."""
+    p_lo, p0 = x["P_max_points"]
+    p = np.linspace(0.0, 1.15 * max(p0, x["P_max_vs_A"]), 200)
+    fig, ax = plt.subplots(figsize=(8, 5))
+    for c in ("A", "B", "dual"):
+        s, b = x["slope_kJ_per_W_m2"][c], x["intercept_kJ"][c]
+        ax.plot(p, s * p + b, color=COLORS[c], lw=1.4, label=label(c))
+        ax.plot([p_lo, p0], [s * p_lo + b, s * p0 + b], "o", color=COLORS[c], ms=5)
+    v = x["verification"]
+    for which, other, mk in (("P_max_vs_A", "A", "D"), ("P_max_vs_B", "B", "s")):
+        px = x[which]
+        ax.axvline(px, color=COLORS[other], ls=":", lw=1)
+        ax.plot(px, v[which]["E_net_dual_kJ"], mk, color="k", mfc="none", ms=9,
+                label=f"dual = {other} at P_max = {px:.3g} W/m² (simulated)")
+    ax.axvline(p_lo, color="tab:green", ls="--", lw=1, label=f"paper's experimental P_max = {p_lo:g} W/m²")
+    ax.axhline(0, color="k", lw=0.6)
+    ax.set_xlabel("maximum power density P_max (W/m²)")
+    ax.set_ylabel("daily net energy E_net (kJ)")
+    ax.set_title("Break-even: net energy vs P_max (dots: simulated; lines: through them)")
+    ax.legend(fontsize=8, loc="upper left")
+    ax.grid(alpha=0.3)
+    return _save(fig, path)
+
+
+def fig14_tornado(rows: list[dict], path: Path) -> Path:
+    """Tornado chart: change of the dual-mode E_net and of the gain over A at −10 % / +10 %."""
+    order = sorted(rows, key=lambda r: max(abs(r["minus"]["dE_net_dual_kJ"]), abs(r["plus"]["dE_net_dual_kJ"])))
+    fig, axes = plt.subplots(1, 3, figsize=(13, 5.5), sharey=True)
+    y = np.arange(len(order))
+    for ax, k, title, unit in ((axes[0], "dE_net_dual_kJ", "dual-mode E_net", "kJ"),
+                               (axes[1], "d_gain_vs_A_pp", "gain over A", "pp"),
+                               (axes[2], "d_gain_vs_B_pp", "gain over B", "pp")):
+        ax.barh(y, [r["minus"][k] for r in order], color="tab:blue", alpha=0.8, label="−10 %")
+        ax.barh(y, [r["plus"][k] for r in order], color="tab:red", alpha=0.6, label="+10 %")
+        ax.axvline(0, color="k", lw=0.8)
+        ax.set_xlabel(f"change of {title} ({unit})")
+        ax.grid(alpha=0.3, axis="x")
+    axes[0].set_yticks(y, [r["label"] for r in order], fontsize=8)
+    axes[0].legend(fontsize=8, loc="lower right")
+    fig.suptitle("One-at-a-time sensitivity, each parameter ±10 % (ours)")
+    return _save(fig, path)
+
+
+def fig15_noise(z: dict, path: Path) -> Path:
+    """Mode switches per day and E_net against the noise σ, noise around each switching instant."""
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.2))
+    sigma = np.array(z["sigma"])
+    for w, name, mk in zip(z["windows"], ("window at the entry to Mode II", "window at the exit"), ("o-", "s--")):
+        a1.plot(sigma, w["switches"], mk, label=name)
+        a2.plot(sigma, w["E_net_kJ"], mk, label=name)
+    a1.set_ylabel("mode switches per day (count)")
+    a2.set_ylabel("daily net energy E_net (kJ)")
+    sec = a1.secondary_xaxis("top", functions=(lambda s: s * z["attenuation"], lambda s: s / z["attenuation"]))
+    sec.set_xlabel("filtered σ (W/m²)")
+    for ax in (a1, a2):
+        ax.set_xlabel("sensor noise σ (W/m²)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    a1.set_title(f"±{z['half_window_s'] / 60:g} min of noise around each switch", fontsize=10)
     return _save(fig, path)

@@ -4,7 +4,9 @@ Runs the nominal day, Fig. 9 (canyon factor for three pitches), the 7 x 9 (P, L)
 (Fig. 10), the Monte Carlo study (Fig. 12), the sensor-noise run and the P_max = 0.54
 bound, and, for both stick-slip rules (mech.stiction, MODEL.md section 6), the nominal
 day, its conditioning (K_v, J, tau_s perturbed by round-off-sized amounts) and its
-convergence in the substep, on a pool of two workers; then writes
+convergence in the substep, and the practitioner's studies of ``experiments.practitioner``
+(break-even, sensitivity, miscalibration, noise at the switching instants), on a pool of
+two workers; then writes
 ``results/paper/REPORT.md``, ``results/paper/summary.json`` and the figures.  The report
 leads with the exposure figures that mean something (dose, banded hours) and labels
 every figure as the paper's, implied by the paper, or ours.
@@ -21,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import figures, interface
+from . import figures, interface, practitioner
 from .common import PAPER, PROVENANCE, PROVENANCE_TEXT, REPO, gain_pct
 from .design_day import (DOSE_LABEL, T_BAND_LABEL, T_OVER_LABEL, dose_reduction_pct, eta_drive,
                          i_sat, value)
@@ -36,7 +38,7 @@ FIG9_P = [63.0, 69.0, 75.0]
 MC_N, MC_SEED, MC_SPREAD = 100, 42, 0.10
 NOISE = {"sensor.noise_sigma": 50.0, "sensor.noise_seed": 7,
          "sensor.noise_start": 43200.0, "sensor.noise_stop": 45000.0}
-PMAX_LOW = 0.54
+PMAX_LOW = practitioner.P_MAX_EXPERIMENTAL
 #: "Flat for L <= 275": spread of E_net over L in {200..275} at each P, relative to its
 #: mean, no larger than the +-1 % that MODEL.md allows on the grid optimum itself.
 FLAT_L, FLAT_REL = 275.0, 0.01
@@ -118,7 +120,7 @@ def build_tasks(base: dict, study: Study, window: Options) -> list:
         vb = merge(base, version_overrides(v))
         for name in study.cond_params:
             x0 = value(base, "plant", name)
-            # K_v under the base rule is recorded: summary.json's "sensitivity" keeps the
+            # K_v under the base rule is recorded: summary.json's "conditioning_K_v" keeps the
             # Mode II duration and the noon peak beside the totals.
             opt = recorded if (v == nominal_v and name == "mech.K_v") else sweep
             tasks += [(("cond", v, name, eps), "dual", merge(vb, {"plant": {name: x0 * (1 + eps)}}), opt)
@@ -178,7 +180,7 @@ def summarise(res: dict, study: Study, base: dict | None = None) -> dict:
     nominal_v = base_version(base)
     s["stiction"] = {"nominal": nominal_v, "values": {v: stiction(v) for v in VERSIONS}}
     runs = [nominal["dual"]] + [res[("cond", nominal_v, "mech.K_v", eps)] for eps in study.cond_eps]
-    s["sensitivity"] = {"K_v_rel_perturbation": [0.0, *study.cond_eps], "stiction": nominal_v,
+    s["conditioning_K_v"] = {"K_v_rel_perturbation": [0.0, *study.cond_eps], "stiction": nominal_v,
                         **{k: [r.summary()[k] for r in runs]
                            for k in ("E_net_kJ", "t_over_h", "t_over_band_h", "H_over_kJm2",
                                      "t_moving_s", "mode2_h", "switches", "I_eff_peak")}}
@@ -245,8 +247,10 @@ def grid_shape(study: Study, grid: list[dict]) -> dict:
 # --------------------------------------------------------------------------- report
 
 def report_rows(s: dict) -> list[tuple]:
-    """(quantity, paper, ours, tolerance, within) for every row of MODEL.md section 10; the
-    paper column says where its figure comes from (printed, implied, or this model's)."""
+    """(quantity, paper, checked against, ours, tolerance, within, note) for every row of
+    MODEL.md section 10.  The paper column holds only figures the paper prints; the
+    "checked against" column says where the target comes from (printed, implied, or this
+    model's own figure)."""
     n, mc = s["nominal"], s["monte_carlo"]
 
     def row(label, key, ours, fmt="{:.1f}", unit=None):
@@ -256,10 +260,14 @@ def report_rows(s: dict) -> list[tuple]:
         tol_unit = "pp" if unit == "%" else unit      # tolerances on percentages are points
         tol_txt = "exactly" if tol == 0 else f"±{tol:.{2 if tol < 1 else 1}f} {tol_unit}".rstrip()
         given = f"{fmt.format(paper)} {unit}".rstrip()
-        given = (f"not printed (ours: {given})" if PROVENANCE[key] == "ours"
-                 else f"{given} ({PROVENANCE_TEXT[PROVENANCE[key]]})")
+        printed = f"{given} (paper)" if PROVENANCE[key] == "paper" else "not printed"
+        target = "the paper's" if PROVENANCE[key] == "paper" else f"{given} ({PROVENANCE_TEXT[PROVENANCE[key]]})"
         note = "" if ok else f"outside by {abs(ours - paper) - tol:.3g} {tol_unit}".rstrip()
-        return (label, given, f"{fmt.format(ours)} {unit}".rstrip(), tol_txt, "yes" if ok else "**no**", note)
+        return (label, printed, target, f"{fmt.format(ours)} {unit}".rstrip(), tol_txt,
+                "yes" if ok else "**no**", note)
+
+    def fixed(label, printed, ours, tol_txt, within):
+        return (label, printed, "the paper's", ours, tol_txt, within, "")
 
     best, shape = s["grid_best"], s["grid_shape"]
     ke = "(knife-edge count)"
@@ -278,27 +286,28 @@ def report_rows(s: dict) -> list[tuple]:
         row("mode switches per day (σ = 50 W/m² noise)", "switches_noise", s["noise"]["switches"], "{:d}"),
         row("noon peak of I_eff, dual-mode", "I_eff_peak", n["dual"]["I_eff_peak"], "{:.0f}"),
         row("grid optimum, net energy", "grid_best", best["E_net_kJ"]),
-        ("grid optimum, location", "P = 75, L = 250 (paper)", f"P = {best['P']:g}, L = {best['L']:g}",
+        fixed("grid optimum, location", "P = 75, L = 250 (paper)", f"P = {best['P']:g}, L = {best['L']:g}",
          "P = 75 with L ≤ 275", "yes" if best["P"] == 75 and best["L"] <= 275 else "**no**"),
-        ("grid: surface rises with P", "yes (paper)", "yes" if shape["rises_with_P"] else "no", "at every L",
+        fixed("grid: surface rises with P", "yes (paper)", "yes" if shape["rises_with_P"] else "no", "at every L",
          "yes" if shape["rises_with_P"] else "**no**"),
-        ("grid: flat for L ≤ 275", "yes (paper)", f"max spread {100 * shape['flat_max_rel_spread']:.2f} %",
+        fixed("grid: flat for L ≤ 275", "yes (paper)", f"max spread {100 * shape['flat_max_rel_spread']:.2f} %",
          f"spread ≤ {100 * FLAT_REL:.0f} %", "yes" if shape["flat_for_small_L"] else "**no**"),
-        ("grid: falls beyond L = 275", "yes (paper)", "yes" if shape["falls_beyond_L"] else "no",
+        fixed("grid: falls beyond L = 275", "yes (paper)", "yes" if shape["falls_beyond_L"] else "no",
          "strictly, at every P", "yes" if shape["falls_beyond_L"] else "**no**"),
         row("Monte Carlo gain over A, mean", "mc_vs_A_mean", mc["vs_A"]["mean"], "{:+.1f}", "%"),
-        ("Monte Carlo gain over A, std (min…max)", "1.8 % (2.9…10.0) (paper)",
+        fixed("Monte Carlo gain over A, std (min…max)", "1.8 % (2.9…10.0) (paper)",
          f"{mc['vs_A']['std']:.1f} % ({mc['vs_A']['min']:.1f}…{mc['vs_A']['max']:.1f})",
          "positive in every trial", "yes" if mc["all_positive_A"] else "**no**"),
         row("Monte Carlo gain over B, mean", "mc_vs_B_mean", mc["vs_B"]["mean"], "{:+.1f}", "%"),
-        ("Monte Carlo gain over B, std (min…max)", "3.1 % (10.0…20.7) (paper)",
+        fixed("Monte Carlo gain over B, std (min…max)", "3.1 % (10.0…20.7) (paper)",
          f"{mc['vs_B']['std']:.1f} % ({mc['vs_B']['min']:.1f}…{mc['vs_B']['max']:.1f})",
          "positive in every trial", "yes" if mc["all_positive_B"] else "**no**"),
         row("P_max = 0.54 W/m², dual-mode", "pmax_dual", s["pmax_low"]["dual"]),
         row("P_max = 0.54 W/m², Baseline B", "pmax_B", s["pmax_low"]["B"]),
         row("P_max = 0.54 W/m², Baseline A", "pmax_A", s["pmax_low"]["A"]),
-        ("duty cycle (dual-mode)", "0.21 % (paper)", f"{n['dual']['duty_cycle_pct']:.2f} %", "not a target", "n/a"),
-        ("peak mechanical driving power (dual-mode)", "9.5 W (paper)",
+        fixed("duty cycle (dual-mode)", "0.21 % (paper)", f"{n['dual']['duty_cycle_pct']:.2f} %",
+              "not a target", "n/a"),
+        fixed("peak mechanical driving power (dual-mode)", "9.5 W (paper)",
          f"{s['P_mech_peak_W']:.2f} W", "not a target", "n/a"),
     ]
     return rows
@@ -308,7 +317,7 @@ def exposure_lines(s: dict) -> list[str]:
     """The exposure figures the report leads with: dose and banded hours (ours; the paper
     prints neither), the knife-edge count beside the paper's."""
     n, band = s["nominal"], s["exposure"]["band_W_m2"]
-    paper_t = {"A": "not printed (ours: 4.24 h)", "B": f"{PAPER['t_over_B'][0]:.2f} h (paper)",
+    paper_t = {"A": "not printed", "B": f"{PAPER['t_over_B'][0]:.2f} h (paper)",
                "dual": f"{PAPER['t_over_dual'][0]:.2f} h (paper)"}
     lines = [
         "## Exposure", "",
@@ -514,10 +523,11 @@ def differences(s: dict, rows: list[tuple]) -> list[str]:
         f"std {mc['vs_A']['std']:.2f} / {mc['vs_B']['std']:.2f} pp against the paper's 1.8 / 3.1 pp; "
         f"the spread depends on the paper's unstated sampling details (one factor per parameter, "
         f"numpy default_rng({mc['seed']}) here, so the individual trials cannot match the paper's).")
-    flagged = [r for r in rows if r[4] == "**no**"]
+    flagged = [r for r in rows if r[5] == "**no**"]
     for r in flagged:
-        by = f" ({r[5]})" if len(r) > 5 and r[5] else ""
-        out.append(f"**Outside tolerance: {r[0]}.** Paper {r[1]}, ours {r[2]}, tolerance {r[3]}{by}. "
+        by = f" ({r[6]})" if r[6] else ""
+        target = r[1] if r[2] == "the paper's" else r[2]
+        out.append(f"**Outside tolerance: {r[0]}.** Target {target}, ours {r[3]}, tolerance {r[4]}{by}. "
                    f"Not tuned; to be investigated.")
     return out
 
@@ -550,18 +560,27 @@ def write_report(s: dict, out: Path, elapsed: float, n_sims: int, backend: str, 
         f"({s['stiction']['nominal']}, event-located stops) unless stated.",
         "",
     ]
+    lines += practitioner.findings_lines(s)
     lines += exposure_lines(s)
     lines += ["## MODEL.md section 10", "",
-              "| quantity | paper | ours | tolerance | within |",
-              "|---|---|---|---|---|"]
-    lines += [f"| {' | '.join(r[:5])} |" for r in rows]
+              "The paper column holds only what the paper prints (MODEL.md section 10); the column "
+              "after it is the figure each row is checked against, with its provenance.", "",
+              "| quantity | paper | checked against | ours | tolerance | within |",
+              "|---|---|---|---|---|---|"]
+    lines += [f"| {' | '.join(r[:6])} |" for r in rows]
     lines += ["", "Figures: `fig7_tracking.png`, `fig8_irradiance.png`, `fig9_canyon.png`, "
               "`fig10_grid.png`, `fig11_energy_budget.png`, `fig12_monte_carlo.png` (all ours, drawn after "
-              "the paper's Figs. 7-12). Numbers: `summary.json`.", ""]
+              "the paper's Figs. 7-12), `fig13_break_even.png`, `fig14_sensitivity.png`, `fig15_noise.png` "
+              "(ours, no counterpart in the paper). Numbers: `summary.json`.", ""]
+    lines += practitioner.break_even_lines(s)
+    lines += practitioner.sensitivity_lines(s)
+    lines += practitioner.miscalibration_lines(s)
+    lines += practitioner.noise_lines(s)
+    lines += practitioner.calibration_lines(s)
     lines += version_lines(s)
     lines += conditioning_lines(s)
     lines += ["## Differences from the paper", ""]
-    for para in differences(s, rows):
+    for para in differences(s, rows) + practitioner.provenance_notes(s):
         lines += [para, ""]
     path = out / "REPORT.md"
     path.write_text("\n".join(lines))
@@ -571,15 +590,23 @@ def write_report(s: dict, out: Path, elapsed: float, n_sims: int, backend: str, 
 # --------------------------------------------------------------------------- main
 
 def main(base: dict | None = None, window: Options | None = None, backend: str = "fmu",
-         workers: int = 2, out: Path = OUT, study: Study | None = None) -> dict:
+         workers: int = 2, out: Path = OUT, study: Study | None = None,
+         practice: practitioner.Practice | None = None) -> dict:
     base = merge(base)
     window = window or Options()
     study = study or Study()
     t0 = time.perf_counter()
-    tasks = build_tasks(base, study, window)
-    res = run_tasks(tasks, backend, workers, label="paper")
+    # The practitioner's runs go with the paper's; runs asked for twice are made once.
+    tasks, alias = practitioner.dedupe(build_tasks(base, study, window) + practitioner.tasks(base, window, practice))
+    res = practitioner.expand(run_tasks(tasks, backend, workers, label="paper"), alias)
+    # The crossings to verify and the switching instants come from the first phase.
+    second, alias2 = practitioner.dedupe(practitioner.verify_tasks(res, base, window, practice))
+    res.update(practitioner.expand(run_tasks(second, backend, workers, label="verify"), alias2))
+    n_sims = len(tasks) + len(second)
     elapsed = time.perf_counter() - t0
     s = summarise(res, study, base)
+    s.update(practitioner.summarise(res, base, practice))
+    s["notes"] = practitioner.extras(res, base, s["grid"])
     s["workers"] = workers
     s["eta_drive"] = eta_drive(base)
     s["P_mech_peak_W"] = s["eta_drive"] * s["nominal"]["dual"]["P_drive_peak_W"]
@@ -590,7 +617,8 @@ def main(base: dict | None = None, window: Options | None = None, backend: str =
     (out / "summary.json").write_text(json.dumps(s, indent=1))
     nominal = {c: res[("nominal", c)] for c in ("A", "B", "dual")}
     figures.fig7_tracking(nominal["dual"], out / "fig7_tracking.png")
-    figures.fig8_irradiance(nominal, i_sat(base), out / "fig8_irradiance.png")
+    figures.fig8_irradiance(nominal, i_sat(base), out / "fig8_irradiance.png",
+                            dose_mol={c: s["calibration"]["dose_mol_PAR"][c] for c in nominal})
     figures.fig9_canyon({p: res[("fig9", p)] for p in FIG9_P}, out / "fig9_canyon.png")
     e = np.array([[res[("grid", p, l)].E_net / 1e3 for l in study.grid_l] for p in study.grid_p])
     nominal_pl = (value(base, "plant", "array.P"), value(base, "plant", "linkage.L"))
@@ -599,7 +627,11 @@ def main(base: dict | None = None, window: Options | None = None, backend: str =
     mc = s["monte_carlo"]
     figures.fig12_monte_carlo(np.array(mc["gains_vs_A"]), np.array(mc["gains_vs_B"]), study.mc_seed,
                               out / "fig12_monte_carlo.png")
-    report = write_report(s, out, elapsed, len(tasks), backend, setting(base, window))
+    figures.fig13_break_even(s["break_even"], {c: res[("nominal", c)] for c in ("A", "B", "dual")},
+                             out / "fig13_break_even.png")
+    figures.fig14_tornado(s["sensitivity"], out / "fig14_sensitivity.png")
+    figures.fig15_noise(s["noise_switching"], out / "fig15_noise.png")
+    report = write_report(s, out, elapsed, n_sims, backend, setting(base, window))
     print(report.read_text())
     print(f"total {time.perf_counter() - t0:.1f} s")
     return s
