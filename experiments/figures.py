@@ -106,6 +106,8 @@ def fig8_irradiance(results: dict[str, Result], i_sat: float, path: Path,
     ax.text(0.99, 0.98, "above I_sat (shaded):\n" + "\n".join(text), transform=ax.transAxes, ha="right",
             va="top", fontsize=7, bbox={"boxstyle": "round", "fc": "w", "alpha": 0.85})
     ax.axhline(i_sat, color="k", ls="--", lw=1, label=f"I_sat = {i_sat:.0f} W/m²")
+    # Room above the curves for the box.
+    ax.set_ylim(top=1.22 * max(float(np.max(results[c].traj["I_eff"])) for c in results))
     peak = results["dual"].I_eff_peak
     ax.annotate(f"dual-mode peak {peak:.0f} W/m²", xy=(12, peak), xytext=(13.2, peak + 80),
                 arrowprops={"arrowstyle": "->"}, fontsize=8)
@@ -189,9 +191,9 @@ def fig11_budget(results: dict[str, Result], path: Path) -> Path:
             fontweight="bold")
     ax.set_xticks(x, [label(c) for c in configs], fontsize=8)
     ax.set_ylabel("daily energy (kJ)")
-    ax.set_ylim(0, 1.2 * (net + standby + drive).max())
+    ax.set_ylim(0, 1.25 * (net + standby + drive).max())
     ax.set_title("Fig. 11 - daily energy budget (gross = net + standby + drive)")
-    ax.legend(loc="lower right", fontsize=8)
+    ax.legend(loc="upper left", ncol=3, fontsize=8)
     return _save(fig, path)
 
 

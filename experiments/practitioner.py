@@ -70,6 +70,11 @@ class Practice:
         return tuple(row for row in SENSITIVITY if row[0] in self.sensitivity)
 
 
+def _steele(x: float) -> float:
+    """Steele's f_bio at I / I_sat = x (MODEL.md section 4)."""
+    return x * math.exp(1.0 - x)
+
+
 def i_k_total_w_m2() -> float:
     """I_k as total solar irradiance (W/m²)."""
     return I_K_UMOL / UMOL_PER_J / PAR_FRACTION
@@ -284,6 +289,17 @@ def summarise(res: dict, base: dict, practice: Practice | None = None) -> dict:
     noise = {"sigma": list(practice.noise_sigmas), "seed": NOISE_SEED, "half_window_s": NOISE_HALF_WINDOW,
              "filter_a": a, "attenuation": filt, "sigma_filtered": [s * filt for s in practice.noise_sigmas],
              "dI_hys": value(base, "controller", "dI_hys"), "windows": windows}
+    # The paper's window (the plant's default noise window): how far I_av stays above the
+    # exit threshold there, and how much of it the array spends on the tilt clamp.
+    tr = nominal["dual"].traj
+    t0, t1 = (value(base, "plant", n) for n in ("sensor.noise_start", "sensor.noise_stop"))
+    inside = (tr["time"] >= t0) & (tr["time"] < t1)
+    lo, hi = nominal["dual"].limits
+    on_clamp = np.minimum(np.abs(tr["beta"] - lo), np.abs(tr["beta"] - hi)) < 0.01
+    exit_threshold = value(base, "controller", "I_sat") - value(base, "controller", "dI_hys")
+    noise["paper_window"] = {"start_s": t0, "stop_s": t1, "I_av_min": float(tr["I_av"][inside].min()),
+                             "margin_W_m2": float(tr["I_av"][inside].min()) - exit_threshold,
+                             "on_clamp_fraction": float(on_clamp[inside].mean())}
     clean = [s for j, s in enumerate(practice.noise_sigmas)
              if all(w["switches"][k] == nominal["dual"].switches for w in windows for k in range(j + 1))]
     noise["robust_up_to_sigma"] = max(clean) if clean else 0.0
@@ -386,8 +402,9 @@ def sensitivity_lines(s: dict) -> list[str]:
     lines = [
         f"## One-at-a-time sensitivity (±{100 * REL:.0f} %)", "",
         f"Each parameter scaled by 1 ∓ {REL:g} alone, the others at their defaults; only the "
-        "configurations a parameter can affect are re-run (a controller parameter leaves A and B as "
-        "they are; A has no actuator). The culture's and the controller's I_sat move separately here, "
+        "configurations a parameter can affect are re-run (I_sat of the controller, τ_f and ΔI_hys act "
+        "on the dual mode only, K_p on both trackers; A has no actuator). The culture's and the "
+        "controller's I_sat move separately here, "
         "unlike the Monte Carlo. Changes from the nominal dual-mode E_net "
         f"({e0:.1f} kJ) and from the gains over A ({g_a:+.2f} %) and over B ({g_b:+.2f} %). All figures "
         "ours.", "",
@@ -482,10 +499,13 @@ def noise_lines(s: dict) -> list[str]:
     z = s["noise_switching"]
     n0 = s["nominal"]["dual"]
     a, att = z["filter_a"], z["attenuation"]
+    pw = z["paper_window"]
     lines = [
         "## Noise where it matters", "",
-        f"The paper's noise window (12:00–12:30) lies far above the exit threshold, with the array "
-        "mostly on the tilt clamp, so it cannot provoke a switch. Here the same kind of noise (a new "
+        f"The paper's noise window ({_clock(pw['start_s'])[:5]}–{_clock(pw['stop_s'])[:5]}) lies "
+        f"{pw['margin_W_m2']:.0f} W/m² or more above the exit threshold (I_av ≥ {pw['I_av_min']:.0f} W/m² "
+        f"there), with the array on the tilt clamp {100 * pw['on_clamp_fraction']:.0f} % of the time "
+        "(ours), so σ = 50 W/m² cannot provoke a switch there. Here the same kind of noise (a new "
         f"Gaussian draw every second, seed {z['seed']}) is added to I_av for ±{z['half_window_s'] / 60:g} min "
         "around each of the two switching instants of the clean day ("
         + " and ".join(_clock(w["instant_s"]) for w in z["windows"]) +
@@ -536,7 +556,10 @@ def calibration_lines(s: dict) -> list[str]:
         f"W/m² (culture and controller together, one more simulation per configuration) the gain over A is "
         f"{at['gain_vs_A_pct']:+.2f} % and over B {at['gain_vs_B_pct']:+.2f} % (E_net A / B / dual "
         f"{at['A']['E_net_kJ']:.1f} / {at['B']['E_net_kJ']:.1f} / {at['dual']['E_net_kJ']:.1f} kJ, "
-        f"{at['dual']['switches']} switches).", "",
+        f"{at['dual']['switches']} switches). Steele's response falls steeply above I_sat (at I_sat = "
+        f"{c['I_k_total_W_m2']:.0f} W/m² it puts f_bio(1000 W/m²) at {_steele(1000.0 / c['I_k_total_W_m2']):.3f}), "
+        "so these figures show how much of the result rests on the calibration of I_sat; they are not "
+        "a prediction for a culture whose response above I_k nobody has measured here.", "",
         "Doses in photons (ours, the same conversion applied to the dose above I_sat): A "
         + f"{c['dose_mol_PAR']['A']:.2f}, B {c['dose_mol_PAR']['B']:.2f}, dual-mode {c['dose_mol_PAR']['dual']:.2f} "
         f"mol photons/m² of PAR a day ({n['A']['H_over_kJm2']:.0f} / {n['B']['H_over_kJm2']:.0f} / "
@@ -575,7 +598,8 @@ def provenance_notes(s: dict) -> list[str]:
         f"**Grid optimum, a near tie.** At P = {tie['P']:g} mm the optimum L = {tie['L_best']:g} mm beats "
         + ", ".join(f"L = {x:g} by {d:.3g} J" for x, d in zip(tie["L"], tie["below_best_J"])
                     if x <= FLAT_L and x != tie["L_best"]) +
-        f" (ours), against a tolerance of ±{PAPER['grid_best'][1]:.1f} kJ on the optimum: the location within L ≤ {FLAT_L:g} mm is "
+        f" (ours), against a tolerance of ±{PAPER['grid_best'][1]:.1f} kJ on the optimum: the location "
+        f"within L ≤ {FLAT_L:g} mm is "
         "decided by joules. The grid changes only the plant's linkage; the "
         "controller's clamp stays at its default ±55.636°, so where the plant's limits are at or beyond "
         "it (L ≤ 275 mm) the link length hardly enters. (The L row of the sensitivity study moves the "
