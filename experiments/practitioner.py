@@ -85,22 +85,10 @@ def dose_mol_par(h_over_kjm2: float) -> float:
     return h_over_kjm2 * 1e3 * PAR_FRACTION * UMOL_PER_J / 1e6
 
 
-def linkage_limits(base: dict, length: float) -> tuple[float, float]:
-    """(beta_min, beta_max) in deg at link length ``length`` (MODEL.md section 5)."""
-    stroke, e, off, hw = (value(base, "plant", n) for n in
-                          ("linkage.stroke", "linkage.e", "linkage.beta_offset", "linkage.beta_hw"))
-    g = [off + 2.0 * math.degrees(math.asin(max(-1.0, min(1.0, (s - e) / (2.0 * length)))))
-         for s in (-stroke, stroke)]
-    return max(-hw, g[0]), min(hw, g[1])
-
-
 def param_overrides(base: dict, fmu: str, name: str, x: float) -> dict:
-    """Overrides that set one parameter (and the controller's clamp with L)."""
-    o = {fmu: {name: x}}
-    if (fmu, name) == ("plant", "linkage.L"):
-        lo, hi = linkage_limits(base, x)
-        o["controller"] = {"beta_min": lo, "beta_max": hi}
-    return merge(base, o)
+    """Overrides that set one parameter. The master gives the controller the plant's
+    linkage limits as its clamp (MODEL.md section 8), so an L row moves both."""
+    return merge(base, {fmu: {name: x}})
 
 
 def _canonical(config: str, overrides: dict, opt: Options) -> tuple:
@@ -600,10 +588,8 @@ def provenance_notes(s: dict) -> list[str]:
                     if x <= FLAT_L and x != tie["L_best"]) +
         f" (ours), against a tolerance of ±{PAPER['grid_best'][1]:.1f} kJ on the optimum: the location "
         f"within L ≤ {FLAT_L:g} mm is "
-        "decided by joules. The grid changes only the plant's linkage; the "
-        "controller's clamp stays at its default ±55.636°, so where the plant's limits are at or beyond "
-        "it (L ≤ 275 mm) the link length hardly enters. (The L row of the sensitivity study moves the "
-        "clamp with L.)",
+        "decided by joules. Each grid point's controller clamps β_ref to that point's linkage "
+        "limits (the master copies them, MODEL.md section 8): ±61.2° and wider for L ≤ 275 mm.",
     ]
 
 
