@@ -29,6 +29,11 @@ def _common_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--backend", choices=("fmu", "reference"), default="fmu",
                    help="simulate with the FMUs (default) or the Python reference model")
     p.add_argument("--workers", type=int, default=2, help="worker processes (default 2)")
+    p.add_argument("--scheduler", metavar="ADDRESS|local:N",
+                   help="run the simulations on a Dask cluster: a scheduler's address, or local:N "
+                        "for a LocalCluster of N worker processes (default: --workers local processes)")
+    p.add_argument("--resume", metavar="FILE",
+                   help="JSON-lines file of finished simulations: skip those in it, append new ones")
 
 
 def _overrides_and_window(args) -> tuple[dict, float, float]:
@@ -60,11 +65,17 @@ def main(argv: list[str] | None = None) -> int:
     p_bench.add_argument("--paper", action="store_true",
                          help="also time `python -m experiments paper` (about a minute)")
     p_bench.add_argument("--repeat", type=int, default=5, help="best of N for the FMU timings")
+    p_bench.add_argument("--scaling", action="store_true",
+                         help="also time a 24-task sweep on 1 and 2 local workers and on local:1 "
+                              "vs local:2 (Dask)")
     args = parser.parse_args(argv)
 
     if args.command == "bench":
         from . import bench_python
-        return bench_python.main(args.rel_tol, args.json, args.rust_json, args.paper, args.repeat)
+        return bench_python.main(args.rel_tol, args.json, args.rust_json, args.paper, args.repeat,
+                                 args.scaling)
+    from . import sweep
+    sweep.DEFAULTS.update(scheduler=args.scheduler, resume=args.resume)
     overrides, start, stop = _overrides_and_window(args)
     if args.command == "run":
         from . import design_day
@@ -83,5 +94,15 @@ def main(argv: list[str] | None = None) -> int:
     return 0
 
 
+def cli(argv: list[str] | None = None) -> int:
+    """``main`` with failed simulations as exit code 1 and their list on stderr."""
+    from .executor import StudyFailed
+    try:
+        return main(argv)
+    except StudyFailed as failed:
+        print(f"\n{failed}", file=sys.stderr)
+        return 1
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(cli())

@@ -1,22 +1,33 @@
-"""Running many day simulations: simulator back ends, a progress bar and a 2-worker pool.
+"""Running many day simulations: simulator back ends and ``run_tasks`` on the executor.
 
-A *task* is ``(key, config, overrides, options)``; a worker runs it and returns
-``(key, Result)``.  Each worker process owns its FMU files (extracted once per worker)
-and creates and frees its own FMU instances per run.
+A *task* is ``(key, config, overrides, options)``; ``run_tasks`` runs a list of them
+through :func:`experiments.executor.execute` (local worker processes or a Dask cluster)
+and returns ``{key: Result}``.  The FMUs are the study's files: each worker process
+extracts them once and creates and frees its own FMU instances per run.  A worker sends
+its Result back as plain data (:func:`encode_result`), which is also what a resume file
+holds, so a result is bit-identical whichever executor ran it or whether it was resumed.
 """
 
 from __future__ import annotations
 
-import multiprocessing as mp
-import os
+import base64
+import dataclasses
+import functools
+import io
+import multiprocessing.util
+import shutil
 import sys
 import tempfile
-import time
+import threading
 from dataclasses import replace
+from pathlib import Path
 from typing import Iterable
 
+import numpy as np
+
 from . import reference
-from .common import Result
+from .common import CONTROLLER_FMU, PLANT_FMU, Result
+from .executor import Progress, StudyFailed, execute, stable_key  # noqa: F401 (Progress: for the studies)
 from .master import FmuFiles, Options, run
 
 # --------------------------------------------------------------------------- back ends
@@ -27,8 +38,9 @@ class FmuSimulator:
 
     name = "fmu"
 
-    def __init__(self, root: str | None = None):
-        self.files = FmuFiles(root=root)
+    def __init__(self, root: str | None = None, plant: Path | str = PLANT_FMU,
+                 controller: Path | str = CONTROLLER_FMU):
+        self.files = FmuFiles(plant, controller, root=root)
 
     def run(self, config: str, overrides: dict | None, opt: Options) -> Result:
         if config == "A" and not opt.record:
@@ -57,84 +69,143 @@ class ReferenceSimulator:
         pass
 
 
-def make_simulator(backend: str, root: str | None = None):
-    """A simulator for ``backend`` ("fmu" or "reference"); FMUs extracted under ``root``."""
+def make_simulator(backend: str, root: str | None = None, paths: dict | None = None):
+    """A simulator for ``backend`` ("fmu" or "reference"); the FMUs (``paths["plant"]``,
+    ``paths["controller"]``, default the packaged ones) extracted under ``root``."""
     if backend == "fmu":
-        return FmuSimulator(root)
+        return FmuSimulator(root, **(paths or {}))
     if backend == "reference":
         return ReferenceSimulator()
     raise ValueError(f"unknown backend {backend!r}")
 
 
-# --------------------------------------------------------------------------- progress bar
+# --------------------------------------------------------------------------- results as data
 
-class Progress:
-    """A minimal text progress bar on stderr: ``label [#####.....] 12/63 4.1 s``."""
-
-    def __init__(self, total: int, label: str = "", width: int = 30, stream=sys.stderr):
-        self.total, self.label, self.width, self.stream = total, label, width, stream
-        self.done, self.t0 = 0, time.perf_counter()
-        self._draw()
-
-    def advance(self, n: int = 1) -> None:
-        self.done += n
-        self._draw()
-
-    def _draw(self) -> None:
-        filled = self.width * self.done // max(1, self.total)
-        bar = "#" * filled + "." * (self.width - filled)
-        elapsed = time.perf_counter() - self.t0
-        end = "\n" if self.done >= self.total else ""
-        self.stream.write(f"\r{self.label} [{bar}] {self.done}/{self.total} {elapsed:5.1f} s{end}")
-        self.stream.flush()
+_SCALARS = [f.name for f in dataclasses.fields(Result) if f.name not in ("config", "limits", "traj")]
 
 
-# --------------------------------------------------------------------------- pool
-
-_SIM = None   # the worker's simulator (one per process)
-
-
-def _init_worker(backend: str, root: str) -> None:
-    """Pool initializer: this worker's simulator, its FMUs extracted under root/<pid>."""
-    global _SIM
-    _SIM = make_simulator(backend, os.path.join(root, str(os.getpid())))
+def encode_result(res: Result) -> dict:
+    """A Result as JSON-serialisable data that decodes to the same bits: floats as JSON
+    numbers (repr round-trips), trajectories as base64 of their float64 bytes."""
+    return {"config": res.config, **{k: getattr(res, k) for k in _SCALARS},
+            "limits": [float(x) for x in res.limits],
+            "traj": {k: base64.b64encode(np.ascontiguousarray(v, dtype="<f8").tobytes()).decode()
+                     for k, v in res.traj.items()}}
 
 
-def _run_task(task) -> tuple:
-    key, config, overrides, opt = task
-    return key, _SIM.run(config, overrides, opt)
+def decode_result(data: dict) -> Result:
+    traj = {k: np.frombuffer(base64.b64decode(v), dtype="<f8").astype(np.float64)
+            for k, v in data["traj"].items()}
+    return Result(config=data["config"], **{k: data[k] for k in _SCALARS},
+                  limits=tuple(data["limits"]), traj=traj)
 
 
-def run_tasks(tasks: list, backend: str = "fmu", workers: int = 2, label: str = "") -> dict:
+# --------------------------------------------------------------------------- worker side
+
+class SimulationError(RuntimeError):
+    """A simulation failed; the message has the FMU's own log lines."""
+
+
+class _Router(io.TextIOBase):
+    """sys.stdout while simulations run: FMPy prints the FMUs' log messages, and a thread
+    that is running a simulation collects them instead of printing them."""
+
+    def __init__(self, orig):
+        self.orig, self.local = orig, threading.local()
+
+    def write(self, text: str) -> int:
+        buf = getattr(self.local, "buf", None)
+        if buf is None:
+            return self.orig.write(text)
+        buf.append(text)
+        return len(text)
+
+    def flush(self) -> None:
+        self.orig.flush()
+
+
+_ROUTER_LOCK = threading.Lock()
+_ROUTER: list = [None, 0]      # the router installed, the simulations using it
+
+
+def _simulate_capturing(sim, config: str, overrides, opt: Options) -> Result:
+    """``sim.run`` with the FMU's messages: attached to the error if it fails, passed on
+    to stdout if it succeeds."""
+    with _ROUTER_LOCK:
+        if _ROUTER[1] == 0 or sys.stdout is not _ROUTER[0]:
+            _ROUTER[0] = _Router(sys.stdout)
+            sys.stdout = _ROUTER[0]
+        _ROUTER[1] += 1
+        router = _ROUTER[0]
+    router.local.buf = []
+    try:
+        res = sim.run(config, overrides, opt)
+    except Exception as exc:
+        log = "".join(router.local.buf).strip().replace("\n", " | ")
+        raise SimulationError(f"{type(exc).__name__}: {exc}" + (f"; FMU log: {log}" if log else "")) from None
+    finally:
+        text = "".join(router.local.buf)
+        router.local.buf = None
+        with _ROUTER_LOCK:
+            _ROUTER[1] -= 1
+            if _ROUTER[1] == 0 and sys.stdout is router:
+                sys.stdout = router.orig
+    if text:
+        sys.stdout.write(text)
+    return res
+
+
+_SIMS: dict = {}   # this process's simulators, by back end and FMU files
+
+
+def _simulator(backend: str, paths: dict):
+    """This worker's simulator for these files, made (FMUs extracted) on first use and
+    removed when the process exits."""
+    files = tuple(sorted((n, str(p), Path(p).stat().st_mtime_ns, Path(p).stat().st_size)
+                         for n, p in paths.items()))
+    sim = _SIMS.get((backend, files))
+    if sim is None:
+        root = tempfile.mkdtemp(prefix="bpv-fmus-") if backend == "fmu" else None
+        if root is not None:
+            # Runs at exit of this process only (also for pool and Dask worker processes).
+            multiprocessing.util.Finalize(None, shutil.rmtree, args=(root,),
+                                          kwargs={"ignore_errors": True}, exitpriority=0)
+        sim = make_simulator(backend, root, {k: Path(v) for k, v in paths.items()})
+        _SIMS[(backend, files)] = sim
+    return sim
+
+
+def _run_task(backend: str, task, paths: dict) -> dict:
+    _key, config, overrides, opt = task
+    return encode_result(_simulate_capturing(_simulator(backend, paths), config, overrides, opt))
+
+
+# --------------------------------------------------------------------------- studies
+
+#: Executor settings for ``run_tasks`` calls that do not pass them (set by the command line).
+DEFAULTS: dict = {"scheduler": None, "resume": None}
+
+
+def run_tasks(tasks: list, backend: str = "fmu", workers: int = 2, label: str = "",
+              scheduler: str | None = None, resume: Path | str | None = None) -> dict:
     """Run tasks ``(key, config, overrides, Options)`` and return ``{key: Result}``.
 
-    With ``workers > 1`` a process pool is used, each worker with its own simulator.
-    The extracted FMUs of all workers live in one temporary directory, removed at the end.
+    ``workers`` local processes, or the Dask ``scheduler`` (``"local:N"`` or an address);
+    ``resume``: a JSON-lines file of finished tasks to skip and to append to (see
+    :mod:`experiments.executor`).  Raises ``StudyFailed`` (results: ``{key: Result}`` of
+    the tasks that succeeded) if some failed.
     """
-    progress = Progress(len(tasks), label)
-    results = {}
-    with tempfile.TemporaryDirectory(prefix="bpv-fmus-") as root:
-        if workers <= 1 or len(tasks) <= 1:
-            _init_worker(backend, root)
-            for task in tasks:
-                key, res = _run_task(task)
-                results[key] = res
-                progress.advance()
-            return results
-        # fork keeps start-up cheap (no re-import); each worker extracts its own copy.
-        ctx = mp.get_context("fork" if os.name == "posix" else "spawn")
-        pool = ctx.Pool(workers, initializer=_init_worker, initargs=(backend, root))
-        try:
-            for key, res in pool.imap_unordered(_run_task, tasks, chunksize=1):
-                results[key] = res
-                progress.advance()
-            pool.close()
-        except BaseException:
-            pool.terminate()
-            raise
-        finally:
-            pool.join()
-    return results
+    scheduler = scheduler if scheduler is not None else DEFAULTS["scheduler"]
+    resume = resume if resume is not None else DEFAULTS["resume"]
+    files = {"plant": PLANT_FMU, "controller": CONTROLLER_FMU} if backend == "fmu" else {}
+    try:
+        out = execute(functools.partial(_run_task, backend), tasks, files=files, workers=workers,
+                      scheduler=scheduler, label=label, resume=Path(resume) if resume else None,
+                      key=lambda task: stable_key((backend, task)))
+    except StudyFailed as failed:
+        partial = {t[0]: decode_result(r) for t, r in zip(tasks, failed.results) if r is not None}
+        raise StudyFailed(failed.failed, partial, len(tasks)) from None
+    return {t[0]: decode_result(r) for t, r in zip(tasks, out)}
 
 
 def tasks_for_all(key, overrides: dict | None, opt: Options,

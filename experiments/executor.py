@@ -1,0 +1,380 @@
+"""One executor for every study: local worker processes or a Dask cluster.
+
+``execute(fn, items, ...)`` runs ``fn(item, paths)`` for every item and returns the
+results in item order, whichever executor ran them:
+
+* ``scheduler=None``: a pool of ``workers`` local processes (fork), or this process
+  alone for ``workers <= 1``;
+* ``scheduler="local:N"``: a ``dask.distributed.LocalCluster`` of N single-threaded
+  worker processes, started for the study and closed after it;
+* any other string: the address of a running Dask scheduler (``Client(ADDRESS)``).
+
+``files`` maps names to local files the tasks need (the FMUs).  The local executor passes
+the original paths; on Dask the files' bytes are uploaded once per worker (a worker
+plugin, which a worker that joins or restarts also runs) into a content-hashed cache
+directory on the worker, so workers on other machines need no shared file system.  On
+Dask the code of ``fn``'s package travels with the tasks as well (cloudpickle by value):
+the workers need only the Python environment.
+
+Faults: a worker process that dies costs only the tasks it was running, which run again
+(Dask reschedules them; the local pool is rebuilt and they are resubmitted), up to
+``retries`` times each.  A task that raises is recorded with its item and the exception's
+message, the other tasks carry on, and at the end :class:`StudyFailed` is raised with
+the failures and the partial results.  ``resume``: a JSON-lines file of finished tasks
+``{"key", "files", "result"}``, appended as results arrive; tasks whose key is in it (for
+the same files) are not run again.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+import multiprocessing as mp
+import os
+import sys
+import tempfile
+import time
+import uuid
+from collections import deque
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+from pathlib import Path
+from typing import Any, Callable, Iterable
+
+#: How often a task is run again after its worker died (and, on Dask, after it raised).
+RETRIES = 2
+
+
+# --------------------------------------------------------------------------- progress bar
+
+class Progress:
+    """One text progress bar on stderr: ``label [#####.....] 12/63 4.1 s ETA 9 s``.
+
+    ``skipped`` tasks (already done, from a resume file) count as done but not towards
+    the rate the ETA is estimated from.
+    """
+
+    def __init__(self, total: int, label: str = "", width: int = 30, stream=sys.stderr,
+                 skipped: int = 0):
+        self.total, self.label, self.width, self.stream = total, label, width, stream
+        self.skipped = skipped
+        self.done, self.t0 = skipped, time.perf_counter()
+        self._draw()
+
+    def advance(self, n: int = 1) -> None:
+        self.done += n
+        self._draw()
+
+    def _draw(self) -> None:
+        filled = self.width * self.done // max(1, self.total)
+        bar = "#" * filled + "." * (self.width - filled)
+        elapsed = time.perf_counter() - self.t0
+        ran = self.done - self.skipped
+        eta = f" ETA {elapsed / ran * (self.total - self.done):5.0f} s" if 0 < ran < self.total - self.skipped else ""
+        end = "\n" if self.done >= self.total else ""
+        self.stream.write(f"\r{self.label} [{bar}] {self.done}/{self.total} {elapsed:5.1f} s{eta}{end}")
+        self.stream.flush()
+
+
+# --------------------------------------------------------------------------- failures
+
+@dataclasses.dataclass
+class Failure:
+    """A task that did not produce a result: its position, item and what went wrong."""
+    index: int
+    item: Any
+    message: str
+
+    def __str__(self) -> str:
+        return f"task {self.index} {self.item!r}: {self.message}"
+
+
+class StudyFailed(RuntimeError):
+    """Some tasks failed; ``failed`` lists them, ``results`` holds every result in item
+    order, None where the task failed (or, from ``sweep.run_tasks``, ``{key: Result}`` of
+    the tasks that succeeded), ``total`` is the number of tasks."""
+
+    def __init__(self, failed: list[Failure], results: Any, total: int | None = None):
+        self.failed, self.results = failed, results
+        self.total = total = len(results) if total is None else total
+        lines = [f"{len(failed)} of {total} tasks failed:"] + [f"  {f}" for f in failed]
+        super().__init__("\n".join(lines))
+
+
+def _message(exc: BaseException) -> str:
+    return f"{type(exc).__name__}: {exc}"
+
+
+# --------------------------------------------------------------------------- keys, resume
+
+def _jsonable(obj):
+    """JSON for the things items are made of (dataclasses, paths, NumPy scalars)."""
+    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
+        return {"__" + type(obj).__name__: dataclasses.asdict(obj)}
+    if isinstance(obj, Path):
+        return str(obj)
+    if hasattr(obj, "item"):          # NumPy scalar
+        return obj.item()
+    raise TypeError(f"cannot make a key from {obj!r} ({type(obj).__name__}); pass key=")
+
+
+def stable_key(item) -> str:
+    """A hash of the item's JSON: the same item gives the same key in every run."""
+    text = json.dumps(item, sort_keys=True, default=_jsonable, allow_nan=True)
+    return hashlib.sha256(text.encode()).hexdigest()[:32]
+
+
+def _digest(path: Path) -> str:
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
+def _files_digest(digests: dict[str, str]) -> str:
+    return hashlib.sha256(json.dumps(digests, sort_keys=True).encode()).hexdigest()[:32]
+
+
+def _read_resume(path: Path, files: str) -> dict[str, Any]:
+    """Finished results by key; a torn last line (a run killed mid-write) is ignored."""
+    done = {}
+    if not path.is_file():
+        return done
+    for line in path.read_text().splitlines():
+        try:
+            rec = json.loads(line)
+        except json.JSONDecodeError:
+            continue
+        if rec.get("files") == files:
+            done[json.dumps(rec["key"])] = rec["result"]
+    return done
+
+
+def _open_log(path: Path):
+    """The resume file for appending, after ending a torn last line."""
+    torn = path.is_file() and path.stat().st_size > 0 and not path.read_bytes().endswith(b"\n")
+    log = open(path, "a")
+    if torn:
+        log.write("\n")
+    return log
+
+
+# --------------------------------------------------------------------------- execute
+
+def execute(fn: Callable, items: Iterable, *, files: dict[str, Path] | None = None,
+            workers: int = 2, scheduler: str | None = None, label: str = "",
+            resume: Path | None = None, key: Callable | None = None,
+            retries: int = RETRIES) -> list:
+    """Run ``fn(item, paths)`` for every item; the results in item order.
+
+    ``paths`` maps each name of ``files`` to a path readable by the worker.  ``fn`` must
+    be picklable (a module-level function or a ``functools.partial`` of one).  With
+    ``resume`` the results must be JSON-serialisable (tuples come back as lists).
+    Raises :class:`StudyFailed` if any task failed, after all the others have finished.
+    """
+    items = list(items)
+    files = {name: Path(p) for name, p in (files or {}).items()}
+    for name, p in files.items():
+        if not p.is_file():
+            raise FileNotFoundError(f"file {name!r} not found: {p}")
+    digests = {name: _digest(p) for name, p in files.items()}
+    files_id = _files_digest(digests)
+    keys = [json.dumps(key(it) if key else stable_key(it)) for it in items]
+    results: list = [None] * len(items)
+    ok = [False] * len(items)
+
+    done = _read_resume(Path(resume), files_id) if resume else {}
+    for i, k in enumerate(keys):
+        if k in done:
+            results[i], ok[i] = done[k], True
+    todo = [(i, items[i]) for i in range(len(items)) if not ok[i]]
+    progress = Progress(len(items), label, skipped=len(items) - len(todo))
+    failed: list[Failure] = []
+    log = _open_log(Path(resume)) if resume else None
+
+    def on_result(i: int, res) -> None:
+        results[i], ok[i] = res, True
+        if log is not None:
+            log.write(json.dumps({"key": json.loads(keys[i]), "files": files_id, "result": res},
+                                 allow_nan=True) + "\n")
+            log.flush()
+        progress.advance()
+
+    def on_failure(i: int, message: str) -> None:
+        failed.append(Failure(i, items[i], message))
+        progress.advance()
+
+    try:
+        if not todo:
+            pass
+        elif scheduler is None:
+            _run_local(fn, todo, files, workers, retries, on_result, on_failure)
+        else:
+            _run_dask(fn, todo, files, digests, scheduler, label, retries, on_result, on_failure)
+    finally:
+        if log is not None:
+            log.close()
+    if failed:
+        failed.sort(key=lambda f: f.index)
+        raise StudyFailed(failed, results)
+    return results
+
+
+# --------------------------------------------------------------------------- local pool
+
+def _call(fn, item, paths):
+    return fn(item, paths)
+
+
+def _run_local(fn, todo, files, workers, retries, on_result, on_failure) -> None:
+    paths = dict(files)
+    if workers <= 1 or len(todo) <= 1:
+        for i, item in todo:
+            try:
+                res = fn(item, paths)
+            except Exception as exc:
+                on_failure(i, _message(exc))
+            else:
+                on_result(i, res)
+        return
+    # fork keeps start-up cheap (no re-import).  At most one task per worker is in
+    # flight, so when a worker dies (BrokenProcessPool fails every pending future) the
+    # tasks charged with the death are the ones that were running.
+    ctx = mp.get_context("fork" if os.name == "posix" else "spawn")
+    pending = deque(todo)
+    attempts: dict[int, int] = {}
+    while pending:
+        pool = ProcessPoolExecutor(min(workers, len(pending)), mp_context=ctx)
+        inflight: dict = {}
+        broken = False
+        try:
+            while (pending and not broken) or inflight:
+                while pending and not broken and len(inflight) < workers:
+                    i, item = pending.popleft()
+                    inflight[pool.submit(_call, fn, item, paths)] = (i, item)
+                finished, _ = wait(inflight, return_when=FIRST_COMPLETED)
+                for fut in finished:
+                    i, item = inflight.pop(fut)
+                    try:
+                        res = fut.result()
+                    except BrokenProcessPool:
+                        broken = True
+                        attempts[i] = attempts.get(i, 0) + 1
+                        if attempts[i] > retries:
+                            on_failure(i, f"the worker process died {attempts[i]} times running it")
+                        else:
+                            pending.appendleft((i, item))
+                    except Exception as exc:
+                        on_failure(i, _message(exc))
+                    else:
+                        on_result(i, res)
+        except BaseException:
+            _terminate(pool)
+            raise
+        pool.shutdown(wait=True)
+
+
+def _terminate(pool: ProcessPoolExecutor) -> None:
+    """Stop the workers now (Ctrl-C): shutdown() alone would wait for running tasks."""
+    procs = list((getattr(pool, "_processes", None) or {}).values())
+    pool.shutdown(wait=False, cancel_futures=True)
+    for p in procs:
+        if p.is_alive():
+            p.terminate()
+
+
+# --------------------------------------------------------------------------- Dask
+
+def cache_dir() -> Path:
+    """Where a worker keeps the uploaded files, one subdirectory per content hash."""
+    return Path(tempfile.gettempdir()) / "bpv-executor-files"
+
+
+class _FilesPlugin:
+    """Worker plugin: writes the study's files into the worker's cache on setup (on every
+    worker, including ones that join or restart later).  Written to a temporary name and
+    renamed, so concurrent workers on one machine never see a partial file."""
+
+    def __init__(self, blobs: dict[str, tuple[str, str, bytes]]):
+        self.blobs = blobs        # name -> (sha256, file name, bytes)
+
+    def setup(self, worker=None) -> None:
+        for sha, fname, data in self.blobs.values():
+            target = cache_dir() / sha / fname
+            if target.is_file():
+                continue
+            target.parent.mkdir(parents=True, exist_ok=True)
+            tmp = target.with_name(f".{fname}.{os.getpid()}.{uuid.uuid4().hex}")
+            tmp.write_bytes(data)
+            os.replace(tmp, target)
+
+    def teardown(self, worker=None) -> None:
+        pass
+
+
+def _dask_task(fn, manifest: dict[str, tuple[str, str]], item):
+    """Runs on a worker: the item with the cached copies of the study's files."""
+    paths = {name: cache_dir() / sha / fname for name, (sha, fname) in manifest.items()}
+    for name, p in paths.items():
+        if not p.is_file():
+            raise FileNotFoundError(f"file {name!r} was not uploaded to this worker ({p})")
+    return fn(item, paths)
+
+
+def _ship_code(fn) -> None:
+    """Let cloudpickle send fn's package by value, unless it is an installed one."""
+    import cloudpickle
+    top = getattr(fn, "func", fn).__module__.split(".")[0]
+    module = sys.modules.get(top)
+    origin = getattr(module, "__file__", None) or ""
+    if module is not None and "site-packages" not in origin and top not in ("__main__", "builtins"):
+        cloudpickle.register_pickle_by_value(module)
+
+
+def _run_dask(fn, todo, files, digests, scheduler, label, retries, on_result, on_failure) -> None:
+    import logging
+
+    from distributed import Client, LocalCluster, as_completed
+    from distributed.diagnostics.plugin import WorkerPlugin
+
+    class FilesPlugin(_FilesPlugin, WorkerPlugin):
+        pass
+
+    cluster = None
+    if scheduler.startswith("local:"):
+        n = int(scheduler.partition(":")[2])
+        if n < 1:
+            raise ValueError(f"--scheduler local:N needs N >= 1, got {scheduler!r}")
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                               dashboard_address=None, silence_logs=logging.ERROR)
+        client = Client(cluster)
+    else:
+        client = Client(scheduler)
+    futures = []
+    try:
+        _ship_code(fn)
+        blobs = {name: (digests[name], p.name, p.read_bytes()) for name, p in files.items()}
+        manifest = {name: (sha, fname) for name, (sha, fname, _) in blobs.items()}
+        if blobs:
+            client.register_plugin(FilesPlugin(blobs), name=f"bpv-files-{_files_digest(digests)}")
+        run_id = uuid.uuid4().hex[:8]
+        slot = {}
+        for i, item in todo:
+            fut = client.submit(_dask_task, fn, manifest, item, key=f"{label or 'task'}-{run_id}-{i}",
+                                pure=False, retries=retries)
+            slot[fut.key] = (i, item)
+            futures.append(fut)
+        for fut in as_completed(futures):
+            i, _ = slot[fut.key]
+            if fut.status == "finished":
+                on_result(i, fut.result())
+            elif fut.status == "error":
+                on_failure(i, _message(fut.exception()))
+            else:
+                on_failure(i, f"task {fut.status}")
+            fut.release()
+    except BaseException:
+        client.cancel(futures)
+        raise
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()

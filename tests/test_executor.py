@@ -1,0 +1,216 @@
+"""The study executor (experiments.executor) on local processes and on Dask.
+
+Six one-hour day simulations (recorded) through the local pool and through a Dask
+LocalCluster give the same bits; a worker killed mid-study costs only its tasks; a task
+with an out-of-range FMU parameter is reported with its parameters and the FMU's message
+while the others complete; a resumed study runs only the tasks missing from its file.
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+import logging
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from experiments import sweep
+from experiments.common import REPO
+from experiments.executor import StudyFailed, execute
+from experiments.master import Options
+
+WINDOW = Options(start=43200.0, stop=46800.0, record=True)
+TASKS = [((c, p), c, {"plant": {"array.P": p}}, WINDOW)
+         for c in ("B", "dual") for p in (63.0, 70.0, 75.0)]
+
+
+def bits(res) -> dict:
+    """Every field of a Result as bytes (floats bit for bit, NaN included)."""
+    out = {}
+    for name, value in vars(res).items():
+        if name == "traj":
+            out.update({f"traj.{k}": np.asarray(v, dtype=np.float64).tobytes() for k, v in value.items()})
+        elif isinstance(value, str):
+            out[name] = value.encode()
+        else:
+            out[name] = np.asarray(value, dtype=np.float64).tobytes() + repr(type(value)).encode()
+    return out
+
+
+def assert_same(a: dict, b: dict) -> None:
+    assert a.keys() == b.keys()
+    for k in a:
+        ba, bb = bits(a[k]), bits(b[k])
+        assert ba.keys() == bb.keys(), k
+        diff = [f for f in ba if ba[f] != bb[f]]
+        assert not diff, f"{k}: fields differ: {diff}"
+
+
+@pytest.fixture(scope="module")
+def files(plant_fmu, controller_fmu):
+    return {"plant": plant_fmu, "controller": controller_fmu}
+
+
+@pytest.fixture(scope="module")
+def local(plant_fmu, controller_fmu):
+    """The six tasks on the local pool (two worker processes)."""
+    return sweep.run_tasks(TASKS, workers=2, label="local pool")
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    """A LocalCluster shared by the fault and failure tests (its address is what a
+    remote cluster's would be: execute connects with Client(ADDRESS))."""
+    from distributed import LocalCluster
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
+                      silence_logs=logging.ERROR) as c:
+        yield c
+
+
+def test_local_pool_matches_one_process(local, fmu_files):
+    """The pool's results (sent back as data) equal a run in this process."""
+    key, config, overrides, opt = TASKS[4]
+    direct = sweep.FmuSimulator(plant=fmu_files.plant.path, controller=fmu_files.controller.path)
+    try:
+        here = direct.run(config, overrides, opt)
+    finally:
+        direct.close()
+    assert len(here.traj["time"]) == 3601
+    assert_same({key: here}, {key: local[key]})
+
+
+def test_dask_local_cluster_is_bit_identical(local):
+    dask = sweep.run_tasks(TASKS, workers=2, label="local:2", scheduler="local:2")
+    assert_same(local, dask)
+
+
+# --------------------------------------------------------------------------- faults
+
+def slow_task(item, paths, log: str):
+    """The sweep's task, logged (pid, index) when it starts and slowed down so that a
+    worker can be killed while it runs one."""
+    with open(log, "a") as f:
+        f.write(f"{os.getpid()} {item[0][0]}-{item[0][1]}\n")
+    out = sweep._run_task("fmu", item, paths)
+    time.sleep(0.4)
+    return out
+
+
+def kill_a_busy_worker(resume: Path, log: Path, killed: list) -> None:
+    """Once the first result is in the resume file, SIGKILL the worker process of a task
+    that has started but not finished."""
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline:
+        done = resume.read_text().count("\n") if resume.is_file() else 0
+        if done >= 1:
+            finished = {"-".join(map(str, json.loads(line)["key"][1][0]))
+                        for line in resume.read_text().splitlines()}
+            for line in reversed(log.read_text().splitlines()):
+                pid, task = line.split()
+                if task not in finished and int(pid) != os.getpid():
+                    killed.append((int(pid), task, done))
+                    os.kill(int(pid), signal.SIGKILL)
+                    return
+        time.sleep(0.01)
+
+
+def run_with_a_kill(tmp_path, files, scheduler):
+    resume, log, killed = tmp_path / "done.jsonl", tmp_path / "started.log", []
+    log.touch()
+    killer = threading.Thread(target=kill_a_busy_worker, args=(resume, log, killed))
+    killer.start()
+    try:
+        out = execute(functools.partial(slow_task, log=str(log)), TASKS, files=files, workers=2,
+                      scheduler=scheduler, label="with a kill", resume=resume,
+                      key=lambda task: ("fmu", task[0]))
+    finally:
+        killer.join()
+    assert killed and killed[0][2] < len(TASKS), "no worker was killed mid-study"
+    starts = [line.split()[1] for line in log.read_text().splitlines()]
+    assert starts.count(killed[0][1]) >= 2, f"the killed worker's task {killed[0][1]} was not rerun"
+    return {t[0]: sweep.decode_result(r) for t, r in zip(TASKS, out)}
+
+
+def test_dask_survives_a_killed_worker(tmp_path, files, cluster, local):
+    assert_same(local, run_with_a_kill(tmp_path, files, cluster.scheduler_address))
+
+
+def test_local_pool_survives_a_killed_worker(tmp_path, files, local):
+    assert_same(local, run_with_a_kill(tmp_path, files, None))
+
+
+# --------------------------------------------------------------------------- failures
+
+@pytest.mark.parametrize("where", ["local pool", "dask"])
+def test_invalid_task_is_reported_and_the_others_complete(where, cluster, local):
+    bad = (("bad", -5.0), "dual", {"plant": {"array.P": -5.0}}, WINDOW)
+    tasks = TASKS[:2] + [bad] + TASKS[2:3]
+    scheduler = cluster.scheduler_address if where == "dask" else None
+    with pytest.raises(StudyFailed) as err:
+        sweep.run_tasks(tasks, workers=2, label=where, scheduler=scheduler)
+    failed = err.value.failed
+    assert [f.index for f in failed] == [2]
+    assert failed[0].item == bad
+    # The parameters, and the FMU's own message (not only FMPy's status code).
+    assert "'array.P': -5.0" in str(err.value)
+    assert "refused array.P = -5: must exceed 0" in failed[0].message
+    assert set(err.value.results) == {t[0] for t in TASKS[:3]}
+    assert_same(err.value.results, {t[0]: local[t[0]] for t in TASKS[:3]})
+
+
+def test_cli_exits_non_zero_naming_the_failed_tasks(plant_fmu, controller_fmu):
+    proc = subprocess.run([sys.executable, "-m", "experiments", "run", "--set", "plant.array.P=-5",
+                           "--start", "43200", "--stop", "43260", "--workers", "1"],
+                          cwd=REPO, capture_output=True, text=True, timeout=120,
+                          env={**os.environ, "PYTHONPATH": str(REPO)})
+    assert proc.returncode == 1, proc.stderr
+    assert "3 of 3 tasks failed" in proc.stderr
+    for config in ("A", "B", "dual"):
+        assert f"('day', '{config}')" in proc.stderr
+    assert "must exceed 0" in proc.stderr
+
+
+# --------------------------------------------------------------------------- resume
+
+class Interrupted(BaseException):
+    """Stands for Ctrl-C: not an Exception, so the executor does not catch it."""
+
+
+def counted_task(item, paths, calls: str, stop_after: int | None = None):
+    """The sweep's task, counting its calls; raises Interrupted instead of the call
+    number ``stop_after + 1``."""
+    with open(calls, "a") as f:
+        f.write(f"{item[0][0]}-{item[0][1]}\n")
+    n = Path(calls).read_text().count("\n")
+    if stop_after is not None and n > stop_after:
+        raise Interrupted
+    return sweep._run_task("fmu", item, paths)
+
+
+def test_resume_runs_only_the_missing_tasks(tmp_path, files, local):
+    resume, calls = tmp_path / "done.jsonl", tmp_path / "calls.txt"
+    key = sweep.stable_key
+    with pytest.raises(Interrupted):
+        execute(functools.partial(counted_task, calls=str(calls), stop_after=4), TASKS,
+                files=files, workers=1, resume=resume, key=key)
+    assert len(resume.read_text().splitlines()) == 4
+    with resume.open("a") as f:
+        f.write('{"key": "torn')          # a run killed while writing its last record
+    calls.unlink()
+    out = execute(functools.partial(counted_task, calls=str(calls)), TASKS, files=files,
+                  workers=1, resume=resume, key=key)
+    assert calls.read_text().split() == [f"{t[0][0]}-{t[0][1]}" for t in TASKS[4:]]
+    assert_same(local, {t[0]: sweep.decode_result(r) for t, r in zip(TASKS, out)})
+    # A third run has nothing left to do.
+    calls.unlink()
+    execute(functools.partial(counted_task, calls=str(calls)), TASKS, files=files,
+            workers=1, resume=resume, key=key)
+    assert not calls.exists()
