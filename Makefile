@@ -30,10 +30,11 @@ test: deps venv lint fmus rust-test py-test
 
 ## Performance figures: Rust benchmarks through the fmi crate (plant, controller,
 ## coupled design day, year-long run), then the Python side (reference vs FMUs, FMPy split,
-## speed-up measured side by side, make paper's wall time). Prints figures, asserts nothing.
+## speed-up measured side by side, make paper's wall time, the executor's scaling on 1 and 2
+## workers, local and Dask). Prints figures, asserts nothing.
 bench: deps venv fmus
 	$(CARGO) run --release -q -p importer-tests --bin bench -- --json target/bench/rust.json
-	$(PY) -m experiments bench --rust-json target/bench/rust.json --paper
+	$(PY) -m experiments bench --rust-json target/bench/rust.json --paper --scaling
 
 ## Longer property-based fuzzing than the bounded run in `make test`.
 fuzz: deps fmus

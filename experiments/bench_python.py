@@ -15,7 +15,9 @@ of mech.h) several ways in one run, checks that they agree, and prints the ratio
 * the plant FMU alone over the whole day in one ``fmi2DoStep`` (Baseline A, the same
   physics minus the controller);
 * optionally (``--paper``) the whole ``python -m experiments paper``, timed as a
-  subprocess writing to a temporary directory.
+  subprocess writing to a temporary directory;
+* optionally (``--scaling``) the executor: the same 24-task sweep on 1 and 2 local
+  processes and on Dask LocalClusters of 1 and 2 workers, and Dask's cost per task.
 
 Timings are best-of-N; the machine and its load average are printed with them.
 Nothing is asserted about speed; the exit code is non-zero only if the results disagree.
@@ -126,6 +128,73 @@ def time_paper() -> tuple[float, int, int]:
         return wall, proc.returncode, int(found.group(1)) if found else 0
 
 
+def _noop(item, paths):
+    """A task that does nothing: what is left of its wall time is the executor's cost."""
+    return item
+
+
+def scaling_tasks(n: int = 24) -> list:
+    """The scaling sweep: ``n`` dual-mode runs over 10:00-14:00 (the hours with Mode II),
+    array.P stepped so that no two tasks are the same."""
+    opt = Options(start=36000.0, stop=50400.0, record=False)
+    return [(("scaling", i), "dual", {"plant": {"array.P": 55.0 + i}}, opt) for i in range(n)]
+
+
+def time_scaling(n: int = 24) -> dict:
+    """Wall seconds of the same ``n``-task sweep on 1 and 2 local processes and on Dask
+    LocalClusters of 1 and 2 workers (cluster start-up timed apart), the Dask cost of a
+    task that does nothing, and whether all four gave the same bits."""
+    import logging
+
+    from distributed import LocalCluster
+
+    from . import sweep
+    from .executor import execute
+
+    tasks = scaling_tasks(n)
+    out, results = {}, {}
+    for workers in (1, 2):
+        t0 = time.perf_counter()
+        results[f"local {workers}"] = sweep.run_tasks(tasks, workers=workers, label=f"{workers} local")
+        out[f"local_{workers}_s"] = time.perf_counter() - t0
+    for workers in (1, 2):
+        t0 = time.perf_counter()
+        with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                          dashboard_address=None, silence_logs=logging.ERROR) as cluster:
+            out[f"dask_{workers}_startup_s"] = time.perf_counter() - t0
+            t0 = time.perf_counter()
+            results[f"dask {workers}"] = sweep.run_tasks(tasks, label=f"local:{workers}",
+                                                         scheduler=cluster.scheduler_address)
+            out[f"dask_{workers}_s"] = time.perf_counter() - t0
+            if workers == 1:
+                t0 = time.perf_counter()
+                execute(_noop, range(4 * n), files={"plant": sweep.PLANT_FMU, "controller": sweep.CONTROLLER_FMU},
+                        scheduler=cluster.scheduler_address, label="no-op tasks")
+                out["dask_noop_per_task_s"] = (time.perf_counter() - t0) / (4 * n)
+    # As JSON: NaN (Mode II time of an unrecorded run) then compares equal to itself.
+    bits = {name: json.dumps([sweep.encode_result(r[t[0]]) for t in tasks]) for name, r in results.items()}
+    out["identical"] = len(set(bits.values())) == 1
+    out["tasks"] = n
+    return out
+
+
+def print_scaling(s: dict) -> None:
+    n = s["tasks"]
+    print()
+    print(f"-- scaling: the same {n}-task sweep (dual-mode, 10:00-14:00, 1 s steps) --")
+    for name, label in (("local_1", "local executor, 1 process"), ("local_2", "local executor, 2 processes"),
+                        ("dask_1", "Dask LocalCluster, 1 worker (local:1)"),
+                        ("dask_2", "Dask LocalCluster, 2 workers (local:2)")):
+        extra = f"   (+ {s[name + '_startup_s']:.1f} s cluster start-up)" if name.startswith("dask") else ""
+        print(f"  {label:<40s} {s[name + '_s']:7.2f} s  {s[name + '_s'] / n * 1e3:7.1f} ms per task{extra}")
+    print(f"  speed-up 1 -> 2 workers: local {s['local_1_s'] / s['local_2_s']:.2f} x, "
+          f"Dask {s['dask_1_s'] / s['dask_2_s']:.2f} x   (target >= 1.7 x)")
+    task = s["local_1_s"] / n
+    print(f"  Dask per-task overhead (no-op tasks on local:1): {s['dask_noop_per_task_s'] * 1e3:.1f} ms, "
+          f"{100 * s['dask_noop_per_task_s'] / task:.1f} % of a {task * 1e3:.0f} ms task")
+    print(f"  the four runs give the same bits: {'yes' if s['identical'] else 'NO'}")
+
+
 def machine() -> str:
     """CPU model, cores, Python and library versions."""
     cpu = platform.processor() or platform.machine()
@@ -150,7 +219,7 @@ def load() -> str:
 
 
 def main(rel_tol: float = 1e-3, json_path: str | None = None, rust_json: str | None = None,
-         paper: bool = False, repeat: int = 5) -> int:
+         paper: bool = False, repeat: int = 5, scaling: bool = False) -> int:
     """Print timings, the FMPy split and the ratios (optionally also as JSON); non-zero
     exit code if the results disagree."""
     print("== Python benchmarks: reference model, FMPy master ==")
@@ -247,6 +316,12 @@ def main(rel_tol: float = 1e-3, json_path: str | None = None, rust_json: str | N
               f"{'' if code == 0 else f'   (FAILED, exit code {code})'}")
         ok = ok and code == 0
 
+    scale = None
+    if scaling:
+        scale = time_scaling()
+        print_scaling(scale)
+        ok = ok and scale["identical"]
+
     def mark(good: bool) -> str:
         return "met" if good else "NOT MET"
     print()
@@ -259,6 +334,10 @@ def main(rel_tol: float = 1e-3, json_path: str | None = None, rust_json: str | N
     if paper:
         print(f"  {f'make paper <= 3 min on {os.cpu_count()} cores:':<58} "
               f"{t_paper:7.1f} s   {mark(t_paper <= 180)}")
+    if scale:
+        speedup = scale["local_1_s"] / scale["local_2_s"]
+        print(f"  {'sweep >= 1.7 x faster on 2 workers than on 1 (local):':<58} "
+              f"{speedup:7.2f} x   {mark(speedup >= 1.7)}")
     print(f"load average at end: {load()}")
 
     if json_path:
@@ -267,5 +346,5 @@ def main(rel_tol: float = 1e-3, json_path: str | None = None, rust_json: str | N
              "ratio_dual": ratio, "ratio_dual_rust": ratio_rust,
              "reference_A_s": t_ref_a, "fmu_A_s": t_fmu_a, "ratio_A": ratio_a,
              "E_net_reference_dual": e_ref, "E_net_fmu_dual": e_fmu, "paper_s": t_paper,
-             "agree": ok}, indent=1))
+             "agree": ok, "scaling": scale}, indent=1))
     return 0 if ok else 1
