@@ -29,6 +29,8 @@ from __future__ import annotations
 
 import dataclasses
 import hashlib
+import importlib
+import io
 import json
 import multiprocessing as mp
 import os
@@ -36,6 +38,7 @@ import sys
 import tempfile
 import time
 import uuid
+import zipfile
 from collections import deque
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
@@ -288,13 +291,16 @@ def cache_dir() -> Path:
     return Path(tempfile.gettempdir()) / "bpv-executor-files"
 
 
-class _FilesPlugin:
-    """Worker plugin: writes the study's files into the worker's cache on setup (on every
-    worker, including ones that join or restart later).  Written to a temporary name and
-    renamed, so concurrent workers on one machine never see a partial file."""
+class _StudyPlugin:
+    """Worker plugin, run on every worker (also ones that join or restart later): writes
+    the study's files, and the zipped code of the package that ``fn`` comes from, into
+    the worker's cache, and puts that code first on the worker's ``sys.path``.  Files are
+    written to a temporary name and renamed, so workers sharing a machine never see a
+    partial one."""
 
-    def __init__(self, blobs: dict[str, tuple[str, str, bytes]]):
-        self.blobs = blobs        # name -> (sha256, file name, bytes)
+    def __init__(self, blobs: dict[str, tuple[str, str, bytes]], package: str | None):
+        self.blobs = blobs        # name -> (sha256, file name, bytes); "" is the code zip
+        self.package = package
 
     def setup(self, worker=None) -> None:
         for sha, fname, data in self.blobs.values():
@@ -305,6 +311,16 @@ class _FilesPlugin:
             tmp = target.with_name(f".{fname}.{os.getpid()}.{uuid.uuid4().hex}")
             tmp.write_bytes(data)
             os.replace(tmp, target)
+        if "" in self.blobs:
+            sha, fname, _ = self.blobs[""]
+            code = str(cache_dir() / sha / fname)
+            if code not in sys.path:
+                # A long-lived worker may hold another version of the package: drop it.
+                for name in [m for m in sys.modules
+                             if m == self.package or m.startswith(self.package + ".")]:
+                    del sys.modules[name]
+                sys.path.insert(0, code)
+                importlib.invalidate_caches()
 
     def teardown(self, worker=None) -> None:
         pass
@@ -319,23 +335,48 @@ def _dask_task(fn, manifest: dict[str, tuple[str, str]], item):
     return fn(item, paths)
 
 
-def _ship_code(fn) -> None:
-    """Let cloudpickle send fn's package by value, unless it is an installed one."""
-    import cloudpickle
+class _Call:
+    """Unpickling this calls ``fn(*args)``.  A task is submitted as ``pickle.loads`` of
+    these bytes: the scheduler, which unpickles task graphs, then sees only a standard
+    library function and bytes, and needs none of the study's code."""
+
+    def __init__(self, fn, *args):
+        self.fn, self.args = fn, args
+
+    def __reduce__(self):
+        return self.fn, self.args
+
+
+def _package_zip(fn) -> tuple[str, bytes] | None:
+    """(name, zip bytes) of the package ``fn`` comes from, unless it is installed (then the
+    workers have it too).  Reproducible: the same sources give the same bytes."""
     top = getattr(fn, "func", fn).__module__.split(".")[0]
     module = sys.modules.get(top)
-    origin = getattr(module, "__file__", None) or ""
-    if module is not None and "site-packages" not in origin and top not in ("__main__", "builtins"):
-        cloudpickle.register_pickle_by_value(module)
+    path = getattr(module, "__path__", None)
+    if not path or "-packages" in str(path[0]):
+        return None
+    root = Path(path[0])
+    buf = io.BytesIO()
+    with zipfile.ZipFile(buf, "w", zipfile.ZIP_DEFLATED) as z:
+        for f in sorted(root.rglob("*.py")):
+            if "__pycache__" not in f.parts:
+                info = zipfile.ZipInfo(f"{top}/{f.relative_to(root).as_posix()}", (1980, 1, 1, 0, 0, 0))
+                z.writestr(info, f.read_bytes(), zipfile.ZIP_DEFLATED)
+    return top, buf.getvalue()
 
 
 def _run_dask(fn, todo, files, digests, scheduler, label, retries, on_result, on_failure) -> None:
     import logging
+    import pickle
 
+    import cloudpickle
     from distributed import Client, LocalCluster, as_completed
     from distributed.diagnostics.plugin import WorkerPlugin
 
-    class FilesPlugin(_FilesPlugin, WorkerPlugin):
+    # The plugin travels by value: the workers do not have this module before it runs.
+    cloudpickle.register_pickle_by_value(sys.modules[__name__])
+
+    class StudyPlugin(_StudyPlugin, WorkerPlugin):
         pass
 
     cluster = None
@@ -350,15 +391,19 @@ def _run_dask(fn, todo, files, digests, scheduler, label, retries, on_result, on
         client = Client(scheduler)
     futures = []
     try:
-        _ship_code(fn)
         blobs = {name: (digests[name], p.name, p.read_bytes()) for name, p in files.items()}
         manifest = {name: (sha, fname) for name, (sha, fname, _) in blobs.items()}
+        code = _package_zip(fn)
+        if code is not None:
+            blobs[""] = (hashlib.sha256(code[1]).hexdigest(), f"{code[0]}.zip", code[1])
         if blobs:
-            client.register_plugin(FilesPlugin(blobs), name=f"bpv-files-{_files_digest(digests)}")
+            plugin_id = _files_digest({k: v[0] for k, v in blobs.items()})
+            client.register_plugin(StudyPlugin(blobs, code and code[0]), name=f"bpv-study-{plugin_id}")
         run_id = uuid.uuid4().hex[:8]
         slot = {}
         for i, item in todo:
-            fut = client.submit(_dask_task, fn, manifest, item, key=f"{label or 'task'}-{run_id}-{i}",
+            payload = pickle.dumps(_Call(_dask_task, fn, manifest, item))
+            fut = client.submit(pickle.loads, payload, key=f"{label or 'task'}-{run_id}-{i}",
                                 pure=False, retries=retries)
             slot[fut.key] = (i, item)
             futures.append(fut)

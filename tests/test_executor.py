@@ -92,6 +92,37 @@ def test_dask_local_cluster_is_bit_identical(local):
     assert_same(local, dask)
 
 
+def test_workers_need_only_the_python_environment(tmp_path, local):
+    """A cluster started elsewhere (`dask scheduler`, `dask worker`) whose processes cannot
+    import this repository: the code and the FMUs reach the workers with the study."""
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    check = subprocess.run([sys.executable, "-c", "import experiments"], cwd=tmp_path, env=env,
+                           capture_output=True)
+    assert check.returncode != 0, "the workers' environment should not see the repository"
+    info = tmp_path / "scheduler.json"
+    dask = [sys.executable, "-m", "dask"]
+    procs = [subprocess.Popen(dask + ["scheduler", "--host", "127.0.0.1", "--port", "0", "--no-dashboard",
+                                      "--scheduler-file", str(info)], cwd=tmp_path, env=env,
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
+    try:
+        deadline = time.monotonic() + 60
+        while not info.is_file() and time.monotonic() < deadline:
+            time.sleep(0.1)
+        procs.append(subprocess.Popen(dask + ["worker", "--scheduler-file", str(info), "--nworkers", "1",
+                                              "--nthreads", "1", "--no-dashboard"], cwd=tmp_path, env=env,
+                                      stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+        address = json.loads(info.read_text())["address"]
+        from distributed import Client
+        with Client(address, timeout=60) as client:
+            client.wait_for_workers(1, timeout=60)
+        remote = sweep.run_tasks(TASKS[2:4], label="remote", scheduler=address)
+    finally:
+        for proc in reversed(procs):
+            proc.terminate()
+            proc.wait(timeout=30)
+    assert_same({t[0]: local[t[0]] for t in TASKS[2:4]}, remote)
+
+
 # --------------------------------------------------------------------------- faults
 
 def slow_task(item, paths, log: str):
