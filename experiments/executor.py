@@ -223,10 +223,6 @@ def execute(fn: Callable, items: Iterable, *, files: dict[str, Path] | None = No
 
 # --------------------------------------------------------------------------- local pool
 
-def _call(fn, item, paths):
-    return fn(item, paths)
-
-
 def _run_local(fn, todo, files, workers, retries, on_result, on_failure) -> None:
     paths = dict(files)
     if workers <= 1 or len(todo) <= 1:
@@ -252,7 +248,7 @@ def _run_local(fn, todo, files, workers, retries, on_result, on_failure) -> None
             while (pending and not broken) or inflight:
                 while pending and not broken and len(inflight) < workers:
                     i, item = pending.popleft()
-                    inflight[pool.submit(_call, fn, item, paths)] = (i, item)
+                    inflight[pool.submit(fn, item, paths)] = (i, item)
                 finished, _ = wait(inflight, return_when=FIRST_COMPLETED)
                 for fut in finished:
                     i, item = inflight.pop(fut)

@@ -22,9 +22,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from experiments import sweep
+from experiments import executor, sweep
 from experiments.common import REPO
-from experiments.executor import StudyFailed, execute
+from experiments.executor import StudyFailed, cache_dir, execute
 from experiments.master import Options
 
 WINDOW = Options(start=43200.0, stop=46800.0, record=True)
@@ -123,6 +123,26 @@ def test_workers_need_only_the_python_environment(tmp_path, local):
     assert_same({t[0]: local[t[0]] for t in TASKS[2:4]}, remote)
 
 
+def which_simulator(item, paths):
+    """(worker pid, the worker's simulator and the directory its FMUs were extracted to)."""
+    sim = sweep._simulator("fmu", paths)
+    return [os.getpid(), id(sim), str(sim.files.plant.dir), str(paths["plant"])]
+
+
+@pytest.mark.parametrize("where", ["local pool", "dask"])
+def test_fmus_extracted_once_per_worker(where, files, cluster):
+    scheduler = cluster.scheduler_address if where == "dask" else None
+    out = execute(which_simulator, range(8), files=files, workers=2, scheduler=scheduler)
+    per_pid = {}
+    for pid, sim, extracted, _ in out:
+        per_pid.setdefault(pid, set()).add((sim, extracted))
+    assert all(len(v) == 1 for v in per_pid.values()), per_pid
+    # Dask workers read uploaded copies (content-hashed), never the client's path.
+    expected = (cache_dir() / executor._digest(files["plant"]) / "BpvPlant.fmu" if where == "dask"
+                else files["plant"])
+    assert {plant for *_, plant in out} == {str(expected)}
+
+
 # --------------------------------------------------------------------------- faults
 
 def slow_task(item, paths, log: str):
@@ -136,20 +156,17 @@ def slow_task(item, paths, log: str):
 
 
 def kill_a_busy_worker(resume: Path, log: Path, killed: list) -> None:
-    """Once the first result is in the resume file, SIGKILL the worker process of a task
-    that has started but not finished."""
+    """Once the first result is in the resume file and a worker has started its next task
+    (two workers: the third start), SIGKILL the worker running the latest task started."""
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline:
         done = resume.read_text().count("\n") if resume.is_file() else 0
-        if done >= 1:
-            finished = {"-".join(map(str, json.loads(line)["key"][1][0]))
-                        for line in resume.read_text().splitlines()}
-            for line in reversed(log.read_text().splitlines()):
-                pid, task = line.split()
-                if task not in finished and int(pid) != os.getpid():
-                    killed.append((int(pid), task, done))
-                    os.kill(int(pid), signal.SIGKILL)
-                    return
+        starts = log.read_text().splitlines()
+        if done >= 1 and len(starts) >= 3:
+            pid, task = starts[-1].split()
+            killed.append((int(pid), task, done))
+            os.kill(int(pid), signal.SIGKILL)
+            return
         time.sleep(0.01)
 
 
