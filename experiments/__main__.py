@@ -6,6 +6,7 @@ Examples::
     python -m experiments run --set plant.array.P=75 --set controller.K_p=1.0
     python -m experiments run --scenario my_day.toml --plant-step 1
     python -m experiments paper
+    python -m experiments paper --scheduler local:2 --resume paper.jsonl
     python -m experiments bench
 """
 

@@ -377,9 +377,10 @@ def _run_dask(fn, todo, files, digests, scheduler, label, retries, on_result, on
 
     cluster = None
     if scheduler.startswith("local:"):
-        n = int(scheduler.partition(":")[2])
-        if n < 1:
-            raise ValueError(f"--scheduler local:N needs N >= 1, got {scheduler!r}")
+        n = scheduler.partition(":")[2]
+        if not n.isdigit() or int(n) < 1:
+            raise ValueError(f"scheduler: local:N needs a number of workers N >= 1, got {scheduler!r}")
+        n = int(n)
         cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
                                dashboard_address=None, silence_logs=logging.ERROR)
         client = Client(cluster)

@@ -34,7 +34,7 @@ from .master import FmuFiles, Options, run
 
 
 class FmuSimulator:
-    """Runs configurations through FMPy on the packaged FMUs."""
+    """Runs configurations through FMPy on the packaged FMUs (or the given ones)."""
 
     name = "fmu"
 
