@@ -174,6 +174,8 @@ def execute(fn: Callable, items: Iterable, *, files: dict[str, Path] | None = No
     Raises :class:`StudyFailed` if any task failed, after all the others have finished.
     """
     items = list(items)
+    if scheduler is not None and scheduler.startswith("local:"):
+        _local_workers(scheduler)
     files = {name: Path(p) for name, p in (files or {}).items()}
     for name, p in files.items():
         if not p.is_file():
@@ -361,6 +363,14 @@ def _package_zip(fn) -> tuple[str, bytes] | None:
     return top, buf.getvalue()
 
 
+def _local_workers(scheduler: str) -> int:
+    """N of ``local:N``."""
+    n = scheduler.partition(":")[2]
+    if not n.isdigit() or int(n) < 1:
+        raise ValueError(f"scheduler: local:N needs a number of workers N >= 1, got {scheduler!r}")
+    return int(n)
+
+
 def _run_dask(fn, todo, files, digests, scheduler, label, retries, on_result, on_failure) -> None:
     import logging
     import pickle
@@ -377,11 +387,7 @@ def _run_dask(fn, todo, files, digests, scheduler, label, retries, on_result, on
 
     cluster = None
     if scheduler.startswith("local:"):
-        n = scheduler.partition(":")[2]
-        if not n.isdigit() or int(n) < 1:
-            raise ValueError(f"scheduler: local:N needs a number of workers N >= 1, got {scheduler!r}")
-        n = int(n)
-        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+        cluster = LocalCluster(n_workers=_local_workers(scheduler), threads_per_worker=1, processes=True,
                                dashboard_address=None, silence_logs=logging.ERROR)
         client = Client(cluster)
     else:
