@@ -236,36 +236,54 @@ def _run_local(fn, todo, files, workers, retries, on_result, on_failure) -> None
             else:
                 on_result(i, res)
         return
-    # fork keeps start-up cheap (no re-import).  At most one task per worker is in
-    # flight, so when a worker dies (BrokenProcessPool fails every pending future) the
-    # tasks charged with the death are the ones that were running.
+    # fork keeps start-up cheap (no re-import).  When a worker dies, every future still
+    # pending fails with BrokenProcessPool, and the pool cannot say whose task killed it:
+    # the tasks that were in flight together become suspects and run again one at a
+    # time, and a death is charged to a task only when it was running alone, so a task
+    # that kills its worker every time fails after its retries and its neighbours do not.
     ctx = mp.get_context("fork" if os.name == "posix" else "spawn")
     pending = deque(todo)
     attempts: dict[int, int] = {}
+    suspects: set[int] = set()
+
+    def may_submit(inflight: dict) -> bool:
+        if not inflight:
+            return True
+        alone = pending[0][0] in suspects or any(j in suspects for j, _ in inflight.values())
+        return len(inflight) < workers and not alone
+
     while pending:
         pool = ProcessPoolExecutor(min(workers, len(pending)), mp_context=ctx)
         inflight: dict = {}
-        broken = False
+        solo = None       # whether the task that broke this pool was running alone
         try:
-            while (pending and not broken) or inflight:
-                while pending and not broken and len(inflight) < workers:
+            while (pending and solo is None) or inflight:
+                while pending and solo is None and may_submit(inflight):
                     i, item = pending.popleft()
                     inflight[pool.submit(fn, item, paths)] = (i, item)
+                running = len(inflight)
                 finished, _ = wait(inflight, return_when=FIRST_COMPLETED)
                 for fut in finished:
                     i, item = inflight.pop(fut)
                     try:
                         res = fut.result()
                     except BrokenProcessPool:
-                        broken = True
+                        solo = running == 1 if solo is None else solo
+                        if not solo:
+                            suspects.add(i)
+                            pending.appendleft((i, item))
+                            continue
                         attempts[i] = attempts.get(i, 0) + 1
                         if attempts[i] > retries:
+                            suspects.discard(i)
                             on_failure(i, f"the worker process died {attempts[i]} times running it")
                         else:
                             pending.appendleft((i, item))
                     except Exception as exc:
+                        suspects.discard(i)
                         on_failure(i, _message(exc))
                     else:
+                        suspects.discard(i)
                         on_result(i, res)
         except BaseException:
             _terminate(pool)

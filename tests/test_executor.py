@@ -214,6 +214,23 @@ def test_invalid_task_is_reported_and_the_others_complete(where, cluster, local)
     assert_same(err.value.results, {t[0]: local[t[0]] for t in TASKS[:3]})
 
 
+def crash_on_negative(item, paths):
+    """A task whose worker process dies every time it runs item < 0."""
+    if item < 0:
+        os.kill(os.getpid(), signal.SIGKILL)
+    time.sleep(0.05)
+    return item * 2
+
+
+def test_task_that_always_kills_its_worker_is_reported():
+    """The local pool gives up on it after the retries; the other tasks complete."""
+    with pytest.raises(StudyFailed) as err:
+        execute(crash_on_negative, [1, 2, -3, 4, 5], workers=2, retries=2)
+    assert [(f.index, f.item) for f in err.value.failed] == [(2, -3)]
+    assert "worker process died 3 times" in err.value.failed[0].message
+    assert err.value.results == [2, 4, None, 8, 10]
+
+
 def test_cli_exits_non_zero_naming_the_failed_tasks(plant_fmu, controller_fmu):
     proc = subprocess.run([sys.executable, "-m", "experiments", "run", "--set", "plant.array.P=-5",
                            "--start", "43200", "--stop", "43260", "--workers", "1"],
