@@ -144,12 +144,8 @@ def time_scaling(n: int = 24) -> dict:
     """Wall seconds of the same ``n``-task sweep on 1 and 2 local processes and on Dask
     LocalClusters of 1 and 2 workers (cluster start-up timed apart), the Dask cost of a
     task that does nothing, and whether all four gave the same bits."""
-    import logging
-
-    from distributed import LocalCluster
-
     from . import sweep
-    from .executor import execute
+    from .executor import execute, local_cluster
 
     tasks = scaling_tasks(n)
     out, results = {}, {}
@@ -159,8 +155,7 @@ def time_scaling(n: int = 24) -> dict:
         out[f"local_{workers}_s"] = time.perf_counter() - t0
     for workers in (1, 2):
         t0 = time.perf_counter()
-        with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                          dashboard_address=None, silence_logs=logging.ERROR) as cluster:
+        with local_cluster(workers) as cluster:
             out[f"dask_{workers}_startup_s"] = time.perf_counter() - t0
             t0 = time.perf_counter()
             results[f"dask {workers}"] = sweep.run_tasks(tasks, label=f"local:{workers}",

@@ -389,12 +389,25 @@ def _local_workers(scheduler: str) -> int:
     return int(n)
 
 
-def _run_dask(fn, todo, files, digests, scheduler, label, retries, on_result, on_failure) -> None:
+def local_cluster(n: int):
+    """A LocalCluster of ``n`` single-threaded worker processes whose scheduler gives each
+    worker one task at a time (not Dask's default of a little more): a worker that dies
+    then takes only the task it was running with it, and a task that kills its worker
+    every time is the only one that ends as KilledWorker."""
     import logging
+
+    import dask
+    from distributed import LocalCluster
+    with dask.config.set({"distributed.scheduler.worker-saturation": 1.0}):
+        return LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                            dashboard_address=None, silence_logs=logging.ERROR)
+
+
+def _run_dask(fn, todo, files, digests, scheduler, label, retries, on_result, on_failure) -> None:
     import pickle
 
     import cloudpickle
-    from distributed import Client, LocalCluster, as_completed
+    from distributed import Client, as_completed
     from distributed.diagnostics.plugin import WorkerPlugin
 
     # The plugin travels by value: the workers do not have this module before it runs.
@@ -405,8 +418,7 @@ def _run_dask(fn, todo, files, digests, scheduler, label, retries, on_result, on
 
     cluster = None
     if scheduler.startswith("local:"):
-        cluster = LocalCluster(n_workers=_local_workers(scheduler), threads_per_worker=1, processes=True,
-                               dashboard_address=None, silence_logs=logging.ERROR)
+        cluster = local_cluster(_local_workers(scheduler))
         client = Client(cluster)
     else:
         client = Client(scheduler)
@@ -428,14 +440,29 @@ def _run_dask(fn, todo, files, digests, scheduler, label, retries, on_result, on
                                 pure=False, retries=retries)
             slot[fut.key] = (i, item)
             futures.append(fut)
-        for fut in as_completed(futures):
+        # A result held by a worker that dies before it is gathered is lost; the scheduler
+        # computes it again, so wait for it again (a bounded number of times).
+        lost: dict[int, int] = {}
+        pending = as_completed(futures)
+        for fut in pending:
             i, _ = slot[fut.key]
-            if fut.status == "finished":
-                on_result(i, fut.result())
-            elif fut.status == "error":
+            if fut.status == "error":
                 on_failure(i, _message(fut.exception()))
             else:
-                on_failure(i, f"task {fut.status}")
+                try:
+                    res = fut.result() if fut.status == "finished" else None
+                except Exception:
+                    res = None
+                if fut.status == "error":
+                    on_failure(i, _message(fut.exception()))
+                elif res is None and fut.status != "finished":
+                    lost[i] = lost.get(i, 0) + 1
+                    if lost[i] <= retries + 1:
+                        pending.add(fut)
+                        continue
+                    on_failure(i, f"the result was lost {lost[i]} times with its worker")
+                else:
+                    on_result(i, res)
             fut.release()
     except BaseException:
         client.cancel(futures)

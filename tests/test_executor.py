@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import functools
 import json
-import logging
 import os
 import signal
 import subprocess
@@ -27,7 +26,9 @@ from experiments.common import REPO
 from experiments.executor import StudyFailed, cache_dir, execute
 from experiments.master import Options
 
-WINDOW = Options(start=43200.0, stop=46800.0, record=True)
+# Every field given: Dask workers import this module to run its task functions, and a
+# default would read the FMU's description from a path of this checkout.
+WINDOW = Options(start=43200.0, stop=46800.0, comm_step=1.0, plant_substeps=1, record=True)
 TASKS = [((c, p), c, {"plant": {"array.P": p}}, WINDOW)
          for c in ("B", "dual") for p in (63.0, 70.0, 75.0)]
 
@@ -69,9 +70,7 @@ def local(plant_fmu, controller_fmu):
 def cluster():
     """A LocalCluster shared by the fault and failure tests (its address is what a
     remote cluster's would be: execute connects with Client(ADDRESS))."""
-    from distributed import LocalCluster
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
-                      silence_logs=logging.ERROR) as c:
+    with executor.local_cluster(2) as c:
         yield c
 
 
@@ -222,12 +221,16 @@ def crash_on_negative(item, paths):
     return item * 2
 
 
-def test_task_that_always_kills_its_worker_is_reported():
-    """The local pool gives up on it after the retries; the other tasks complete."""
+@pytest.mark.parametrize("where", ["local pool", "dask"])
+def test_task_that_always_kills_its_worker_is_reported(where, request):
+    """Given up on after the retries (Dask: its allowed failures); the others complete."""
+    scheduler = request.getfixturevalue("cluster").scheduler_address if where == "dask" else None
     with pytest.raises(StudyFailed) as err:
-        execute(crash_on_negative, [1, 2, -3, 4, 5], workers=2, retries=2)
+        execute(crash_on_negative, [1, 2, -3, 4, 5], workers=2, retries=2, scheduler=scheduler)
     assert [(f.index, f.item) for f in err.value.failed] == [(2, -3)]
-    assert "worker process died 3 times" in err.value.failed[0].message
+    message = err.value.failed[0].message
+    assert ("worker process died 3 times" in message if where == "local pool"
+            else message.startswith("KilledWorker")), message
     assert err.value.results == [2, 4, None, 8, 10]
 
 
