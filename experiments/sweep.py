@@ -61,6 +61,11 @@ class ReferenceSimulator:
 
     def run(self, config: str, overrides: dict | None, opt: Options) -> Result:
         overrides = overrides or {}
+        # The reference model has neither weather nor thermal: refuse, do not ignore.
+        extra = sorted(g for g in ("weather", "thermal") if overrides.get(g))
+        if extra:
+            raise ValueError(f"the reference backend has no {' or '.join(extra)} model: "
+                             f"{ {g: overrides[g] for g in extra} } cannot be honoured (use the FMU backend)")
         return reference.simulate(config, overrides.get("plant"), overrides.get("controller"),
                                   start=opt.start, stop=opt.stop, comm_step=opt.comm_step,
                                   record=opt.record)

@@ -148,3 +148,15 @@ def test_run_thermal_with_weather_on_the_design_days_date(run_into, plant_fmu, c
     assert t[0] == (day - 1) * 86400.0 + 43200.0 and t[-1] == (day - 1) * 86400.0 + 43800.0
     assert res["dual"].traj["weather.dni"].max() > 0
     assert res["A"].traj["thermal.T"][0] == res["A"].traj["weather.t_amb"][0]
+
+
+def test_reference_backend_refuses_weather_and_thermal_overrides():
+    # The NumPy reference has no weather or thermal model: such overrides must not be dropped.
+    from experiments.master import Options
+    from experiments.sweep import ReferenceSimulator
+
+    opt = Options(start=43200.0, stop=43210.0, comm_step=1.0, record=False)
+    with pytest.raises(ValueError, match=r"reference backend has no thermal model.*cool\.enabled"):
+        ReferenceSimulator().run("dual", {"thermal": {"cool.enabled": "true"}}, opt)
+    with pytest.raises(ValueError, match="no weather"):
+        ReferenceSimulator().run("A", {"weather": {"file": "x.csv"}}, opt)
