@@ -45,6 +45,62 @@ impl Fmu {
         Ok(Self { import })
     }
 
+    /// Load an FMU archive from any path.
+    pub fn load_path(path: &Path) -> Result<Self> {
+        let import = fmi::import::from_path::<Fmi2Import>(path)
+            .map_err(|err| format!("{}: {err}", path.display()))?;
+        Ok(Self { import })
+    }
+
+    /// The declared type of a variable by name.
+    pub fn kind(&self, name: &str) -> Result<VarKind> {
+        use fmi::fmi2::schema::ScalarVariableElement as E;
+        let v = self
+            .import
+            .model_description()
+            .model_variables
+            .variables
+            .iter()
+            .find(|v| v.name == name)
+            .ok_or_else(|| format!("no variable {name:?}"))?;
+        Ok(match v.elem {
+            E::Real(_) => VarKind::Real,
+            E::Integer(_) | E::Enumeration => VarKind::Integer,
+            E::Boolean(_) => VarKind::Boolean,
+            E::String => VarKind::String,
+        })
+    }
+
+    /// Set a variable from text, converted to its declared type; the error names the
+    /// variable and the value.
+    pub fn set_text(&self, inst: &mut InstanceCS, name: &str, value: &str) -> Result<()> {
+        let vr = [self.vr(name)?];
+        let bad = |what: &str| format!("{name} = {value:?}: not {what}");
+        let status = match self.kind(name)? {
+            VarKind::Real => {
+                let x: f64 = value.trim().parse().map_err(|_| bad("a number"))?;
+                inst.set_real(&vr, &[x]).map(|_| ())
+            }
+            VarKind::Integer => {
+                let x: i32 = value.trim().parse().map_err(|_| bad("an integer"))?;
+                inst.set_integer(&vr, &[x]).map(|_| ())
+            }
+            VarKind::Boolean => {
+                let x = match value.trim() {
+                    "true" | "1" => true,
+                    "false" | "0" => false,
+                    _ => return Err(bad("a Boolean")),
+                };
+                inst.set_boolean(&vr, &[i32::from(x)]).map(|_| ())
+            }
+            VarKind::String => {
+                let x = std::ffi::CString::new(value).map_err(|_| bad("a string without NUL"))?;
+                inst.set_string(&vr, &[x])
+            }
+        };
+        status.map_err(|err| format!("set {name} = {value}: {err}"))
+    }
+
     /// Value reference of a variable by name.
     pub fn vr(&self, name: &str) -> Result<u32> {
         self.import
@@ -76,6 +132,19 @@ impl Fmu {
             .instantiate_cs(name, false, logging_on)
             .map_err(|err| format!("instantiate {name}: {err}"))
     }
+}
+
+/// The FMI type of a variable, for setting it from text.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum VarKind {
+    /// fmi2Real.
+    Real,
+    /// fmi2Integer or an enumeration.
+    Integer,
+    /// fmi2Boolean.
+    Boolean,
+    /// fmi2String.
+    String,
 }
 
 /// Parameters to set before initialisation: (variable, value).
