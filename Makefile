@@ -12,7 +12,7 @@ FMUS    := target/fmu/BpvPlant.fmu target/fmu/BpvController.fmu
 WIN_TARGET := x86_64-pc-windows-gnu
 SUDO    := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all run paper test bench fuzz windows fmus deps venv lint rust-test py-test clean
+.PHONY: all run paper year sites test bench fuzz windows fmus deps venv lint rust-test py-test clean
 
 all: fmus
 
@@ -25,6 +25,17 @@ run: deps venv fmus
 paper: deps venv fmus
 	$(PY) -m experiments paper
 
+## The year-round study at Greensboro (pvlib's TMY3 file): A, B and dual-mode for 365
+## days through the Rust year master, results/year/.
+year: deps venv fmus
+	$(CARGO) build --release -q -p importer-tests --bin year
+	$(PY) -m experiments year
+
+## The year at each of pvlib's TMY3 sites: results/sites/.
+sites: deps venv fmus
+	$(CARGO) build --release -q -p importer-tests --bin year
+	$(PY) -m experiments sites
+
 ## Every test: formatting, lints, Rust unit and black-box tests, FMPy tests.
 test: deps venv lint fmus rust-test py-test
 
@@ -33,7 +44,8 @@ test: deps venv lint fmus rust-test py-test
 ## speed-up measured side by side, make paper's wall time). Prints figures, asserts nothing.
 bench: deps venv fmus
 	$(CARGO) run --release -q -p importer-tests --bin bench -- --json target/bench/rust.json
-	$(PY) -m experiments bench --rust-json target/bench/rust.json --paper
+	$(CARGO) build --release -q -p importer-tests --bin year
+	$(PY) -m experiments bench --rust-json target/bench/rust.json --paper --year
 
 ## Longer property-based fuzzing than the bounded run in `make test`.
 fuzz: deps fmus

@@ -1,4 +1,4 @@
-"""Command line: ``python -m experiments {run,paper,bench} [options]``.
+"""Command line: ``python -m experiments {run,paper,bench,year,sites} [options]``.
 
 Examples::
 
@@ -7,6 +7,8 @@ Examples::
     python -m experiments run --scenario my_day.toml --plant-step 1
     python -m experiments paper
     python -m experiments bench
+    python -m experiments year --days 7
+    python -m experiments sites
 """
 
 from __future__ import annotations
@@ -59,12 +61,39 @@ def main(argv: list[str] | None = None) -> int:
                          help="figures of the Rust bench (default target/bench/rust.json)")
     p_bench.add_argument("--paper", action="store_true",
                          help="also time `python -m experiments paper` (about a minute)")
+    p_bench.add_argument("--year", action="store_true",
+                         help="also time the year study (python -m experiments year, a few minutes)")
     p_bench.add_argument("--repeat", type=int, default=5, help="best of N for the FMU timings")
+    p_year = sub.add_parser("year", help="A, B and dual-mode for a year on a weather file: results/year/")
+    p_year.add_argument("--weather", metavar="FILE", help="TMY3, EPW or plain CSV (default: pvlib's 723170TYA.CSV)")
+    p_year.add_argument("--strategies", default="A,B,dual", help="comma-separated subset of A,B,dual")
+    p_year.add_argument("--days", type=int, default=365, help="days from 1 January (default 365)")
+    p_year.add_argument("--set", action="append", default=[], metavar="FMU.NAME=VALUE",
+                        help="override a parameter (plant., controller., weather., thermal.)")
+    p_year.add_argument("--out", metavar="DIR", help="output directory (default results/year)")
+    p_year.add_argument("--workers", type=int, default=2, help="parallel runs (default 2)")
+    p_year.add_argument("--no-diffuse-runs", action="store_true",
+                        help="skip the runs with dhi_in = 0 that measure the diffuse contribution")
+    p_year.add_argument("--thermal", action="store_true", help="also run with BpvThermal coupled")
+    p_year.add_argument("--cooling", action="store_true", help="with --thermal: thermal.cool.enabled=true")
+    p_sites = sub.add_parser("sites", help="the year at each weather file: results/sites/")
+    p_sites.add_argument("--weather", nargs="+", metavar="FILE",
+                         help="weather files (default: the TMY3 files pvlib ships)")
+    p_sites.add_argument("--days", type=int, default=365, help="days from 1 January (default 365)")
+    p_sites.add_argument("--out", metavar="DIR", help="output directory (default results/sites)")
+    p_sites.add_argument("--workers", type=int, default=2, help="parallel runs (default 2)")
     args = parser.parse_args(argv)
 
+    if args.command == "year":
+        from . import year
+        return year.main(args)
+    if args.command == "sites":
+        from . import sites
+        return sites.main(args)
     if args.command == "bench":
         from . import bench_python
-        return bench_python.main(args.rel_tol, args.json, args.rust_json, args.paper, args.repeat)
+        return bench_python.main(args.rel_tol, args.json, args.rust_json, args.paper, args.repeat,
+                                 year=args.year)
     overrides, start, stop = _overrides_and_window(args)
     if args.command == "run":
         from . import design_day

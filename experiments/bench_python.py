@@ -15,7 +15,8 @@ of mech.h) several ways in one run, checks that they agree, and prints the ratio
 * the plant FMU alone over the whole day in one ``fmi2DoStep`` (Baseline A, the same
   physics minus the controller);
 * optionally (``--paper``) the whole ``python -m experiments paper``, timed as a
-  subprocess writing to a temporary directory.
+  subprocess writing to a temporary directory; likewise (``--year``) the year study,
+  the three strategies alone and all of ``make year``.
 
 Timings are best-of-N; the machine and its load average are printed with them.
 Nothing is asserted about speed; the exit code is non-zero only if the results disagree.
@@ -126,6 +127,17 @@ def time_paper() -> tuple[float, int, int]:
         return wall, proc.returncode, int(found.group(1)) if found else 0
 
 
+def time_year(*extra: str) -> tuple[float, int]:
+    """(wall seconds, exit code) of ``python -m experiments year [extra]`` into a temporary
+    directory (``make year`` runs it with no extra arguments)."""
+    with tempfile.TemporaryDirectory(prefix="bench_year_") as out:
+        env = {**os.environ, "PYTHONPATH": str(REPO)}
+        t0 = time.perf_counter()
+        proc = subprocess.run([sys.executable, "-m", "experiments", "year", "--out", out, *extra],
+                              cwd=REPO, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        return time.perf_counter() - t0, proc.returncode
+
+
 def machine() -> str:
     """CPU model, cores, Python and library versions."""
     cpu = platform.processor() or platform.machine()
@@ -150,7 +162,7 @@ def load() -> str:
 
 
 def main(rel_tol: float = 1e-3, json_path: str | None = None, rust_json: str | None = None,
-         paper: bool = False, repeat: int = 5) -> int:
+         paper: bool = False, repeat: int = 5, year: bool = False) -> int:
     """Print timings, the FMPy split and the ratios (optionally also as JSON); non-zero
     exit code if the results disagree."""
     print("== Python benchmarks: reference model, FMPy master ==")
@@ -247,6 +259,18 @@ def main(rel_tol: float = 1e-3, json_path: str | None = None, rust_json: str | N
               f"{'' if code == 0 else f'   (FAILED, exit code {code})'}")
         ok = ok and code == 0
 
+    t_year3 = t_year = math.nan
+    if year:
+        print()
+        print("-- the year study: 365 days at Greensboro, Rust year master, 2 parallel runs --")
+        t_year3, code3 = time_year("--no-diffuse-runs")
+        print(f"  A, B and dual-mode (python -m experiments year --no-diffuse-runs): {t_year3:6.1f} s"
+              f"{'' if code3 == 0 else f'   (FAILED, exit code {code3})'}")
+        t_year, code = time_year()
+        print(f"  make year (the same plus the three runs without diffuse light):    {t_year:6.1f} s"
+              f"{'' if code == 0 else f'   (FAILED, exit code {code})'}")
+        ok = ok and code == 0 and code3 == 0
+
     def mark(good: bool) -> str:
         return "met" if good else "NOT MET"
     print()
@@ -259,6 +283,11 @@ def main(rel_tol: float = 1e-3, json_path: str | None = None, rust_json: str | N
     if paper:
         print(f"  {f'make paper <= 3 min on {os.cpu_count()} cores:':<58} "
               f"{t_paper:7.1f} s   {mark(t_paper <= 180)}")
+    if year:
+        print(f"  {f'three-strategy year <= 90 s on {os.cpu_count()} cores:':<58} "
+              f"{t_year3:7.1f} s   {mark(t_year3 <= 90)}")
+        print(f"  {f'make year <= 5 min on {os.cpu_count()} cores:':<58} "
+              f"{t_year:7.1f} s   {mark(t_year <= 300)}")
     print(f"load average at end: {load()}")
 
     if json_path:
@@ -267,5 +296,5 @@ def main(rel_tol: float = 1e-3, json_path: str | None = None, rust_json: str | N
              "ratio_dual": ratio, "ratio_dual_rust": ratio_rust,
              "reference_A_s": t_ref_a, "fmu_A_s": t_fmu_a, "ratio_A": ratio_a,
              "E_net_reference_dual": e_ref, "E_net_fmu_dual": e_fmu, "paper_s": t_paper,
-             "agree": ok}, indent=1))
+             "year_three_strategies_s": t_year3, "make_year_s": t_year, "agree": ok}, indent=1))
     return 0 if ok else 1
