@@ -1,0 +1,143 @@
+"""The year-round study: `python -m experiments year` on 7 days, the site check, the Rust
+year master against the FMPy reference master on sample days, its exact night steps and
+the standby-mode derivation the report relies on."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from experiments import year
+from experiments.master import FmuFiles, Options, run
+
+ROOT = Path(__file__).resolve().parent.parent
+WEATHER = year.default_weather()
+
+
+@pytest.fixture(scope="module")
+def master() -> Path:
+    """Build (or reuse) the Rust year master, release: a year in debug would take long."""
+    cargo = os.environ.get("CARGO") or shutil.which("cargo") or str(Path.home() / ".cargo/bin/cargo")
+    subprocess.run([cargo, "build", "--release", "--quiet", "-p", "importer-tests", "--bin", "year"],
+                   cwd=ROOT, check=True)
+    exe = ROOT / "target" / "release" / "year"
+    assert exe.is_file()
+    return exe
+
+
+@pytest.fixture(scope="module")
+def paths(master) -> dict[str, Path]:
+    for p in (year.WEATHER_FMU, year.PLANT_FMU, year.CONTROLLER_FMU):
+        if not p.is_file():
+            pytest.fail(f"{p} missing: run `cargo run --release -p build-fmu` first")
+    return {**year.default_paths(WEATHER), "year_master": master}
+
+
+def _task(paths, **item):
+    return year.year_task({"days": 1, "start_day": 0, **item}, paths)
+
+
+def test_year_study_on_seven_days(master, tmp_path):
+    out = tmp_path / "year"
+    proc = subprocess.run([sys.executable, "-m", "experiments", "year", "--days", "7", "--out", str(out)],
+                          cwd=ROOT, capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    assert "7/7" in proc.stderr or "days" in proc.stderr    # the progress bar
+    s = json.loads((out / "summary.json").read_text())
+    assert s["days"] == 7 and s["weather_file"] == "723170TYA.CSV"
+    assert s["site"]["latitude"] == pytest.approx(36.1)
+    for c in ("A", "B", "dual"):
+        r = s["strategies"][c]
+        for key in ("E_bio_MJ", "E_drive_MJ", "t_over_h", "t_over_band_h", "H_over_MJm2", "mode2_h"):
+            assert math.isfinite(r[key]), (c, key)
+        for mode in ("whole_day", "sun_up"):
+            assert math.isfinite(r["E_net_MJ"][mode]) and math.isfinite(r["E_standby_MJ"][mode])
+        assert r["E_bio_MJ"] > 0
+        assert math.isfinite(r["diffuse"]["E_bio_MJ_from_diffuse"])
+        assert r["switches_per_day"]["max"] >= 0
+    for c in ("B", "dual"):     # a tracker: standby all day costs 3.5 W x 24 h x 7 days
+        assert s["strategies"][c]["E_standby_MJ"]["whole_day"] == pytest.approx(3.5 * 86400 * 7 / 1e6)
+        assert s["strategies"][c]["E_standby_MJ"]["sun_up"] < s["strategies"][c]["E_standby_MJ"]["whole_day"]
+    for k in ("dual_over_A", "dual_over_B"):
+        assert all(math.isfinite(v) for v in s["gains_pct"][k].values())
+    # First week of January at 36.1 N: the noon sun stays below 35.9 deg, no direct light.
+    assert s["canyon"]["days_without_direct_light"] == 7
+    report = (out / "REPORT.md").read_text()
+    assert "no direct light reaches the culture" in report and "ours" in report
+    for fig in ("monthly_net_energy.png", "monthly_gain.png", "monthly_exposure.png",
+                "switches_histogram.png", "energy_budget.png", "canyon_months.png"):
+        assert (out / fig).stat().st_size > 1000, fig
+
+
+def test_site_check_refuses_a_mismatch(master, tmp_path):
+    proc = subprocess.run([sys.executable, "-m", "experiments", "year", "--days", "1", "--out",
+                           str(tmp_path), "--set", "plant.site.latitude=23.5"],
+                          cwd=ROOT, capture_output=True, text=True)
+    assert proc.returncode != 0
+    assert "site.latitude = 23.5" in proc.stderr and "36.1" in proc.stderr, proc.stderr
+    assert not (tmp_path / "summary.json").exists()
+    # The master itself refuses it too, with both values.
+    with pytest.raises(RuntimeError, match=r"site.longitude = 120 does not match .* -79.95"):
+        _task(year.default_paths(WEATHER) | {"year_master": master}, config="A",
+              set=["plant.site.longitude=120"])
+
+
+def test_site_matching_the_header_is_accepted(paths):
+    res = _task(paths, config="A", set=["plant.site.latitude=36.1"])
+    assert res["site"]["latitude"] == 36.1 and len(res["daily"]["E_net"]) == 1
+
+
+@pytest.mark.parametrize("config", ["A", "dual"])
+def test_night_long_steps_are_exact(paths, config):
+    """Long night steps give the bits of 1 s steps over two days (June, when the tracker
+    moves most)."""
+    kw = dict(config=config, days=2, start_day=170, weeks=[0])
+    fast, slow = _task(paths, **kw), _task(paths, long_steps=False, **kw)
+    # A week recorded from the start day: no long step inside it.
+    assert fast["long_step_s"] == 0
+    fast2 = _task(paths, config=config, days=2, start_day=170)
+    assert fast2["long_step_s"] > 8 * 3600      # most of two nights
+    assert fast2["daily"] == slow["daily"] == fast["daily"]
+
+
+def test_standby_modes_differ_only_in_the_standby_account(paths):
+    """The study derives standby-all-day figures from the sun-up run; a mode-1 run gives
+    exactly those figures."""
+    for day in (0, 171):
+        m2 = _task(paths, config="dual", start_day=day, standby_mode=2)
+        m1 = _task(paths, config="dual", start_day=day, standby_mode=1)
+        for k in ("E_bio", "E_drive", "t_over", "t_over_band", "H_over", "t_moving", "switches",
+                  "mode2_time"):
+            assert m1["daily"][k] == m2["daily"][k], k
+        derived = year._with_whole_day_standby(m2)
+        assert m1["daily"]["E_standby"][0] == derived["E_standby_whole"][0] == 3.5 * 86400
+        assert m1["daily"]["E_net"][0] == pytest.approx(derived["E_net_whole"][0], rel=1e-12, abs=1e-6)
+        assert m2["daily"]["E_standby"][0] < m1["daily"]["E_standby"][0]
+
+
+@pytest.mark.parametrize("config,day", [("dual", 171), ("B", 200), ("A", 100)])
+def test_rust_year_master_matches_fmpy(paths, config, day):
+    """A sample day of the year through the Rust master and through the FMPy reference
+    master (experiments.master with the weather FMU), same coupling order: 1e-9."""
+    rust = _task(paths, config=config, start_day=day, standby_mode=2)["daily"]
+    files = FmuFiles(weather=year.WEATHER_FMU)
+    try:
+        ref = run(files, config, {"weather": {"file": str(WEATHER)}, "plant": {"mech.standby_mode": 2}},
+                  Options(start=day * 86400.0, stop=(day + 1) * 86400.0, record=True))
+    finally:
+        files.cleanup()
+    assert ref.E_bio > 0
+    for key, value in (("E_bio", ref.E_bio), ("E_drive", ref.E_drive), ("E_standby", ref.E_standby),
+                       ("E_net", ref.E_net), ("t_over", ref.t_over), ("t_over_band", ref.t_over_band),
+                       ("H_over", ref.H_over), ("t_moving", ref.t_moving),
+                       ("switches", ref.switches), ("mode2_time", ref.mode2_time)):
+        got = rust[key][0]
+        assert got == pytest.approx(value, rel=1e-9, abs=1e-9), (key, got, value)
+    assert rust["I_eff_peak"][0] == pytest.approx(ref.I_eff_peak, rel=1e-9)
