@@ -141,3 +141,55 @@ def test_rust_year_master_matches_fmpy(paths, config, day):
         got = rust[key][0]
         assert got == pytest.approx(value, rel=1e-9, abs=1e-9), (key, got, value)
     assert rust["I_eff_peak"][0] == pytest.approx(ref.I_eff_peak, rel=1e-9)
+
+
+def test_rust_year_master_matches_fmpy_with_thermal(paths):
+    """The four-FMU system (f_T -> bio_scale, cooling on) on a July day: Rust vs FMPy."""
+    rust = _task(paths, config="dual", start_day=190, thermal=True,
+                 set=["thermal.cool.enabled=true"])["daily"]
+    files = FmuFiles(weather=year.WEATHER_FMU, thermal=year.THERMAL_FMU)
+    try:
+        ref = run(files, "dual", {"weather": {"file": str(WEATHER)}, "plant": {"mech.standby_mode": 2},
+                                  "thermal": {"cool.enabled": "true"}},
+                  Options(start=190 * 86400.0, stop=191 * 86400.0, record=True))
+    finally:
+        files.cleanup()
+    assert ref.E_cool > 0
+    for key, value in (("E_bio", ref.E_bio), ("E_net", ref.E_net), ("E_cool", ref.E_cool),
+                       ("t_above_T_max", ref.t_above_T_max), ("T_peak", ref.T_peak),
+                       ("switches", ref.switches), ("mode2_time", ref.mode2_time)):
+        got = rust[key][0]
+        assert got == pytest.approx(value, rel=1e-9, abs=1e-9), (key, got, value)
+
+
+def test_year_study_thermal_section(master, tmp_path):
+    out = tmp_path / "thermal"
+    proc = subprocess.run([sys.executable, "-m", "experiments", "year", "--days", "2", "--strategies",
+                           "A,dual", "--no-diffuse-runs", "--thermal", "--cooling", "--out", str(out)],
+                          cwd=ROOT, capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    s = json.loads((out / "summary.json").read_text())
+    for c in ("A", "dual"):
+        th = s["thermal"][c]
+        assert th["cooling"] is True and th["E_cool_MJ"] >= 0
+        assert math.isfinite(th["T_peak_C"]) and 0 < th["mean_f_T"] <= 1
+        assert th["system_E_net_MJ_sun_up"] == pytest.approx(th["E_net_MJ_sun_up"] - th["E_cool_MJ"])
+        assert th["E_bio_MJ_without_thermal"] == s["strategies"][c]["E_bio_MJ"]
+    assert "## Thermal coupling" in (out / "REPORT.md").read_text()
+    assert (out / "thermal_monthly.png").is_file()
+
+
+def test_sites_study(master, tmp_path):
+    files = [str(p) for p in year.pvlib_tmy3_files()]
+    proc = subprocess.run([sys.executable, "-m", "experiments", "sites", "--days", "2", "--out",
+                           str(tmp_path), "--weather", *files], cwd=ROOT, capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    s = json.loads((tmp_path / "summary.json").read_text())
+    assert [x["weather_file"] for x in s["sites"]] == ["723170TYA.CSV", "703165TY.csv"]
+    lats = [x["site"]["latitude"] for x in s["sites"]]
+    assert lats[0] == pytest.approx(36.1) and lats[1] != lats[0]
+    for x in s["sites"]:
+        for c in ("A", "B", "dual"):
+            assert math.isfinite(x["strategies"][c]["E_net_MJ"]["sun_up"])
+        assert all(math.isfinite(v) for v in x["gains_pct"]["dual_over_A"].values())
+    assert "703165TY.csv" in (tmp_path / "REPORT.md").read_text()
