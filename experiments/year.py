@@ -161,7 +161,10 @@ def year_task(item: dict, paths: dict[str, Path]) -> dict:
     ``item``: config ("A", "B", "dual"), days, start_day, standby_mode, diffuse (bool),
     thermal (bool), weeks (list of 0-based start days), set (list of "fmu.name=value"),
     long_steps (bool)."""
-    cmd = [str(paths["year_master"]), "--plant", str(paths["plant"]),
+    exe = Path(paths["year_master"])
+    if not os.access(exe, os.X_OK):     # shipped to a worker as a plain file
+        exe.chmod(exe.stat().st_mode | 0o111)
+    cmd = [str(exe), "--plant", str(paths["plant"]),
            "--weather", str(paths["weather"]), "--weather-file", str(paths["weather_file"]),
            "--config", item["config"], "--days", str(item.get("days", 365)),
            "--start-day", str(item.get("start_day", 0)),
@@ -624,22 +627,32 @@ def report(s: dict, figures: list[str]) -> str:
 
 
 def _why_loses(s: dict, losers: list[str]) -> list[str]:
+    """The loss taken apart in the run's own numbers: standby, the canyon months, diffuse."""
     st = s["strategies"]
     d = st["dual"]
     L = ["### Where dual-mode loses, and why", ""]
     for o in losers:
         r = st[o]
-        L.append(f"- against {o}: E_bio {d['E_bio_MJ']:.1f} vs {r['E_bio_MJ']:.1f} MJ, drive "
-                 f"{d['E_drive_MJ']:.2f} vs {r['E_drive_MJ']:.2f} MJ, standby {d['E_standby_MJ']['whole_day']:.1f} "
-                 f"(all day) / {d['E_standby_MJ']['sun_up']:.1f} (sun up) vs "
+        before = d["E_bio_MJ"] - d["E_drive_MJ"] - (r["E_bio_MJ"] - r["E_drive_MJ"])
+        L.append(f"- Against {o}: E_bio {d['E_bio_MJ']:.1f} vs {r['E_bio_MJ']:.1f} MJ, drive "
+                 f"{d['E_drive_MJ']:.2f} vs {r['E_drive_MJ']:.2f} MJ, so before standby dual-mode is "
+                 f"{before:+.1f} MJ; standby then costs it {d['E_standby_MJ']['whole_day']:.1f} MJ (all day) / "
+                 f"{d['E_standby_MJ']['sun_up']:.1f} MJ (sun up) against {o}'s "
                  f"{r['E_standby_MJ']['whole_day']:.1f} / {r['E_standby_MJ']['sun_up']:.1f} MJ.")
-    if "A" in losers:
-        L.append(f"- The fixed mount pays no standby; the tracker's standby over the year "
-                 f"({d['E_standby_MJ']['whole_day']:.0f} MJ all day, {d['E_standby_MJ']['sun_up']:.0f} MJ sun up) "
-                 "is charged against a biological yield that the canyon caps: on the "
-                 f"{s['canyon']['days_without_direct_light']} days without direct light a tracker can gain "
-                 "nothing by pointing, and in diffuse light a flat-ish fixed panel sees more sky "
-                 "((1 + cos γ)/2) than a tracker tilted towards a low sun.")
+        if "diffuse" in d and "diffuse" in r:
+            L.append(f"  Diffuse light gives dual-mode {d['diffuse']['E_bio_MJ_from_diffuse']:.1f} MJ of E_bio and "
+                     f"{o} {r['diffuse']['E_bio_MJ_from_diffuse']:.1f} MJ; without diffuse light (dhi_in = 0) "
+                     f"dual-mode's E_bio is {d['diffuse']['E_bio_MJ_without']:.1f} MJ against "
+                     f"{r['diffuse']['E_bio_MJ_without']:.1f} MJ.")
+    blocked = s["canyon"]["months_all_blocked"]
+    if blocked and "A" in losers:
+        m = s["monthly"]
+        idx = [MONTHS.index(b) for b in blocked]
+        dual_bio = sum(m["dual"]["E_bio_MJ"][i] for i in idx)
+        a_bio = sum(m["A"]["E_bio_MJ"][i] for i in idx)
+        L.append(f"- In {', '.join(blocked)} the canyon passes no direct light at all, so pointing gains "
+                 f"nothing: E_bio there is {dual_bio:.1f} MJ for dual-mode and {a_bio:.1f} MJ for A "
+                 "(diffuse only, seen by each aperture as (1 + cos γ)/2 of the sky).")
     L.append("")
     return L
 
