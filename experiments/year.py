@@ -507,9 +507,10 @@ def _figures(s: dict, main: dict[str, dict], out: Path) -> list[str]:
         axes[2].step(t_d, wk["mode"], where="post", color="k", lw=0.8)
         axes[2].set_yticks([1, 2], ["I track", "II defocus"])
         axes[2].set_xlabel("day of year (0 = 1 January 00:00 local standard time)")
-        tag(fig, f"The {kind}est week of the summer half (from day {s['weeks'][kind]}): "
-                 "tilt, mode, I_eff, I_av" if kind == "clear" else
-            f"The cloudiest week of the summer half (from day {s['weeks'][kind]}): tilt, mode, I_eff, I_av")
+        d0 = s["weeks"][kind]
+        where = "of the summer half" if MONTH_START[3] <= d0 < MONTH_START[9] else "of the run"
+        tag(fig, f"The {'clearest' if kind == 'clear' else 'cloudiest'} week {where} "
+                 f"(days {d0}-{d0 + 6}): tilt, mode, I_eff, I_av")
         save(fig, f"week_{kind}.png")
 
     if s.get("thermal"):
