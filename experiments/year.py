@@ -567,6 +567,13 @@ def report(s: dict, figures: list[str]) -> str:
                 v = g[f"dual_over_{other}"]
                 L.append(f"- over Baseline {other}: **{v['whole_day']:+.1f} %** with standby all day, "
                          f"**{v['sun_up']:+.1f} %** with the electronics asleep at night.")
+        if "dual" in st:
+            for other in ("A", "B"):
+                if other in st and st[other]["H_over_MJm2"] > 0:
+                    L.append(f"- over-saturation dose H_over of dual-mode: {st['dual']['H_over_MJm2']:.1f} MJ/m², "
+                             f"{100 * st['dual']['H_over_MJm2'] / st[other]['H_over_MJm2']:.0f} % of Baseline "
+                             f"{other}'s; banded exposure {st['dual']['t_over_band_h']:.0f} h against "
+                             f"{st[other]['t_over_band_h']:.0f} h.")
         L.append("")
         loses = [o for o in ("A", "B") if f"dual_over_{o}" in g
                  and min(g[f"dual_over_{o}"].values()) < 0]
@@ -591,8 +598,13 @@ def report(s: dict, figures: list[str]) -> str:
           f"altitude. At {site['latitude']:g}° N the noon sun stays below that on "
           f"{cy['days_without_direct_light']} days of the run: on those days **no direct light reaches "
           "the culture at all, on any mount**; only diffuse light does."]
-    if cy["months_all_blocked"]:
-        L.append(f"The canyon blocks all direct light for the whole of **{', '.join(cy['months_all_blocked'])}**.")
+    some = [f"{int(n)} of {int(t)} days of {MONTHS[m]}" for m, (n, t) in
+            enumerate(zip(cy["monthly_days_blocked"], cy["monthly_days"]))
+            if n is not None and t is not None and n == n and n > 0]
+    if some:
+        L.append("Days on which the canyon blocks all direct light: " + ", ".join(some)
+                 + (f" — the whole of {', '.join(cy['months_all_blocked'])}" if cy["months_all_blocked"] else "")
+                 + ". On those days tracking gains nothing.")
     L += ["", "| month | " + " | ".join(MONTHS) + " |", "|---|" + "---|" * 12,
           "| days with ξ = 0 all day | " + " | ".join(_fmt(v, "{:.0f}") for v in cy["monthly_days_blocked"]) + " |",
           "| beam passed ξ·DNI/DNI (%) | " + " | ".join(_fmt(v, "{:.0f}") for v in cy["monthly_beam_passed_pct"]) + " |",
@@ -618,12 +630,13 @@ def report(s: dict, figures: list[str]) -> str:
               f"{s['weeks'].get('cloudy')} (by the week's DNI sum): `week_clear.png`, `week_cloudy.png` "
               "(tilt, mode, I_eff, I_av, sampled once a minute).", ""]
     L += ["## Figures", ""] + [f"- `{n}`" for n in figures] + [""]
+    tasks = ", ".join(f"{k} {v:.0f} s" for k, v in s.get("task_wall_s", {}).items())
     L += ["## How it was run", "",
-          f"`python -m experiments year` ({s.get('command', '')}); wall time {s.get('wall_s', float('nan')):.0f} s "
-          f"on {os.cpu_count()} cores, of which the three strategies with diffuse light "
-          f"{s.get('wall_main_s', float('nan')):.0f} s. Standby all day is derived from the sun-up run "
-          "exactly (the plant's standby mode changes only the standby accumulator; "
-          "tests/test_year.py checks it against a mode-1 run).", ""]
+          f"`{s.get('command') or 'python -m experiments year'}`: wall time {s.get('wall_s', float('nan')):.0f} s "
+          f"on {os.cpu_count()} cores with {s.get('workers', 2)} runs in parallel (load average "
+          f"{s.get('load_end', 'n/a')}, the machine being shared); each run's own wall time: {tasks}. "
+          "Standby all day is derived from the sun-up run exactly (the plant's standby mode changes only "
+          "the standby accumulator; tests/test_year.py checks it against a mode-1 run).", ""]
     return "\n".join(L)
 
 
@@ -644,7 +657,9 @@ def _why_loses(s: dict, losers: list[str]) -> list[str]:
             L.append(f"  Diffuse light gives dual-mode {d['diffuse']['E_bio_MJ_from_diffuse']:.1f} MJ of E_bio and "
                      f"{o} {r['diffuse']['E_bio_MJ_from_diffuse']:.1f} MJ; without diffuse light (dhi_in = 0) "
                      f"dual-mode's E_bio is {d['diffuse']['E_bio_MJ_without']:.1f} MJ against "
-                     f"{r['diffuse']['E_bio_MJ_without']:.1f} MJ.")
+                     f"{r['diffuse']['E_bio_MJ_without']:.1f} MJ: the tracker gains on the beam and "
+                     "loses on the sky, its aperture tilted by |β| (up to the linkage limit) seeing "
+                     "(1 + cos |β|)/2 of it, the fixed panel (1 + cos β_f)/2.")
     blocked = s["canyon"]["months_all_blocked"]
     if blocked and "A" in losers:
         m = s["monthly"]
@@ -735,6 +750,8 @@ def run_study(weather_file: Path | str | None = None, strategies=STRATEGIES, day
     s["task_wall_s"] = {f"{r['config']}{'' if r['item'].get('diffuse', True) else ' no-diffuse'}"
                         f"{' thermal' if r['item'].get('thermal') else ''}": r["wall_s"] for r in results}
     s["command"] = " ".join(["python -m experiments year"] + sys.argv[2:]) if sys.argv[1:2] == ["year"] else ""
+    s["workers"] = workers
+    s["load_end"] = "at the end " + " ".join(f"{x:.1f}" for x in os.getloadavg())
     if write:
         out = Path(out)
         out.mkdir(parents=True, exist_ok=True)
