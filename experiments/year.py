@@ -624,6 +624,10 @@ def report(s: dict, figures: list[str]) -> str:
     L.append("")
     if s.get("thermal"):
         L += _thermal_section(s)
+    else:
+        L += ["Thermal coupling (BpvThermal) is reported by `python -m experiments year --thermal`; the "
+              "committed run is `results/year/thermal/REPORT.md` (`--thermal --no-diffuse-runs --out "
+              "results/year/thermal`).", ""]
     if s["weeks"]:
         L += ["## Two weeks", "",
               f"Clearest week of the summer half from day {s['weeks'].get('clear')}, cloudiest from day "
@@ -686,6 +690,17 @@ def _thermal_section(s: dict) -> list[str]:
                  f"{r['mean_f_T']:.3f} | {_fmt(r['E_bio_MJ_without_thermal'])} / {r['E_bio_MJ_with_thermal']:.1f} | "
                  f"{r['E_cool_MJ']:.1f} | {r['E_net_MJ_sun_up']:.1f} | {r['system_E_net_MJ_sun_up']:.1f} / "
                  f"{r['system_E_net_MJ_whole_day']:.1f} |")
+    if "dual" in th:
+        for other in ("A", "B"):
+            if other in th:
+                d, o = th["dual"], th[other]
+                L.append(f"- dual-mode over {other} with thermal coupling (system E_net): "
+                         f"{_gain(d['system_E_net_MJ_whole_day'], o['system_E_net_MJ_whole_day']):+.1f} % standby all day, "
+                         f"{_gain(d['system_E_net_MJ_sun_up'], o['system_E_net_MJ_sun_up']):+.1f} % sun up "
+                         f"(without: {_fmt(s['gains_pct'].get(f'dual_over_{other}', {}).get('whole_day'), '{:+.1f}')} % / "
+                         f"{_fmt(s['gains_pct'].get(f'dual_over_{other}', {}).get('sun_up'), '{:+.1f}')} %); "
+                         f"E_bio {d['E_bio_MJ_with_thermal']:.1f} vs {o['E_bio_MJ_with_thermal']:.1f} MJ, "
+                         f"hours at or above T_max {d['hours_above_T_max']:.0f} vs {o['hours_above_T_max']:.0f}.")
     L += ["", "| monthly T_peak (°C) | " + " | ".join(MONTHS) + " |", "|---|" + "---|" * 12]
     for c, r in th.items():
         L.append(f"| {c} | " + " | ".join(_fmt(v) for v in r["monthly_T_peak_C"]) + " |")
