@@ -750,9 +750,14 @@ def run_study(weather_file: Path | str | None = None, strategies=STRATEGIES, day
         extra += [{**base, "config": c, "thermal": True, "cooling": cooling, "set": sets + cool}
                   for c in strategies]
     items = main_items + extra
+    chunks = [split_fixed_mount(it, workers) for it in items]
     t1 = time.perf_counter()
-    results = _execute(year_task, items, paths, workers, label)
+    flat = _execute(year_task, [c for cs in chunks for c in cs], paths, workers, label)
     wall_runs = time.perf_counter() - t1
+    results, i = [], 0
+    for item, cs in zip(items, chunks):
+        results.append(merge_chunks(item, flat[i:i + len(cs)]))
+        i += len(cs)
     n = len(main_items)
     main = {r["config"]: r for r in results[:n]}
     no_diffuse = {r["config"]: r for r in results[n:] if not r["item"].get("diffuse", True)}
@@ -777,6 +782,44 @@ def run_study(weather_file: Path | str | None = None, strategies=STRATEGIES, day
     else:
         s["wall_s"] = time.perf_counter() - t0
     return s
+
+
+def split_fixed_mount(item: dict, workers: int) -> list[dict]:
+    """Baseline A in two halves that run in parallel, else the item itself.
+
+    The fixed mount has no dynamic state but its running totals (no controller, the tilt
+    never moves), so a run started fresh at midnight of day d gives day d's figures as
+    the continuous run does, up to the round-off of the running totals (about 1e-10 of a
+    day's figures over a year; tests/test_year.py). Trackers (the controller's integral carries over
+    the night) and thermal runs (the culture's temperature does) are never split."""
+    days, start = int(item.get("days", 365)), int(item.get("start_day", 0))
+    if item["config"] != "A" or item.get("thermal") or workers < 2 or days < 14:
+        return [item]
+    weeks = list(item.get("weeks", []))
+    h = days // 2
+    for w in weeks:                 # no recorded week across the cut
+        if w < h < w + 7:
+            h = w + 7 if w + 7 < days else w
+    if not 0 < h < days:
+        return [item]
+    return [{**item, "days": h, "weeks": [w for w in weeks if w < h]},
+            {**item, "start_day": start + h, "days": days - h, "weeks": [w - h for w in weeks if w >= h]}]
+
+
+def merge_chunks(item: dict, parts: list[dict]) -> dict:
+    """One result from consecutive chunks of a run: daily series joined, weeks back on the
+    run's day numbering, steps and times added."""
+    if len(parts) == 1:
+        return parts[0]
+    out = dict(parts[0])
+    out["item"], out["days"] = item, sum(p["days"] for p in parts)
+    out["daily"] = {k: [x for p in parts for x in p["daily"][k]] for k in parts[0]["daily"]}
+    out["weeks"] = [{**w, "start_day": w["start_day"] + p["start_day"] - parts[0]["start_day"]}
+                    for p in parts for w in p["weeks"]]
+    for k in ("steps", "wall_s", "long_steps", "long_step_s"):
+        out[k] = sum(p.get(k, 0) for p in parts)
+    out["chunks"] = [{"start_day": p["start_day"], "days": p["days"], "wall_s": p["wall_s"]} for p in parts]
+    return out
 
 
 def _makespan(times: list[float], workers: int) -> float:

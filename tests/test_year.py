@@ -193,3 +193,22 @@ def test_sites_study(master, tmp_path):
             assert math.isfinite(x["strategies"][c]["E_net_MJ"]["sun_up"])
         assert all(math.isfinite(v) for v in x["gains_pct"]["dual_over_A"].values())
     assert "703165TY.csv" in (tmp_path / "REPORT.md").read_text()
+
+
+def test_fixed_mount_in_chunks_matches_the_continuous_run(paths):
+    """Baseline A run as two chunks gives the continuous run's days; a recorded week is
+    never cut. The days differ by the round-off of the running totals, which the plant
+    accumulates per 0.1 s substep: the ulp of the total (a fresh chunk's is smaller),
+    random-walked over 864,000 additions a day, is about 1e-12 of a day's energy after
+    two weeks and 1e-10 after a year, inside the 1e-9 the year master is held to."""
+    item = {"config": "A", "days": 16, "start_day": 160, "weeks": [5]}
+    chunks = year.split_fixed_mount(item, workers=2)
+    assert [(c["start_day"], c["days"]) for c in chunks] == [(160, 12), (172, 4)]
+    merged = year.merge_chunks(item, [year.year_task(c, paths) for c in chunks])
+    whole = year.year_task(item, paths)
+    assert merged["days"] == 16 and [w["start_day"] for w in merged["weeks"]] == [5]
+    assert merged["weeks"][0]["I_eff"] == whole["weeks"][0]["I_eff"]
+    for k, v in whole["daily"].items():
+        assert merged["daily"][k] == pytest.approx(v, rel=1e-10, abs=1e-9), k
+    assert year.split_fixed_mount({**item, "config": "dual"}, 2) == [{**item, "config": "dual"}]
+    assert year.split_fixed_mount(item, 1) == [item]
