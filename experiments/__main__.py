@@ -1,4 +1,4 @@
-"""Command line: ``python -m experiments {run,paper,bench} [options]``.
+"""Command line: ``python -m experiments {run,paper,bench,year,sites} [options]``.
 
 Examples::
 
@@ -10,6 +10,8 @@ Examples::
     python -m experiments paper
     python -m experiments paper --scheduler local:2 --resume paper.jsonl
     python -m experiments bench
+    python -m experiments year --days 7
+    python -m experiments sites
 """
 
 from __future__ import annotations
@@ -32,6 +34,10 @@ def _common_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--backend", choices=("fmu", "reference"), default="fmu",
                    help="simulate with the FMUs (default) or the Python reference model")
     p.add_argument("--workers", type=int, default=2, help="worker processes (default 2)")
+    _executor_args(p)
+
+
+def _executor_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--scheduler", metavar="ADDRESS|local:N",
                    help="run the simulations on a Dask cluster: a scheduler's address, or local:N "
                         "for a LocalCluster of N worker processes (default: --workers local processes)")
@@ -71,16 +77,44 @@ def main(argv: list[str] | None = None) -> int:
                          help="figures of the Rust bench (default target/bench/rust.json)")
     p_bench.add_argument("--paper", action="store_true",
                          help="also time `python -m experiments paper` (about a minute)")
+    p_bench.add_argument("--year", action="store_true",
+                         help="also time the year study (python -m experiments year, a few minutes)")
     p_bench.add_argument("--repeat", type=int, default=5, help="best of N for the FMU timings")
     p_bench.add_argument("--scaling", action="store_true",
                          help="also time a 24-task sweep on 1 and 2 local workers and on local:1 "
                               "vs local:2 (Dask)")
+    p_year = sub.add_parser("year", help="A, B and dual-mode for a year on a weather file: results/year/")
+    p_year.add_argument("--weather", metavar="FILE", help="TMY3, EPW or plain CSV (default: pvlib's 723170TYA.CSV)")
+    p_year.add_argument("--strategies", default="A,B,dual", help="comma-separated subset of A,B,dual")
+    p_year.add_argument("--days", type=int, default=365, help="days from 1 January (default 365)")
+    p_year.add_argument("--set", action="append", default=[], metavar="FMU.NAME=VALUE",
+                        help="override a parameter (plant., controller., weather., thermal.)")
+    p_year.add_argument("--out", metavar="DIR", help="output directory (default results/year)")
+    p_year.add_argument("--workers", type=int, default=2, help="parallel runs (default 2)")
+    p_year.add_argument("--no-diffuse-runs", action="store_true",
+                        help="skip the runs with dhi_in = 0 that measure the diffuse contribution")
+    p_year.add_argument("--thermal", action="store_true", help="also run with BpvThermal coupled")
+    p_year.add_argument("--cooling", action="store_true", help="with --thermal: thermal.cool.enabled=true")
+    _executor_args(p_year)
+    p_sites = sub.add_parser("sites", help="the year at each weather file: results/sites/")
+    p_sites.add_argument("--weather", nargs="+", metavar="FILE",
+                         help="weather files (default: the TMY3 files pvlib ships)")
+    p_sites.add_argument("--days", type=int, default=365, help="days from 1 January (default 365)")
+    p_sites.add_argument("--out", metavar="DIR", help="output directory (default results/sites)")
+    p_sites.add_argument("--workers", type=int, default=2, help="parallel runs (default 2)")
+    _executor_args(p_sites)
     args = parser.parse_args(argv)
 
+    if args.command == "year":
+        from . import year
+        return year.main(args)
+    if args.command == "sites":
+        from . import sites
+        return sites.main(args)
     if args.command == "bench":
         from . import bench_python
         return bench_python.main(args.rel_tol, args.json, args.rust_json, args.paper, args.repeat,
-                                 args.scaling)
+                                 scaling=args.scaling, year=args.year)
     from . import sweep
     sweep.DEFAULTS.update(scheduler=args.scheduler, resume=args.resume)
     overrides, start, stop = _overrides_and_window(args)

@@ -15,7 +15,8 @@ of mech.h) several ways in one run, checks that they agree, and prints the ratio
 * the plant FMU alone over the whole day in one ``fmi2DoStep`` (Baseline A, the same
   physics minus the controller);
 * optionally (``--paper``) the whole ``python -m experiments paper``, timed as a
-  subprocess writing to a temporary directory;
+  subprocess writing to a temporary directory; likewise (``--year``) the year study,
+  the three strategies alone and all of ``make year``;
 * optionally (``--scaling``) the executor: the same 24-task sweep on 1 and 2 local
   processes and on Dask LocalClusters of 1 and 2 workers, and Dask's cost per task.
 
@@ -188,6 +189,15 @@ def print_scaling(s: dict) -> None:
     print(f"  Dask per-task overhead (no-op tasks on local:1): {s['dask_noop_per_task_s'] * 1e3:.1f} ms, "
           f"{100 * s['dask_noop_per_task_s'] / task:.1f} % of a {task * 1e3:.0f} ms task")
     print(f"  the four runs give the same bits: {'yes' if s['identical'] else 'NO'}")
+def time_year(*extra: str) -> tuple[float, int]:
+    """(wall seconds, exit code) of ``python -m experiments year [extra]`` into a temporary
+    directory (``make year`` runs it with no extra arguments)."""
+    with tempfile.TemporaryDirectory(prefix="bench_year_") as out:
+        env = {**os.environ, "PYTHONPATH": str(REPO)}
+        t0 = time.perf_counter()
+        proc = subprocess.run([sys.executable, "-m", "experiments", "year", "--out", out, *extra],
+                              cwd=REPO, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        return time.perf_counter() - t0, proc.returncode
 
 
 def machine() -> str:
@@ -214,7 +224,7 @@ def load() -> str:
 
 
 def main(rel_tol: float = 1e-3, json_path: str | None = None, rust_json: str | None = None,
-         paper: bool = False, repeat: int = 5, scaling: bool = False) -> int:
+         paper: bool = False, repeat: int = 5, scaling: bool = False, year: bool = False) -> int:
     """Print timings, the FMPy split and the ratios (optionally also as JSON); non-zero
     exit code if the results disagree."""
     print("== Python benchmarks: reference model, FMPy master ==")
@@ -316,6 +326,17 @@ def main(rel_tol: float = 1e-3, json_path: str | None = None, rust_json: str | N
         scale = time_scaling()
         print_scaling(scale)
         ok = ok and scale["identical"]
+    t_year3 = t_year = math.nan
+    if year:
+        print()
+        print("-- the year study: 365 days at Greensboro, Rust year master, 2 parallel runs --")
+        t_year3, code3 = time_year("--no-diffuse-runs")
+        print(f"  A, B and dual-mode (python -m experiments year --no-diffuse-runs): {t_year3:6.1f} s"
+              f"{'' if code3 == 0 else f'   (FAILED, exit code {code3})'}")
+        t_year, code = time_year()
+        print(f"  make year (the same plus the three runs without diffuse light):    {t_year:6.1f} s"
+              f"{'' if code == 0 else f'   (FAILED, exit code {code})'}")
+        ok = ok and code == 0 and code3 == 0
 
     def mark(good: bool) -> str:
         return "met" if good else "NOT MET"
@@ -333,6 +354,11 @@ def main(rel_tol: float = 1e-3, json_path: str | None = None, rust_json: str | N
         speedup = scale["local_1_s"] / scale["local_2_s"]
         print(f"  {'sweep >= 1.7 x faster on 2 workers than on 1 (local):':<58} "
               f"{speedup:7.2f} x   {mark(speedup >= 1.7)}")
+    if year:
+        print(f"  {f'three-strategy year <= 90 s on {os.cpu_count()} cores:':<58} "
+              f"{t_year3:7.1f} s   {mark(t_year3 <= 90)}")
+        print(f"  {f'make year <= 5 min on {os.cpu_count()} cores:':<58} "
+              f"{t_year:7.1f} s   {mark(t_year <= 300)}")
     print(f"load average at end: {load()}")
 
     if json_path:
@@ -341,5 +367,6 @@ def main(rel_tol: float = 1e-3, json_path: str | None = None, rust_json: str | N
              "ratio_dual": ratio, "ratio_dual_rust": ratio_rust,
              "reference_A_s": t_ref_a, "fmu_A_s": t_fmu_a, "ratio_A": ratio_a,
              "E_net_reference_dual": e_ref, "E_net_fmu_dual": e_fmu, "paper_s": t_paper,
-             "agree": ok, "scaling": scale}, indent=1))
+             "year_three_strategies_s": t_year3, "make_year_s": t_year, "agree": ok,
+             "scaling": scale}, indent=1))
     return 0 if ok else 1
