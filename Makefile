@@ -12,7 +12,7 @@ FMUS    := target/fmu/BpvPlant.fmu target/fmu/BpvController.fmu
 WIN_TARGET := x86_64-pc-windows-gnu
 SUDO    := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all run paper year sites test bench fuzz windows fmus deps venv lint rust-test py-test clean
+.PHONY: all run paper year year-thermal sites test bench fuzz windows fmus deps venv lint rust-test py-test clean
 
 all: fmus
 
@@ -30,6 +30,13 @@ paper: deps venv fmus
 year: deps venv fmus
 	$(CARGO) build --release -q -p importer-tests --bin year
 	$(PY) -m experiments year
+
+## The year with BpvThermal coupled (f_T -> bio_scale), without and with cooling:
+## results/year/thermal/ and results/year/thermal_cooling/.
+year-thermal: deps venv fmus
+	$(CARGO) build --release -q -p importer-tests --bin year
+	$(PY) -m experiments year --thermal --no-diffuse-runs --out results/year/thermal
+	$(PY) -m experiments year --thermal --cooling --no-diffuse-runs --out results/year/thermal_cooling
 
 ## The year at each of pvlib's TMY3 sites: results/sites/.
 sites: deps venv fmus
