@@ -232,6 +232,28 @@ const PLANT_TOTALS: [&str; 8] = [
 ];
 const THERMAL_TOTALS: [&str; 2] = ["E_cool", "t_above_T_max"];
 
+/// The finished days' figures and the day under way.
+struct Days {
+    daily: Vec<(Totals, DayAcc)>,
+    /// The totals at the start of the day under way.
+    prev: Totals,
+    acc: DayAcc,
+    total: u64,
+    progress: bool,
+}
+
+impl Days {
+    /// Close the day under way, given the totals at its end.
+    fn close(&mut self, now: Totals) {
+        self.daily.push((now.minus(&self.prev), self.acc));
+        self.prev = now;
+        self.acc = DayAcc::new();
+        if self.progress {
+            eprintln!("day {}/{}", self.daily.len(), self.total);
+        }
+    }
+}
+
 /// What the master accumulates over a day.
 #[derive(Clone, Copy)]
 struct DayAcc {
@@ -444,9 +466,13 @@ fn simulate(a: &Args) -> Result<String> {
         Ok(t)
     };
 
-    let mut prev = read_totals(&mut pi, &mut ctrl, &mut therm)?;
-    let mut daily: Vec<(Totals, DayAcc)> = Vec::with_capacity(a.days as usize);
-    let mut acc = DayAcc::new();
+    let mut days = Days {
+        daily: Vec::with_capacity(a.days as usize),
+        prev: read_totals(&mut pi, &mut ctrl, &mut therm)?,
+        acc: DayAcc::new(),
+        total: a.days,
+        progress: a.progress,
+    };
     let mut weeks: Vec<(u64, Vec<[f64; 10]>)> = a.weeks.iter().map(|&d| (d, vec![])).collect();
     let n_steps = a.days * DAY;
     let (mut u, mut mode, mut tf) = ([0.0], [1], [f64::NAN, 1.0]);
@@ -510,13 +536,7 @@ fn simulate(a: &Args) -> Result<String> {
                     long_s += n;
                     k += n;
                     if k.is_multiple_of(DAY) {
-                        let now = read_totals(&mut pi, &mut ctrl, &mut therm)?;
-                        daily.push((now.minus(&prev), acc));
-                        prev = now;
-                        acc = DayAcc::new();
-                        if a.progress {
-                            eprintln!("day {}/{}", daily.len(), a.days);
-                        }
+                        days.close(read_totals(&mut pi, &mut ctrl, &mut therm)?);
                     }
                     continue;
                 }
@@ -541,7 +561,7 @@ fn simulate(a: &Args) -> Result<String> {
                 .map_err(e("controller mode"))?;
             pi.set_real(&[u_in], &u).map_err(e("plant u_cmd"))?;
             if mode[0] == 2 {
-                acc.mode2_s += 1.0;
+                days.acc.mode2_s += 1.0;
             }
         }
         if let Some((ti, t_in, _, _)) = &mut therm {
@@ -549,15 +569,15 @@ fn simulate(a: &Args) -> Result<String> {
                 .map_err(e("thermal inputs"))?;
             ti.do_step(t, 1.0, true)
                 .map_err(|err| format!("thermal step at t = {t}: {err}"))?;
-            acc.t_peak = acc.t_peak.max(tf[0]);
-            acc.f_t_sum += tf[1];
+            days.acc.t_peak = days.acc.t_peak.max(tf[0]);
+            days.acc.f_t_sum += tf[1];
         }
         // Values at t: the day's peak of I_eff, the light sums (J/m², 1 s each).
-        acc.i_eff_peak = acc.i_eff_peak.max(po[4]);
-        acc.h_dni += w[0];
-        acc.h_dhi += dhi(&w);
-        acc.h_beam_av += po[5] * w[0];
-        acc.xi_max = acc.xi_max.max(po[5]);
+        days.acc.i_eff_peak = days.acc.i_eff_peak.max(po[4]);
+        days.acc.h_dni += w[0];
+        days.acc.h_dhi += dhi(&w);
+        days.acc.h_beam_av += po[5] * w[0];
+        days.acc.xi_max = days.acc.xi_max.max(po[5]);
         for (d, rows) in &mut weeks {
             let k0 = *d * DAY;
             if k >= k0 && k < k0 + 7 * DAY && (k - k0).is_multiple_of(a.every) {
@@ -581,13 +601,7 @@ fn simulate(a: &Args) -> Result<String> {
             .map_err(|err| format!("weather step at t = {t}: {err}"))?;
         k += 1;
         if k.is_multiple_of(DAY) {
-            let now = read_totals(&mut pi, &mut ctrl, &mut therm)?;
-            daily.push((now.minus(&prev), acc));
-            prev = now;
-            acc = DayAcc::new();
-            if a.progress {
-                eprintln!("day {}/{}", daily.len(), a.days);
-            }
+            days.close(read_totals(&mut pi, &mut ctrl, &mut therm)?);
         }
     }
     if let Some((mut ci, _, _)) = ctrl {
@@ -600,7 +614,7 @@ fn simulate(a: &Args) -> Result<String> {
     wi.terminate().map_err(e("weather terminate"))?;
 
     let mut out = String::new();
-    let col = |f: &dyn Fn(&(Totals, DayAcc)) -> f64| list(daily.iter().map(f));
+    let col = |f: &dyn Fn(&(Totals, DayAcc)) -> f64| list(days.daily.iter().map(f));
     write!(
         out,
         "{{\"config\":\"{}\",\"long_steps\":{long_steps},\"long_step_s\":{long_s},\"days\":{},\"start_day\":{},\"standby_mode\":{},\"diffuse\":{},\
