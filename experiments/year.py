@@ -279,7 +279,9 @@ def monthly(x: np.ndarray, start_day: int = 0, how=np.sum) -> np.ndarray:
 
 
 def _gain(a: float, b: float) -> float:
-    return 100.0 * (a / b - 1.0) if b != 0 else math.nan
+    """Gain of a over b in percent; NaN where b <= 0, where a percentage would mislead
+    (over a loss, a better result would show as a negative gain)."""
+    return 100.0 * (a / b - 1.0) if b > 0 else math.nan
 
 
 def summarise(main: dict[str, dict], no_diffuse: dict[str, dict], thermal: dict[str, dict],
@@ -703,9 +705,12 @@ def _thermal_section(s: dict) -> list[str]:
         for other in ("A", "B"):
             if other in th:
                 d, o = th["dual"], th[other]
+                diff = {m: d[f"system_E_net_MJ_{m}"] - o[f"system_E_net_MJ_{m}"] for m in ("whole_day", "sun_up")}
+                pct = {m: _gain(d[f"system_E_net_MJ_{m}"], o[f"system_E_net_MJ_{m}"]) for m in diff}
                 L.append(f"- dual-mode over {other} with thermal coupling (system E_net): "
-                         f"{_gain(d['system_E_net_MJ_whole_day'], o['system_E_net_MJ_whole_day']):+.1f} % standby all day, "
-                         f"{_gain(d['system_E_net_MJ_sun_up'], o['system_E_net_MJ_sun_up']):+.1f} % sun up "
+                         f"{diff['whole_day']:+.1f} MJ ({_fmt(pct['whole_day'], '{:+.1f}')} %) standby all day, "
+                         f"{diff['sun_up']:+.1f} MJ ({_fmt(pct['sun_up'], '{:+.1f}')} %) sun up; a percentage "
+                         f"is n/a where {other}'s system E_net is not positive "
                          f"(without: {_fmt(s['gains_pct'].get(f'dual_over_{other}', {}).get('whole_day'), '{:+.1f}')} % / "
                          f"{_fmt(s['gains_pct'].get(f'dual_over_{other}', {}).get('sun_up'), '{:+.1f}')} %); "
                          f"E_bio {d['E_bio_MJ_with_thermal']:.1f} vs {o['E_bio_MJ_with_thermal']:.1f} MJ, "
