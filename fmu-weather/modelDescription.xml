@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="BpvWeather" guid="{093e15d1-aade-b28e-fdc8-6dbbd57f3d24}" description="Weather from an NREL TMY3, EnergyPlus EPW or plain CSV file: irradiance, air temperature and wind, linear between the hourly midpoints and periodic over the year (MODEL.md section 11)" author="BPV FMU project" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="BpvWeather" guid="{b48e4f57-b540-0509-616e-dc5476a6af75}" description="Weather from an NREL TMY3, EnergyPlus EPW or plain CSV file: irradiance, air temperature and wind, linear between the hourly midpoints and periodic over the year (MODEL.md section 11)" author="BPV FMU project" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="BpvWeather" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="deg">
@@ -37,16 +37,28 @@
     <ScalarVariable name="format" valueReference="101" description="File format. 0 = auto: by extension and content; 1 = tmy3: NREL TMY3 CSV; 2 = epw: EnergyPlus EPW; 3 = csv: plain CSV time,dni,dhi,ghi,t_amb,wind_speed[,wind_dir]" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" max="3" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="site.latitude" valueReference="200" description="Site latitude, north positive (file header; for CSV the default site)" causality="calculatedParameter" variability="fixed" initial="calculated">
+    <ScalarVariable name="csv.latitude" valueReference="110" description="Site latitude of a plain CSV, which has no header (site.latitude echoes it; TMY3 and EPW take their header's)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="deg" min="-90" max="90" start="23.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="csv.longitude" valueReference="111" description="Site longitude, east positive, of a plain CSV (site.longitude echoes it)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="deg" min="-180" max="180" start="120"/>
+    </ScalarVariable>
+    <ScalarVariable name="csv.utc_offset" valueReference="112" description="Local standard time minus UTC of a plain CSV (site.utc_offset echoes it)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="h" min="-14" max="14" start="8"/>
+    </ScalarVariable>
+    <ScalarVariable name="csv.elevation" valueReference="113" description="Site elevation of a plain CSV (site.elevation echoes it)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-500" max="9000" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="site.latitude" valueReference="200" description="Site latitude, north positive (file header; for CSV the csv.* parameter)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="deg"/>
     </ScalarVariable>
-    <ScalarVariable name="site.longitude" valueReference="201" description="Site longitude, east positive (file header; for CSV the default site)" causality="calculatedParameter" variability="fixed" initial="calculated">
+    <ScalarVariable name="site.longitude" valueReference="201" description="Site longitude, east positive (file header; for CSV the csv.* parameter)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="deg"/>
     </ScalarVariable>
-    <ScalarVariable name="site.utc_offset" valueReference="202" description="Local standard time minus UTC (file header; for CSV the default site)" causality="calculatedParameter" variability="fixed" initial="calculated">
+    <ScalarVariable name="site.utc_offset" valueReference="202" description="Local standard time minus UTC (file header; for CSV the csv.* parameter)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="h"/>
     </ScalarVariable>
-    <ScalarVariable name="site.elevation" valueReference="203" description="Site elevation (file header; for CSV the default site)" causality="calculatedParameter" variability="fixed" initial="calculated">
+    <ScalarVariable name="site.elevation" valueReference="203" description="Site elevation (file header; for CSV the csv.* parameter)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <ScalarVariable name="dni" valueReference="300" description="Direct normal irradiance" causality="output" variability="continuous" initial="calculated">
@@ -70,24 +82,24 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="7" dependencies=""/>
-      <Unknown index="8" dependencies=""/>
-      <Unknown index="9" dependencies=""/>
-      <Unknown index="10" dependencies=""/>
       <Unknown index="11" dependencies=""/>
       <Unknown index="12" dependencies=""/>
+      <Unknown index="13" dependencies=""/>
+      <Unknown index="14" dependencies=""/>
+      <Unknown index="15" dependencies=""/>
+      <Unknown index="16" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="3"/>
-      <Unknown index="4"/>
-      <Unknown index="5"/>
-      <Unknown index="6"/>
       <Unknown index="7"/>
       <Unknown index="8"/>
       <Unknown index="9"/>
       <Unknown index="10"/>
       <Unknown index="11"/>
       <Unknown index="12"/>
+      <Unknown index="13"/>
+      <Unknown index="14"/>
+      <Unknown index="15"/>
+      <Unknown index="16"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -251,8 +251,8 @@ def test_epw_of_the_tmy3_data_gives_the_same_outputs(weather_fmu, pvlib_tmy3, tm
 # --------------------------------------------------------------------------- plain CSV
 
 def test_plain_csv_is_linear_between_rows(weather_fmu, tmp_path):
-    """A CSV has no header site: site.* (calculated parameters, not settable) report the
-    FMU's default site, the plant's."""
+    """A CSV has no header site: site.* (calculated parameters) echo the csv.* parameters,
+    by default the plant's default site."""
     csv = tmp_path / "w.csv"
     csv.write_text("time,dni,dhi,ghi,t_amb,wind_speed\n0,100,10,50,20,1\n3600,300,30,150,24,3\n"
                    "10800,0,0,0,18,5\n")
@@ -264,6 +264,29 @@ def test_plain_csv_is_linear_between_rows(weather_fmu, tmp_path):
     want = {"dni": [100, 150, 300, 150, 0], "t_amb": [20, 21, 24, 21, 18], "wind_speed": [1, 1.5, 3, 4, 5]}
     for name, values in want.items():
         assert got[:, OUTPUTS.index(name)] == pytest.approx(values, abs=1e-12), name
+
+
+def test_plain_csv_site_echoes_the_csv_parameters(weather_fmu, tmp_path):
+    csv = tmp_path / "w.csv"
+    csv.write_text("time,dni,dhi,ghi,t_amb,wind_speed\n0,100,10,50,20,1\n3600,300,30,150,24,3\n")
+    w = Weather(weather_fmu, tmp_path / "fmu", "csv_site")
+    w.slave.setupExperiment(startTime=0.0)
+    w.slave.enterInitializationMode()
+    w.slave.setString([w.vr["file"]], [str(csv)])
+    csv_site = ["csv.latitude", "csv.longitude", "csv.utc_offset", "csv.elevation"]
+    w.slave.setReal([w.vr[n] for n in csv_site], [40.0, -105.25, -7.0, 1655.0])
+    w.slave.exitInitializationMode()
+    assert w.get(SITE) == pytest.approx([40.0, -105.25, -7.0, 1655.0])
+    w.close()
+    # A TMY3 file's header wins over csv.* (which only a plain CSV needs).
+    w = Weather(weather_fmu, tmp_path / "fmu2", "tmy3_site")
+    w.slave.setupExperiment(startTime=0.0)
+    w.slave.enterInitializationMode()
+    w.slave.setString([w.vr["file"]], [str(TMY3)])
+    w.slave.setReal([w.vr["csv.latitude"]], [40.0])
+    w.slave.exitInitializationMode()
+    assert w.get(SITE)[:3] == pytest.approx([36.1, -79.95, -5.0])
+    w.close()
 
 
 def test_run_outside_the_csv_range_is_an_error_naming_file_and_range(weather_fmu, tmp_path):

@@ -3,10 +3,11 @@
 //! (against the FMU's `resources/` folder), and each step reads the weather at its end.
 //!
 //! `site.*` are calculated parameters, as INTERFACE.md says: the file header's site for
-//! TMY3 and EPW. The plain CSV has no header; for it they report the project's default
-//! site (23.5° N, 120° E, UTC+8, sea level). They are not settable, because FMI fixes a
-//! variable's causality once for every file format, and a parameter that a header
-//! overwrote would break `initial="exact"`.
+//! TMY3 and EPW. The plain CSV has no header; for it they echo the fixed parameters
+//! `csv.latitude`, `csv.longitude`, `csv.utc_offset`, `csv.elevation` (default: the
+//! plant's default site, 23.5° N, 120° E, UTC+8, sea level). The echo cannot carry the
+//! same names: FMI fixes a variable's causality once for every file format, and a
+//! parameter that a header overwrote would break `initial="exact"`.
 
 use serde::{Deserialize, Serialize};
 
@@ -39,7 +40,7 @@ const FORMATS: &[Choice] = &[
 ];
 
 fn site(m: &BpvWeather) -> Site {
-    m.site.unwrap_or(WeatherParams::default().site)
+    m.site.unwrap_or_else(|| m.weather_params().site)
 }
 
 // Value references: parameters 100–199, calculated parameters 200–299, outputs 300–399.
@@ -53,18 +54,31 @@ fmu_export::declare_variables! {
         FILE = 100 => file: String = "", "file" .parameter();
         /// File format
         FORMAT = 101 => format: i32 = 0, "format" .choices(FORMATS).parameter();
+        /// Site latitude of a plain CSV, which has no header (site.latitude echoes it;
+        /// TMY3 and EPW take their header's)
+        CSV_LATITUDE = 110 => csv_latitude: f64 = 23.5, "csv.latitude"
+            .unit("deg").range(-90.0, 90.0).parameter();
+        /// Site longitude, east positive, of a plain CSV (site.longitude echoes it)
+        CSV_LONGITUDE = 111 => csv_longitude: f64 = 120.0, "csv.longitude"
+            .unit("deg").range(-180.0, 180.0).parameter();
+        /// Local standard time minus UTC of a plain CSV (site.utc_offset echoes it)
+        CSV_UTC_OFFSET = 112 => csv_utc_offset: f64 = 8.0, "csv.utc_offset"
+            .unit("h").range(-14.0, 14.0).parameter();
+        /// Site elevation of a plain CSV (site.elevation echoes it)
+        CSV_ELEVATION = 113 => csv_elevation: f64 = 0.0, "csv.elevation"
+            .unit("m").range(-500.0, 9000.0).parameter();
     }
     computed {
-        /// Site latitude, north positive (file header; for CSV the default site)
+        /// Site latitude, north positive (file header; for CSV the csv.* parameter)
         SITE_LATITUDE = 200 => f64 |m: &BpvWeather| site(m).latitude, "site.latitude"
             .unit("deg").calculated_parameter();
-        /// Site longitude, east positive (file header; for CSV the default site)
+        /// Site longitude, east positive (file header; for CSV the csv.* parameter)
         SITE_LONGITUDE = 201 => f64 |m: &BpvWeather| site(m).longitude, "site.longitude"
             .unit("deg").calculated_parameter();
-        /// Local standard time minus UTC (file header; for CSV the default site)
+        /// Local standard time minus UTC (file header; for CSV the csv.* parameter)
         SITE_UTC_OFFSET = 202 => f64 |m: &BpvWeather| site(m).utc_offset, "site.utc_offset"
             .unit("h").calculated_parameter();
-        /// Site elevation (file header; for CSV the default site)
+        /// Site elevation (file header; for CSV the csv.* parameter)
         SITE_ELEVATION = 203 => f64 |m: &BpvWeather| site(m).elevation, "site.elevation"
             .unit("m").calculated_parameter();
         /// Direct normal irradiance
@@ -110,10 +124,16 @@ static INFO: ModelInfo = ModelInfo {
 
 impl BpvWeather {
     fn weather_params(&self) -> WeatherParams {
+        let p = &self.params;
         WeatherParams {
-            file: self.params.file.clone(),
-            format: self.params.format,
-            ..WeatherParams::default()
+            file: p.file.clone(),
+            format: p.format,
+            site: Site {
+                latitude: p.csv_latitude,
+                longitude: p.csv_longitude,
+                utc_offset: p.csv_utc_offset,
+                elevation: p.csv_elevation,
+            },
         }
     }
 }
@@ -129,12 +149,13 @@ impl FmuModel for BpvWeather {
 
     fn validate(&self) -> Vec<Problem> {
         let mut p = fmu_export::declared_problems(self);
-        // `format` is also a declared choice: report it once.
+        // `format` and the site (`csv.*` here) are declared with their bounds: report
+        // them once, under the FMI names.
         p.extend(
             self.weather_params()
                 .validate()
                 .into_iter()
-                .filter(|q| q.variable != "format"),
+                .filter(|q| q.variable != "format" && !q.variable.starts_with("site.")),
         );
         p
     }
