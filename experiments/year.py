@@ -87,9 +87,11 @@ def build_master() -> Path:
 
 # --------------------------------------------------------------------------- weather
 
-def read_weather(weather_fmu: Path, weather_file: Path) -> dict:
-    """The weather file through BpvWeather (FMPy): its site header and the hourly values
-    at the hour midpoints (k - 0.5) * 3600 s, k = 1..8760."""
+def read_weather(weather_fmu: Path, weather_file: Path, values: dict | None = None) -> dict:
+    """The weather file through BpvWeather (FMPy), with the weather parameters ``values``
+    (``--set weather.NAME=VALUE``, e.g. a plain CSV's ``csv.latitude``) as the year
+    master sets them: its site and the hourly values at the hour midpoints
+    (k - 0.5) * 3600 s, k = 1..8760."""
     from fmpy import extract, read_model_description
     from fmpy.fmi2 import FMU2Slave
     md = read_model_description(str(weather_fmu))
@@ -102,6 +104,16 @@ def read_weather(weather_fmu: Path, weather_file: Path) -> dict:
         fmu.setupExperiment(startTime=0.0)
         fmu.setString([vr["file"]], [str(weather_file)])
         fmu.enterInitializationMode()
+        types = {v.name: v.type for v in md.modelVariables}
+        for name, value in (values or {}).items():
+            if name not in vr:
+                raise ValueError(f"--set weather.{name}: BpvWeather has no variable {name!r}")
+            if types[name] == "Real":
+                fmu.setReal([vr[name]], [float(value)])
+            elif types[name] == "Integer":
+                fmu.setInteger([vr[name]], [int(value)])
+            else:
+                raise ValueError(f"--set weather.{name}: set {types[name]} variables otherwise")
         fmu.exitInitializationMode()
         names = ("site.latitude", "site.longitude", "site.utc_offset", "site.elevation")
         site = dict(zip((n.split(".")[1] for n in names), fmu.getReal([vr[n] for n in names])))
@@ -742,7 +754,7 @@ def run_study(weather_file: Path | str | None = None, strategies=STRATEGIES, day
     if not (1 <= days <= 365):
         raise ValueError(f"--days = {days}: 1 to 365")
     sets = list(plant_set or [])
-    plant_over = {}
+    plant_over, weather_over = {}, {}
     for item in sets:
         key, sep, value = item.partition("=")
         if not sep or "." not in key:
@@ -750,7 +762,9 @@ def run_study(weather_file: Path | str | None = None, strategies=STRATEGIES, day
         fmu, _, name = key.partition(".")
         if fmu == "plant":
             plant_over[name] = value
-    weather = read_weather(paths["weather"], weather_file)
+        elif fmu == "weather":
+            weather_over[name] = value
+    weather = read_weather(paths["weather"], weather_file, weather_over)
     check_site(plant_over, weather["site"], weather_file)
     if not Path(paths["year_master"]).is_file():
         build_master()

@@ -226,3 +226,18 @@ def test_year_tasks_on_a_dask_cluster_give_the_same_results(paths, tmp_path):
         assert r.pop("wall_s") > 0     # the only field that may differ
     assert json.dumps(dask, sort_keys=True) == json.dumps(local, sort_keys=True)
     assert len(resume.read_text().splitlines()) == len(items)
+
+
+def test_site_of_a_plain_csv_comes_from_the_weather_parameters(tmp_path):
+    # A plain CSV has no header: its site is BpvWeather's csv.* (as `--set weather.csv.*`
+    # gives it to the year master), and the site check compares against that.
+    csv = tmp_path / "year.csv"
+    csv.write_text("time,dni,dhi,ghi,t_amb,wind_speed\n0,0,0,0,10,1\n31536000,0,0,0,10,1\n")
+    w = year.read_weather(year.WEATHER_FMU, csv, {"csv.latitude": "40", "csv.longitude": "-105.25",
+                                                   "csv.utc_offset": "-7"})
+    assert (w["site"]["latitude"], w["site"]["longitude"], w["site"]["utc_offset"]) == (40.0, -105.25, -7.0)
+    year.check_site({"site.latitude": "40", "site.utc_offset": "-7"}, w["site"], csv)
+    with pytest.raises(ValueError, match="site.latitude = 40 does not match .* 23.5"):
+        year.check_site({"site.latitude": "40"}, year.read_weather(year.WEATHER_FMU, csv)["site"], csv)
+    with pytest.raises(ValueError, match="no variable 'csv.lat'"):
+        year.read_weather(year.WEATHER_FMU, csv, {"csv.lat": "40"})
