@@ -7,6 +7,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -49,7 +50,7 @@ def test_year_study_on_seven_days(master, tmp_path):
     proc = subprocess.run([sys.executable, "-m", "experiments", "year", "--days", "7", "--out", str(out)],
                           cwd=ROOT, capture_output=True, text=True)
     assert proc.returncode == 0, proc.stderr
-    assert "7/7" in proc.stderr or "days" in proc.stderr    # the progress bar
+    assert re.search(r"\b(\d+)/\1 days", proc.stderr), proc.stderr    # the bar, at its end
     s = json.loads((out / "summary.json").read_text())
     assert s["days"] == 7 and s["weather_file"] == "723170TYA.CSV"
     assert s["site"]["latitude"] == pytest.approx(36.1)

@@ -167,6 +167,31 @@ fn get1(f: &Fmu, i: &mut InstanceCS, name: &str) -> Result<f64> {
 
 /// The controller instance, its input references, and (u_cmd, mode, switches).
 type Ctrl = (InstanceCS, Vec<u32>, (u32, u32, u32));
+/// The controller's sample at `t` over `dt` (Gauss–Seidel): plant outputs `po` (I_av,
+/// beta, sun_zenith, I_dif) in, its `u_cmd` (into `u`, and set on the plant as `u_in`)
+/// and `mode` out. No controller: nothing.
+fn sample_controller(
+    ctrl: &mut Option<Ctrl>,
+    pi: &mut InstanceCS,
+    u_in: u32,
+    po: &[f64],
+    (t, dt): (f64, f64),
+    (u, mode): (&mut [f64; 1], &mut [i32; 1]),
+) -> Result<()> {
+    let Some((ci, c_in, (u_vr, mode_vr, _))) = ctrl else {
+        return Ok(());
+    };
+    ci.set_real(c_in, &po[..4])
+        .map_err(e("controller inputs"))?;
+    ci.do_step(t, dt, true)
+        .map_err(|err| format!("controller step at t = {t}: {err}"))?;
+    ci.get_real(&[*u_vr], u).map_err(e("controller u_cmd"))?;
+    ci.get_integer(&[*mode_vr], mode)
+        .map_err(e("controller mode"))?;
+    pi.set_real(&[u_in], u).map_err(e("plant u_cmd"))?;
+    Ok(())
+}
+
 /// The thermal instance and its input, output (T, f_T) and total references.
 type Therm = (InstanceCS, Vec<u32>, Vec<u32>, Vec<u32>);
 
@@ -505,41 +530,36 @@ fn simulate(a: &Args) -> Result<String> {
             if po[0] == 0.0 && po[3] == 0.0 && resting {
                 let limit = MAX_LONG.min(DAY - k % DAY).min(n_steps - k);
                 let n = night_step(&mut wi, &w_out, &mut w, t, limit, a.diffuse)?;
+                let moved0 = get1(&plant, &mut pi, "t_moving")?;
+                sample_controller(
+                    &mut ctrl,
+                    &mut pi,
+                    u_in,
+                    &po,
+                    (t, n as f64),
+                    (&mut u, &mut mode),
+                )?;
+                pi.do_step(t, n as f64, true)
+                    .map_err(|err| format!("plant step at t = {t}: {err}"))?;
+                // The step is exact only if the axis never left the stop: then the
+                // controller saw at every sample what it was given at t.
+                if tracker
+                    && (get1(&plant, &mut pi, "beta")? != beta_max
+                        || get1(&plant, &mut pi, "t_moving")? != moved0
+                        || mode[0] != 1)
                 {
-                    let moved0 = get1(&plant, &mut pi, "t_moving")?;
-                    if let Some((ci, c_in, (u_vr, mode_vr, _))) = &mut ctrl {
-                        ci.set_real(c_in, &po[..4])
-                            .map_err(e("controller inputs"))?;
-                        ci.do_step(t, n as f64, true)
-                            .map_err(|err| format!("controller step at t = {t}: {err}"))?;
-                        ci.get_real(&[*u_vr], &mut u)
-                            .map_err(e("controller u_cmd"))?;
-                        ci.get_integer(&[*mode_vr], &mut mode)
-                            .map_err(e("controller mode"))?;
-                        pi.set_real(&[u_in], &u).map_err(e("plant u_cmd"))?;
-                    }
-                    pi.do_step(t, n as f64, true)
-                        .map_err(|err| format!("plant step at t = {t}: {err}"))?;
-                    // The step is exact only if the axis never left the stop: then the
-                    // controller saw at every sample what it was given at t.
-                    if tracker
-                        && (get1(&plant, &mut pi, "beta")? != beta_max
-                            || get1(&plant, &mut pi, "t_moving")? != moved0
-                            || mode[0] != 1)
-                    {
-                        return Err(format!(
-                            "the night step [{t}, {}) is not exact: the axis moved; rerun with --no-long-steps",
-                            t + n as f64
-                        ));
-                    }
-                    long_steps += 1;
-                    long_s += n;
-                    k += n;
-                    if k.is_multiple_of(DAY) {
-                        days.close(read_totals(&mut pi, &mut ctrl, &mut therm)?);
-                    }
-                    continue;
+                    return Err(format!(
+                        "the night step [{t}, {}) is not exact: the axis moved; rerun with --no-long-steps",
+                        t + n as f64
+                    ));
                 }
+                long_steps += 1;
+                long_s += n;
+                k += n;
+                if k.is_multiple_of(DAY) {
+                    days.close(read_totals(&mut pi, &mut ctrl, &mut therm)?);
+                }
+                continue;
             }
         }
         pi.set_real(&p_in, &[w[0], dhi(&w)])
@@ -550,19 +570,9 @@ fn simulate(a: &Args) -> Result<String> {
                 .map_err(e("plant bio_scale"))?;
         }
         pi.get_real(&p_out, &mut po).map_err(e("plant get"))?;
-        if let Some((ci, c_in, (u_vr, mode_vr, _))) = &mut ctrl {
-            ci.set_real(c_in, &po[..4])
-                .map_err(e("controller inputs"))?;
-            ci.do_step(t, 1.0, true)
-                .map_err(|err| format!("controller step at t = {t}: {err}"))?;
-            ci.get_real(&[*u_vr], &mut u)
-                .map_err(e("controller u_cmd"))?;
-            ci.get_integer(&[*mode_vr], &mut mode)
-                .map_err(e("controller mode"))?;
-            pi.set_real(&[u_in], &u).map_err(e("plant u_cmd"))?;
-            if mode[0] == 2 {
-                days.acc.mode2_s += 1.0;
-            }
+        sample_controller(&mut ctrl, &mut pi, u_in, &po, (t, 1.0), (&mut u, &mut mode))?;
+        if ctrl.is_some() && mode[0] == 2 {
+            days.acc.mode2_s += 1.0;
         }
         if let Some((ti, t_in, _, _)) = &mut therm {
             ti.set_real(t_in, &[po[4], w[2], w[3]])
