@@ -613,18 +613,26 @@ impl<M: FmuModel> Instance<M> {
         if self.s.dirty {
             self.s.model.initialize(self.s.start_time);
             self.s.dirty = false;
-            self.hold_finite();
+            // Only a step is refused for a non-finite output; here it is just not held.
+            let _ = self.hold_finite();
         }
     }
 
-    /// Remember the value of every computed Real that is finite now.
-    fn hold_finite(&mut self) {
+    /// Remember the value of every computed Real that is finite now, and name the first
+    /// output that is not. One pass, since it runs after every step. Holding the finite
+    /// values even when some output is not changes nothing a master can read: fmi2GetReal
+    /// returns a finite value itself, and the held value only of one that is not.
+    fn hold_finite(&mut self) -> Option<&'static str> {
+        let mut non_finite_output = None;
         for (c, held) in self.computed.iter().zip(self.s.held.iter_mut()) {
             let x = (c.get)(&self.s.model);
             if x.is_finite() {
                 *held = x;
+            } else if c.output && non_finite_output.is_none() {
+                non_finite_output = Some(c.name);
             }
         }
+        non_finite_output
     }
 
     /// fmi2ExitInitializationMode: validate the parameter set as a whole and report
@@ -1039,11 +1047,10 @@ impl<M: FmuModel> Instance<M> {
         }
         // A safety net rather than physics: a non-finite output is never handed to a
         // master as if it were a result.
-        if let Some(name) = self.first_non_finite_output() {
+        if let Some(name) = self.hold_finite() {
             let t = self.s.time;
             return Ok(self.discard(&format!("output {name} is not finite after the step"), t));
         }
-        self.hold_finite();
         self.s.time = end;
         self.s.last_successful_time = end;
         if self.enabled(Status::Ok) {
@@ -1072,12 +1079,6 @@ impl<M: FmuModel> Instance<M> {
             }
         }
         Status::Discard
-    }
-
-    fn first_non_finite_output(&self) -> Option<&'static str> {
-        self.computed
-            .iter()
-            .find_map(|c| (c.output && !(c.get)(&self.s.model).is_finite()).then_some(c.name))
     }
 
     /// fmi2GetRealStatus(fmi2LastSuccessfulTime).
