@@ -159,7 +159,7 @@ impl Plant {
             MountType::Tracker => {
                 let target = if self.params.mech.start_aligned {
                     // Aligned: tilt = zenith, so the sun is normal to the array.
-                    self.optics(start_time).sun.zenith
+                    self.optics(start_time).sun.zenith()
                 } else {
                     self.params.mech.beta_start
                 };
@@ -203,7 +203,7 @@ impl Plant {
         let dni = match dni_ext {
             Some(x) => x,
             None if o.dni_clear.is_nan() => {
-                clear_sky_dni(day.dni_scale, o.sun.zenith, o.sun.sin_alpha)
+                clear_sky_dni(day.dni_scale, o.sun.zenith(), o.sun.sin_alpha)
             }
             None => o.dni_clear,
         };
@@ -232,15 +232,17 @@ impl Plant {
             StandbyMode::SunUp => (if day.sun_up(t) { d.p_standby } else { 0.0 }, s.e_standby),
         };
 
+        // One inverse sine for both (SunPosition::zenith is 90° − altitude).
+        let altitude = o.sun.altitude();
         self.outputs = PlantOutputs {
             beta: s.beta,
             omega: s.omega,
             s_actuator: self.s_memo.get(s.beta, |b| d.linkage.s(b)),
             // The hard stop sets β exactly to the limit, so equality is the test.
             at_limit: tracker && (s.beta >= d.beta_max || s.beta <= d.beta_min),
-            sun_zenith: o.sun.zenith,
+            sun_zenith: 90.0 - altitude,
             sun_azimuth: o.sun.azimuth(&day.sun),
-            sun_altitude: o.sun.altitude,
+            sun_altitude: altitude,
             dni,
             xi: o.xi,
             i_av: light.beam + i_dif_av + d.noise.at(t),

@@ -277,7 +277,7 @@ mod tests {
             let p = SunPosition::at(&day, f64::from(k) * 900.0);
             let (e, n) = p.east_north(&day);
             let fast = fixed_cos_incidence_vector(p.sin_alpha, e, n, tilt, gamma);
-            let slow = fixed_cos_incidence(p.zenith, p.azimuth(&day), 23.5, 180.0);
+            let slow = fixed_cos_incidence(p.zenith(), p.azimuth(&day), 23.5, 180.0);
             assert!((fast - slow).abs() < 1e-9, "k = {k}: {fast} vs {slow}");
         }
     }

@@ -238,10 +238,8 @@ pub struct SunPosition {
     pub sin_alpha: f64,
     /// cos α = sin θ_z (≥ 0).
     pub cos_alpha: f64,
-    /// Altitude α, degrees (negative at night).
-    pub altitude: f64,
-    /// Zenith θ_z = 90° − α, degrees.
-    pub zenith: f64,
+    /// cos ω, kept for [`SunPosition::east_north`].
+    pub cos_omega: f64,
 }
 
 impl SunPosition {
@@ -271,22 +269,32 @@ impl SunPosition {
             o.omega = hour_angle(c / 3600.0 + day.solar_time_correction);
         }
         for o in out.iter_mut() {
-            let cos_omega = o.omega.to_radians().cos();
+            o.cos_omega = o.omega.to_radians().cos();
             o.sin_alpha = sin_altitude(
                 day.sin_phi,
                 day.cos_phi,
                 day.sin_delta,
                 day.cos_delta,
-                cos_omega,
+                o.cos_omega,
             );
         }
         for o in out.iter_mut() {
-            o.altitude = o.sin_alpha.asin().to_degrees();
-        }
-        for o in out.iter_mut() {
             o.cos_alpha = (1.0 - o.sin_alpha * o.sin_alpha).max(0.0).sqrt();
-            o.zenith = 90.0 - o.altitude;
         }
+    }
+
+    /// Altitude α, degrees (negative at night). Computed on demand, not per RK4 stage:
+    /// the stages need only sin α and cos α, and with the DNI from the input (the
+    /// weather-driven runs) nothing but the outputs needs the angle itself.
+    #[inline]
+    pub fn altitude(&self) -> f64 {
+        self.sin_alpha.asin().to_degrees()
+    }
+
+    /// Zenith θ_z = 90° − α, degrees.
+    #[inline]
+    pub fn zenith(&self) -> f64 {
+        90.0 - self.altitude()
     }
 
     /// A placeholder for buffers (hour angle 0, sun on the horizon).
@@ -294,17 +302,17 @@ impl SunPosition {
         omega: 0.0,
         sin_alpha: 0.0,
         cos_alpha: 1.0,
-        altitude: 0.0,
-        zenith: 90.0,
+        cos_omega: 1.0,
     };
 
     /// East and north components of the unit vector toward the sun (up = sin α):
     /// `east = −cos δ sin ω`, `north = cos φ sin δ − sin φ cos δ cos ω`.
     /// Equivalent to `cos α · (sin, cos)(azimuth)` without the inverse cosine.
     pub fn east_north(&self, day: &DayConstants) -> (f64, f64) {
-        let (sin_w, cos_w) = self.omega.to_radians().sin_cos();
+        // sin_cos is (sin, cos): the kept cosine is the one it would compute.
+        let sin_w = self.omega.to_radians().sin();
         let east = -day.cos_delta * sin_w;
-        let north = day.cos_phi * day.sin_delta - day.sin_phi * day.cos_delta * cos_w;
+        let north = day.cos_phi * day.sin_delta - day.sin_phi * day.cos_delta * self.cos_omega;
         (east, north)
     }
 
@@ -395,8 +403,8 @@ mod tests {
         // Solar noon: t_s = 12 → clock = (12 − EoT/60)·3600 = 12.025 h.
         let p = SunPosition::at(&day, 12.025 * 3600.0);
         assert!(p.omega.abs() < 1e-9);
-        assert!((p.altitude - 89.9502).abs() < 1e-3, "{}", p.altitude);
-        assert!((p.zenith - 0.0498).abs() < 1e-3);
+        assert!((p.altitude() - 89.9502).abs() < 1e-3, "{}", p.altitude());
+        assert!((p.zenith() - 0.0498).abs() < 1e-3);
         // φ > δ: the noon sun is (just) south. 0.05° from the zenith the azimuth is
         // ill-conditioned (ω is only zero to round-off), hence the loose tolerance.
         assert!(
@@ -414,14 +422,14 @@ mod tests {
         let am = SunPosition::at(&day, noon - 3.0 * 3600.0);
         let pm = SunPosition::at(&day, noon + 3.0 * 3600.0);
         // ω = ∓45°: same altitude, azimuths mirror about south.
-        assert!((am.altitude - pm.altitude).abs() < 1e-9);
+        assert!((am.altitude() - pm.altitude()).abs() < 1e-9);
         let (a_am, a_pm) = (am.azimuth(&day), pm.azimuth(&day));
         assert!(a_am > 0.0 && a_am < 180.0 && a_pm > 180.0 && a_pm < 360.0);
         assert!((a_am + a_pm - 360.0).abs() < 1e-9);
         // Hand check at ω = −45°: sin α = sin23.5 sin23.4498 + cos23.5 cos23.4498 cos45
         // = 0.39875·0.39795 + 0.91706·0.91741·0.70711 = 0.15869 + 0.59491 = 0.75360,
         // α = 48.90°.
-        assert!((am.altitude - 48.90).abs() < 0.01, "{}", am.altitude);
+        assert!((am.altitude() - 48.90).abs() < 0.01, "{}", am.altitude());
         // June morning in the tropics: the sun rises north of east (azimuth < 90°).
         assert!(a_am < 90.0, "{a_am}");
     }
@@ -448,7 +456,7 @@ mod tests {
             let p = SunPosition::at(&day, k as f64 * 1800.0);
             let a = p.azimuth(&day);
             assert!(a.is_finite() && (0.0..360.0).contains(&a));
-            assert!((p.altitude - day.delta).abs() < 1e-6);
+            assert!((p.altitude() - day.delta).abs() < 1e-6);
         }
         // Sun exactly at the zenith: finite.
         let a = azimuth(1.0, 0.0, 0.4, 0.9, 0.4, 0.0);
@@ -462,12 +470,12 @@ mod tests {
         for k in 0..=96 {
             let p = SunPosition::at(&day, k as f64 * 900.0);
             let a = p.azimuth(&day);
-            assert!(p.altitude.is_finite() && p.zenith.is_finite() && a.is_finite());
+            assert!(p.altitude().is_finite() && p.zenith().is_finite() && a.is_finite());
             assert!((0.0..360.0).contains(&a));
         }
         // Midnight: below the horizon, sun to the north.
         let p = SunPosition::at(&day, 0.0);
-        assert!(p.altitude < 0.0);
+        assert!(p.altitude() < 0.0);
         let a = p.azimuth(&day);
         assert!(!(90.0..=270.0).contains(&a), "{a}");
     }
@@ -520,9 +528,34 @@ mod tests {
         for (c, m) in clock.iter().zip(&many) {
             let one = SunPosition::at(&day, *c);
             let bits = |p: &SunPosition| {
-                [p.omega, p.sin_alpha, p.cos_alpha, p.altitude, p.zenith].map(f64::to_bits)
+                [
+                    p.omega,
+                    p.sin_alpha,
+                    p.cos_alpha,
+                    p.cos_omega,
+                    p.altitude(),
+                    p.zenith(),
+                ]
+                .map(f64::to_bits)
             };
             assert_eq!(bits(&one), bits(m), "clock {c}");
+        }
+    }
+
+    #[test]
+    fn east_north_with_the_kept_cosine_is_the_sin_cos_form_bit_for_bit() {
+        let day = DayConstants::new(&design_site(), 172);
+        for k in 0..2000 {
+            let p = SunPosition::at(&day, 43.21 * f64::from(k));
+            let (sin_w, cos_w) = p.omega.to_radians().sin_cos();
+            let east = -day.cos_delta * sin_w;
+            let north = day.cos_phi * day.sin_delta - day.sin_phi * day.cos_delta * cos_w;
+            let (e, n) = p.east_north(&day);
+            assert_eq!(
+                (e.to_bits(), n.to_bits()),
+                (east.to_bits(), north.to_bits()),
+                "k = {k}"
+            );
         }
     }
 
@@ -581,6 +614,6 @@ mod tests {
             SunPosition::at(&d1, 43_200.0),
             SunPosition::at(&d2, 43_200.0),
         );
-        assert!(p1.altitude != p2.altitude);
+        assert!(p1.altitude() != p2.altitude());
     }
 }

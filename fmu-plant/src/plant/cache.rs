@@ -100,7 +100,16 @@ impl Day {
             TimeAbove::Never => false,
             TimeAbove::Always => true,
             TimeAbove::Within(w) => {
-                let x = (t - self.noon).rem_euclid(DAY);
+                // rem_euclid without its fmod where |t − noon| < DAY (t in this day),
+                // where fmod returns its argument exactly: the same bits.
+                let x = t - self.noon;
+                let x = if x.abs() >= DAY {
+                    x.rem_euclid(DAY)
+                } else if x < 0.0 {
+                    x + DAY
+                } else {
+                    x
+                };
                 x.min(DAY - x) < w
             }
         }
@@ -176,8 +185,9 @@ pub(super) struct Optics {
     pub(super) t: f64,
     pub(super) sun: SunPosition,
     pub(super) xi: f64,
-    /// Clear-sky DNI, W/m²; NaN where it was not needed (ξ = 0 at both times computed
-    /// together: no stage can use it), computed on demand for the outputs.
+    /// Clear-sky DNI, W/m²; NaN where it was not needed (ξ = 0 at every time computed
+    /// together, or the DNI is the input's: no stage can use it), computed on demand
+    /// for the outputs.
     pub(super) dni_clear: f64,
     /// cos of the incidence on the fixed plane (fixed mount only, else 0).
     pub(super) cos_fixed: f64,
@@ -411,9 +421,11 @@ pub(super) fn optics_in_day(day: &Day, d: &Derived, t: &[f64], clock: &[f64], ou
         };
     }
     // The DNI only reaches the stages through ξ·DNI: skip Meinel where ξ = 0
-    // (night, or a sun below the canyon cut-off altitude) at every lane.
-    if any_lit {
-        let zenith: [f64; 2 * BLOCK] = std::array::from_fn(|i| sun[i].zenith);
+    // (night, or a sun below the canyon cut-off altitude) at every lane, and where the
+    // DNI is the input's (`sky.source = 2`: no stage reads the clear sky; the outputs
+    // compute it on demand from the NaN).
+    if any_lit && d.source != SkySource::Input {
+        let zenith: [f64; 2 * BLOCK] = std::array::from_fn(|i| sun[i].zenith());
         let sin_alpha: [f64; 2 * BLOCK] = std::array::from_fn(|i| sun[i].sin_alpha);
         let mut m = [0.0; 2 * BLOCK];
         meinel_many(&zenith[..n], &sin_alpha[..n], &mut m);
