@@ -141,10 +141,12 @@ impl Plant {
     /// The optics are a function of time alone, so those of every stage time of the
     /// block (each substep's midpoint and end; its start is the previous end) are
     /// computed first, lane by lane, which lets the CPU overlap their libm calls
-    /// ([`SunPosition::at_many`]); then the substeps run in order. Inside the day's
-    /// certified dark window ([`Day::dark`]) no optics are computed at all. Both give
-    /// the bits of the plain path, substep by substep with its three stage optics
-    /// (`plain = true`, which the tests compare against).
+    /// ([`SunPosition::at_many`]); then the substeps run in order. Where the block has
+    /// no beam (the day's certified dark window, [`Day::dark`], or DNI = 0 from the
+    /// input) no optics are computed at all: without diffuse light either its substeps
+    /// are dark, else every stage sees the same diffuse I_eff at a resting tilt. All
+    /// give the bits of the plain path, substep by substep with its three stage optics
+    /// (`Path::Plain`, which the tests compare against).
     fn run_block(&mut self, b: &[f64], path: Path) {
         let n = b.len() - 1;
         let dni_ext =
@@ -161,11 +163,12 @@ impl Plant {
         }
         // Diffuse light reaches the array even where the beam is shaded off.
         let no_diffuse = self.derived.diffuse_factor * self.inputs.dhi_in == 0.0;
+        // No beam: DNI = 0 from the input, or the whole block in the dark window.
+        let mut beamless = false;
         if path == Path::Fast {
             self.day_clock(b[0]);
-            // No diffuse light, and DNI = 0 from the input or the whole block in the
-            // dark window.
-            if no_diffuse && (dni_ext == Some(0.0) || self.day.dark(b[0], b[n])) {
+            beamless = dni_ext == Some(0.0) || self.day.dark(b[0], b[n]);
+            if beamless && no_diffuse {
                 for i in 0..n {
                     self.dark_substep(b[i], b[i + 1]);
                 }
@@ -183,11 +186,21 @@ impl Plant {
             times[2 * i + 1] = t1;
         }
         let mut stage = [Optics::ZERO; 2 * BLOCK + 1];
-        stage[0] = match self.end_optics {
-            Some(o) if o.t == b[0] => o,
-            _ => self.optics(b[0]),
-        };
-        self.optics_many(&times[..2 * n], &mut stage[1..]);
+        if beamless {
+            // Diffuse light only: a stage reads its optics only through the beam ξ·DNI,
+            // which is +0 at every stage whatever the sun (ξ·0 with ξ > 0, or ξ = 0),
+            // as it is for these stand-ins with ξ = 0. No sun is computed.
+            stage[0].t = b[0];
+            for (o, &t) in stage[1..].iter_mut().zip(&times[..2 * n]) {
+                o.t = t;
+            }
+        } else {
+            stage[0] = match self.end_optics {
+                Some(o) if o.t == b[0] => o,
+                _ => self.optics(b[0]),
+            };
+            self.optics_many(&times[..2 * n], &mut stage[1..]);
+        }
         let d = &self.derived;
         let at_rest = path == Path::Fast
             && match d.mount {
@@ -198,13 +211,14 @@ impl Plant {
                 }
             };
         if at_rest {
-            self.rest_block(b, &stage[..=2 * n], dni_ext);
+            self.rest_block(b, &stage[..=2 * n], dni_ext, beamless);
         } else {
             for i in 0..n {
                 self.substep_with(b[i], b[i + 1], Some(&stage[2 * i..2 * i + 3]));
             }
         }
-        self.end_optics = Some(stage[2 * n]);
+        // The stand-ins have no sun for the outputs: they compute their own.
+        self.end_optics = (!beamless).then_some(stage[2 * n]);
     }
 
     /// The substeps of a block in which the axis does not move: stuck at the block's
@@ -213,7 +227,10 @@ impl Plant {
     /// β, so the stage values are computed first, lane by lane like the optics (their
     /// exponentials overlap), then the RK4 sums in order with
     /// [`dynamics::rest_rk4`], which is the plain path's stuck RK4 written out.
-    fn rest_block(&mut self, b: &[f64], stage: &[Optics], dni_ext: Option<f64>) {
+    ///
+    /// `beamless`: no stage has a beam, so every stage has the same I_eff (the diffuse
+    /// light on the one tilt β), computed once.
+    fn rest_block(&mut self, b: &[f64], stage: &[Optics], dni_ext: Option<f64>, beamless: bool) {
         let n = b.len() - 1;
         let d = &self.derived;
         let diffuse = d.diffuse_factor * self.inputs.dhi_in;
@@ -229,11 +246,18 @@ impl Plant {
         // The block's start is the previous end: usually in the memo.
         let o = &stage[0];
         (i_eff[0], f[0]) = self.memo.eval(o, light(o), beta, d);
-        for (i, o) in i_eff.iter_mut().zip(stage).skip(1) {
-            *i = self.memo.irradiance(o, light(o), beta, d);
-        }
-        for (f, &i) in f.iter_mut().zip(&i_eff).take(stage.len()).skip(1) {
-            *f = bio_response(i, d.bio.i_sat);
+        if beamless {
+            // I_eff and f_bio are pure functions of (beam = +0, diffuse, β): the same
+            // bits at every stage.
+            i_eff = [i_eff[0]; 2 * BLOCK + 1];
+            f = [f[0]; 2 * BLOCK + 1];
+        } else {
+            for (i, o) in i_eff.iter_mut().zip(stage).skip(1) {
+                *i = self.memo.irradiance(o, light(o), beta, d);
+            }
+            for (f, &i) in f.iter_mut().zip(&i_eff).take(stage.len()).skip(1) {
+                *f = bio_response(i, d.bio.i_sat);
+            }
         }
         let mut r = [Rates::default(); 2 * BLOCK + 1];
         for ((r, &f), &i) in r.iter_mut().zip(&f).zip(&i_eff) {

@@ -693,7 +693,7 @@ fn tiny_and_off_grid_steps_integrate_everything() {
 #[derive(Default, Debug)]
 struct FastPathsSeen {
     steps: usize,
-    /// Steps that ended in a dark block (no optics cached at the end).
+    /// Steps that ended in a dark or beamless block (no optics cached at the end).
     dark: usize,
     /// Steps that ended with a dark fixed point (later dark substeps skipped).
     fixed_point: usize,
@@ -1291,6 +1291,54 @@ fn diffuse_light_reaches_the_array_where_the_beam_is_shaded() {
     // The aperture is tilted by |β|: I_dif(β) = dhi (1 + cos β) / 2.
     let expect = 80.0 * (1.0 + o.beta.to_radians().cos()) / 2.0;
     assert!((o.i_eff - expect).abs() < 1e-9 && o.p_bio > 0.0, "{o:?}");
+}
+
+#[test]
+fn fast_paths_equal_plain_under_diffuse_light_without_a_beam() {
+    // Blocks without a beam but with diffuse light skip the sun and, at rest, compute
+    // one I_eff for all their stages: measured DNI 0 under a cloud (tracker moving and
+    // parked, fixed mount), and a clear-sky afternoon below the canyon cut-off.
+    let hours = |h: f64| h * 3600.0;
+    let external = |kind: MountType| {
+        let mut p = PlantParams::default();
+        p.sky.source = SkySource::Input as i32;
+        p.mount.kind = kind as i32;
+        p.sky.diffuse_factor = 0.9;
+        p
+    };
+    let cloud = |t: f64| (hours(11.2)..hours(11.6)).contains(&t);
+    for kind in [MountType::Tracker, MountType::Fixed] {
+        let seen = fast_equals_plain(
+            &format!("{kind:?}, a cloud, 1 s"),
+            external(kind),
+            hours(11.0),
+            hours(11.8),
+            1.0,
+            |t, o| PlantInputs {
+                dni_in: if cloud(t) { 0.0 } else { 820.0 },
+                dhi_in: 90.0 + (t / 300.0).sin() * 30.0,
+                // Tracking, then a held command (parked on a stop) under the cloud.
+                u_cmd: if t < hours(11.4) { track(o) } else { 0.0 },
+                ..PlantInputs::default()
+            },
+        );
+        assert!(
+            seen.dark > 1300 && seen.dark < seen.steps - 700,
+            "{kind:?}: {seen:?}"
+        );
+    }
+    let seen = fast_equals_plain(
+        "clear sky below the cut-off, diffuse, 2 s",
+        PlantParams::default(),
+        hours(15.8),
+        hours(17.0),
+        2.0,
+        |t, o| PlantInputs {
+            dhi_in: 40.0 + (t / 500.0).cos() * 10.0,
+            ..tracking(t, o)
+        },
+    );
+    assert!(seen.dark > 1500 && seen.dark < seen.steps, "{seen:?}");
 }
 
 #[test]
