@@ -256,11 +256,20 @@ def _run_local(fn, todo, files, workers, retries, on_result, on_failure) -> None
         pool = ProcessPoolExecutor(min(workers, len(pending)), mp_context=ctx)
         inflight: dict = {}
         solo = None       # whether the task that broke this pool was running alone
+        broken = False    # the pool refused a task: a worker died (maybe an idle one)
         try:
-            while (pending and solo is None) or inflight:
-                while pending and solo is None and may_submit(inflight):
+            while (pending and solo is None and not broken) or inflight:
+                while pending and solo is None and not broken and may_submit(inflight):
                     i, item = pending.popleft()
-                    inflight[pool.submit(fn, item, paths)] = (i, item)
+                    try:
+                        inflight[pool.submit(fn, item, paths)] = (i, item)
+                    except BrokenProcessPool:
+                        # Not run, so not a suspect; the tasks in flight report the
+                        # death below, and the rest go to a fresh pool.
+                        pending.appendleft((i, item))
+                        broken = True
+                if not inflight:
+                    break
                 running = len(inflight)
                 finished, _ = wait(inflight, return_when=FIRST_COMPLETED)
                 for fut in finished:
