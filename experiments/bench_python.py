@@ -141,27 +141,35 @@ def scaling_tasks(n: int = 24) -> list:
     return [(("scaling", i), "dual", {"plant": {"array.P": 55.0 + i}}, opt) for i in range(n)]
 
 
-def time_scaling(n: int = 24) -> dict:
-    """Wall seconds of the same ``n``-task sweep on 1 and 2 local processes and on Dask
-    LocalClusters of 1 and 2 workers (cluster start-up timed apart), the Dask cost of a
-    task that does nothing, and whether all four gave the same bits."""
+def time_scaling(n: int = 24, repeat: int = 3) -> dict:
+    """Wall seconds (best of ``repeat``: a 5 s sweep on a shared machine varies by a third)
+    of the same ``n``-task sweep on 1 and 2 local processes and on Dask LocalClusters of 1
+    and 2 workers (cluster start-up timed apart), the Dask cost of a task that does
+    nothing, and whether all runs gave the same bits."""
     from . import sweep
     from .executor import execute, local_cluster
 
     tasks = scaling_tasks(n)
     out, results = {}, {}
     for workers in (1, 2):
-        t0 = time.perf_counter()
-        results[f"local {workers}"] = sweep.run_tasks(tasks, workers=workers, label=f"{workers} local")
-        out[f"local_{workers}_s"] = time.perf_counter() - t0
+        best = math.inf
+        for k in range(max(1, repeat)):
+            t0 = time.perf_counter()
+            results[f"local {workers} #{k}"] = sweep.run_tasks(tasks, workers=workers,
+                                                              label=f"{workers} local")
+            best = min(best, time.perf_counter() - t0)
+        out[f"local_{workers}_s"] = best
     for workers in (1, 2):
         t0 = time.perf_counter()
         with local_cluster(workers) as cluster:
             out[f"dask_{workers}_startup_s"] = time.perf_counter() - t0
-            t0 = time.perf_counter()
-            results[f"dask {workers}"] = sweep.run_tasks(tasks, label=f"local:{workers}",
-                                                         scheduler=cluster.scheduler_address)
-            out[f"dask_{workers}_s"] = time.perf_counter() - t0
+            best = math.inf
+            for k in range(max(1, repeat)):
+                t0 = time.perf_counter()
+                results[f"dask {workers} #{k}"] = sweep.run_tasks(
+                    tasks, label=f"local:{workers}", scheduler=cluster.scheduler_address)
+                best = min(best, time.perf_counter() - t0)
+            out[f"dask_{workers}_s"] = best
             if workers == 1:
                 t0 = time.perf_counter()
                 execute(_noop, range(4 * n), files={"plant": sweep.PLANT_FMU, "controller": sweep.CONTROLLER_FMU},
@@ -170,14 +178,15 @@ def time_scaling(n: int = 24) -> dict:
     # As JSON: NaN (Mode II time of an unrecorded run) then compares equal to itself.
     bits = {name: json.dumps([sweep.encode_result(r[t[0]]) for t in tasks]) for name, r in results.items()}
     out["identical"] = len(set(bits.values())) == 1
-    out["tasks"] = n
+    out["tasks"], out["repeat"] = n, max(1, repeat)
     return out
 
 
 def print_scaling(s: dict) -> None:
     n = s["tasks"]
     print()
-    print(f"-- scaling: the same {n}-task sweep (dual-mode, 10:00-14:00, 1 s steps) --")
+    print(f"-- scaling: the same {n}-task sweep (dual-mode, 10:00-14:00, 1 s steps), best of "
+          f"{s.get('repeat', 1)} --")
     for name, label in (("local_1", "local executor, 1 process"), ("local_2", "local executor, 2 processes"),
                         ("dask_1", "Dask LocalCluster, 1 worker (local:1)"),
                         ("dask_2", "Dask LocalCluster, 2 workers (local:2)")):
@@ -188,7 +197,7 @@ def print_scaling(s: dict) -> None:
     task = s["local_1_s"] / n
     print(f"  Dask per-task overhead (no-op tasks on local:1): {s['dask_noop_per_task_s'] * 1e3:.1f} ms, "
           f"{100 * s['dask_noop_per_task_s'] / task:.1f} % of a {task * 1e3:.0f} ms task")
-    print(f"  the four runs give the same bits: {'yes' if s['identical'] else 'NO'}")
+    print(f"  every run gives the same bits: {'yes' if s['identical'] else 'NO'}")
 def time_year(*extra: str) -> tuple[float, int]:
     """(wall seconds, exit code) of ``python -m experiments year [extra]`` into a temporary
     directory (``make year`` runs it with no extra arguments)."""
@@ -323,7 +332,7 @@ def main(rel_tol: float = 1e-3, json_path: str | None = None, rust_json: str | N
 
     scale = None
     if scaling:
-        scale = time_scaling()
+        scale = time_scaling(repeat=repeat)
         print_scaling(scale)
         ok = ok and scale["identical"]
     t_year3 = t_year = math.nan
