@@ -151,25 +151,22 @@ def time_scaling(n: int = 24, repeat: int = 3) -> dict:
 
     tasks = scaling_tasks(n)
     out, results = {}, {}
-    for workers in (1, 2):
+
+    def best_of(name: str, **how) -> float:
         best = math.inf
         for k in range(max(1, repeat)):
             t0 = time.perf_counter()
-            results[f"local {workers} #{k}"] = sweep.run_tasks(tasks, workers=workers,
-                                                              label=f"{workers} local")
+            results[f"{name} #{k}"] = sweep.run_tasks(tasks, label=name, **how)
             best = min(best, time.perf_counter() - t0)
-        out[f"local_{workers}_s"] = best
+        return best
+
+    for workers in (1, 2):
+        out[f"local_{workers}_s"] = best_of(f"{workers} local", workers=workers)
     for workers in (1, 2):
         t0 = time.perf_counter()
         with local_cluster(workers) as cluster:
             out[f"dask_{workers}_startup_s"] = time.perf_counter() - t0
-            best = math.inf
-            for k in range(max(1, repeat)):
-                t0 = time.perf_counter()
-                results[f"dask {workers} #{k}"] = sweep.run_tasks(
-                    tasks, label=f"local:{workers}", scheduler=cluster.scheduler_address)
-                best = min(best, time.perf_counter() - t0)
-            out[f"dask_{workers}_s"] = best
+            out[f"dask_{workers}_s"] = best_of(f"local:{workers}", scheduler=cluster.scheduler_address)
             if workers == 1:
                 t0 = time.perf_counter()
                 execute(_noop, range(4 * n), files={"plant": sweep.PLANT_FMU, "controller": sweep.CONTROLLER_FMU},

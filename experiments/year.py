@@ -450,18 +450,25 @@ def _figures(s: dict, main: dict[str, dict], out: Path) -> list[str]:
         tag(fig, "Monthly gain of dual-mode over Baselines A and B")
         save(fig, "monthly_gain.png")
 
-    fig, axes = plt.subplots(1, 2, figsize=(12, 4.2))
-    for i, c in enumerate(strategies):
-        off = (i - (len(strategies) - 1) / 2) * w
-        axes[0].bar(x + off, s["monthly"][c]["H_over_MJm2"], w, color=COLORS[c], label=lab(c))
-        axes[1].bar(x + off, s["monthly"][c]["t_over_band_h"], w, color=COLORS[c], label=lab(c))
-    axes[0].set_ylabel("dose H_over above I_sat (MJ/m²)")
-    axes[1].set_ylabel("banded exposure t_over_band (h above I_sat + 20 W/m²)")
-    for ax in axes:
-        ax.set_xticks(x, MONTHS)
-    axes[0].legend(fontsize=8)
-    tag(fig, "Monthly over-saturation: exposure dose and banded exposure")
-    save(fig, "monthly_exposure.png")
+    def monthly_pair(rows: dict, ylabels: tuple[str, str], title: str, name: str, draw) -> None:
+        """Two monthly panels side by side: ``rows`` maps a strategy to its (left, right)
+        series, ``draw(ax, i, c, y)`` puts the i-th strategy's series y on a panel."""
+        fig, axes = plt.subplots(1, 2, figsize=(12, 4.2))
+        for i, (c, pair) in enumerate(rows.items()):
+            for ax, y in zip(axes, pair):
+                draw(ax, i, c, y)
+        for ax, ylabel in zip(axes, ylabels):
+            ax.set_ylabel(ylabel)
+            ax.set_xticks(x, MONTHS)
+        axes[0].legend(fontsize=8)
+        tag(fig, title)
+        save(fig, name)
+
+    monthly_pair({c: (s["monthly"][c]["H_over_MJm2"], s["monthly"][c]["t_over_band_h"]) for c in strategies},
+                 ("dose H_over above I_sat (MJ/m²)", "banded exposure t_over_band (h above I_sat + 20 W/m²)"),
+                 "Monthly over-saturation: exposure dose and banded exposure", "monthly_exposure.png",
+                 lambda ax, i, c, y: ax.bar(x + (i - (len(strategies) - 1) / 2) * w, y, w,
+                                            color=COLORS[c], label=lab(c)))
 
     if "dual" in main:
         sw = _arr(main["dual"], "switches")
@@ -537,17 +544,11 @@ def _figures(s: dict, main: dict[str, dict], out: Path) -> list[str]:
         save(fig, f"week_{kind}.png")
 
     if s.get("thermal"):
-        fig, axes = plt.subplots(1, 2, figsize=(12, 4.2))
-        for c, r in s["thermal"].items():
-            axes[0].plot(x, r["monthly_T_peak_C"], "o-", color=COLORS[c], label=lab(c))
-            axes[1].plot(x, r["monthly_hours_above_T_max"], "o-", color=COLORS[c], label=lab(c))
-        axes[0].set_ylabel("monthly peak culture temperature T_peak (°C)")
-        axes[1].set_ylabel("hours at or above T_max")
-        for ax in axes:
-            ax.set_xticks(x, MONTHS)
-        axes[0].legend(fontsize=8)
-        tag(fig, "Thermal coupling (BpvThermal): monthly peak temperature and hours above T_max")
-        save(fig, "thermal_monthly.png")
+        monthly_pair({c: (r["monthly_T_peak_C"], r["monthly_hours_above_T_max"]) for c, r in s["thermal"].items()},
+                     ("monthly peak culture temperature T_peak (°C)", "hours at or above T_max"),
+                     "Thermal coupling (BpvThermal): monthly peak temperature and hours above T_max",
+                     "thermal_monthly.png",
+                     lambda ax, i, c, y: ax.plot(x, y, "o-", color=COLORS[c], label=lab(c)))
     return names
 
 

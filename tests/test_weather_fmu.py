@@ -315,6 +315,22 @@ def _with_field(lines: list[str], line: int, field: int, value: str) -> str:
     return "".join(lines[:line - 1] + [",".join(f)] + lines[line:])
 
 
+def _read_with_gaps(weather_fmu, tmp_path: Path, lines: list[str], edits, name: str, *init):
+    """Write ``lines`` with each (line, field, value) of ``edits`` replaced to ``name``,
+    read it through the FMU (``init`` after the path, e.g. the format), and return the
+    midpoints, the missing-value warnings and every message."""
+    text = "".join(lines)
+    for line, field, value in edits:
+        text = _with_field(text.splitlines(keepends=True), line, field, value)
+    path = tmp_path / name
+    path.write_text(text)
+    w = Weather(weather_fmu, tmp_path / "fmu", name)
+    w.init(str(path), *init)
+    got = midpoints(w)
+    w.close()
+    return got, [m for m in w.messages if "missing value" in m], w.messages
+
+
 def _epw_lines(tmp_path: Path) -> list[str]:
     data, meta = pvlib.iotools.read_tmy3(str(TMY3), map_variables=True)
     epw = tmp_path / "base.epw"
@@ -373,19 +389,11 @@ def test_empty_file_parameter_is_an_error_naming_it(weather_fmu, tmp_path):
 
 def test_missing_values_are_filled_with_one_warning_per_column(weather_fmu, pvlib_tmy3, tmp_path):
     expected, _ = pvlib_tmy3
-    lines = _tmy3_lines()
     # DNI missing on data rows 6 and 8 (lines 8 and 10), dry bulb on row 101 (line 103).
-    text = _with_field(lines, 8, 7, "-9900")
-    text = _with_field(text.splitlines(keepends=True), 10, 7, "-9900")
-    text = _with_field(text.splitlines(keepends=True), 103, 31, "-9900")
-    path = tmp_path / "gaps.csv"
-    path.write_text(text)
-    w = Weather(weather_fmu, tmp_path / "fmu", "gaps")
-    w.init(str(path), 1)
-    got = midpoints(w)
-    w.close()
-    warnings = [m for m in w.messages if "missing value" in m]
-    assert len(warnings) == 2, w.messages
+    got, warnings, messages = _read_with_gaps(
+        weather_fmu, tmp_path, _tmy3_lines(), [(8, 7, "-9900"), (10, 7, "-9900"), (103, 31, "-9900")],
+        "gaps.csv", 1)
+    assert len(warnings) == 2, messages
     assert any("'DNI (W/m^2)'" in m and "2 missing values" in m for m in warnings), warnings
     assert any("'Dry-bulb (C)'" in m and "1 missing value " in m for m in warnings), warnings
     dni, t_amb = OUTPUTS.index("dni"), OUTPUTS.index("t_amb")
@@ -409,19 +417,11 @@ def test_the_fmu_ships_a_weather_file_in_its_resources(weather_fmu, pvlib_tmy3, 
 
 def test_epw_missing_markers_are_filled_with_one_warning_per_column(weather_fmu, pvlib_tmy3, tmp_path):
     expected, _ = pvlib_tmy3
-    lines = _epw_lines(tmp_path)
     # Data row k is on line 9 + k: DNI 9999 on row 12, dry bulb 99.9 on rows 40 and 41.
-    text = _with_field(lines, 21, 14, "9999")
-    text = _with_field(text.splitlines(keepends=True), 49, 6, "99.9")
-    text = _with_field(text.splitlines(keepends=True), 50, 6, "99.9")
-    path = tmp_path / "gaps.epw"
-    path.write_text(text)
-    w = Weather(weather_fmu, tmp_path / "fmu", "epw_gaps")
-    w.init(str(path))
-    got = midpoints(w)
-    w.close()
-    warnings = [m for m in w.messages if "missing value" in m]
-    assert len(warnings) == 2, w.messages
+    got, warnings, messages = _read_with_gaps(
+        weather_fmu, tmp_path, _epw_lines(tmp_path), [(21, 14, "9999"), (49, 6, "99.9"), (50, 6, "99.9")],
+        "gaps.epw")
+    assert len(warnings) == 2, messages
     assert any("1 missing value " in m and "9999" in m for m in warnings), warnings
     assert any("2 missing values" in m and "99.9" in m for m in warnings), warnings
     dni, t_amb = OUTPUTS.index("dni"), OUTPUTS.index("t_amb")
