@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="BpvController" guid="{212ab826-1b0e-5a26-2b1a-121a16a1fbb1}" description="Dual-mode tilt controller of a bio-photovoltaic tube array: sampled PID on the tilt with irradiance-triggered defocusing (hysteresis), anti-windup, slew-rate limit and rigid dead zone" author="BPV FMU project" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="BpvController" guid="{ad271bf1-5f2f-0d93-fcc4-dda8d9e84944}" description="Dual-mode tilt controller of a bio-photovoltaic tube array: sampled PID on the tilt with irradiance-triggered defocusing (hysteresis), anti-windup, slew-rate limit and rigid dead zone" author="BPV FMU project" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="BpvController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -46,8 +46,8 @@
     <ScalarVariable name="I_dif" valueReference="4" description="Diffuse share of I_av, from the plant's I_dif_av: tilting attenuates only the rest (0: the paper's clear-sky law)" causality="input" variability="continuous">
       <Real unit="W/m2" min="0" max="10000" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="strategy" valueReference="100" description="Control law. 1 = dual_mode: track the sun below I_sat, defocus above it (paper 2.3); 2 = tracking: continuous sun tracking (Baseline B)" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="1" max="2" start="1"/>
+    <ScalarVariable name="strategy" valueReference="100" description="Control law. 1 = dual_mode: track the sun below I_sat, defocus above it (paper 2.3); 2 = tracking: continuous sun tracking (Baseline B); 3 = diffuse_optimal: dual mode on the closed-form optimum of beam plus diffuse light: face beta_opt (flat under overcast), defocus to I_sat toward the horizontal (MODEL.md 8.2)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="3" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="I_sat" valueReference="101" description="Saturation irradiance: the defocusing setpoint (must be &gt; 0)" causality="parameter" variability="tunable" initial="exact">
       <Real unit="W/m2" min="1" max="10000" start="450"/>
@@ -82,6 +82,9 @@
     <ScalarVariable name="beta_hw" valueReference="111" description="Rigid dead zone: the command never takes the tilt beyond +-beta_hw (must be &gt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="deg" min="0" max="90" start="70"/>
     </ScalarVariable>
+    <ScalarVariable name="deadband" valueReference="112" description="Hold the axis (u_cmd = 0, no integral update) while |beta_ref - beta| &lt; deadband, so the tracker moves in steps (0: the paper's PID)" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="deg" min="0" max="90" start="0"/>
+    </ScalarVariable>
     <ScalarVariable name="u_cmd" valueReference="300" description="Commanded tilt rate, held between samples (0 before the first sample)" causality="output" variability="discrete" initial="calculated">
       <Real unit="deg/s"/>
     </ScalarVariable>
@@ -100,23 +103,33 @@
     <ScalarVariable name="error" valueReference="305" description="beta_ref - beta at the last sample (0 before the first sample)" causality="output" variability="discrete" initial="calculated">
       <Real unit="deg"/>
     </ScalarVariable>
+    <ScalarVariable name="I_max" valueReference="306" description="The most light any tilt gives at the last sample (strategy 3; strategies 1, 2: I_filt; 0 before the first sample)" causality="output" variability="discrete" initial="calculated">
+      <Real unit="W/m2"/>
+    </ScalarVariable>
+    <ScalarVariable name="beta_opt" valueReference="307" description="The tilt that gives I_max at the last sample (strategy 3; strategies 1, 2: sun_zenith; 0 before the first sample)" causality="output" variability="discrete" initial="calculated">
+      <Real unit="deg"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="17" dependencies=""/>
       <Unknown index="18" dependencies=""/>
       <Unknown index="19" dependencies=""/>
       <Unknown index="20" dependencies=""/>
       <Unknown index="21" dependencies=""/>
       <Unknown index="22" dependencies=""/>
+      <Unknown index="23" dependencies=""/>
+      <Unknown index="24" dependencies=""/>
+      <Unknown index="25" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="17"/>
       <Unknown index="18"/>
       <Unknown index="19"/>
       <Unknown index="20"/>
       <Unknown index="21"/>
       <Unknown index="22"/>
+      <Unknown index="23"/>
+      <Unknown index="24"/>
+      <Unknown index="25"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

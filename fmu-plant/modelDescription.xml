@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="BpvPlant" guid="{32a0257f-e5fa-e61f-fa6a-748de74dd0a0}" description="Bio-photovoltaic tube array on a tilt tracker: sun position, clear-sky DNI, canyon factor, Steele biology, linkage limits, velocity servo with Stribeck friction (RK4 at mech.h), energy accounting" author="BPV FMU project" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="BpvPlant" guid="{a8fe0a8a-b715-fb68-29d3-14b1896fb928}" description="Bio-photovoltaic tube array on a tilt tracker: sun position, clear-sky DNI, canyon factor, Steele biology, linkage limits, velocity servo with Stribeck friction (RK4 at mech.h), energy accounting" author="BPV FMU project" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="BpvPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -180,8 +180,14 @@
     <ScalarVariable name="mech.stiction" valueReference="171" description="Stick-slip rule of the tilt axis. 1 = capture: end-of-substep capture, the first version (ill-conditioned exposure and duty cycle); 2 = event_located: stops located inside the substep by bisection, at most 4 pieces per substep" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="2" start="2"/>
     </ScalarVariable>
-    <ScalarVariable name="mech.standby_mode" valueReference="172" description="When the tracker electronics draw mech.P_standby. 1 = whole_run: the whole run (the paper); 2 = sun_up: only while the sun is above the horizon (electronics that sleep at night)" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="1" max="2" start="1"/>
+    <ScalarVariable name="mech.standby_mode" valueReference="172" description="When the tracker electronics draw mech.P_standby. 1 = whole_run: the whole run (the paper); 2 = sun_up: only while the sun is above the horizon (electronics that sleep at night); 3 = sleep_when_idle: mech.P_standby while awake, mech.P_sleep once the axis has been idle (u_cmd = 0, omega = 0) for mech.sleep_delay" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="3" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="mech.P_sleep" valueReference="173" description="Draw of the tracker electronics while asleep (mech.standby_mode = 3)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="W" min="0" max="1000000" start="0.35"/>
+    </ScalarVariable>
+    <ScalarVariable name="mech.sleep_delay" valueReference="174" description="Idle time after the last command or motion before the electronics sleep (mech.standby_mode = 3)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" max="1000000000" start="300"/>
     </ScalarVariable>
     <ScalarVariable name="sensor.noise_sigma" valueReference="180" description="Standard deviation of the Gaussian noise on I_av (0: none)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="W/m2" min="0" max="10000" start="0"/>
@@ -279,11 +285,12 @@
     <ScalarVariable name="H_over" valueReference="353" description="Exposure dose above saturation, the integral of max(0, I_eff - bio.I_sat)" causality="output" variability="continuous" initial="calculated">
       <Real unit="J/m2" displayUnit="kJ/m2"/>
     </ScalarVariable>
+    <ScalarVariable name="t_awake" valueReference="354" description="Time the tracker electronics drew mech.P_standby (standby_mode 1: the whole run; 2: sun-up time; 3: time awake; fixed mount: 0)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="s"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="50" dependencies=""/>
-      <Unknown index="51" dependencies=""/>
       <Unknown index="52" dependencies=""/>
       <Unknown index="53" dependencies=""/>
       <Unknown index="54" dependencies=""/>
@@ -307,10 +314,11 @@
       <Unknown index="72" dependencies=""/>
       <Unknown index="73" dependencies=""/>
       <Unknown index="74" dependencies=""/>
+      <Unknown index="75" dependencies=""/>
+      <Unknown index="76" dependencies=""/>
+      <Unknown index="77" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="48"/>
-      <Unknown index="49"/>
       <Unknown index="50"/>
       <Unknown index="51"/>
       <Unknown index="52"/>
@@ -336,6 +344,9 @@
       <Unknown index="72"/>
       <Unknown index="73"/>
       <Unknown index="74"/>
+      <Unknown index="75"/>
+      <Unknown index="76"/>
+      <Unknown index="77"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

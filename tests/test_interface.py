@@ -85,8 +85,10 @@ ONLY_IN_FMU: dict[str, dict[str, str]] = {
         "bio.eta_ext": "not in the reference model; its default 1 is the paper's numbers",
         "mech.standby_mode": "not in the reference model; its default 1 is the paper's "
                              "standby over the whole run",
+        "mech.P_sleep": "only used by mech.standby_mode = 3, which the reference model lacks",
+        "mech.sleep_delay": "only used by mech.standby_mode = 3, which the reference model lacks",
     },
-    "controller": {},
+    "controller": {"deadband": "not in the reference model; its default 0 is the paper's PID"},
     "inputs": {"dhi_in": "diffuse light (MODEL.md section 3) is not in the reference model; "
                          "at its default 0 the FMU's equations are the reference's"},
 }

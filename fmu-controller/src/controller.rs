@@ -21,6 +21,9 @@ pub enum Strategy {
     DualMode = 1,
     /// Continuous sun tracking, never defocus (Baseline B).
     Tracking = 2,
+    /// Diffuse-optimal dual mode (MODEL.md §8.2): the same filter, hysteresis and PID,
+    /// with the targets of the closed-form optimum of beam plus isotropic diffuse light.
+    DiffuseOptimal = 3,
 }
 
 impl Strategy {
@@ -29,6 +32,7 @@ impl Strategy {
         match value {
             1 => Some(Self::DualMode),
             2 => Some(Self::Tracking),
+            3 => Some(Self::DiffuseOptimal),
             _ => None,
         }
     }
@@ -74,6 +78,12 @@ pub struct ControllerState {
     pub next_k: u64,
     /// Filtered irradiance I_f, W/m² (the `I_filt` output).
     pub i_f: f64,
+    /// Filtered diffuse share I_df, W/m² (strategy 3).
+    pub i_df: f64,
+    /// The most light any tilt gives, W/m², at the last sample (strategy 3; else I_f).
+    pub i_max: f64,
+    /// The tilt that gives it, deg, at the last sample (strategy 3; else θ_z).
+    pub beta_opt: f64,
     /// False until the first sample has initialised I_f (and β_prev).
     pub filter_initialised: bool,
     /// Current mode.
@@ -101,6 +111,9 @@ impl Default for ControllerState {
             start_time: 0.0,
             next_k: 0,
             i_f: 0.0,
+            i_df: 0.0,
+            i_max: 0.0,
+            beta_opt: 0.0,
             filter_initialised: false,
             mode: Mode::Tracking,
             switches: 0,
@@ -312,20 +325,42 @@ impl Controller {
 
         // 2. Filter; the first sample initialises I_f.
         let first = !s.filter_initialised;
+        let strategy = p.strategy();
+        let diffuse_optimal = strategy == Strategy::DiffuseOptimal;
         if first {
             s.i_f = i_av;
+            s.i_df = i_dif;
             s.filter_initialised = true;
         } else {
             let a = self.filter_a;
             s.i_f = a * s.i_f + (1.0 - a) * i_av;
+            if diffuse_optimal {
+                s.i_df = a * s.i_df + (1.0 - a) * i_dif;
+            }
         }
         let i_f = s.i_f;
+        // §8.2: the optimum over the tracker's tilt of beam plus isotropic sky; strategies
+        // 1 and 2 report I_f and θ_z (their Mode I target) in its place.
+        let optimum = if diffuse_optimal {
+            Optimum::of(i_f, s.i_df, sun_zenith)
+        } else {
+            Optimum {
+                i_max: i_f,
+                beta_opt: sun_zenith,
+                r_m: i_f,
+                half_sky: 0.0,
+            }
+        };
+        s.i_max = optimum.i_max;
+        s.beta_opt = optimum.beta_opt;
 
-        // 3. Mode, with hysteresis. Tracking (Baseline B) never leaves Mode I.
-        let new_mode = match (p.strategy(), s.mode) {
+        // 3. Mode, with hysteresis: on I_f (strategy 1), on I_max (strategy 3).
+        // Tracking (Baseline B) never leaves Mode I.
+        let level = optimum.i_max;
+        let new_mode = match (strategy, s.mode) {
             (Strategy::Tracking, _) => Mode::Tracking,
-            (Strategy::DualMode, Mode::Tracking) if i_f > p.i_sat + p.di_hys => Mode::Defocusing,
-            (Strategy::DualMode, Mode::Defocusing) if i_f < p.i_sat - p.di_hys => Mode::Tracking,
+            (_, Mode::Tracking) if level > p.i_sat + p.di_hys => Mode::Defocusing,
+            (_, Mode::Defocusing) if level < p.i_sat - p.di_hys => Mode::Tracking,
             (_, m) => m,
         };
         if new_mode != s.mode {
@@ -336,31 +371,43 @@ impl Controller {
 
         // 4. Target tilt. Tilting attenuates only the beam share b = I_f − I_dif of the
         // sensor's light (§8); with I_dif = 0 this is eq. 13, θ* = acos(I_sat / I_f).
-        let mut beta_ref = sun_zenith;
-        let b = i_f - i_dif;
-        if s.mode == Mode::Defocusing && b > 0.0 && p.i_sat - i_dif < b {
-            // The ratio is in [0, 1) here; the limit only keeps an invalid (negative)
-            // I_sat from producing NaN.
-            let ratio = (p.i_sat - i_dif).max(0.0) / b;
-            let theta_star = limit(ratio, -1.0, 1.0).acos().to_degrees();
-            beta_ref = sun_zenith - theta_star;
+        let mut beta_ref = optimum.beta_opt;
+        if diffuse_optimal {
+            // §8.2: the tilt toward the horizontal that gives exactly I_sat.
+            if s.mode == Mode::Defocusing && optimum.i_max > p.i_sat && optimum.r_m > 0.0 {
+                let ratio = (p.i_sat - optimum.half_sky) / optimum.r_m;
+                beta_ref -= limit(ratio, -1.0, 1.0).acos().to_degrees();
+            }
+        } else {
+            let b = i_f - i_dif;
+            if s.mode == Mode::Defocusing && b > 0.0 && p.i_sat - i_dif < b {
+                // The ratio is in [0, 1) here; the limit only keeps an invalid (negative)
+                // I_sat from producing NaN.
+                let ratio = (p.i_sat - i_dif).max(0.0) / b;
+                let theta_star = limit(ratio, -1.0, 1.0).acos().to_degrees();
+                beta_ref = sun_zenith - theta_star;
+            }
         }
         let beta_ref = limit(beta_ref, p.beta_min, p.beta_max);
 
-        // 5. PID, derivative on measurement, conditional anti-windup.
+        // 5. PID, derivative on measurement, conditional anti-windup; §8.3: inside the
+        // deadband the axis is held (u = 0, no integral update).
         let ts = p.ts;
         let e = beta_ref - beta;
-        let integral = s.integral + e * ts;
-        // β_prev = β at the first sample: no derivative kick.
-        let beta_prev = if first { beta } else { s.beta_prev };
-        let derivative = (beta - beta_prev) / ts;
-        let mut u = p.k_p * e + p.k_i * integral - p.k_d * derivative;
-        // As written in §8: the update is discarded when it would push further into
-        // saturation; u keeps the value computed with it and is then saturated.
-        if !(u.abs() > p.omega_max && sign(e) == sign(u)) {
-            s.integral = integral;
+        let mut u = 0.0;
+        if !(p.deadband > 0.0 && e.abs() < p.deadband) {
+            let integral = s.integral + e * ts;
+            // β_prev = β at the first sample: no derivative kick.
+            let beta_prev = if first { beta } else { s.beta_prev };
+            let derivative = (beta - beta_prev) / ts;
+            u = p.k_p * e + p.k_i * integral - p.k_d * derivative;
+            // As written in §8: the update is discarded when it would push further into
+            // saturation; u keeps the value computed with it and is then saturated.
+            if !(u.abs() > p.omega_max && sign(e) == sign(u)) {
+                s.integral = integral;
+            }
+            u = limit(u, -p.omega_max, p.omega_max);
         }
-        u = limit(u, -p.omega_max, p.omega_max);
 
         // 6. Rigid dead zone ±β_hw.
         let hw = p.beta_hw;
@@ -408,6 +455,62 @@ impl Controller {
     /// `error`, deg: β_ref − β at the last sample (0 before the first).
     pub fn error(&self) -> f64 {
         self.state.error
+    }
+
+    /// `I_max`, W/m²: the most light any tilt gives at the last sample (§8.2; I_f
+    /// under strategies 1 and 2; 0 before the first sample).
+    pub fn i_max(&self) -> f64 {
+        self.state.i_max
+    }
+
+    /// `beta_opt`, deg: the tilt that gives `I_max` (§8.2; θ_z under strategies 1 and
+    /// 2; 0 before the first sample).
+    pub fn beta_opt(&self) -> f64 {
+        self.state.beta_opt
+    }
+}
+
+/// The closed-form optimum of §8.2 over the tracker's tilt β:
+/// `I_eff(β) = R_m·cos(β − β_opt) + D_h/2`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Optimum {
+    /// `I_max = R_m + D_h/2`, W/m².
+    pub i_max: f64,
+    /// `β_opt`, deg.
+    pub beta_opt: f64,
+    /// `R_m`, W/m².
+    pub r_m: f64,
+    /// `D_h/2`, W/m²: what the sky gives on top of the cosine term.
+    pub half_sky: f64,
+}
+
+impl Optimum {
+    /// From the filtered sensor `i_f` (beam on a sun-facing plane plus its diffuse
+    /// share), the filtered diffuse share `i_df` and the zenith `theta_z` (deg).
+    pub fn of(i_f: f64, i_df: f64, theta_z: f64) -> Self {
+        let (sin_z, cos_z) = theta_z.to_radians().sin_cos();
+        // B = ξ·DNI; the sensor's diffuse I_dif(θ_z) = D_h (1 + cos θ_z)/2.
+        let beam = (i_f - i_df).max(0.0);
+        let d_h = if 1.0 + cos_z > 1e-9 {
+            2.0 * i_df / (1.0 + cos_z)
+        } else {
+            0.0
+        };
+        let c = beam * cos_z + 0.5 * d_h;
+        let s = beam * sin_z;
+        let r_m = c.hypot(s);
+        // No light: the paper's Mode I target.
+        let beta_opt = if r_m > 0.0 {
+            s.atan2(c).to_degrees()
+        } else {
+            theta_z
+        };
+        Self {
+            i_max: r_m + 0.5 * d_h,
+            beta_opt,
+            r_m,
+            half_sky: 0.5 * d_h,
+        }
     }
 }
 

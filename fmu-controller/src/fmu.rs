@@ -16,6 +16,12 @@ pub const STRATEGIES: &[Choice] = &[
         "track the sun below I_sat, defocus above it (paper 2.3)",
     ),
     (2, "tracking", "continuous sun tracking (Baseline B)"),
+    (
+        3,
+        "diffuse_optimal",
+        "dual mode on the closed-form optimum of beam plus diffuse light: face beta_opt \
+         (flat under overcast), defocus to I_sat toward the horizontal (MODEL.md 8.2)",
+    ),
 ];
 
 // Value references: inputs 1–9, parameters 100–199, outputs 300–399. Held outputs
@@ -72,6 +78,10 @@ fmu_export::declare_variables! {
         /// Rigid dead zone: the command never takes the tilt beyond +-beta_hw (must be > 0)
         BETA_HW = 111 => beta_hw: f64 = 70.0, "beta_hw"
             .unit("deg").range(0.0, 90.0).above(0.0).parameter();
+        /// Hold the axis (u_cmd = 0, no integral update) while |beta_ref - beta| <
+        /// deadband, so the tracker moves in steps (0: the paper's PID)
+        DEADBAND = 112 => deadband: f64 = 0.0, "deadband"
+            .unit("deg").range(0.0, 90.0).tunable();
     }
 
     computed {
@@ -92,6 +102,14 @@ fmu_export::declare_variables! {
             .int_range(0, i32::MAX).output().discrete().depends_on(&[]);
         /// beta_ref - beta at the last sample (0 before the first sample)
         ERROR = 305 => f64 |m| m.error(), "error"
+            .unit("deg").output().discrete().depends_on(&[]);
+        /// The most light any tilt gives at the last sample (strategy 3; strategies 1, 2:
+        /// I_filt; 0 before the first sample)
+        I_MAX = 306 => f64 |m| m.i_max(), "I_max"
+            .unit("W/m2").output().discrete().depends_on(&[]);
+        /// The tilt that gives I_max at the last sample (strategy 3; strategies 1, 2:
+        /// sun_zenith; 0 before the first sample)
+        BETA_OPT = 307 => f64 |m| m.beta_opt(), "beta_opt"
             .unit("deg").output().discrete().depends_on(&[]);
     }
 }
@@ -202,7 +220,7 @@ mod tests {
         for v in Controller::variables() {
             let tunable = matches!(
                 v.name,
-                "I_sat" | "dI_hys" | "K_p" | "K_i" | "K_d" | "omega_max"
+                "I_sat" | "dI_hys" | "K_p" | "K_i" | "K_d" | "omega_max" | "deadband"
             );
             assert_eq!(v.variability == Variability::Tunable, tunable, "{}", v.name);
             if v.causality == Causality::Output {

@@ -11,7 +11,7 @@ pub mod controller;
 pub mod fmu;
 
 pub use controller::{
-    Controller, ControllerInputs, ControllerParams, ControllerState, Mode, Strategy,
+    Controller, ControllerInputs, ControllerParams, ControllerState, Mode, Optimum, Strategy,
 };
 
 // The 34 FMI 2.0 C symbols, only in the cdylib the packager builds; their `unsafe`

@@ -64,6 +64,12 @@ pub const STANDBY_MODES: &[Choice] = &[
         "sun_up",
         "only while the sun is above the horizon (electronics that sleep at night)",
     ),
+    (
+        3,
+        "sleep_when_idle",
+        "mech.P_standby while awake, mech.P_sleep once the axis has been idle (u_cmd = 0, \
+         omega = 0) for mech.sleep_delay",
+    ),
 ];
 
 /// `mount.type`: what carries the array.
@@ -246,6 +252,13 @@ fmu_export::declare_variables! {
         /// When the tracker electronics draw mech.P_standby
         MECH_STANDBY_MODE = 172 => standby_mode: i32 = 1, "mech.standby_mode"
             .choices(STANDBY_MODES).parameter();
+        /// Draw of the tracker electronics while asleep (mech.standby_mode = 3)
+        MECH_P_SLEEP = 173 => p_sleep: f64 = 0.35, "mech.P_sleep"
+            .unit("W").range(0.0, 1e6).parameter();
+        /// Idle time after the last command or motion before the electronics sleep
+        /// (mech.standby_mode = 3)
+        MECH_SLEEP_DELAY = 174 => sleep_delay: f64 = 300.0, "mech.sleep_delay"
+            .unit("s").range(0.0, 1e9).parameter();
     }
 
     /// Noise on the reference sensor (`sensor.*`).
@@ -338,6 +351,9 @@ fmu_export::declare_variables! {
         /// Exposure dose above saturation, the integral of max(0, I_eff - bio.I_sat)
         H_OVER = 353 => h_over: f64, "H_over"
             .unit("J/m2").display_unit("kJ/m2").output().depends_on(&[]);
+        /// Time the tracker electronics drew mech.P_standby (standby_mode 1: the whole
+        /// run; 2: sun-up time; 3: time awake; fixed mount: 0)
+        T_AWAKE = 354 => t_awake: f64, "t_awake" .unit("s").output().depends_on(&[]);
     }
 }
 

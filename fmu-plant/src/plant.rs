@@ -99,6 +99,8 @@ impl Plant {
                 t_over_band: 0.0,
                 h_over: 0.0,
                 e_standby: 0.0,
+                t_awake: 0.0,
+                last_active: Self::DEFAULT_START,
             },
             outputs: PlantOutputs::default(),
             day: Day::default(),
@@ -177,6 +179,8 @@ impl Plant {
             t_over_band: 0.0,
             h_over: 0.0,
             e_standby: 0.0,
+            t_awake: 0.0,
+            last_active: start_time,
         };
         self.update_outputs();
         // Only here: during initialisation the parameter set may still be one that
@@ -227,9 +231,28 @@ impl Plant {
         } else {
             0.0
         };
-        let (p_standby, e_standby) = match d.standby_mode {
-            StandbyMode::WholeRun => (d.p_standby, d.p_standby * (t - d.start_time)),
-            StandbyMode::SunUp => (if day.sun_up(t) { d.p_standby } else { 0.0 }, s.e_standby),
+        let run = t - d.start_time;
+        let (p_standby, e_standby, t_awake) = match d.standby_mode {
+            StandbyMode::WholeRun => (
+                d.p_standby,
+                d.p_standby * run,
+                if tracker { run } else { 0.0 },
+            ),
+            StandbyMode::SunUp => (
+                if day.sun_up(t) { d.p_standby } else { 0.0 },
+                s.e_standby,
+                s.t_awake,
+            ),
+            StandbyMode::SleepWhenIdle => {
+                // Awake over the next substep if it would count as such (step.rs).
+                let active = tracker && (inputs.u_cmd != 0.0 || s.omega != 0.0);
+                let awake = tracker && (active || t - s.last_active < d.sleep_delay);
+                (
+                    if awake { d.p_standby } else { d.p_sleep },
+                    d.p_standby * s.t_awake + d.p_sleep * (run - s.t_awake),
+                    s.t_awake,
+                )
+            }
         };
 
         // One inverse sine for both (SunPosition::zenith is 90° − altitude).
@@ -261,6 +284,7 @@ impl Plant {
             t_moving: s.t_moving,
             t_over_band: s.t_over_band,
             h_over: s.h_over,
+            t_awake,
             beta_min: d.beta_min,
             beta_max: d.beta_max,
         };
@@ -296,6 +320,7 @@ impl PlantOutputs {
             &mut self.t_moving,
             &mut self.t_over_band,
             &mut self.h_over,
+            &mut self.t_awake,
             &mut self.beta_min,
             &mut self.beta_max,
         ] {

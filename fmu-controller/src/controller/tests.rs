@@ -98,6 +98,7 @@ fn invalid_parameters_never_panic_and_stay_finite() {
         beta_min: 60.0,
         beta_max: 50.0,
         beta_hw: -1.0,
+        deadband: f64::NAN,
     };
     let mut c = controller(bad.clone());
     assert!(c.do_step(0.0, 1.0).is_err());
@@ -407,11 +408,7 @@ fn output_bounded_by_slew_rate_and_dead_zone_property() {
         let beta_hw = rng.range(5.0, 90.0);
         let lo = rng.range(-beta_hw, beta_hw);
         let params = ControllerParams {
-            strategy: if rng.unit() < 0.5 {
-                Strategy::DualMode as i32
-            } else {
-                Strategy::Tracking as i32
-            },
+            strategy: 1 + (rng.next_u64() % 3) as i32,
             i_sat: rng.range(50.0, 900.0),
             di_hys: rng.range(0.0, 60.0),
             k_p: rng.range(0.0, 5.0),
@@ -423,6 +420,11 @@ fn output_bounded_by_slew_rate_and_dead_zone_property() {
             beta_min: lo,
             beta_max: rng.range(lo, beta_hw),
             beta_hw,
+            deadband: if rng.unit() < 0.5 {
+                0.0
+            } else {
+                rng.range(0.0, 5.0)
+            },
         };
         let mut c = controller(params);
         assert!(c.validate().is_empty(), "{:?}", c.validate());
@@ -631,7 +633,7 @@ fn defaults_are_valid() {
 #[test]
 fn validation_reports_every_problem_with_name_and_value() {
     let c = controller(ControllerParams {
-        strategy: 3,
+        strategy: 4,
         i_sat: 0.0,
         di_hys: -1.0,
         k_p: -0.5,
@@ -643,6 +645,7 @@ fn validation_reports_every_problem_with_name_and_value() {
         beta_min: 10.0,
         beta_max: 5.0,
         beta_hw: 95.0,
+        deadband: -1.0,
     });
     let problems = c.validate();
     let found: Vec<(&str, &str)> = problems
@@ -650,7 +653,8 @@ fn validation_reports_every_problem_with_name_and_value() {
         .map(|p| (p.variable, p.value.as_str()))
         .collect();
     for want in [
-        ("strategy", "3"),
+        ("strategy", "4"),
+        ("deadband", "-1"),
         ("I_sat", "0"),
         ("dI_hys", "-1"),
         ("K_p", "-0.5"),
@@ -753,3 +757,194 @@ fn mode_ii_target_attenuates_only_the_beam_share() {
     let (_, sun) = run(800.0);
     assert_eq!(sun, 40.0);
 }
+
+// ------------------------------------------------- strategy 3 (§8.2) and deadband (§8.3)
+
+/// I_eff on a tracker tilt β (§3) from beam B = ξ·DNI and sky D_h.
+fn i_eff_at(beam: f64, d_h: f64, theta_z: f64, beta: f64) -> f64 {
+    beam * (theta_z - beta).to_radians().cos().max(0.0)
+        + d_h * (1.0 + beta.to_radians().cos()) / 2.0
+}
+
+#[test]
+fn optimum_is_the_brute_force_maximum_of_the_optics() {
+    let mut rng = Rng(22);
+    for _ in 0..500 {
+        let (beam, d_h, theta_z) = (
+            rng.range(0.0, 1000.0),
+            rng.range(0.0, 400.0),
+            rng.range(0.0, 89.0),
+        );
+        // What the plant's sensor shows: beam plus the diffuse on a sun-facing plane.
+        let i_dif = d_h * (1.0 + theta_z.to_radians().cos()) / 2.0;
+        let o = Optimum::of(beam + i_dif, i_dif, theta_z);
+        let best = (0..=18_000)
+            .map(|k| -90.0 + k as f64 * 0.01)
+            .map(|b| i_eff_at(beam, d_h, theta_z, b))
+            .fold(f64::NEG_INFINITY, f64::max);
+        assert!(
+            (o.i_max - best).abs() < 1e-6 * best.max(1.0),
+            "{o:?} vs {best}"
+        );
+        let at_opt = i_eff_at(beam, d_h, theta_z, o.beta_opt);
+        assert!(
+            (at_opt - o.i_max).abs() < 1e-9 * best.max(1.0),
+            "{o:?}: {at_opt}"
+        );
+        assert!(o.beta_opt >= -1e-9 && o.beta_opt <= theta_z + 1e-9, "{o:?}");
+    }
+    // No beam: stow flat. No light: the paper's target.
+    assert_eq!(Optimum::of(100.0, 100.0, 40.0).beta_opt, 0.0);
+    assert_eq!(Optimum::of(0.0, 0.0, 40.0).beta_opt, 40.0);
+}
+
+fn strategy(n: i32) -> ControllerParams {
+    ControllerParams {
+        strategy: n,
+        ..ControllerParams::default()
+    }
+}
+
+/// Run a controller over `n` samples of a clear-sky-like day without diffuse light.
+fn clear_run(params: ControllerParams) -> Vec<(f64, i32, f64, u32)> {
+    let mut c = controller(params);
+    let mut beta = 30.0;
+    (0..36_000)
+        .map(|k| {
+            let t = k as f64;
+            let theta_z = 80.0 - 70.0 * (std::f64::consts::PI * t / 36_000.0).sin();
+            let i_av = 1000.0 * theta_z.to_radians().cos().max(0.0);
+            c.inputs = ControllerInputs {
+                i_av,
+                beta,
+                sun_zenith: theta_z,
+                i_dif: 0.0,
+            };
+            c.do_step(t, 1.0).unwrap();
+            beta += 0.5 * c.u_cmd();
+            (c.u_cmd(), c.mode().value(), c.beta_ref(), c.switches())
+        })
+        .collect()
+}
+
+#[test]
+fn strategy_three_without_diffuse_light_is_strategy_one() {
+    let (one, three) = (clear_run(strategy(1)), clear_run(strategy(3)));
+    assert!(one.last().unwrap().3 >= 2, "the run must switch");
+    for (k, (a, b)) in one.iter().zip(&three).enumerate() {
+        assert_eq!((a.1, a.3), (b.1, b.3), "mode/switches at sample {k}");
+        assert!((a.0 - b.0).abs() <= 1e-9, "u at {k}: {} vs {}", a.0, b.0);
+        assert!(
+            (a.2 - b.2).abs() <= 1e-9,
+            "beta_ref at {k}: {} vs {}",
+            a.2,
+            b.2
+        );
+    }
+}
+
+#[test]
+fn strategy_three_defocuses_to_exactly_i_sat_with_diffuse_light() {
+    let (beam, d_h, theta_z): (f64, f64, f64) = (600.0, 250.0, 60.0);
+    let i_dif = d_h * (1.0 + theta_z.to_radians().cos()) / 2.0;
+    for (s, exact) in [(3, true), (1, false)] {
+        let mut c = controller(ControllerParams {
+            tau_f: 0.0,
+            ..strategy(s)
+        });
+        c.inputs = ControllerInputs {
+            i_av: beam + i_dif,
+            beta: 0.0,
+            sun_zenith: theta_z,
+            i_dif,
+        };
+        c.do_step(0.0, 1.0).unwrap();
+        assert_eq!(c.mode(), Mode::Defocusing);
+        let got = i_eff_at(beam, d_h, theta_z, c.beta_ref());
+        if exact {
+            assert!((got - 450.0).abs() < 1e-9, "strategy 3 gives {got}");
+            assert!(c.beta_ref() < theta_z, "toward the horizontal");
+        } else {
+            assert!((got - 450.0).abs() > 5.0, "strategy 1 gives {got}");
+        }
+    }
+}
+
+#[test]
+fn strategy_three_stows_flat_under_overcast() {
+    let mut c = controller(strategy(3));
+    for k in 0..10 {
+        c.inputs = ControllerInputs {
+            i_av: 120.0,
+            beta: 20.0,
+            sun_zenith: 50.0,
+            i_dif: 120.0,
+        };
+        c.do_step(k as f64, 1.0).unwrap();
+        assert_eq!(c.beta_ref(), 0.0);
+        assert_eq!(c.beta_opt(), 0.0);
+        assert!(c.u_cmd() < 0.0, "moves toward flat");
+    }
+}
+
+#[test]
+fn deadband_holds_the_axis_and_freezes_the_integral() {
+    let mut c = controller(ControllerParams {
+        deadband: 2.0,
+        omega_max: 100.0,
+        ..unfiltered()
+    });
+    sample_with(&mut c, 300.0, 39.0, 40.0);
+    assert_eq!(c.u_cmd(), 0.0, "|e| = 1 < 2: held");
+    assert_eq!(c.state.integral, 0.0);
+    assert_eq!(c.error(), 1.0);
+    sample_with(&mut c, 300.0, 37.5, 40.0);
+    assert!(c.u_cmd() > 0.0, "|e| = 2.5: moves");
+    assert_eq!(c.state.integral, 2.5);
+    // The derivative starts from the held β: no kick from the held samples.
+    let mut d = controller(ControllerParams {
+        deadband: 2.0,
+        ..unfiltered()
+    });
+    sample_with(&mut d, 300.0, 39.0, 40.0);
+    sample_with(&mut d, 300.0, 39.0, 43.0);
+    assert_eq!(d.u_cmd(), 1.4, "P + I saturated, no derivative term");
+    let mut e = controller(ControllerParams {
+        deadband: 2.0,
+        omega_max: 100.0,
+        ..unfiltered()
+    });
+    sample_with(&mut e, 300.0, 39.0, 40.0);
+    sample_with(&mut e, 300.0, 39.0, 43.0);
+    let expected = 1.25 * 4.0 + 0.05 * 4.0;
+    assert!((e.u_cmd() - expected).abs() < 1e-12, "{}", e.u_cmd());
+}
+
+/// FNV-1a over the bits of every sample's u_cmd, mode, beta_ref and switches of
+/// [`clear_run`].
+fn fingerprint(run: &[(f64, i32, f64, u32)]) -> u64 {
+    let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
+    for &(u, mode, beta_ref, switches) in run {
+        let words = [
+            u.to_bits(),
+            mode as u64,
+            beta_ref.to_bits(),
+            u64::from(switches),
+        ];
+        for b in words.iter().flat_map(|w| w.to_le_bytes()) {
+            hash = (hash ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    }
+    hash
+}
+
+#[test]
+fn deadband_zero_changes_nothing() {
+    // Pinned with the controller before strategy 3 and the deadband existed (computed
+    // with that version's code): the default PID gives the same bits at every sample.
+    let run = clear_run(ControllerParams::default());
+    assert_eq!(run.last().unwrap().3, 2, "two switches");
+    assert_eq!(fingerprint(&run), PRE_DEADBAND_FINGERPRINT);
+}
+
+const PRE_DEADBAND_FINGERPRINT: u64 = 8_467_165_606_710_575_419;

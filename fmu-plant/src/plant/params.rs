@@ -58,6 +58,8 @@ pub enum StandbyMode {
     WholeRun = 1,
     /// Only while the sun is above the horizon (electronics that sleep at night).
     SunUp = 2,
+    /// While awake; `mech.P_sleep` once the axis has been idle for `mech.sleep_delay`.
+    SleepWhenIdle = 3,
 }
 
 impl PlantParams {
@@ -99,6 +101,7 @@ impl PlantParams {
     pub fn standby_mode(&self) -> StandbyMode {
         match self.mech.standby_mode {
             2 => StandbyMode::SunUp,
+            3 => StandbyMode::SleepWhenIdle,
             _ => StandbyMode::WholeRun,
         }
     }
@@ -165,6 +168,9 @@ pub(super) struct Derived {
     pub(super) i_band: f64,
     pub(super) stiction: Stiction,
     pub(super) p_standby: f64,
+    /// `mech.P_sleep` (tracker only) and `mech.sleep_delay` (§7, standby_mode 3).
+    pub(super) p_sleep: f64,
+    pub(super) sleep_delay: f64,
     /// sin, cos of the fixed plane's tilt β_f and azimuth γ_f.
     pub(super) sin_cos_tilt: (f64, f64),
     pub(super) sin_cos_gamma: (f64, f64),
@@ -200,6 +206,12 @@ impl Derived {
             } else {
                 0.0
             },
+            p_sleep: if mount == MountType::Tracker {
+                p.mech.p_sleep
+            } else {
+                0.0
+            },
+            sleep_delay: p.mech.sleep_delay,
         }
     }
 }

@@ -29,13 +29,21 @@ pub(super) struct State {
     /// H_over, J/m² (the fifth RK4 state).
     pub(super) h_over: f64,
     /// Standby energy, J, accumulated substep by substep under `mech.standby_mode = 2`
-    /// (under 1 it is P_standby times the run length, computed where it is read).
+    /// (under 1 it is P_standby times the run length, under 3 P_standby·t_awake +
+    /// P_sleep·(run − t_awake), both computed where they are read).
     pub(super) e_standby: f64,
+    /// Time drawing P_standby, s, accumulated under `mech.standby_mode` 2 (sun up) and
+    /// 3 (awake); under 1 it is the run length, computed where it is read.
+    pub(super) t_awake: f64,
+    /// Under `mech.standby_mode = 3`: the last substep start with u_cmd ≠ 0 or ω ≠ 0
+    /// (startTime before any), s. The electronics are awake up to `mech.sleep_delay`
+    /// after it.
+    pub(super) last_active: f64,
 }
 
 impl State {
     /// Every field, as bits.
-    pub(super) fn bits(&self) -> [u64; 10] {
+    pub(super) fn bits(&self) -> [u64; 12] {
         [
             self.time,
             self.beta,
@@ -47,6 +55,8 @@ impl State {
             self.t_over_band,
             self.h_over,
             self.e_standby,
+            self.t_awake,
+            self.last_active,
         ]
         .map(f64::to_bits)
     }
@@ -158,6 +168,9 @@ impl Plant {
                 self.day_clock(b[i]);
                 if self.day.sun_up(b[i]) {
                     self.state.e_standby += self.derived.p_standby * (b[i + 1] - b[i]);
+                    if self.derived.mount == MountType::Tracker {
+                        self.state.t_awake += b[i + 1] - b[i];
+                    }
                 }
             }
         }
@@ -265,10 +278,13 @@ impl Plant {
         }
         let s = &mut self.state;
         let mut y = s.augmented();
+        // At rest ω = 0 at every substep start, so only the held u_cmd can wake it.
+        let active = self.inputs.u_cmd != 0.0;
         for i in 0..n {
             let hs = b[i + 1] - b[i];
             y = dynamics::rest_rk4(&y, hs, [r[2 * i], r[2 * i + 1], r[2 * i + 2]]);
             s.count_exposure(d, i_eff[2 * i], hs);
+            s.count_awake(d, active, b[i], hs);
         }
         s.set_augmented(&y);
         // The end stage, as the plain path leaves it, for the outputs and the next block.
@@ -368,6 +384,9 @@ impl Plant {
         };
 
         let s = &mut self.state;
+        // §7: awake from the condition at the substep's start (ω before the substep).
+        let active = tracker && (inputs.u_cmd != 0.0 || y0[dynamics::OMEGA] != 0.0);
+        s.count_awake(d, active, t0, hs);
         s.set_augmented(&y);
         s.count_exposure(d, i_eff_start.unwrap_or(0.0), hs);
         s.t_moving += t_moving;
@@ -386,6 +405,24 @@ impl State {
         self.e_bio = y[dynamics::E_BIO];
         self.e_drive = y[dynamics::E_DRIVE];
         self.h_over = y[dynamics::H_OVER];
+    }
+
+    /// §7, `mech.standby_mode = 3`: a substep starting at `t0` is awake when it is
+    /// `active` (u_cmd ≠ 0 or ω ≠ 0 there) or less than `mech.sleep_delay` after the last
+    /// active start (startTime before any); counted like t_over from the condition at its start. A tracker only
+    /// (the fixed mount has no electronics). Later pieces of the same substep start at
+    /// rest or with the same held u_cmd, so the substep start decides alone.
+    #[inline]
+    fn count_awake(&mut self, d: &Derived, active: bool, t0: f64, hs: f64) {
+        if d.standby_mode != StandbyMode::SleepWhenIdle || d.mount != MountType::Tracker {
+            return;
+        }
+        if active {
+            self.last_active = t0;
+        }
+        if active || t0 - self.last_active < d.sleep_delay {
+            self.t_awake += hs;
+        }
     }
 
     /// §7: a substep of length `hs` counts as over-saturated (and beyond the band) when

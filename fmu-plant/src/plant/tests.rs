@@ -1176,7 +1176,7 @@ fn default_day_fingerprint() -> u64 {
         // Outputs added since the pinned version are not part of it.
         for (_, x) in fields(p.outputs())
             .into_iter()
-            .filter(|(n, _)| *n != "I_dif_av")
+            .filter(|(n, _)| !matches!(*n, "I_dif_av" | "t_awake"))
         {
             for b in x.to_bits().to_le_bytes() {
                 hash = (hash ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3);
@@ -1369,4 +1369,142 @@ fn standby_only_while_the_sun_is_up() {
     assert!((13.0..13.7).contains(&daylight_h), "{daylight_h} h");
     assert_eq!(sun_up.p_standby, 0.0, "midnight: asleep");
     assert_eq!(sun_up.e_bio.to_bits(), whole.e_bio.to_bits());
+}
+
+// ---------------------------------------------------------------- sleep when idle (§7)
+
+fn sleeper() -> PlantParams {
+    let mut p = PlantParams::default();
+    p.mech.standby_mode = StandbyMode::SleepWhenIdle as i32;
+    p
+}
+
+/// E_standby of standby mode 3 from the awake time: P_standby·t_awake + P_sleep·(run −
+/// t_awake).
+fn sleep_account(p: &Plant) -> f64 {
+    let (o, m) = (p.outputs(), &p.params.mech);
+    m.p_standby * o.t_awake + m.p_sleep * ((p.time() - p.start_time()) - o.t_awake)
+}
+
+#[test]
+fn an_idle_tracker_sleeps_after_the_delay() {
+    // Aligned at rest, never commanded: awake for the 300 s after startTime only.
+    let mut p = Plant::new(sleeper());
+    p.initialize(36_000.0);
+    run_to(&mut p, 37_000.0, 1.0);
+    let o = p.outputs();
+    assert!((o.t_awake - 300.0).abs() < 1e-9, "t_awake = {}", o.t_awake);
+    assert_eq!(o.e_standby, sleep_account(&p));
+    assert!((o.e_standby - (3.5 * 300.0 + 0.35 * 700.0)).abs() < 1e-6);
+    assert_eq!(
+        (o.p_standby, o.t_moving),
+        (0.35, 0.0),
+        "asleep, never moved"
+    );
+    // The same under the other modes: the run, and sun-up time (all of it at 10:00).
+    for (mode, awake) in [(1, 1000.0), (2, 1000.0)] {
+        let mut q = Plant::new({
+            let mut q = sleeper();
+            q.mech.standby_mode = mode;
+            q
+        });
+        q.initialize(36_000.0);
+        run_to(&mut q, 37_000.0, 1.0);
+        assert!((q.outputs().t_awake - awake).abs() < 1e-9, "mode {mode}");
+        assert_eq!(q.outputs().e_bio.to_bits(), o.e_bio.to_bits());
+    }
+    // The fixed mount has no electronics.
+    let mut f = Plant::new({
+        let mut f = sleeper();
+        f.mount.kind = MountType::Fixed as i32;
+        f
+    });
+    f.initialize(36_000.0);
+    run_to(&mut f, 37_000.0, 1.0);
+    assert_eq!((f.outputs().t_awake, f.outputs().e_standby), (0.0, 0.0));
+}
+
+#[test]
+fn a_command_wakes_the_tracker_until_the_delay_after_the_axis_stops() {
+    let mut p = Plant::new({
+        let mut p = sleeper();
+        p.mech.start_aligned = false;
+        p.mech.beta_start = -50.0;
+        p
+    });
+    p.initialize(36_000.0);
+    // K_v·u beyond τ_s: breaks away, and 100 s at about 1 deg/s stay inside the limits.
+    p.inputs.u_cmd = 1.0;
+    run_to(&mut p, 36_100.0, 1.0);
+    assert!(p.outputs().omega != 0.0);
+    p.inputs.u_cmd = 0.0;
+    // Find where friction stops the axis, at 0.1 s steps.
+    let mut stopped = None;
+    while p.time() < 38_000.0 {
+        let t = p.time();
+        p.do_step(t, 0.1);
+        if stopped.is_none() && p.outputs().omega == 0.0 {
+            stopped = Some(p.time());
+        }
+    }
+    let stop = stopped.expect("friction stops the axis") - 36_000.0;
+    assert!(stop > 100.0 && stop < 105.0, "stopped after {stop} s");
+    let o = p.outputs();
+    // Awake from the start through the last moving substep (which starts 0.1 s before
+    // the axis is seen at rest) and 300 s after it.
+    let expected = stop - 0.1 + 300.0;
+    assert!(
+        (o.t_awake - expected).abs() < 0.1 + 1e-9,
+        "t_awake {} vs {expected}",
+        o.t_awake
+    );
+    assert_eq!(o.e_standby, sleep_account(&p));
+    assert_eq!(o.e_net, o.e_bio - o.e_drive - o.e_standby);
+}
+
+#[test]
+fn a_restored_state_continues_a_sleep_identically() {
+    let mut p = Plant::new(sleeper());
+    p.initialize(36_000.0);
+    p.inputs.u_cmd = 1.0;
+    run_to(&mut p, 36_050.0, 1.0);
+    p.inputs.u_cmd = 0.0;
+    run_to(&mut p, 36_500.0, 1.0);
+    // Mid-delay (awake, idle) and mid-sleep.
+    for until in [36_500.0, 36_700.0] {
+        run_to(&mut p, until, 1.0);
+        let bytes = postcard::to_stdvec(&p).unwrap();
+        let mut q: Plant = postcard::from_bytes(&bytes).unwrap();
+        assert_eq!(state_bits(&p), state_bits(&q));
+        let mut r = p.clone();
+        run_to(&mut r, 37_500.0, 1.0);
+        run_to(&mut q, 37_500.0, 1.0);
+        assert_eq!(state_bits(&r), state_bits(&q), "restored at {until}");
+        assert!(r.outputs().p_standby == 0.35 && r.outputs().t_awake < 400.0);
+    }
+}
+
+#[test]
+fn fast_paths_equal_plain_when_sleeping() {
+    let hours = |h: f64| h * 3600.0;
+    // Moves, rests, sleeps; through the evening cut-off into the night, at 1 s and 7.3 s.
+    for dt in [1.0, 7.3] {
+        let seen = fast_equals_plain(
+            &format!("sleep when idle, {dt} s"),
+            sleeper(),
+            hours(15.5),
+            hours(17.0),
+            dt,
+            |t, o| PlantInputs {
+                // Commands in bursts, idle between them.
+                u_cmd: if (t / 600.0) as i64 % 3 == 0 {
+                    track(o)
+                } else {
+                    0.0
+                },
+                ..PlantInputs::default()
+            },
+        );
+        assert!(seen.fixed_point > 0 && seen.dark > 0, "{seen:?}");
+    }
 }

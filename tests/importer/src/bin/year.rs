@@ -4,8 +4,8 @@
 //!
 //! ```sh
 //! year --plant P.fmu --weather W.fmu --weather-file F [--controller C.fmu]
-//!      [--thermal T.fmu] [--config A|B|dual] [--days N] [--start-day D]
-//!      [--standby-mode 1|2] [--no-diffuse] [--set FMU.NAME=VALUE]... [--week D]...
+//!      [--thermal T.fmu] [--config A|B|dual|diffopt] [--days N] [--start-day D]
+//!      [--standby-mode 1|2|3] [--no-diffuse] [--set FMU.NAME=VALUE]... [--week D]...
 //!      [--every N] [--progress] [--no-long-steps]
 //! ```
 //!
@@ -15,7 +15,8 @@
 //! controller steps [t, t+1) and its `u_cmd` goes to the plant; [plant `I_eff`, weather
 //! `t_amb`, `wind_speed` → thermal, which steps]; the plant steps; the weather steps.
 //! Night: where the weather is dark (dni = dhi = 0), the plant's sensor sees nothing and
-//! a tracker rests on its upper stop in Mode I, the weather still steps every second
+//! a tracker rests on its upper stop in Mode I (or, with a controller `deadband`, at
+//! rest and commanded 0 within the deadband of it), the weather still steps every second
 //! and the plant and controller take one step over the dark stretch (at most an hour,
 //! never across midnight or into a recorded week). That gives the bits of 1 s steps:
 //! the controller's inputs that change (sun_zenith) only enter through β_ref, which
@@ -102,7 +103,8 @@ fn parse_args() -> Result<Args> {
                 a.standby_mode = match value()?.as_str() {
                     "1" => 1,
                     "2" => 2,
-                    v => return Err(format!("--standby-mode = {v:?}: 1 or 2")),
+                    "3" => 3,
+                    v => return Err(format!("--standby-mode = {v:?}: 1, 2 or 3")),
                 }
             }
             "--no-diffuse" => a.diffuse = false,
@@ -132,8 +134,8 @@ fn parse_args() -> Result<Args> {
     if a.weather_file.is_empty() {
         return Err("--weather-file is required".into());
     }
-    if !["A", "B", "dual"].contains(&a.config.as_str()) {
-        return Err(format!("--config = {:?}: A, B or dual", a.config));
+    if !["A", "B", "dual", "diffopt"].contains(&a.config.as_str()) {
+        return Err(format!("--config = {:?}: A, B, dual or diffopt", a.config));
     }
     if a.config != "A" && a.controller.is_none() {
         return Err(format!("--config {} needs --controller", a.config));
@@ -412,10 +414,18 @@ fn simulate(a: &Args) -> Result<String> {
     let p_in = vrs(&plant, &["dni_in", "dhi_in"])?;
     let p_out = vrs(
         &plant,
-        &["I_av", "beta", "sun_zenith", "I_dif_av", "I_eff", "xi"],
+        &[
+            "I_av",
+            "beta",
+            "sun_zenith",
+            "I_dif_av",
+            "I_eff",
+            "xi",
+            "omega",
+        ],
     )?;
     let (u_in, scale_in) = (plant.vr("u_cmd")?, plant.vr("bio_scale")?);
-    let mut po = [0.0; 6];
+    let mut po = [0.0; 7];
     Common::enter_initialization_mode(&mut pi).map_err(e("plant enter init"))?;
     wi.get_real(&w_out, &mut w).map_err(e("weather get"))?;
     let dhi = |w: &[f64; 4]| if a.diffuse { w[1] } else { 0.0 };
@@ -438,7 +448,12 @@ fn simulate(a: &Args) -> Result<String> {
         ];
         ci.set_real(&vrs(c, &["beta_min", "beta_max"])?, &lim)
             .map_err(e("controller limits"))?;
-        let strategy = if a.config == "B" { 2 } else { 1 };
+        // MODEL.md §9: B tracks (2), dual-mode is 1, diffuse-optimal 3.
+        let strategy = match a.config.as_str() {
+            "B" => 2,
+            "diffopt" => 3,
+            _ => 1,
+        };
         ci.set_integer(&[c.vr("strategy")?], &[strategy])
             .map_err(e("controller strategy"))?;
         for (n, v) in overrides(a, "controller") {
@@ -502,6 +517,10 @@ fn simulate(a: &Args) -> Result<String> {
     let n_steps = a.days * DAY;
     let (mut u, mut mode, mut tf) = ([0.0], [1], [f64::NAN, 1.0]);
     let beta_max = get1(&plant, &mut pi, "linkage.beta_max")?;
+    let deadband = match (&controller, &mut ctrl) {
+        (Some(c), Some((ci, _, _))) => get1(c, ci, "deadband")?,
+        _ => 0.0,
+    };
     // Long night steps need a light-free sensor and no thermal model (whose inputs
     // t_amb and wind_speed change every second).
     let long_ok = a.long_steps
@@ -525,12 +544,17 @@ fn simulate(a: &Args) -> Result<String> {
             // No light now; a tracker resting on its upper stop in Mode I with the sun
             // so far below that β_ref stays clamped to beta_max for the whole step
             // (the zenith moves at most 15 degrees an hour).
-            let resting = !tracker
-                || (po[1] == beta_max && mode[0] == 1 && po[2] >= 90.0 && po[2] >= beta_max + 16.0);
+            // With a deadband the axis may rest short of the stop: β_ref (clamped to
+            // beta_max) is then within the deadband of β, so every sample holds u = 0
+            // and the integral, and the stuck axis stays where it is.
+            let held = u[0] == 0.0 && po[6] == 0.0 && (beta_max - po[1]).abs() < deadband;
+            let parked = po[1] == beta_max || held;
+            let resting =
+                !tracker || (parked && mode[0] == 1 && po[2] >= 90.0 && po[2] >= beta_max + 16.0);
             if po[0] == 0.0 && po[3] == 0.0 && resting {
                 let limit = MAX_LONG.min(DAY - k % DAY).min(n_steps - k);
                 let n = night_step(&mut wi, &w_out, &mut w, t, limit, a.diffuse)?;
-                let moved0 = get1(&plant, &mut pi, "t_moving")?;
+                let (moved0, beta0) = (get1(&plant, &mut pi, "t_moving")?, po[1]);
                 sample_controller(
                     &mut ctrl,
                     &mut pi,
@@ -544,9 +568,10 @@ fn simulate(a: &Args) -> Result<String> {
                 // The step is exact only if the axis never left the stop: then the
                 // controller saw at every sample what it was given at t.
                 if tracker
-                    && (get1(&plant, &mut pi, "beta")? != beta_max
+                    && (get1(&plant, &mut pi, "beta")? != beta0
                         || get1(&plant, &mut pi, "t_moving")? != moved0
-                        || mode[0] != 1)
+                        || mode[0] != 1
+                        || (held && u[0] != 0.0))
                 {
                     return Err(format!(
                         "the night step [{t}, {}) is not exact: the axis moved; rerun with --no-long-steps",
