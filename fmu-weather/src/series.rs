@@ -51,7 +51,7 @@ impl Sample {
 /// Interpolating the angle itself would swing a wind that veers through north by
 /// almost a full turn; interpolating the unit vector would not keep w = 0 exact.
 pub fn lerp_angle(a: f64, b: f64, w: f64) -> f64 {
-    let d = (b - a + 180.0).rem_euclid(360.0) - 180.0;
+    let d = rem_euclid(b - a + 180.0, 360.0) - 180.0;
     // rem_euclid gives [0, 360), so d ∈ [−180, 180); −180 means opposite: go clockwise.
     let d = if d == -180.0 { 180.0 } else { d };
     let x = a + w * d;
@@ -59,6 +59,19 @@ pub fn lerp_angle(a: f64, b: f64, w: f64) -> f64 {
         x
     } else {
         x.rem_euclid(360.0)
+    }
+}
+
+/// `x.rem_euclid(m)` for m > 0, without its `fmod` call where x already lies in
+/// [0, m): there `fmod` returns x itself (it is exact), so this is the same value, bit
+/// for bit (−0 included). The weather is read once per communication step, mostly at
+/// times within the first year and directions less than 180° apart.
+#[inline]
+fn rem_euclid(x: f64, m: f64) -> f64 {
+    if (0.0..m).contains(&x) {
+        x
+    } else {
+        x.rem_euclid(m)
     }
 }
 
@@ -190,7 +203,7 @@ fn hourly_at(rows: &[Sample], t: f64) -> Sample {
     // Row k's midpoint is (k + 0.5) h: u is the position in rows, w the fraction past
     // row i. Midpoints are multiples of 1800 s, so there u is integral and w = 0
     // exactly.
-    let u = t.rem_euclid(YEAR) / 3600.0 - 0.5;
+    let u = rem_euclid(t, YEAR) / 3600.0 - 0.5;
     let (i, w) = if u < 0.0 {
         // Before the first midpoint: between the last row and the first.
         (n - 1, u + 1.0)
@@ -251,6 +264,37 @@ mod tests {
             t_amb: x - 10.0,
             wind_speed: 0.5 * x,
             wind_dir: (10.0 * x) % 360.0,
+        }
+    }
+
+    #[test]
+    fn rem_euclid_without_fmod_is_the_same_bits() {
+        let below = |x: f64| f64::from_bits(x.to_bits() - 1);
+        let mut xs = vec![0.0, -0.0, 1e-300, -1e-300, 0.5, 179.9, 180.0, 359.0];
+        for m in [360.0, YEAR] {
+            xs.extend([
+                m,
+                below(m),
+                -m,
+                below(-m),
+                2.0 * m,
+                -2.5 * m,
+                m / 3.0,
+                1e9 + 0.25,
+            ]);
+        }
+        // A year of whole seconds and then some, and every direction difference.
+        xs.extend((0..40_000).map(|k| f64::from(k) * 800.0 - 1e6));
+        xs.extend((0..72_000).map(|k| f64::from(k) * 0.01 - 180.0));
+        for m in [360.0, YEAR] {
+            for &x in &xs {
+                let (fast, libm) = (rem_euclid(x, m), x.rem_euclid(m));
+                assert_eq!(
+                    fast.to_bits(),
+                    libm.to_bits(),
+                    "{x} mod {m}: {fast} vs {libm}"
+                );
+            }
         }
     }
 
