@@ -148,6 +148,11 @@ impl FmuModel for Controller {
         VARIABLES
     }
 
+    fn real_values(&self, out: &mut [f64]) -> bool {
+        real_values(self, out);
+        true
+    }
+
     fn validate(&self) -> Vec<Problem> {
         Controller::validate(self)
     }

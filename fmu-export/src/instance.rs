@@ -295,6 +295,10 @@ pub struct Instance<M: FmuModel> {
     /// Every Real the model computes, in table order: the outputs are checked after
     /// each step, and all are held at their last finite value.
     computed: Box<[Computed<M>]>,
+    /// Every Real row's value, filled by [`FmuModel::real_values`] after each step;
+    /// empty where the model does not provide them (or they failed the check at
+    /// creation), and then each computed Real is read through its getter.
+    reals: Box<[f64]>,
     /// The FMU states this instance handed out and the master has not freed. Boxed,
     /// so each keeps its address (the `fmi2FMUstate`) while the vector grows; dropped
     /// with the instance, so fmi2FreeInstance frees them all.
@@ -315,6 +319,8 @@ struct Computed<M> {
     get: fn(&M) -> f64,
     name: &'static str,
     output: bool,
+    /// Its place among the Real rows, in [`FmuModel::real_values`].
+    slot: usize,
 }
 
 /// Value references up to this bound are looked up in a per-instance table, larger
@@ -347,7 +353,9 @@ impl<M: FmuModel> Instance<M> {
     pub fn new(name: &CStr, logger: Box<dyn Logger>, logging_on: bool) -> Self {
         let computed: Box<[Computed<M>]> = M::variables()
             .iter()
-            .filter_map(|v| match v.access {
+            .filter(|v| matches!(v.access, Access::Real { .. }))
+            .enumerate()
+            .filter_map(|(slot, v)| match v.access {
                 Access::Real { get, .. }
                     if matches!(
                         v.causality,
@@ -359,12 +367,14 @@ impl<M: FmuModel> Instance<M> {
                         get,
                         name: v.name,
                         output: v.causality == Causality::Output,
+                        slot,
                     })
                 }
                 _ => None,
             })
             .collect();
         let s = Self::fresh_snapshot(computed.len());
+        let reals = Self::batch_buffer(&s.model, &computed);
         Self {
             name: name.to_owned(),
             logger,
@@ -373,10 +383,27 @@ impl<M: FmuModel> Instance<M> {
             s,
             by_vr: Self::vr_table(),
             computed,
+            reals,
             states: Vec::new(),
             strings_out: Vec::new(),
             resource_location: None,
         }
+    }
+
+    /// The buffer for [`FmuModel::real_values`], if the model provides them and they
+    /// are its getters' values here (a safety net: a model whose batch disagrees with
+    /// its table keeps working through the getters); else empty.
+    fn batch_buffer(model: &M, computed: &[Computed<M>]) -> Box<[f64]> {
+        let n = M::variables()
+            .iter()
+            .filter(|v| matches!(v.access, Access::Real { .. }))
+            .count();
+        let mut reals = vec![f64::NAN; n].into_boxed_slice();
+        let agrees = model.real_values(&mut reals)
+            && computed
+                .iter()
+                .all(|c| (c.get)(model).to_bits() == reals[c.slot].to_bits());
+        if agrees { reals } else { Box::default() }
     }
 
     /// The table of [`Instance::lookup`]: every value reference below
@@ -624,8 +651,13 @@ impl<M: FmuModel> Instance<M> {
     /// returns a finite value itself, and the held value only of one that is not.
     fn hold_finite(&mut self) -> Option<&'static str> {
         let mut non_finite_output = None;
+        let batched = !self.reals.is_empty() && self.s.model.real_values(&mut self.reals);
         for (c, held) in self.computed.iter().zip(self.s.held.iter_mut()) {
-            let x = (c.get)(&self.s.model);
+            let x = if batched {
+                self.reals[c.slot]
+            } else {
+                (c.get)(&self.s.model)
+            };
             if x.is_finite() {
                 *held = x;
             } else if c.output && non_finite_output.is_none() {

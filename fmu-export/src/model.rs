@@ -295,6 +295,18 @@ pub trait FmuModel: Clone + Default + Serialize + DeserializeOwned + Send + 'sta
     /// The variable table, sorted by value reference.
     fn variables() -> &'static [Variable<Self>];
 
+    /// The value of every Real variable, in the order of [`FmuModel::variables`], into
+    /// `out` (one slot per Real row), or `false` if the model does not provide them
+    /// (the default). [`declare_variables!`](crate::declare_variables) generates the
+    /// function (`real_values(self, out); true`): after each step the export layer then
+    /// reads every computed Real in one call instead of one getter call each, which
+    /// in a year of 1 s steps is most of what holding them costs. It must give exactly
+    /// the getters' values; the instance checks that once when it is created and
+    /// [`check_table`] checks it on a scrambled model.
+    fn real_values(&self, _out: &mut [f64]) -> bool {
+        false
+    }
+
     /// Validate the complete parameter set (called by `fmi2ExitInitializationMode`).
     /// Return every problem, not just the first.
     fn validate(&self) -> Vec<Problem>;
@@ -828,6 +840,26 @@ pub fn check_table<M: FmuModel>() -> Vec<String> {
             .iter()
             .any(|d| d.display_units.iter().any(|&(n, _, _)| n == u))
     };
+    // `real_values`, where the model provides it, is the Real getters in table order,
+    // on a model whose every settable value differs from its default.
+    let mut scrambled = M::default();
+    scramble(&mut scrambled);
+    let real_rows: Vec<&Variable<M>> = vars
+        .iter()
+        .filter(|v| matches!(v.access, Access::Real { .. }))
+        .collect();
+    let mut batch = vec![f64::NAN; real_rows.len()];
+    if scrambled.real_values(&mut batch) {
+        for (v, x) in real_rows.iter().zip(&batch) {
+            let Access::Real { get, .. } = v.access else {
+                continue;
+            };
+            let (name, y) = (v.name, get(&scrambled));
+            if y.to_bits() != x.to_bits() {
+                bad.push(format!("real_values gives {name} = {x}, its getter {y}"));
+            }
+        }
+    }
     // A default model, and one whose every settable value was changed, then given the
     // start values: every getter must agree (the defaults are the start values).
     let reference = M::default();

@@ -416,6 +416,11 @@ impl FmuModel for Plant {
         VARIABLES
     }
 
+    fn real_values(&self, out: &mut [f64]) -> bool {
+        real_values(self, out);
+        true
+    }
+
     fn validate(&self) -> Vec<Problem> {
         Plant::validate(self)
     }

@@ -164,6 +164,11 @@ impl FmuModel for Thermal {
         VARIABLES
     }
 
+    fn real_values(&self, out: &mut [f64]) -> bool {
+        real_values(self, out);
+        true
+    }
+
     fn validate(&self) -> Vec<Problem> {
         Thermal::validate(self)
     }

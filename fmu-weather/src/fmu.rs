@@ -147,6 +147,11 @@ impl FmuModel for BpvWeather {
         VARIABLES
     }
 
+    fn real_values(&self, out: &mut [f64]) -> bool {
+        real_values(self, out);
+        true
+    }
+
     fn validate(&self) -> Vec<Problem> {
         let mut p = fmu_export::declared_problems(self);
         // `format` and the site (`csv.*` here) are declared with their bounds: report
