@@ -169,13 +169,32 @@ fn get1(f: &Fmu, i: &mut InstanceCS, name: &str) -> Result<f64> {
 
 /// The controller instance, its input references, and (u_cmd, mode, switches).
 type Ctrl = (InstanceCS, Vec<u32>, (u32, u32, u32));
+
+/// Real inputs of an FMU as last set, by bits: an fmi2SetReal of the values the FMU
+/// already holds changes nothing (inputs are stored as given, and a value it accepted
+/// once it accepts again), so it is skipped. Between steps a tracker at rest keeps its
+/// u_cmd, and the weather often repeats (dark twilight, a constant hour): one FMI call
+/// less per second each.
+struct Held<const N: usize>(Option<[u64; N]>);
+
+impl<const N: usize> Held<N> {
+    /// Set `values` on `vrs` of `inst` unless they are what it was given last.
+    fn set(&mut self, inst: &mut InstanceCS, vrs: &[u32], values: &[f64; N]) -> Result<()> {
+        let bits = values.map(f64::to_bits);
+        if self.0 != Some(bits) {
+            inst.set_real(vrs, values).map_err(|err| err.to_string())?;
+            self.0 = Some(bits);
+        }
+        Ok(())
+    }
+}
+
 /// The controller's sample at `t` over `dt` (Gauss–Seidel): plant outputs `po` (I_av,
-/// beta, sun_zenith, I_dif) in, its `u_cmd` (into `u`, and set on the plant as `u_in`)
-/// and `mode` out. No controller: nothing.
+/// beta, sun_zenith, I_dif) in, its `u_cmd` (into `u`, and set on the plant as `u_in`,
+/// whose last value `u_set` holds) and `mode` out. No controller: nothing.
 fn sample_controller(
     ctrl: &mut Option<Ctrl>,
-    pi: &mut InstanceCS,
-    u_in: u32,
+    (pi, u_in, u_set): (&mut InstanceCS, u32, &mut Held<1>),
     po: &[f64],
     (t, dt): (f64, f64),
     (u, mode): (&mut [f64; 1], &mut [i32; 1]),
@@ -190,8 +209,9 @@ fn sample_controller(
     ci.get_real(&[*u_vr], u).map_err(e("controller u_cmd"))?;
     ci.get_integer(&[*mode_vr], mode)
         .map_err(e("controller mode"))?;
-    pi.set_real(&[u_in], u).map_err(e("plant u_cmd"))?;
-    Ok(())
+    u_set
+        .set(pi, &[u_in], u)
+        .map_err(|err| format!("plant u_cmd: {err}"))
 }
 
 /// The thermal instance and its input, output (T, f_T) and total references.
@@ -535,6 +555,9 @@ fn simulate(a: &Args) -> Result<String> {
             .iter()
             .any(|&d| k + MAX_LONG >= d * DAY && k < (d + 7) * DAY)
     };
+    // The plant's inputs dni_in, dhi_in and u_cmd as last set in the loop (the first
+    // set always goes through).
+    let (mut w_set, mut u_set) = (Held::<2>(None), Held::<1>(None));
     let mut k = 0u64;
     while k < n_steps {
         let t = start + k as f64;
@@ -557,8 +580,7 @@ fn simulate(a: &Args) -> Result<String> {
                 let (moved0, beta0) = (get1(&plant, &mut pi, "t_moving")?, po[1]);
                 sample_controller(
                     &mut ctrl,
-                    &mut pi,
-                    u_in,
+                    (&mut pi, u_in, &mut u_set),
                     &po,
                     (t, n as f64),
                     (&mut u, &mut mode),
@@ -587,15 +609,22 @@ fn simulate(a: &Args) -> Result<String> {
                 continue;
             }
         }
-        pi.set_real(&p_in, &[w[0], dhi(&w)])
-            .map_err(e("plant weather inputs"))?;
+        w_set
+            .set(&mut pi, &p_in, &[w[0], dhi(&w)])
+            .map_err(|err| format!("plant weather inputs: {err}"))?;
         if let Some((ti, _, t_out, _)) = &mut therm {
             ti.get_real(t_out, &mut tf).map_err(e("thermal get"))?;
             pi.set_real(&[scale_in], &tf[1..])
                 .map_err(e("plant bio_scale"))?;
         }
         pi.get_real(&p_out, &mut po).map_err(e("plant get"))?;
-        sample_controller(&mut ctrl, &mut pi, u_in, &po, (t, 1.0), (&mut u, &mut mode))?;
+        sample_controller(
+            &mut ctrl,
+            (&mut pi, u_in, &mut u_set),
+            &po,
+            (t, 1.0),
+            (&mut u, &mut mode),
+        )?;
         if ctrl.is_some() && mode[0] == 2 {
             days.acc.mode2_s += 1.0;
         }
