@@ -208,9 +208,12 @@ fn hourly_at(rows: &[Sample], t: f64) -> Sample {
         // Before the first midpoint: between the last row and the first.
         (n - 1, u + 1.0)
     } else {
-        let f = u.floor();
+        // floor(u) for 0 ≤ u ≤ 8760 by truncation (exact there, and u is not −0: a
+        // difference x − 0.5 that is zero is +0), without floor's libm call.
+        let k = u as usize;
+        let f = k as f64;
         // rem_euclid may round up to YEAR itself: u = 8759.5, the same place.
-        ((f as usize).min(n - 1), u - f)
+        (k.min(n - 1), u - f)
     };
     let j = if i + 1 == n { 0 } else { i + 1 };
     Sample::lerp(&rows[i], &rows[j], w)
@@ -344,6 +347,51 @@ mod tests {
             for y in [-1.0, 1.0, 3.0] {
                 let b = s.at(t + y * YEAR).unwrap();
                 assert!((a.dni - b.dni).abs() < 1e-9, "{t} + {y} years");
+            }
+        }
+    }
+
+    #[test]
+    fn hourly_lookup_is_the_floor_formula_bit_for_bit() {
+        // The lookup as it was written with floor and rem_euclid, against the one used,
+        // at every 7th second of a year and a half and at the midpoints' neighbours.
+        let reference = |rows: &[Sample], t: f64| {
+            let n = rows.len();
+            let u = t.rem_euclid(YEAR) / 3600.0 - 0.5;
+            let (i, w) = if u < 0.0 {
+                (n - 1, u + 1.0)
+            } else {
+                let f = u.floor();
+                ((f as usize).min(n - 1), u - f)
+            };
+            Sample::lerp(&rows[i], &rows[if i + 1 == n { 0 } else { i + 1 }], w)
+        };
+        let rows: Vec<Sample> = (0..HOURS)
+            .map(|k| Sample {
+                wind_dir: (k * 37 % 360) as f64,
+                ..row(((k * 7919) % 1013) as f64 / 3.0)
+            })
+            .collect();
+        let below = |x: f64| f64::from_bits(x.to_bits() - 1);
+        let mut ts: Vec<f64> = (0..(3 * 86_400 * 365 / 2 / 7))
+            .map(|k| (7 * k) as f64)
+            .collect();
+        for k in 0..HOURS {
+            let m = (k as f64 + 0.5) * 3600.0;
+            ts.extend([m, below(m), m + 0.25, m - 1e-7]);
+        }
+        ts.extend([-0.0, -1.0, YEAR, below(YEAR), -YEAR - 0.5, 3.0 * YEAR + 1.0]);
+        for t in ts {
+            let (got, want) = (hourly_at(&rows, t), reference(&rows, t));
+            for (a, b) in [
+                (got.dni, want.dni),
+                (got.dhi, want.dhi),
+                (got.ghi, want.ghi),
+                (got.t_amb, want.t_amb),
+                (got.wind_speed, want.wind_speed),
+                (got.wind_dir, want.wind_dir),
+            ] {
+                assert_eq!(a.to_bits(), b.to_bits(), "t = {t}: {a} vs {b}");
             }
         }
     }
