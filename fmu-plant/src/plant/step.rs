@@ -163,16 +163,28 @@ impl Plant {
             (self.derived.source == SkySource::Input).then(|| external_dni(self.inputs.dni_in));
         if self.derived.standby_mode == StandbyMode::SunUp {
             // §7: the electronics draw standby power only while the sun is up, counted
-            // like t_over from the condition at each substep's start.
+            // like t_over from the condition at each substep's start. The same sums in
+            // the same order as substep by substep, kept in locals and the day looked
+            // up once where the block's starts all lie in it (they increase).
+            let (p, tracker) = (
+                self.derived.p_standby,
+                self.derived.mount == MountType::Tracker,
+            );
+            let (mut e, mut awake) = (self.state.e_standby, self.state.t_awake);
+            self.day_clock(b[0]);
+            let one_day = b[n - 1] < self.day.t_end;
             for i in 0..n {
-                self.day_clock(b[i]);
+                if !one_day {
+                    self.day_clock(b[i]);
+                }
                 if self.day.sun_up(b[i]) {
-                    self.state.e_standby += self.derived.p_standby * (b[i + 1] - b[i]);
-                    if self.derived.mount == MountType::Tracker {
-                        self.state.t_awake += b[i + 1] - b[i];
+                    e += p * (b[i + 1] - b[i]);
+                    if tracker {
+                        awake += b[i + 1] - b[i];
                     }
                 }
             }
+            (self.state.e_standby, self.state.t_awake) = (e, awake);
         }
         // Diffuse light reaches the array even where the beam is shaded off.
         let no_diffuse = self.derived.diffuse_factor * self.inputs.dhi_in == 0.0;

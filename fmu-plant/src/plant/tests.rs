@@ -1371,6 +1371,33 @@ fn standby_only_while_the_sun_is_up() {
     assert_eq!(sun_up.e_bio.to_bits(), whole.e_bio.to_bits());
 }
 
+#[test]
+fn sun_up_standby_does_not_depend_on_how_time_is_sliced() {
+    // mech.standby_mode = 2 over two days from 23:00 in 1 s steps (blocks of five
+    // substeps, sunrise and sunset inside some) and 0.3 s steps (blocks of three, one
+    // across each midnight), against one substep per step: the same bits of E_standby
+    // and t_awake, and daylight counted at all.
+    let run = |dt: f64| {
+        let mut p = Plant::new({
+            let mut p = PlantParams::default();
+            p.mech.standby_mode = StandbyMode::SunUp as i32;
+            p
+        });
+        p.initialize(82_800.0);
+        let steps = (2.0 * 86_400.0 / dt).round() as i64;
+        for k in 0..steps {
+            p.do_step(82_800.0 + k as f64 * dt, dt);
+        }
+        (p.outputs().e_standby, p.outputs().t_awake)
+    };
+    let (fine, one, three) = (run(0.1), run(1.0), run(0.3));
+    assert!(fine.1 > 80_000.0, "{fine:?}");
+    for other in [one, three] {
+        assert_eq!(fine.0.to_bits(), other.0.to_bits(), "{fine:?} {other:?}");
+        assert_eq!(fine.1.to_bits(), other.1.to_bits(), "{fine:?} {other:?}");
+    }
+}
+
 // ---------------------------------------------------------------- sleep when idle (§7)
 
 fn sleeper() -> PlantParams {
