@@ -532,7 +532,10 @@ impl<M: FmuModel> Instance<M> {
 
     /// Check the call-sequence table; on an illegal call log and return the error.
     pub fn check(&mut self, call: Call, func: &'static str) -> CallResult {
-        if allowed(call, self.s.state) {
+        // The calls of every communication step, while stepping: allowed (see the
+        // table), answered without searching it.
+        let stepping_call = matches!(call, Call::Get | Call::Set | Call::DoStep);
+        if (stepping_call && self.s.state == State::StepComplete) || allowed(call, self.s.state) {
             Ok(())
         } else {
             let state = self.s.state;
