@@ -258,12 +258,15 @@ fn night_step(
     while n < limit {
         wi.do_step(t + n as f64, 1.0, true)
             .map_err(|err| format!("weather step at t = {}: {err}", t + n as f64))?;
-        wi.get_real(w_out, w).map_err(e("weather get"))?;
+        // Only dni and dhi decide; the rest is read once at the end.
+        wi.get_real(&w_out[..2], &mut w[..2])
+            .map_err(e("weather get"))?;
         n += 1;
         if w[0] != 0.0 || (diffuse && w[1] != 0.0) {
             break;
         }
     }
+    wi.get_real(w_out, w).map_err(e("weather get"))?;
     Ok(n)
 }
 
