@@ -206,6 +206,30 @@ def time_year(*extra: str) -> tuple[float, int]:
         return time.perf_counter() - t0, proc.returncode
 
 
+def time_tracker_years(configs=("B", "dual")) -> dict[str, float]:
+    """Wall seconds of one year run alone per tracker config: 365 days at Greensboro
+    through the Rust year master (weather + plant + controller, 1 s Gauss-Seidel, long
+    night steps), with the study's two recorded weeks, as ``python -m experiments year``
+    runs each strategy, one at a time on an otherwise idle master (NaN if it fails)."""
+    from experiments import year as y
+    paths = y.default_paths()
+    if not Path(paths["year_master"]).is_file():
+        y.build_master()
+    weeks = sorted(set(y.pick_weeks(y.read_weather(paths["weather"], paths["weather_file"]),
+                                    365).values()))
+    out = {}
+    for config in configs:
+        item = {"config": config, "days": 365, "start_day": 0, "standby_mode": 2,
+                "set": [], "weeks": weeks}
+        t0 = time.perf_counter()
+        try:
+            y.year_task(item, paths)
+            out[config] = time.perf_counter() - t0
+        except RuntimeError:
+            out[config] = math.nan
+    return out
+
+
 def machine() -> str:
     """CPU model, cores, Python and library versions."""
     cpu = platform.processor() or platform.machine()
@@ -332,8 +356,17 @@ def main(rel_tol: float = 1e-3, json_path: str | None = None, rust_json: str | N
         scale = time_scaling(repeat=repeat)
         print_scaling(scale)
         ok = ok and scale["identical"]
-    t_year3 = t_year = math.nan
+    t_year3 = t_year = t_tracker = math.nan
+    trackers: dict[str, float] = {}
     if year:
+        print()
+        print("-- one tracker year alone: 365 days at Greensboro, Rust year master, one run --")
+        trackers = time_tracker_years()
+        t_tracker = max(trackers.values())
+        per = ", ".join(f"{c} {t:.1f} s" for c, t in trackers.items())
+        print(f"  one tracker year run alone: {t_tracker:.1f} s (target ≤ 20 s)   ({per}; the slower)")
+        ok = ok and not math.isnan(t_tracker)
+        # `make design` wall time: the lead adds its figure here.
         print()
         print("-- the year study: 365 days at Greensboro, Rust year master, 2 parallel runs --")
         t_year3, code3 = time_year("--no-diffuse-runs")
@@ -361,6 +394,8 @@ def main(rel_tol: float = 1e-3, json_path: str | None = None, rust_json: str | N
         print(f"  {'sweep >= 1.7 x faster on 2 workers than on 1 (local):':<58} "
               f"{speedup:7.2f} x   {mark(speedup >= 1.7)}")
     if year:
+        print(f"  {'one tracker year run alone <= 20 s:':<58} "
+              f"{t_tracker:7.1f} s   {mark(t_tracker <= 20)}")
         print(f"  {f'three-strategy year <= 90 s on {os.cpu_count()} cores:':<58} "
               f"{t_year3:7.1f} s   {mark(t_year3 <= 90)}")
         print(f"  {f'make year <= 5 min on {os.cpu_count()} cores:':<58} "
@@ -373,6 +408,7 @@ def main(rel_tol: float = 1e-3, json_path: str | None = None, rust_json: str | N
              "ratio_dual": ratio, "ratio_dual_rust": ratio_rust,
              "reference_A_s": t_ref_a, "fmu_A_s": t_fmu_a, "ratio_A": ratio_a,
              "E_net_reference_dual": e_ref, "E_net_fmu_dual": e_fmu, "paper_s": t_paper,
+             "tracker_year_alone_s": t_tracker, "tracker_years_s": trackers,
              "year_three_strategies_s": t_year3, "make_year_s": t_year, "agree": ok,
              "scaling": scale}, indent=1))
     return 0 if ok else 1
