@@ -92,19 +92,26 @@ macro_rules! declare_variables {
             )* )?
         }
 
-        /// The value of every Real row of [`VARIABLES`], in table order, into `out`
-        /// (one slot per Real row): what [`FmuModel::real_values`](
-        /// $crate::FmuModel::real_values) returns, the getters of the table inlined
-        /// into one function rather than called one by one through their pointers.
+        /// The value of every Real the model computes (outputs, calculated parameters,
+        /// locals: the rows the export layer holds after each step), in table order,
+        /// into `out`: what [`FmuModel::computed_reals`]($crate::FmuModel::computed_reals)
+        /// returns, the table's getters inlined into one function rather than called
+        /// one by one through their pointers. Which rows those are is decided at
+        /// compile time from each row's own declaration.
         // The getters are the table's own closures, called where they are written.
         #[allow(unused_assignments, unused_variables, unused_mut, clippy::redundant_closure_call)]
-        pub fn real_values(m: &$model, out: &mut [f64]) {
+        pub fn computed_reals(m: &$model, out: &mut [f64]) {
             let mut slot = 0;
             $( $(
-                $crate::declare_variables!(@real $ty, out, slot, m, $place, $field);
+                $crate::declare_variables!(@real $ty, out, slot, m, $place, $field,
+                    $crate::declare_variables!(@field $ty, $model, vr::$konst, $name,
+                        $place, $field)
+                    $(.$meth($($arg),*))*);
             )* )*
             $( $(
-                $crate::declare_variables!(@computed_real $cty, $model, out, slot, m, $get);
+                $crate::declare_variables!(@computed_real $cty, $model, out, slot, m, $get,
+                    $crate::declare_variables!(@computed $cty, $model, vr::$ckonst, $cname, $get)
+                    $(.$cmeth($($carg),*))*);
             )* )?
         }
 
@@ -126,19 +133,26 @@ macro_rules! declare_variables {
         ];
     };
 
-    (@real f64, $out:ident, $slot:ident, $m:ident, ($($at:tt)*), $field:ident) => {
-        $out[$slot] = $m.$($at)*.$field;
-        $slot += 1;
-    };
-    (@real $ty:ident, $out:ident, $slot:ident, $m:ident, $place:tt, $field:ident) => {};
-    (@computed_real f64, $model:ty, $out:ident, $slot:ident, $m:ident, $get:expr) => {
-        // The table's own type for the getter (its closures leave the argument's type to
-        // it); a known function, so the call is direct and inlined.
-        let get: fn(&$model) -> f64 = $get;
-        $out[$slot] = get($m);
-        $slot += 1;
-    };
-    (@computed_real $ty:ident, $model:ty, $out:ident, $slot:ident, $m:ident, $get:expr) => {};
+    (@real f64, $out:ident, $slot:ident, $m:ident, ($($at:tt)*), $field:ident, $row:expr) => {{
+        const COMPUTED: bool = $row.is_computed_real();
+        if COMPUTED {
+            $out[$slot] = $m.$($at)*.$field;
+            $slot += 1;
+        }
+    }};
+    (@real $ty:ident, $out:ident, $slot:ident, $m:ident, $place:tt, $field:ident, $row:expr) => {};
+    (@computed_real f64, $model:ty, $out:ident, $slot:ident, $m:ident, $get:expr, $row:expr) => {{
+        const COMPUTED: bool = $row.is_computed_real();
+        if COMPUTED {
+            // The table's own type for the getter (its closures leave the argument's
+            // type to it); a known function, so the call is direct and inlined.
+            let get: fn(&$model) -> f64 = $get;
+            $out[$slot] = get($m);
+            $slot += 1;
+        }
+    }};
+    (@computed_real $ty:ident, $model:ty, $out:ident, $slot:ident, $m:ident, $get:expr,
+        $row:expr) => {};
 
     (@default $ty:ident) => { <$ty as ::core::default::Default>::default() };
     (@default String, $start:expr) => { ::std::string::String::from($start) };

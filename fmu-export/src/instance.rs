@@ -292,12 +292,19 @@ pub struct Instance<M: FmuModel> {
     /// Position in `M::variables()` of each value reference below its length
     /// (`u16::MAX`: none), see [`Instance::lookup`].
     by_vr: Box<[u16]>,
+    /// The Real variables by value reference (dense like `by_vr`): the getter, and for
+    /// an input its setter and bounds. fmi2GetReal and fmi2SetReal while stepping read
+    /// only these few bytes per value instead of the variable's table row (168 bytes
+    /// over three cache lines, which the physics between two calls has evicted); any
+    /// other case, and any value to refuse, takes the general path.
+    reals_by_vr: Box<[RealSlot<M>]>,
     /// Every Real the model computes, in table order: the outputs are checked after
     /// each step, and all are held at their last finite value.
     computed: Box<[Computed<M>]>,
-    /// Every Real row's value, filled by [`FmuModel::real_values`] after each step;
-    /// empty where the model does not provide them (or they failed the check at
-    /// creation), and then each computed Real is read through its getter.
+    /// The computed Reals' values (one per `computed` entry), filled by
+    /// [`FmuModel::computed_reals`] after each step; empty where the model does not
+    /// provide them (or they failed the check at creation), and then each is read
+    /// through its getter.
     reals: Box<[f64]>,
     /// The FMU states this instance handed out and the master has not freed. Boxed,
     /// so each keeps its address (the `fmi2FMUstate`) while the vector grows; dropped
@@ -312,6 +319,49 @@ pub struct Instance<M: FmuModel> {
     resource_location: Option<String>,
 }
 
+/// A Real variable as fmi2GetReal and fmi2SetReal need it while stepping.
+struct RealSlot<M> {
+    get: Option<fn(&M) -> f64>,
+    /// Inputs only: settable while stepping with no validation of the whole set.
+    input: Option<RealInput<M>>,
+}
+
+impl<M> Clone for RealSlot<M> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<M> Copy for RealSlot<M> {}
+
+/// A Real input's setter and bounds, as [`Variable::check_real`] reads them: a value is
+/// taken if finite, at least `lo` (more than `lo` if `lo_exclusive`) and at most `hi`.
+struct RealInput<M> {
+    set: fn(&mut M, f64),
+    lo: f64,
+    hi: f64,
+    lo_exclusive: bool,
+}
+
+impl<M> Clone for RealInput<M> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<M> Copy for RealInput<M> {}
+
+impl<M> RealInput<M> {
+    /// What [`Variable::check_real`] accepts (no bound: ±∞ and not exclusive).
+    #[inline]
+    fn accepts(&self, x: f64) -> bool {
+        let above_lo = if self.lo_exclusive {
+            x > self.lo
+        } else {
+            x >= self.lo
+        };
+        x.is_finite() && above_lo && x <= self.hi
+    }
+}
+
 /// A computed Real: value reference, getter, name, and whether it is an output.
 #[derive(Clone, Copy)]
 struct Computed<M> {
@@ -319,8 +369,6 @@ struct Computed<M> {
     get: fn(&M) -> f64,
     name: &'static str,
     output: bool,
-    /// Its place among the Real rows, in [`FmuModel::real_values`].
-    slot: usize,
 }
 
 /// Value references up to this bound are looked up in a per-instance table, larger
@@ -353,9 +401,7 @@ impl<M: FmuModel> Instance<M> {
     pub fn new(name: &CStr, logger: Box<dyn Logger>, logging_on: bool) -> Self {
         let computed: Box<[Computed<M>]> = M::variables()
             .iter()
-            .filter(|v| matches!(v.access, Access::Real { .. }))
-            .enumerate()
-            .filter_map(|(slot, v)| match v.access {
+            .filter_map(|v| match v.access {
                 Access::Real { get, .. }
                     if matches!(
                         v.causality,
@@ -367,7 +413,6 @@ impl<M: FmuModel> Instance<M> {
                         get,
                         name: v.name,
                         output: v.causality == Causality::Output,
-                        slot,
                     })
                 }
                 _ => None,
@@ -382,6 +427,7 @@ impl<M: FmuModel> Instance<M> {
             categories: if logging_on { DEFAULT_CATEGORIES } else { 0 },
             s,
             by_vr: Self::vr_table(),
+            reals_by_vr: Self::real_slots(),
             computed,
             reals,
             states: Vec::new(),
@@ -390,24 +436,61 @@ impl<M: FmuModel> Instance<M> {
         }
     }
 
-    /// The buffer for [`FmuModel::real_values`], if the model provides them and they
-    /// are its getters' values here (a safety net: a model whose batch disagrees with
-    /// its table keeps working through the getters); else empty.
+    /// The buffer for [`FmuModel::computed_reals`], if the model provides them and they
+    /// are its getters' values here, in the order of `computed` (a safety net: a model
+    /// whose batch disagrees with its table keeps working through the getters); else
+    /// empty.
     fn batch_buffer(model: &M, computed: &[Computed<M>]) -> Box<[f64]> {
-        let n = M::variables()
-            .iter()
-            .filter(|v| matches!(v.access, Access::Real { .. }))
-            .count();
-        let mut reals = vec![f64::NAN; n].into_boxed_slice();
-        let agrees = model.real_values(&mut reals)
+        let mut reals = vec![f64::NAN; computed.len()].into_boxed_slice();
+        let agrees = model.computed_reals(&mut reals)
             && computed
                 .iter()
-                .all(|c| (c.get)(model).to_bits() == reals[c.slot].to_bits());
+                .zip(&reals)
+                .all(|(c, x)| (c.get)(model).to_bits() == x.to_bits());
         if agrees { reals } else { Box::default() }
     }
 
-    /// The table of [`Instance::lookup`]: every value reference below
-    /// [`DENSE_VR_LIMIT`] mapped to its row.
+    fn real_slots() -> Box<[RealSlot<M>]> {
+        let none = RealSlot {
+            get: None,
+            input: None,
+        };
+        let vars = M::variables();
+        let len = vars
+            .iter()
+            .map(|v| v.vr)
+            .filter(|&vr| vr < DENSE_VR_LIMIT)
+            .max()
+            .map_or(0, |vr| vr as usize + 1);
+        let mut table = vec![none; len];
+        for v in vars {
+            let (Some(slot), Access::Real { get, set }) = (table.get_mut(v.vr as usize), v.access)
+            else {
+                continue;
+            };
+            slot.get = Some(get);
+            if let (
+                Causality::Input,
+                Some(set),
+                VarType::Real {
+                    min,
+                    max,
+                    min_exclusive,
+                    ..
+                },
+            ) = (v.causality, set, v.ty)
+            {
+                slot.input = Some(RealInput {
+                    set,
+                    lo: min.unwrap_or(f64::NEG_INFINITY),
+                    hi: max.unwrap_or(f64::INFINITY),
+                    lo_exclusive: min_exclusive && min.is_some(),
+                });
+            }
+        }
+        table.into_boxed_slice()
+    }
+
     fn vr_table() -> Box<[u16]> {
         let vars = M::variables();
         if vars.len() >= usize::from(u16::MAX) {
@@ -654,10 +737,10 @@ impl<M: FmuModel> Instance<M> {
     /// returns a finite value itself, and the held value only of one that is not.
     fn hold_finite(&mut self) -> Option<&'static str> {
         let mut non_finite_output = None;
-        let batched = !self.reals.is_empty() && self.s.model.real_values(&mut self.reals);
-        for (c, held) in self.computed.iter().zip(self.s.held.iter_mut()) {
+        let batched = !self.reals.is_empty() && self.s.model.computed_reals(&mut self.reals);
+        for (i, (c, held)) in self.computed.iter().zip(self.s.held.iter_mut()).enumerate() {
             let x = if batched {
-                self.reals[c.slot]
+                self.reals[i]
             } else {
                 (c.get)(&self.s.model)
             };
@@ -777,6 +860,28 @@ impl<M: FmuModel> Instance<M> {
     /// fmi2GetReal. A computed value that is not finite (after a failed step) is
     /// returned as its last finite value, as the log said when it happened.
     pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> CallResult {
+        if self.s.state == State::StepComplete && vrs.len() == values.len() {
+            // While stepping: the same values (getter, or the held value of one that is
+            // not finite) from the compact table; an unknown or non-Real reference takes
+            // the general path, which reports it.
+            let all_real = vrs.iter().zip(values.iter_mut()).all(|(&vr, out)| {
+                match self.reals_by_vr.get(vr as usize).and_then(|r| r.get) {
+                    Some(get) => {
+                        let x = get(&self.s.model);
+                        *out = if x.is_finite() {
+                            x
+                        } else {
+                            self.held(vr).unwrap_or(x)
+                        };
+                        true
+                    }
+                    None => false,
+                }
+            });
+            if all_real {
+                return Ok(());
+            }
+        }
         self.get_values("fmi2GetReal", "Real", vrs, values, |me, a, vr| match a {
             Access::Real { get, .. } => {
                 let x = get(&me.s.model);
@@ -992,6 +1097,25 @@ impl<M: FmuModel> Instance<M> {
 
     /// fmi2SetReal.
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> CallResult {
+        // While stepping, inputs that all pass their bounds are applied in order from
+        // the compact table: what the general path does then (no parameter among them,
+        // so no validation of the set, and nothing to mark dirty). Anything else, a
+        // value to refuse included, takes the general path with its messages.
+        if self.s.state == State::StepComplete && vrs.len() == values.len() {
+            let input = |vr: u32| self.reals_by_vr.get(vr as usize).and_then(|r| r.input);
+            let fine = vrs
+                .iter()
+                .zip(values)
+                .all(|(&vr, &x)| input(vr).is_some_and(|i| i.accepts(x)));
+            if fine {
+                for (&vr, &x) in vrs.iter().zip(values) {
+                    if let Some(i) = self.reals_by_vr.get(vr as usize).and_then(|r| r.input) {
+                        (i.set)(&mut self.s.model, x);
+                    }
+                }
+                return Ok(());
+            }
+        }
         self.set_values("fmi2SetReal", vrs, values, check_real, |v, m, x| {
             if let Access::Real { set: Some(set), .. } = v.access {
                 set(m, x)

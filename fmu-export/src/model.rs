@@ -295,15 +295,15 @@ pub trait FmuModel: Clone + Default + Serialize + DeserializeOwned + Send + 'sta
     /// The variable table, sorted by value reference.
     fn variables() -> &'static [Variable<Self>];
 
-    /// The value of every Real variable, in the order of [`FmuModel::variables`], into
-    /// `out` (one slot per Real row), or `false` if the model does not provide them
-    /// (the default). [`declare_variables!`](crate::declare_variables) generates the
-    /// function (`real_values(self, out); true`): after each step the export layer then
-    /// reads every computed Real in one call instead of one getter call each, which
-    /// in a year of 1 s steps is most of what holding them costs. It must give exactly
-    /// the getters' values; the instance checks that once when it is created and
-    /// [`check_table`] checks it on a scrambled model.
-    fn real_values(&self, _out: &mut [f64]) -> bool {
+    /// The value of every Real the model computes (its outputs, calculated parameters
+    /// and locals, [`Variable::is_computed_real`]), in the order of
+    /// [`FmuModel::variables`], into `out` (one slot each), or `false` if the model
+    /// does not provide them (the default). [`declare_variables!`](crate::declare_variables)
+    /// generates the function (`computed_reals(self, out); true`): after each step the
+    /// export layer then holds them from one call instead of one getter call each. It
+    /// must give exactly the getters' values; the instance checks that once when it is
+    /// created and [`check_table`] checks it on a scrambled model.
+    fn computed_reals(&self, _out: &mut [f64]) -> bool {
         false
     }
 
@@ -690,6 +690,16 @@ impl<M> Variable<M> {
 // repeats them.
 
 impl<M: FmuModel> Variable<M> {
+    /// A Real the model computes: an output, a calculated parameter or a local, which
+    /// the export layer holds at its last finite value after each step.
+    pub const fn is_computed_real(&self) -> bool {
+        matches!(self.access, Access::Real { .. })
+            && matches!(
+                self.causality,
+                Causality::Output | Causality::CalculatedParameter | Causality::Local
+            )
+    }
+
     /// May `x` be given to this Real variable? `Err(reason)` if not.
     pub fn check_real(&self, x: f64) -> Result<(), String> {
         if !x.is_finite() {
@@ -840,23 +850,21 @@ pub fn check_table<M: FmuModel>() -> Vec<String> {
             .iter()
             .any(|d| d.display_units.iter().any(|&(n, _, _)| n == u))
     };
-    // `real_values`, where the model provides it, is the Real getters in table order,
-    // on a model whose every settable value differs from its default.
+    // `computed_reals`, where the model provides it, is the getters of the computed
+    // Reals in table order, on a model whose every settable value differs from its
+    // default.
     let mut scrambled = M::default();
     scramble(&mut scrambled);
-    let real_rows: Vec<&Variable<M>> = vars
-        .iter()
-        .filter(|v| matches!(v.access, Access::Real { .. }))
-        .collect();
-    let mut batch = vec![f64::NAN; real_rows.len()];
-    if scrambled.real_values(&mut batch) {
-        for (v, x) in real_rows.iter().zip(&batch) {
+    let computed: Vec<&Variable<M>> = vars.iter().filter(|v| v.is_computed_real()).collect();
+    let mut batch = vec![f64::NAN; computed.len()];
+    if scrambled.computed_reals(&mut batch) {
+        for (v, x) in computed.iter().zip(&batch) {
             let Access::Real { get, .. } = v.access else {
                 continue;
             };
             let (name, y) = (v.name, get(&scrambled));
             if y.to_bits() != x.to_bits() {
-                bad.push(format!("real_values gives {name} = {x}, its getter {y}"));
+                bad.push(format!("computed_reals gives {name} = {x}, its getter {y}"));
             }
         }
     }

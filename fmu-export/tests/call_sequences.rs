@@ -226,6 +226,34 @@ fn set_refuses_bad_values_and_changes_nothing() {
 }
 
 #[test]
+fn inputs_set_while_stepping_are_checked_like_any_set() {
+    // While stepping, fmi2SetReal and fmi2GetReal of inputs take a shortcut past the
+    // variable table (instance.rs, `reals_by_vr`); what they accept, refuse and report
+    // must be what the general path does.
+    let cases: [(&str, &[u32], &[f64]); 6] = [
+        ("u = 10.5: above the maximum 10", &[U], &[10.5]),
+        ("u = -11: below the minimum -10", &[U], &[-11.0]),
+        ("u = NaN: the value is not finite", &[U], &[f64::NAN]),
+        ("u = inf", &[U], &[f64::INFINITY]),
+        ("unknown value reference 999", &[U, 999], &[2.0, 1.0]),
+        ("y = 1: y is an Output", &[U, Y], &[2.0, 1.0]),
+    ];
+    for (needle, vrs, values) in cases {
+        let mut h = ready();
+        assert_eq!(h.set_real(&[U], &[-10.0]), OK, "the bound itself");
+        assert_eq!(h.set_real(vrs, values), ERROR, "{needle}");
+        assert_logged_error(&h, needle);
+        // Nothing was half-applied.
+        assert_eq!(h.get_real(&[U]), (OK, vec![-10.0]), "{needle}");
+    }
+    let mut h = ready();
+    assert_eq!(h.set_real(&[U, U], &[1.0, 10.0]), OK, "applied in order");
+    assert_eq!(h.get_real(&[U, K]).1[0], 10.0);
+    assert_eq!(h.get_real(&[U, 999]).0, ERROR);
+    assert_logged_error(&h, "unknown value reference 999");
+}
+
+#[test]
 fn fixed_parameters_are_refused_after_initialization_tunable_ones_accepted() {
     let mut h = ready();
     assert_eq!(h.set_real(&[GAIN], &[3.0]), OK, "tunable while stepping");

@@ -147,8 +147,8 @@ impl FmuModel for BpvWeather {
         VARIABLES
     }
 
-    fn real_values(&self, out: &mut [f64]) -> bool {
-        real_values(self, out);
+    fn computed_reals(&self, out: &mut [f64]) -> bool {
+        computed_reals(self, out);
         true
     }
 
