@@ -12,7 +12,7 @@ FMUS    := target/fmu/BpvPlant.fmu target/fmu/BpvController.fmu
 WIN_TARGET := x86_64-pc-windows-gnu
 SUDO    := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all run paper year year-thermal sites test bench fuzz windows fmus deps venv lint rust-test py-test clean
+.PHONY: all run paper year year-thermal sites design test bench fuzz windows fmus deps venv lint rust-test py-test clean
 
 all: fmus
 
@@ -42,6 +42,12 @@ year-thermal: deps venv fmus
 sites: deps venv fmus
 	$(CARGO) build --release -q -p importer-tests --bin year
 	$(PY) -m experiments sites
+
+## Should the array track? The ceiling, the best fixed tilt and every strategy per site
+## and tube spacing (MODEL.md section 13): results/design/.
+design: deps venv fmus
+	$(CARGO) build --release -q -p importer-tests --bin year
+	$(PY) -m experiments design
 
 ## Every test: formatting, lints, Rust unit and black-box tests, FMPy tests.
 test: deps venv lint fmus rust-test py-test

@@ -1,4 +1,4 @@
-"""Command line: ``python -m experiments {run,paper,bench,year,sites} [options]``.
+"""Command line: ``python -m experiments {run,paper,bench,year,sites,design} [options]``.
 
 Examples::
 
@@ -12,6 +12,7 @@ Examples::
     python -m experiments bench
     python -m experiments year --days 7
     python -m experiments sites
+    python -m experiments design --spacing 0.725 0.3 --days 30
 """
 
 from __future__ import annotations
@@ -103,6 +104,18 @@ def main(argv: list[str] | None = None) -> int:
     p_sites.add_argument("--out", metavar="DIR", help="output directory (default results/sites)")
     p_sites.add_argument("--workers", type=int, default=2, help="parallel runs (default 2)")
     _executor_args(p_sites)
+    p_design = sub.add_parser("design", help="does tracking pay? ceiling, best fixed tilt, strategies "
+                                             "and break-even per site and spacing: results/design/")
+    p_design.add_argument("--weather", nargs="+", metavar="FILE",
+                          help="weather files (default: the TMY3 files pvlib ships)")
+    p_design.add_argument("--spacing", nargs="+", type=float, metavar="D/P",
+                          help="tube diameter over pitch (default: 50/69, 0.5, 0.3)")
+    p_design.add_argument("--set", action="append", default=[], metavar="FMU.NAME=VALUE",
+                          help="override a parameter (plant., controller., weather.)")
+    p_design.add_argument("--days", type=int, default=365, help="days from 1 January (default 365)")
+    p_design.add_argument("--out", metavar="DIR", help="output directory (default results/design)")
+    p_design.add_argument("--workers", type=int, default=2, help="parallel runs (default 2)")
+    _executor_args(p_design)
     args = parser.parse_args(argv)
 
     if args.command == "year":
@@ -111,6 +124,9 @@ def main(argv: list[str] | None = None) -> int:
     if args.command == "sites":
         from . import sites
         return sites.main(args)
+    if args.command == "design":
+        from . import design
+        return design.main(args)
     if args.command == "bench":
         from . import bench_python
         return bench_python.main(args.rel_tol, args.json, args.rust_json, args.paper, args.repeat,

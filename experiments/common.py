@@ -40,14 +40,19 @@ CONFIGURATIONS: dict[str, tuple[dict[str, str], dict[str, str] | None]] = {
     "A": ({"mount.type": "fixed"}, None),
     "B": ({"mount.type": "tracker"}, {"strategy": "tracking"}),
     "dual": ({"mount.type": "tracker"}, {"strategy": "dual_mode"}),
+    # MODEL.md section 8.2, beyond the paper (the reference model does not have it).
+    "diffopt": ({"mount.type": "tracker"}, {"strategy": "diffuse_optimal"}),
 }
+#: The paper's three configurations (the design day, the reference model).
+PAPER_CONFIGS = ("A", "B", "dual")
 _REFERENCE_VALUES = {"tracker": TRACKER, "fixed": FIXED, "dual_mode": DUAL_MODE, "tracking": TRACKING}
 CONFIGS: dict[str, tuple[dict, dict | None]] = {
     c: ({k: _REFERENCE_VALUES[v] for k, v in plant.items()},
         None if ctrl is None else {k: _REFERENCE_VALUES[v] for k, v in ctrl.items()})
-    for c, (plant, ctrl) in CONFIGURATIONS.items()
+    for c, (plant, ctrl) in CONFIGURATIONS.items() if c in PAPER_CONFIGS
 }
-LABELS = {"A": "Baseline A (fixed mount)", "B": "Baseline B (tracking)", "dual": "Dual-mode"}
+LABELS = {"A": "Baseline A (fixed mount)", "B": "Baseline B (tracking)", "dual": "Dual-mode",
+          "diffopt": "Diffuse-optimal dual-mode (strategy 3)"}
 
 
 @dataclass

@@ -56,7 +56,7 @@ from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
 from . import interface
-from .common import CONFIGURATIONS, CONTROLLER_FMU, PLANT_FMU, Result
+from .common import CONFIGURATIONS, CONTROLLER_FMU, PAPER_CONFIGS, PLANT_FMU, Result
 from .interface import Interface
 
 #: Plant outputs wired to the controller's inputs of the same name, in this order.
@@ -329,7 +329,8 @@ def weather_site(files: FmuFiles, weather: FMU2Slave, config: str) -> dict:
 
 def run(files: FmuFiles, config: str = "dual", overrides: dict | None = None,
         opt: Options | None = None, name: str = "") -> Result:
-    """Co-simulate one configuration ("A", "B", "dual") and return its :class:`Result`.
+    """Co-simulate one configuration ("A", "B", "dual", "diffopt") and return its
+    :class:`Result`.
 
     With a weather and/or thermal FMU in ``files`` they are coupled as the module says;
     plant overrides win over the values copied from the weather file."""
@@ -663,7 +664,7 @@ def _result(files: FmuFiles, plant: FMU2Slave, ctrl: FMU2Slave | None, config: s
 
 def run_all(files: FmuFiles, overrides: dict | None = None, opt: Options | None = None) -> dict[str, Result]:
     """The three configurations with the same overrides."""
-    return {c: run(files, c, overrides, opt) for c in CONFIGURATIONS}
+    return {c: run(files, c, overrides, opt) for c in PAPER_CONFIGS}
 
 
 def plant_only(files: FmuFiles, plant_values: dict, opt: Options | None = None) -> Result:

@@ -355,11 +355,15 @@ def summarise(main: dict[str, dict], no_diffuse: dict[str, dict], thermal: dict[
                                if monthly((xi_max == 0.0).astype(float), start)[m]
                                == monthly(np.ones_like(xi_max), start)[m]],
     }
-    for other in ("A", "B"):
+    for other in ("A", "Astar", "B"):
         if "dual" in main and other in main:
             d, o = s["strategies"]["dual"], s["strategies"][other]
             s["gains_pct"][f"dual_over_{other}"] = {
                 m: _gain(d["E_net_MJ"][m], o["E_net_MJ"][m]) for m in ("whole_day", "sun_up")}
+            if other == "Astar" and "B" in main:
+                b = s["strategies"]["B"]
+                s["gains_pct"]["B_over_Astar"] = {
+                    m: _gain(b["E_net_MJ"][m], o["E_net_MJ"][m]) for m in ("whole_day", "sun_up")}
             s["monthly"][f"gain_dual_over_{other}_pct"] = {
                 m: [_gain(a, b) for a, b in zip(s["monthly"]["dual"][f"E_net_MJ_{m}"],
                                                 s["monthly"][other][f"E_net_MJ_{m}"])]
@@ -554,6 +558,13 @@ def _figures(s: dict, main: dict[str, dict], out: Path) -> list[str]:
 
 # --------------------------------------------------------------------------- report
 
+def _baseline(s: dict, key: str) -> str:
+    """How the report names a baseline."""
+    if key == "Astar":
+        return f"A* (the best fixed tilt, {s['Astar']['tilt_deg']:.1f}°)" if "Astar" in s else "A*"
+    return f"Baseline {key}"
+
+
 def _fmt(x, f="{:.1f}"):
     return "n/a" if x is None or (isinstance(x, float) and not math.isfinite(x)) else f.format(x)
 
@@ -586,11 +597,24 @@ def report(s: dict, figures: list[str]) -> str:
     g = s["gains_pct"]
     if g:
         L += ["Gains of dual-mode in annual net energy:", ""]
-        for other in ("A", "B"):
+        for other in ("A", "Astar", "B"):
             if f"dual_over_{other}" in g:
                 v = g[f"dual_over_{other}"]
-                L.append(f"- over Baseline {other}: **{v['whole_day']:+.1f} %** with standby all day, "
-                         f"**{v['sun_up']:+.1f} %** with the electronics asleep at night.")
+                L.append(f"- over {_baseline(s, other)}: **{v['whole_day']:+.1f} %** with standby all "
+                         f"day, **{v['sun_up']:+.1f} %** with the electronics asleep at night.")
+        if "B_over_Astar" in g:
+            v = g["B_over_Astar"]
+            L.append(f"- (Baseline B over A*: {v['whole_day']:+.1f} % all day, {v['sun_up']:+.1f} % "
+                     "sun up.)")
+        if "Astar" in s:
+            a = s["Astar"]
+            L.append(f"- A* is the fixed mount at the tilt that maximises this year's E_bio "
+                     f"(MODEL.md §13, quasi-static, golden section to 0.1°): {a['tilt_deg']:.1f}° "
+                     f"facing the equator, {a['E_bio_MJ_quasi_static']:.1f} MJ quasi-static, "
+                     f"{a['E_bio_MJ_fmu']:.1f} MJ in the FMU run; a year-round comparison is fair "
+                     "only against it (the culture saturates and much of its light is diffuse, so "
+                     "the best tilt is far below the latitude). `results/design/` asks the "
+                     "question for every strategy, spacing and standby.")
         if "dual" in st:
             for other in ("A", "B"):
                 if other in st and st[other]["H_over_MJm2"] > 0:
@@ -599,7 +623,7 @@ def report(s: dict, figures: list[str]) -> str:
                              f"{other}'s; banded exposure {st['dual']['t_over_band_h']:.0f} h against "
                              f"{st[other]['t_over_band_h']:.0f} h.")
         L.append("")
-        loses = [o for o in ("A", "B") if f"dual_over_{o}" in g
+        loses = [o for o in ("A", "Astar", "B") if f"dual_over_{o}" in g
                  and min(g[f"dual_over_{o}"].values()) < 0]
         if loses:
             L += _why_loses(s, loses)
@@ -639,7 +663,7 @@ def report(s: dict, figures: list[str]) -> str:
         m = s["monthly"][c]
         L.append(f"| {c} | " + " | ".join(f"{_fmt(a)} / {_fmt(b)}" for a, b in
                                         zip(m["E_net_MJ_sun_up"], m["E_net_MJ_whole_day"])) + " |")
-    for other in ("A", "B"):
+    for other in ("A", "Astar", "B"):
         key = f"gain_dual_over_{other}_pct"
         if key in s["monthly"]:
             L.append(f"| dual over {other} (%) | " + " | ".join(
@@ -772,6 +796,16 @@ def run_study(weather_file: Path | str | None = None, strategies=STRATEGIES, day
     weeks = pick_weeks(weather, days)
     base = {"days": days, "start_day": 0, "standby_mode": 2, "set": sets}
     main_items = [{**base, "config": c, "weeks": sorted(set(weeks.values()))} for c in strategies]
+    astar = None
+    if "A" in strategies:
+        # MODEL.md section 9: the year's fair fixed baseline is the best fixed tilt A*
+        # (section 13's quasi-static optimum), run through the FMUs beside A.
+        from . import ceiling
+        site_q = ceiling.Site(weather, plant_over, days=(0, days))
+        tilt, e_quasi = site_q.best_fixed()
+        astar = {"tilt_deg": tilt, "E_bio_MJ_quasi_static": e_quasi / 1e6}
+        main_items.append({**base, "config": "A", "name": "Astar",
+                           "set": sets + [f"plant.mount.fixed_tilt={tilt!r}"]})
     extra = []
     if diffuse_runs:
         extra += [{**base, "config": c, "diffuse": False} for c in strategies]
@@ -790,10 +824,12 @@ def run_study(weather_file: Path | str | None = None, strategies=STRATEGIES, day
         results.append(merge_chunks(item, flat[i:i + len(cs)]))
         i += len(cs)
     n = len(main_items)
-    main = {r["config"]: r for r in results[:n]}
+    main = {r["item"].get("name", r["config"]): r for r in results[:n]}
     no_diffuse = {r["config"]: r for r in results[n:] if not r["item"].get("diffuse", True)}
     therm = {r["config"]: r for r in results[n:] if r["item"].get("thermal")}
     s = summarise(main, no_diffuse, therm, weather_file, weather["site"], weeks)
+    if astar is not None:
+        s["Astar"] = {**astar, "E_bio_MJ_fmu": s["strategies"]["Astar"]["E_bio_MJ"]}
     s["wall_runs_s"] = wall_runs
     # The three main runs' own wall times, longest-first on the workers: what those
     # alone take on this machine is measured by `python -m experiments bench --year`.

@@ -496,14 +496,24 @@ impl Optimum {
         } else {
             0.0
         };
-        let c = beam * cos_z + 0.5 * d_h;
-        let s = beam * sin_z;
-        let r_m = c.hypot(s);
-        // No light: the paper's Mode I target.
-        let beta_opt = if r_m > 0.0 {
-            s.atan2(c).to_degrees()
+        let (r_m, beta_opt) = if d_h == 0.0 {
+            // No sky: exactly R_m = B and β_opt = θ_z (the paper's Mode I target), taken
+            // as such rather than through hypot and atan2's round-off, so that strategy 3
+            // gives strategy 1's bits without diffuse light.
+            (beam, theta_z)
         } else {
-            theta_z
+            let c = beam * cos_z + 0.5 * d_h;
+            let s = beam * sin_z;
+            let r_m = c.hypot(s);
+            // No light at all: the paper's Mode I target.
+            (
+                r_m,
+                if r_m > 0.0 {
+                    s.atan2(c).to_degrees()
+                } else {
+                    theta_z
+                },
+            )
         };
         Self {
             i_max: r_m + 0.5 * d_h,

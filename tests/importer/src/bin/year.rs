@@ -200,7 +200,7 @@ type Therm = (InstanceCS, Vec<u32>, Vec<u32>, Vec<u32>);
 /// Running totals of the FMUs, read at each midnight.
 #[derive(Clone, Copy, Default)]
 struct Totals {
-    plant: [f64; 8],
+    plant: [f64; 9],
     switches: i32,
     thermal: [f64; 2],
 }
@@ -247,7 +247,7 @@ fn night_step(
     Ok(n)
 }
 
-const PLANT_TOTALS: [&str; 8] = [
+const PLANT_TOTALS: [&str; 9] = [
     "E_bio",
     "E_drive",
     "E_standby",
@@ -256,6 +256,7 @@ const PLANT_TOTALS: [&str; 8] = [
     "t_over_band",
     "H_over",
     "t_moving",
+    "t_awake",
 ];
 const THERMAL_TOTALS: [&str; 2] = ["E_cool", "t_above_T_max"];
 
