@@ -470,6 +470,10 @@ impl Controller {
     }
 }
 
+/// Light below this (W/m²) is darkness for §8.2's "R_m = 0 (no light)": nine orders of
+/// magnitude below a sensor's resolution.
+pub const NO_LIGHT: f64 = 1e-9;
+
 /// The closed-form optimum of §8.2 over the tracker's tilt β:
 /// `I_eff(β) = R_m·cos(β − β_opt) + D_h/2`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -505,10 +509,13 @@ impl Optimum {
             let c = beam * cos_z + 0.5 * d_h;
             let s = beam * sin_z;
             let r_m = c.hypot(s);
-            // No light at all: the paper's Mode I target.
+            // No light at all: the paper's Mode I target. The filters decay to a
+            // subnormal residue after dark and stay there (a·x rounds back to x), so
+            // "no light" is R_m below any irradiance that matters, not R_m = 0.
+            let lit = r_m > NO_LIGHT;
             (
                 r_m,
-                if r_m > 0.0 {
+                if lit {
                     s.atan2(c).to_degrees()
                 } else {
                     theta_z

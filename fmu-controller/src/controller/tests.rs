@@ -948,3 +948,28 @@ fn deadband_zero_changes_nothing() {
 }
 
 const PRE_DEADBAND_FINGERPRINT: u64 = 8_467_165_606_710_575_419;
+
+#[test]
+fn strategy_three_reads_the_filters_residue_after_dark_as_no_light() {
+    let mut c = controller(strategy(3));
+    // Dusk under a diffuse sky, then hours of darkness with the sun below the horizon.
+    for k in 0..20_000 {
+        let lit = k < 100;
+        c.inputs = ControllerInputs {
+            i_av: if lit { 80.0 } else { 0.0 },
+            beta: 0.0,
+            sun_zenith: 100.0,
+            i_dif: if lit { 80.0 } else { 0.0 },
+        };
+        c.do_step(k as f64, 1.0).unwrap();
+    }
+    // The filters never reach 0 (a subnormal times a rounds back to itself) ...
+    assert!(
+        c.state.i_df > 0.0 && c.state.i_df < 1e-300,
+        "{}",
+        c.state.i_df
+    );
+    // ... yet that is darkness: the Mode I target, clamped, as strategy 1 has it.
+    assert_eq!(c.beta_opt(), 100.0);
+    assert_eq!(c.beta_ref(), 55.636);
+}
