@@ -145,8 +145,12 @@ def test_reference_choice_values_are_the_fmus(plant_fmu, controller_fmu):
     for constant, item in REFERENCE_STICTION.items():
         assert getattr(reference, constant) == interface.choice("plant", "mech.stiction", item), constant
     assert set(REFERENCE_STICTION.values()) == set(interface.choices("plant", "mech.stiction"))
-    # The reference's configurations are the master's, value for value.
+    # The reference's configurations are the master's, value for value (the paper's
+    # three: strategy 3 is beyond the paper and not in the reference model).
+    assert set(common.CONFIGS) == set(common.PAPER_CONFIGS)
     for config, (plant, ctrl) in common.CONFIGURATIONS.items():
+        if config not in common.PAPER_CONFIGS:
+            continue
         ref_plant, ref_ctrl = common.CONFIGS[config]
         assert ref_plant == {k: interface.choice("plant", k, v) for k, v in plant.items()}
         assert ref_ctrl == (None if ctrl is None else
