@@ -115,6 +115,8 @@ def main(argv: list[str] | None = None) -> int:
     p_design.add_argument("--days", type=int, default=365, help="days from 1 January (default 365)")
     p_design.add_argument("--out", metavar="DIR", help="output directory (default results/design)")
     p_design.add_argument("--workers", type=int, default=2, help="parallel runs (default 2)")
+    p_design.add_argument("--report-only", action="store_true",
+                          help="make the summary, report and figure again from OUT/runs.json")
     _executor_args(p_design)
     args = parser.parse_args(argv)
 

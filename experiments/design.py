@@ -171,6 +171,12 @@ def strategy_figures(name: str, tot: dict, qs: dict, sun_up_s: float, p_standby:
     out["E_net_MJ"] = {m: x / 1e6 for m, x in net.items()}
     out["gain_over_Astar_pct"] = {m: _gain(x, e_astar) for m, x in net.items()}
     out["breakeven_P_standby_W"] = breakeven
+    if name != "Astar":
+        # The standby mode each strategy is meant for: asleep at night, or asleep when idle.
+        mode = "sleep_when_idle" if name == "diffopt_db_sleep" else "sun_up"
+        g = out["gain_over_Astar_pct"]
+        out["headline"] = {"mode": mode, "gain_pct": g[mode], "gain_low_power_pct": g[f"{mode}_low_power"]
+                           if f"{mode}_low_power" in g else g["sun_up_low_power"]}
     return out
 
 
@@ -195,7 +201,8 @@ def summarise(cases: list[dict], results: list[dict], check: dict | None) -> dic
             s["E_net_per_m2_land_MJ"] = s["E_net_MJ"][key] / land
         exceeds = [n for n, s in strategies.items() if s["E_bio_MJ"] * 1e6 > qs["ceiling_J"]]
         trackers = [n for n in TRACKERS if n in strategies]
-        best = max(trackers, key=lambda n: strategies[n]["gain_over_Astar_pct"]["sun_up"])
+        best = max(trackers, key=lambda n: strategies[n]["headline"]["gain_pct"])
+        best_low = max(trackers, key=lambda n: strategies[n]["headline"]["gain_low_power_pct"])
         out_cases.append({
             "weather_file": Path(c["weather_file"]).name, "site": c["site"], "spacing": qs["spacing"],
             "pitch_mm": qs["pitch_mm"], "land_m2": land, "area_m2": area,
@@ -210,10 +217,9 @@ def summarise(cases: list[dict], results: list[dict], check: dict | None) -> dic
             "net_ceiling_low_power_gain_over_Astar_pct": _gain(qs["net_ceiling_low_power_J"],
                                                                qs["astar_fmu_J"]),
             "strategies": strategies, "exceeding_the_ceiling": exceeds,
-            "best_tracker": best, "tracking_pays": {
-                "paper_standby": strategies[best]["gain_over_Astar_pct"]["sun_up"] > 0,
-                "low_power": max(strategies[n]["gain_over_Astar_pct"]["sun_up_low_power"]
-                                 for n in trackers) > 0},
+            "best_tracker": best, "best_tracker_low_power": best_low, "tracking_pays": {
+                "paper_standby": strategies[best]["headline"]["gain_pct"] > 0,
+                "low_power": strategies[best_low]["headline"]["gain_low_power_pct"] > 0},
         })
     return {"provenance": OURS, "cases": out_cases, "low_power_W": LOW_POWER_W,
             "breakeven_check": check or {}}
@@ -290,11 +296,13 @@ def report(s: dict, figures: list[str], wall_s: float | None = None) -> str:
         verdict = ("**Tracking pays here** with the paper's 3.5 W standby"
                    if pays["paper_standby"] else
                    "**No tracker strategy beats A\\* here** with the paper's 3.5 W standby")
+        low = c["best_tracker_low_power"]
+        mode_text = {"sun_up": "electronics asleep at night", "sleep_when_idle": "asleep when idle"}
         lines.append(
             f"{verdict}: the best tracker ({LABELS[best]}) gives "
-            f"{st[best]['gain_over_Astar_pct']['sun_up']:+.1f} % over A* (electronics asleep at "
-            f"night); with a {LOW_POWER_W} W controller the best gain is "
-            f"{max(st[n]['gain_over_Astar_pct']['sun_up_low_power'] for n in TRACKERS if n in st):+.1f} %. "
+            f"{st[best]['headline']['gain_pct']:+.1f} % over A* "
+            f"({mode_text[st[best]['headline']['mode']]}); with a {LOW_POWER_W} W controller the "
+            f"best is {LABELS[low]} at {st[low]['headline']['gain_low_power_pct']:+.1f} %. "
             f"Even the ceiling, net of the least standby, is "
             f"{c['net_ceiling_gain_over_Astar_pct']:+.1f} % (3.5 W) and "
             f"{c['net_ceiling_low_power_gain_over_Astar_pct']:+.1f} % ({LOW_POWER_W} W) over A*: "
@@ -339,9 +347,9 @@ def figures(s: dict, out: Path) -> list[str]:
         for name, col in colors.items():
             if not all(name in c["strategies"] for c in cs):
                 continue
-            g = [c["strategies"][name]["gain_over_Astar_pct"] for c in cs]
-            ax.plot(x, [v["sun_up"] for v in g], "-o", color=col, label=f"{LABELS[name]}, 3.5 W")
-            ax.plot(x, [v["sun_up_low_power"] for v in g], "--o", color=col, alpha=0.7,
+            g = [c["strategies"][name]["headline"] for c in cs]
+            ax.plot(x, [v["gain_pct"] for v in g], "-o", color=col, label=f"{LABELS[name]}, 3.5 W")
+            ax.plot(x, [v["gain_low_power_pct"] for v in g], "--o", color=col, alpha=0.7,
                     label=f"{LABELS[name]}, {LOW_POWER_W} W")
         ax.plot(x, [c["net_ceiling_gain_over_Astar_pct"] for c in cs], ":", color="k",
                 label="net ceiling, 3.5 W")
@@ -356,7 +364,7 @@ def figures(s: dict, out: Path) -> list[str]:
         ax.set_title(f"{f} ({site['latitude']:.1f}°)")
         ax.set_xlabel("tube spacing D/P (paper: 50/69)")
         ax.grid(alpha=0.3)
-    axes[0][0].set_ylabel("tracker E_net over A* (%), sun-up standby")
+    axes[0][0].set_ylabel("tracker E_net over A* (%): standby sun up, or asleep when idle")
     axes[0][-1].legend(fontsize=7, loc="lower left")
     fig.suptitle("Does tracking pay? Gain over the best fixed tilt (ours)")
     fig.tight_layout()
@@ -404,21 +412,38 @@ def run_study(weather_files: list[Path] | None = None, spacings=SPACINGS, sets: 
     for i, r in zip(order, done):
         results[i] = r
     s = summarise(cases, results, None)
-    if check_breakeven:
-        s["breakeven_check"] = _check_breakeven(s, cases, sets, days, paths)
+    check = _check_breakeven(s, cases, sets, days, paths) if check_breakeven else {}
+    s["breakeven_check"] = check
     wall = time.perf_counter() - t0
     if write:
-        out = Path(out)
-        out.mkdir(parents=True, exist_ok=True)
-        figs = figures(s, out)
-        _write(out / "summary.json", json.dumps(_clean(s), indent=1) + "\n")
-        _write(out / "REPORT.md", report(s, figs, wall))
+        # The runs' totals as well, so the summary and report can be made again from
+        # them (``report_from``) without running the year again.
+        _write(Path(out) / "runs.json", json.dumps(_clean(
+            {"cases": cases, "results": results, "breakeven_check": check, "wall_s": wall}),
+            indent=1) + "\n")
+        write_outputs(s, Path(out), wall)
     s["wall_s"] = wall
+    return s
+
+
+def write_outputs(s: dict, out: Path, wall: float | None) -> None:
+    out.mkdir(parents=True, exist_ok=True)
+    figs = figures(s, out)
+    _write(out / "summary.json", json.dumps(_clean(s), indent=1) + "\n")
+    _write(out / "REPORT.md", report(s, figs, wall))
+
+
+def report_from(out: Path = OUT) -> dict:
+    """Summary, report and figure again from ``out/runs.json`` (no simulation)."""
+    runs = json.loads((Path(out) / "runs.json").read_text())
+    s = summarise(runs["cases"], runs["results"], runs["breakeven_check"])
+    write_outputs(s, Path(out), runs.get("wall_s"))
     return s
 
 
 def _write(path: Path, text: str) -> None:
     """Write through a temporary name, so an interrupted run leaves the old file."""
+    path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(path.name + ".tmp")
     tmp.write_text(text)
     os.replace(tmp, path)
@@ -447,6 +472,10 @@ def _check_breakeven(s: dict, cases: list[dict], sets: list[str], days: int, pat
 
 
 def main(args) -> int:
+    if args.report_only:
+        s = report_from(Path(args.out or OUT))
+        print(f"summary and report made again from {Path(args.out or OUT) / 'runs.json'}")
+        return 0
     try:
         s = run_study(args.weather, tuple(args.spacing or SPACINGS), args.set, args.days,
                       Path(args.out or OUT), args.workers, scheduler=args.scheduler,
@@ -459,6 +488,6 @@ def main(args) -> int:
         print(f"{c['weather_file']} D/P {c['spacing']:.3f}: ceiling "
               f"{c['quasi_static_MJ']['ceiling_J']:.1f} MJ, A* {c['astar_tilt_deg']:.1f} deg "
               f"{st['Astar']['E_net_MJ']['fixed']:.1f} MJ; "
-              + ", ".join(f"{n} {st[n]['gain_over_Astar_pct']['sun_up']:+.1f} %" for n in TRACKERS))
+              + ", ".join(f"{n} {st[n]['headline']['gain_pct']:+.1f} %" for n in TRACKERS))
     print(f"wall time {s['wall_s']:.1f} s -> {args.out or OUT}")
     return 0
