@@ -248,7 +248,10 @@ def report(s: dict, figures: list[str], wall_s: float | None = None) -> str:
              "[+ controller], the year master at 1 s). Standby: *sun up* is "
              "`mech.standby_mode = 2`, *whole run* mode 1, *sleep* mode 3; *low power* is the "
              f"sun-up mode with a {LOW_POWER_W} W controller instead of the paper's 3.5 W. "
-             "Gains are E_net over A*'s E_net (the fixed mount has no losses).", ""]
+             "Gains are E_net over A*'s E_net (the fixed mount has no losses). E_bio* bounds "
+             "every strategy's E_bio strictly; the net ceiling charges P_standby whenever there "
+             "is a beam and P_sleep otherwise, so a sun-up run (0 W at night) or a deadband "
+             "tracker asleep in sunshine can sit above it in E_net.", ""]
     for c in s["cases"]:
         qs, st = c["quasi_static_MJ"], c["strategies"]
         lines += [f"## {c['weather_file']} ({c['site']['latitude']:.2f}°, "
