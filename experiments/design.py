@@ -341,7 +341,7 @@ def figures(s: dict, out: Path) -> list[str]:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     files = sorted({c["weather_file"] for c in s["cases"]})
-    fig, axes = plt.subplots(1, len(files), figsize=(6 * len(files), 4.5), squeeze=False, sharey=True)
+    fig, axes = plt.subplots(1, len(files), figsize=(6 * len(files), 5.6), squeeze=False, sharey=True)
     colors = {"B": "tab:blue", "dual": "tab:orange", "diffopt": "tab:green",
               "diffopt_db_sleep": "tab:red"}
     for ax, f in zip(axes[0], files):
@@ -355,9 +355,9 @@ def figures(s: dict, out: Path) -> list[str]:
             ax.plot(x, [v["gain_low_power_pct"] for v in g], "--o", color=col, alpha=0.7,
                     label=f"{LABELS[name]}, {LOW_POWER_W} W")
         ax.plot(x, [c["net_ceiling_gain_over_Astar_pct"] for c in cs], ":", color="k",
-                label="net ceiling, 3.5 W")
+                label="net ceiling (§13: standby whenever there is a beam), 3.5 W")
         ax.plot(x, [c["net_ceiling_low_power_gain_over_Astar_pct"] for c in cs], "-.", color="k",
-                label=f"net ceiling, {LOW_POWER_W} W")
+                label=f"net ceiling (§13), {LOW_POWER_W} W")
         ax.axhline(0.0, color="k", lw=0.8)
         lo, hi = ax.get_ylim()
         ax.axhspan(0.0, max(hi, 1.0), color="tab:green", alpha=0.08)
@@ -368,9 +368,10 @@ def figures(s: dict, out: Path) -> list[str]:
         ax.set_xlabel("tube spacing D/P (paper: 50/69)")
         ax.grid(alpha=0.3)
     axes[0][0].set_ylabel("tracker E_net over A* (%): standby sun up, or asleep when idle")
-    axes[0][-1].legend(fontsize=7, loc="lower left")
+    handles, labels = axes[0][0].get_legend_handles_labels()
+    fig.legend(handles, labels, fontsize=7, loc="lower center", ncol=3, frameon=False)
     fig.suptitle("Does tracking pay? Gain over the best fixed tilt (ours)")
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.2, 1, 1))
     name = "tracking_gain_vs_spacing.png"
     fig.savefig(out / name, dpi=120)
     plt.close(fig)
@@ -421,12 +422,21 @@ def run_study(weather_files: list[Path] | None = None, spacings=SPACINGS, sets: 
     if write:
         # The runs' totals as well, so the summary and report can be made again from
         # them (``report_from``) without running the year again.
-        _write(Path(out) / "runs.json", json.dumps(_clean(
-            {"cases": cases, "results": results, "breakeven_check": check, "wall_s": wall}),
+        _write(Path(out) / "runs.json", json.dumps(_clean(_portable(
+            {"cases": cases, "results": results, "breakeven_check": check, "wall_s": wall})),
             indent=1) + "\n")
         write_outputs(s, Path(out), wall)
     s["wall_s"] = wall
     return s
+
+
+def _portable(x):
+    """Weather files by name only: the runs' record holds no path of this machine."""
+    if isinstance(x, dict):
+        return {k: Path(v).name if k == "weather_file" else _portable(v) for k, v in x.items()}
+    if isinstance(x, list):
+        return [_portable(v) for v in x]
+    return x
 
 
 def write_outputs(s: dict, out: Path, wall: float | None) -> None:
