@@ -232,7 +232,7 @@ def _f(x, fmt="{:.1f}") -> str:
 
 
 def _breakeven_text(w: float) -> str:
-    return "never (E_bio − E_drive below A*)" if w < 0 else f"{w:.2f} W"
+    return "never (below A* even at 0 W)" if w < 0 else f"{w:.2f} W"
 
 
 def report(s: dict, figures: list[str], wall_s: float | None = None) -> str:
