@@ -5,6 +5,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use fmu_export::instance::StepWork;
 use fmu_export::{FmuModel, ModelInfo, Problem, StepError, Variable, units};
 
 use crate::thermal::{
@@ -18,6 +19,14 @@ const T_HI: f64 = T_PARAM_RANGE.1;
 const MAX_C: f64 = 1e12;
 /// Ceiling of the cooling gain (W/K) and capacity (W).
 const MAX_COOL: f64 = 1e9;
+/// Physical floors: the least COP of any cooler (thermoelectric ones reach 0.3; with
+/// this floor and cool.Q_max, P_cool stays below 1e10 W), the smallest aperture, tube
+/// diameter (mm) and length (m) of a photobioreactor. They keep the surface, hence
+/// every loss, from vanishing against the absorbed sunlight.
+const MIN_COP: f64 = 0.1;
+const MIN_AREA: f64 = 0.01;
+const MIN_D: f64 = 1.0;
+const MIN_L_TUBE: f64 = 0.01;
 
 // Value references: inputs 1–9, parameters 100–199 (by group in tens), outputs
 // 300–399.
@@ -58,16 +67,16 @@ fmu_export::declare_variables! {
             .unit("1").range(0.0, 1.0).above(0.0).parameter();
         /// View factor from the tube surface to the sky
         F_SKY = 105 => f_sky: f64 = 0.5, "F_sky" .unit("1").range(0.0, 1.0).parameter();
-        /// Aperture area A that receives I_eff (> 0)
+        /// Aperture area A that receives I_eff (>= 0.01 m2)
         AREA = 106 => area: f64 = 8.0, "area"
-            .unit("m2").range(0.0, 1e5).above(0.0).parameter();
+            .unit("m2").range(MIN_AREA, 1e5).parameter();
         /// Number of tubes N (outer surface A_s = N pi D L_tube)
         TUBES = 107 => tubes: i32 = 77, "tubes" .int_range(1, 1_000_000).parameter();
-        /// Tube outer diameter (> 0)
-        D = 108 => d: f64 = 50.0, "D" .unit("mm").range(0.0, 1e4).above(0.0).parameter();
-        /// Tube length (> 0)
+        /// Tube outer diameter (>= 1 mm)
+        D = 108 => d: f64 = 50.0, "D" .unit("mm").range(MIN_D, 1e4).parameter();
+        /// Tube length (>= 0.01 m)
         L_TUBE = 109 => l_tube: f64 = 1.5, "L_tube"
-            .unit("m").range(0.0, 1e4).above(0.0).parameter();
+            .unit("m").range(MIN_L_TUBE, 1e4).parameter();
         /// Minimum cardinal temperature: f_T = 0 at and below it
         T_MIN = 110 => t_min: f64 = 5.0, "T_min" .unit("degC").range(T_LO, T_HI).parameter();
         /// Optimum temperature: f_T = 1 (T_min < T_opt < T_max, T_opt >= (T_min + T_max)/2)
@@ -85,9 +94,9 @@ fmu_export::declare_variables! {
         /// Cooling capacity
         COOL_Q_MAX = 123 => cool_q_max: f64 = 5000.0, "cool.Q_max"
             .unit("W").range(0.0, MAX_COOL).parameter();
-        /// Coefficient of performance: P_cool = Q_cool / cool.COP (> 0)
+        /// Coefficient of performance: P_cool = Q_cool / cool.COP (>= 0.1)
         COOL_COP = 124 => cool_cop: f64 = 3.0, "cool.COP"
-            .unit("1").range(0.0, 100.0).above(0.0).parameter();
+            .unit("1").range(MIN_COP, 100.0).parameter();
         /// RK4 substep, aligned to startTime + k h (within RK4's stability limit)
         H = 130 => h: f64 = 1.0, "h" .unit("s").range(H_RANGE.0, H_RANGE.1).parameter();
     }
@@ -170,6 +179,18 @@ impl FmuModel for Thermal {
 
     fn initialize(&mut self, start_time: f64) {
         Thermal::initialize(self, start_time);
+    }
+
+    fn step_work(&self, _t: f64, h: f64) -> Option<StepWork> {
+        // One more for the shorter substep of a step that ends off the grid.
+        Some(StepWork {
+            units: (h / self.params.h).ceil() + 1.0,
+            unit: "RK4 substeps of h",
+        })
+    }
+
+    fn validate_state(&self) -> Vec<Problem> {
+        Thermal::validate_state(self)
     }
 
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), StepError> {

@@ -31,6 +31,9 @@ pub const H_RANGE: (f64, f64) = (1e-3, 86_400.0);
 /// stiffness, K (100 °C: beyond it the culture boils and the model does not apply;
 /// a hotter state is checked at run time, see [`Thermal::do_step`]).
 pub const T_STIFF_REF: f64 = 373.15;
+/// The highest culture temperature the model applies to, degC (MODEL.md section 12:
+/// a liquid culture); a step that would go beyond it is refused with fmi2Discard.
+pub const T_BOIL: f64 = 100.0;
 
 impl ThermalParams {
     /// Outer tube surface A_s, m².
@@ -155,15 +158,42 @@ impl std::fmt::Display for StepFailure {
 /// the start time (reads `inputs.t_amb` when `start_at_ambient`); then, per
 /// communication step, set `inputs` and call [`Thermal::do_step`]; read
 /// [`Thermal::outputs`] at any time.
+///
+/// The heat-balance constants derived from the parameters are not part of the
+/// serialized form: a deserialized state derives them again, so a crafted one cannot
+/// carry others (a negative heat capacity, say).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(from = "ThermalData")]
 pub struct Thermal {
     /// Parameters (fixed after initialisation).
     pub params: ThermalParams,
     /// Inputs, held over each communication step.
     pub inputs: ThermalInputs,
+    #[serde(skip_serializing)]
     hb: HeatBalance,
     start_time: f64,
     state: State,
+}
+
+/// [`Thermal`] as serialized: everything but the derived heat balance.
+#[derive(Deserialize)]
+struct ThermalData {
+    params: ThermalParams,
+    inputs: ThermalInputs,
+    start_time: f64,
+    state: State,
+}
+
+impl From<ThermalData> for Thermal {
+    fn from(d: ThermalData) -> Self {
+        Self {
+            hb: d.params.heat_balance(),
+            params: d.params,
+            inputs: d.inputs,
+            start_time: d.start_time,
+            state: d.state,
+        }
+    }
 }
 
 impl Default for Thermal {
@@ -226,6 +256,51 @@ impl Thermal {
             t_peak: t0,
             t_above: 0.0,
         };
+    }
+
+    /// Problems of a deserialized state beyond its parameters (whose heat balance is
+    /// derived again on deserialization): the state finite and within what a run can
+    /// reach.
+    pub fn validate_state(&self) -> Vec<Problem> {
+        let mut v = Vec::new();
+        let s = &self.state;
+        // t_above_T_max sums substep lengths: round-off may take it past the elapsed time.
+        let elapsed = (s.time - self.start_time).max(0.0);
+        let (lo, _) = T_PARAM_RANGE;
+        for (name, x, ok) in [
+            (
+                "T",
+                s.temp,
+                (lo..=T_BOIL.max(self.params.t_start)).contains(&s.temp),
+            ),
+            (
+                "T_peak",
+                s.t_peak,
+                s.t_peak >= s.temp && s.t_peak <= T_BOIL.max(self.params.t_start),
+            ),
+            ("E_cool", s.e_cool, s.e_cool >= 0.0 && s.e_cool.is_finite()),
+            (
+                "t_above_T_max",
+                s.t_above,
+                s.t_above >= 0.0 && s.t_above <= elapsed * (1.0 + 1e-9) + 1e-9,
+            ),
+            (
+                "time",
+                s.time,
+                s.time.is_finite() && s.time >= self.start_time,
+            ),
+            ("start time", self.start_time, self.start_time.is_finite()),
+        ] {
+            if !ok {
+                v.push(Problem::new(name, x, "is not a value a run can reach"));
+            }
+        }
+        v
+    }
+
+    /// The heat-balance constants in use (derived from the parameters).
+    pub fn heat_balance(&self) -> &HeatBalance {
+        &self.hb
     }
 
     /// The current time, s.
@@ -329,6 +404,15 @@ impl Thermal {
                 s.temp
             )));
         }
+        if t_new > T_BOIL {
+            return Err(fail(format!(
+                "the culture would reach T = {t_new:.1} degC from T = {:.1} degC with I_eff = \
+                 {} W/m2, t_amb = {} degC, wind_speed = {} m/s: beyond {T_BOIL} degC it boils \
+                 and the heat balance (MODEL.md section 12) does not apply; check area, \
+                 absorptance and the tube surface (tubes, D, L_tube)",
+                s.temp, self.inputs.i_eff, self.inputs.t_amb, self.inputs.wind_speed
+            )));
+        }
         if s.temp >= self.params.t_max {
             s.t_above += hs;
         }
@@ -399,5 +483,32 @@ pub fn relations(p: &ThermalParams, each_ok: bool) -> Vec<Problem> {
 fn check(v: &mut Vec<Problem>, ok: bool, name: &'static str, value: f64, reason: String) {
     if !ok {
         v.push(Problem::new(name, value, reason));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn states_no_run_can_reach_are_named() {
+        let good = Thermal::new(ThermalParams::default());
+        assert!(good.validate_state().is_empty());
+        for (name, edit) in [
+            (
+                "T",
+                (|m: &mut Thermal| m.state.temp = f64::NAN) as fn(&mut Thermal),
+            ),
+            ("T", |m| m.state.temp = 3.6e12),
+            ("T_peak", |m| m.state.t_peak = m.state.temp - 1.0),
+            ("E_cool", |m| m.state.e_cool = -1e308),
+            ("t_above_T_max", |m| m.state.t_above = 1e9),
+            ("time", |m| m.state.time = f64::INFINITY),
+        ] {
+            let mut m = good.clone();
+            edit(&mut m);
+            let names: Vec<_> = m.validate_state().iter().map(|p| p.variable).collect();
+            assert!(names.contains(&name), "{name}: {names:?}");
+        }
     }
 }

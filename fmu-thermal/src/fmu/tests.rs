@@ -348,3 +348,85 @@ fn an_unstable_substep_is_a_discard_at_the_last_good_time() {
         h.log()
     );
 }
+
+#[test]
+fn a_step_needing_more_substeps_than_the_limit_is_refused_naming_it() {
+    // h = 1e-3 s: a 2e4 s step would need 2e7 substeps, beyond the export layer's
+    // 1e7 per fmi2DoStep (FMI.md item 28); refused at once instead of running.
+    let mut h = Harness::<Thermal>::new("thermal");
+    assert_eq!(h.set_real(&[vr::H], &[1e-3]), 0);
+    h.init(0.0, None);
+    let t0 = std::time::Instant::now();
+    assert_eq!(h.do_step(0.0, 2e4), 3, "fmi2Error expected");
+    assert!(t0.elapsed().as_secs_f64() < 1.0, "{:?}", t0.elapsed());
+    let m = h.last_message().unwrap();
+    assert!(m.contains("RK4 substeps of h") && m.contains("1e7"), "{m}");
+    // A step within the limit still runs.
+    let mut h = Harness::<Thermal>::new("thermal");
+    assert_eq!(h.set_real(&[vr::H], &[1e-3]), 0);
+    h.init(0.0, None);
+    assert_eq!(h.do_step(0.0, 10.0), 0);
+}
+
+#[test]
+fn cop_and_the_tube_surface_have_physical_floors() {
+    for (vr, value, name) in [
+        (vr::COOL_COP, 1e-300, "cool.COP"),
+        (vr::COOL_COP, 0.05, "cool.COP"),
+        (vr::D, 1e-300, "D"),
+        (vr::L_TUBE, 1e-6, "L_tube"),
+        (vr::AREA, 1e-9, "area"),
+    ] {
+        let mut h = Harness::<Thermal>::new("thermal");
+        assert_eq!(h.set_real(&[vr], &[value]), 3, "{name} = {value} accepted");
+        let m = h.last_message().unwrap();
+        assert!(m.contains(name), "{m}");
+    }
+}
+
+#[test]
+fn a_culture_driven_beyond_boiling_is_a_discard_not_a_result() {
+    // A valid set whose tube surface is tiny against the aperture: the culture heats
+    // by kelvins per second, past 100 degC within the hour.
+    let mut h = Harness::<Thermal>::new("thermal");
+    assert_eq!(h.set_integer(&[vr::TUBES], &[1]), 0);
+    assert_eq!(
+        h.set_real(
+            &[vr::D, vr::L_TUBE, vr::AREA, vr::C],
+            &[1.0, 0.01, 1e3, 1e5]
+        ),
+        0
+    );
+    assert_eq!(h.set_real(&[vr::I_EFF], &[1000.0]), 0);
+    h.init(0.0, None);
+    let mut t = 0.0;
+    let status = loop {
+        let s = h.do_step(t, 60.0);
+        if s != 0 || t > 86_400.0 {
+            break s;
+        }
+        t += 60.0;
+    };
+    assert_eq!(
+        status,
+        2,
+        "fmi2Discard expected, log {:?}",
+        h.last_message()
+    );
+    let (_, temps) = h.get_real(&[vr::T, vr::T_PEAK]);
+    assert!(temps.iter().all(|&x| x <= 100.0), "{temps:?}");
+    let m = h.last_message().unwrap();
+    assert!(m.contains("boils") && m.contains("section 12"), "{m}");
+}
+
+#[test]
+fn a_deserialized_state_derives_its_heat_balance_from_its_parameters() {
+    // The heat balance held beside the parameters is derived data: a state carrying
+    // another (here a stale one, with the old heat capacity) must not be trusted.
+    let mut m = Thermal::new(ThermalParams::default());
+    m.params.c = 2e6;
+    let bytes = postcard::to_stdvec(&m).unwrap();
+    let back: Thermal = postcard::from_bytes(&bytes).unwrap();
+    assert_eq!(*back.heat_balance(), m.params.heat_balance());
+    assert!(back.validate_state().is_empty());
+}
