@@ -297,9 +297,9 @@ pub unsafe fn instantiate<M: FmuModel>(
             }
             None => return refuse("fmuGUID is NULL".into()),
         }
-        let resources = string(resource_location)
-            .and_then(|c| c.to_str().ok())
-            .map(str::to_owned);
+        // Decoded now, kept with the reason if there is no folder: only a model that
+        // needs one fails, and its message then says what is wrong.
+        let resources = string(resource_location).map(CStr::to_bytes);
         let instance = Instance::<M>::new(&name, Box::new(clog), logging_on != 0)
             .with_resource_location(resources);
         let comp = Box::new(Component {
@@ -398,7 +398,9 @@ pub unsafe fn simple<M: FmuModel>(fmu: Fmu, c: fmi2Component, call: SimpleCall) 
     unsafe {
         with_instance::<M>(c, call.name(), fmu, |inst| match call {
             SimpleCall::EnterInitializationMode => status(inst.enter_initialization_mode()),
-            SimpleCall::ExitInitializationMode => status(inst.exit_initialization_mode()),
+            SimpleCall::ExitInitializationMode => match inst.exit_initialization_mode() {
+                Ok(s) | Err(s) => s as fmi2Status,
+            },
             SimpleCall::Terminate => status(inst.terminate()),
             SimpleCall::Reset => {
                 inst.reset();

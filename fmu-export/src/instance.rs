@@ -3,6 +3,7 @@
 //! functions in [`crate::ffi`] only convert pointers and call into this.
 
 use std::ffi::{CStr, CString, c_char};
+use std::path::PathBuf;
 
 use serde::{Deserialize, Serialize};
 
@@ -256,6 +257,27 @@ pub struct Snapshot<M> {
     pub held: Vec<f64>,
 }
 
+/// The longest message handed to the master's logger, bytes; a longer one is cut at a
+/// character boundary and says how much was cut.
+pub const MAX_MESSAGE: usize = 4096;
+
+/// `message` cut to [`MAX_MESSAGE`] bytes.
+pub fn capped(message: &str) -> std::borrow::Cow<'_, str> {
+    if message.len() <= MAX_MESSAGE {
+        return message.into();
+    }
+    let mut end = MAX_MESSAGE;
+    while !message.is_char_boundary(end) {
+        end -= 1;
+    }
+    format!(
+        "{}... ({} more bytes not shown)",
+        &message[..end],
+        message.len() - end
+    )
+    .into()
+}
+
 /// Result of a call: the status plus, on failure, the message already logged.
 pub type CallResult = Result<(), Status>;
 
@@ -303,9 +325,12 @@ pub struct Instance<M: FmuModel> {
     /// valid until the next fmi2GetString or fmi2FreeInstance (FMI 2.0 only promises
     /// until the next call into the instance).
     strings_out: Vec<CString>,
-    /// `fmuResourceLocation` from fmi2Instantiate, for
-    /// [`FmuModel::exit_initialization`]; kept over fmi2Reset like the logger.
-    resource_location: Option<String>,
+    /// The resources folder decoded from `fmuResourceLocation` (fmi2Instantiate), or
+    /// why there is none, for [`FmuModel::load`]; kept over fmi2Reset like the logger.
+    resources: Result<PathBuf, String>,
+    /// Whether [`FmuModel::load`] may see other parameters than when it last ran:
+    /// set by every fmi2Set*, fmi2SetFMUstate and fmi2Reset.
+    load_pending: bool,
 }
 
 /// A computed Real: value reference, getter, name, and whether it is an output.
@@ -375,7 +400,8 @@ impl<M: FmuModel> Instance<M> {
             computed,
             states: Vec::new(),
             strings_out: Vec::new(),
-            resource_location: None,
+            resources: Err("fmuResourceLocation is NULL".to_owned()),
+            load_pending: true,
         }
     }
 
@@ -416,9 +442,10 @@ impl<M: FmuModel> Instance<M> {
         }
     }
 
-    /// Remember `fmuResourceLocation` (fmi2Instantiate).
-    pub fn with_resource_location(mut self, location: Option<String>) -> Self {
-        self.resource_location = location;
+    /// Remember the folder of `fmuResourceLocation` as fmi2Instantiate got it (`None`:
+    /// NULL), decoded by [`crate::resources::resources_dir`].
+    pub fn with_resource_location(mut self, location: Option<&[u8]>) -> Self {
+        self.resources = crate::resources::resources_dir(location);
         self
     }
 
@@ -459,9 +486,15 @@ impl<M: FmuModel> Instance<M> {
     /// Log a message if its category is enabled; errors and fatal messages always.
     pub fn log(&self, status: Status, message: &str) {
         if self.enabled(status) {
-            let name = model_description::LOG_CATEGORIES[category_of(status)].0;
-            self.logger.log(&self.name, status, name, message);
+            self.log_always(status, message);
         }
+    }
+
+    /// Log a message whatever the settings, cut to [`MAX_MESSAGE`] bytes: a message may
+    /// quote a model's data, and no data may flood the master's log.
+    fn log_always(&self, status: Status, message: &str) {
+        let name = model_description::LOG_CATEGORIES[category_of(status)].0;
+        self.logger.log(&self.name, status, name, &capped(message));
     }
 
     /// [`Instance::log`] with a message that is only built when it is delivered.
@@ -636,28 +669,42 @@ impl<M: FmuModel> Instance<M> {
     }
 
     /// fmi2ExitInitializationMode: validate the parameter set as a whole and report
-    /// every problem.
-    pub fn exit_initialization_mode(&mut self) -> CallResult {
+    /// every problem, then load the model's data ([`FmuModel::load`]) and end
+    /// initialisation. Warnings about the data are delivered whatever the logging
+    /// settings (masters run with logging off and would never learn that values were
+    /// invented), and make the call return fmi2Warning.
+    pub fn exit_initialization_mode(&mut self) -> Result<Status, Status> {
+        const F: &str = "fmi2ExitInitializationMode";
         self.check(Call::ExitInitializationMode, "")?;
         let problems = self.s.model.validate();
         if !problems.is_empty() {
-            return Err(self.refuse_problems("fmi2ExitInitializationMode", &problems));
+            return Err(self.refuse_problems(F, &problems));
         }
+        let warnings = match self
+            .s
+            .model
+            .load(self.resources.as_deref().map_err(|e| e.as_str()))
+        {
+            Ok(w) => w,
+            Err(message) => return Err(self.fail(F, &message)),
+        };
         let start = self.s.start_time;
-        match (self.s.model).exit_initialization(start, self.resource_location.as_deref()) {
-            Ok(warnings) => {
-                for w in warnings {
-                    self.log(Status::Warning, &format!("fmi2ExitInitializationMode: {w}"));
-                }
-            }
-            Err(message) => return Err(self.fail("fmi2ExitInitializationMode", &message)),
+        if let Err(message) = self.s.model.exit_initialization(start) {
+            return Err(self.fail(F, &message));
+        }
+        for w in &warnings {
+            self.log_always(Status::Warning, &format!("{F}: {w}"));
         }
         self.s.dirty = true;
         self.refresh();
         self.s.state = State::StepComplete;
         self.s.last_successful_time = self.s.time;
         self.log(Status::Ok, "initialization complete");
-        Ok(())
+        Ok(if warnings.is_empty() {
+            Status::Ok
+        } else {
+            Status::Warning
+        })
     }
 
     /// Log every problem, then fail with their count.
@@ -684,6 +731,7 @@ impl<M: FmuModel> Instance<M> {
     /// the master holds.
     pub fn reset(&mut self) {
         self.s = Self::fresh_snapshot(self.computed.len());
+        self.load_pending = true;
         self.log(Status::Ok, "reset");
     }
 
@@ -702,12 +750,29 @@ impl<M: FmuModel> Instance<M> {
         }
     }
 
-    fn prepare_get(&mut self, func: &'static str, n_vr: usize, n_values: usize) -> CallResult {
+    fn prepare_get(&mut self, func: &'static str, vrs: &[u32], n_values: usize) -> CallResult {
         self.check(Call::Get, func)?;
-        if n_vr != n_values {
+        if vrs.len() != n_values {
             return Err(self.fail(func, "value and reference arrays differ in length"));
         }
         if self.s.state == State::InitializationMode {
+            // The initial unknowns a master reads now must be those of the data the
+            // parameters name (a weather file's site and first values), not defaults;
+            // reading a parameter back needs no data.
+            let computed = |v: &Variable<M>| {
+                matches!(
+                    v.causality,
+                    Causality::Output | Causality::CalculatedParameter | Causality::Local
+                )
+            };
+            if self.load_pending && vrs.iter().any(|&vr| self.lookup(vr).is_some_and(computed)) {
+                let resources = self.resources.as_deref().map_err(|e| e.as_str());
+                if let Err(message) = self.s.model.load(resources) {
+                    return Err(self.fail(func, &message));
+                }
+                self.load_pending = false;
+                self.s.dirty = true;
+            }
             self.refresh();
         }
         Ok(())
@@ -723,7 +788,7 @@ impl<M: FmuModel> Instance<M> {
         values: &mut [T],
         read: impl Fn(&Self, Access<M>, u32) -> Option<T>,
     ) -> CallResult {
-        self.prepare_get(func, vrs.len(), values.len())?;
+        self.prepare_get(func, vrs, values.len())?;
         for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
             match self.lookup(vr).and_then(|v| read(self, v.access, vr)) {
                 Some(x) => *out = x,
@@ -789,7 +854,7 @@ impl<M: FmuModel> Instance<M> {
     /// first; a refused call leaves `values` unwritten.
     pub fn get_string(&mut self, vrs: &[u32], values: &mut [*const c_char]) -> CallResult {
         const F: &str = "fmi2GetString";
-        self.prepare_get(F, vrs.len(), values.len())?;
+        self.prepare_get(F, vrs, values.len())?;
         self.strings_out.clear();
         for &vr in vrs {
             let Some((v, get)) = self.lookup(vr).and_then(|v| match v.access {
@@ -951,6 +1016,7 @@ impl<M: FmuModel> Instance<M> {
         }
         if !stepping {
             self.s.dirty = true;
+            self.load_pending = true;
         }
         Ok(())
     }
@@ -1162,6 +1228,7 @@ impl<M: FmuModel> Instance<M> {
         match self.find_state(p) {
             Some(i) => {
                 self.s.clone_from(&self.states[i]);
+                self.load_pending = true;
                 Ok(())
             }
             None => Err(self.not_a_state(F, p)),
@@ -1336,5 +1403,22 @@ fn apply_start_values<M: FmuModel>(model: &mut M) {
             }
             _ => {}
         }
+    }
+}
+
+#[cfg(test)]
+mod message_tests {
+    use super::*;
+
+    #[test]
+    fn long_messages_are_cut_at_a_character_boundary_saying_so() {
+        assert_eq!(capped("short"), "short");
+        let long = "é".repeat(MAX_MESSAGE); // 2 bytes each
+        let c = capped(&long);
+        assert!(c.len() < MAX_MESSAGE + 64, "{}", c.len());
+        assert!(
+            c.ends_with(&format!("({} more bytes not shown)", MAX_MESSAGE)),
+            "{c}"
+        );
     }
 }

@@ -17,6 +17,7 @@ pub mod harness;
 pub mod instance;
 mod macros;
 pub mod model;
+pub mod resources;
 pub mod substeps;
 pub mod units;
 

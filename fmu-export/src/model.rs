@@ -299,18 +299,25 @@ pub trait FmuModel: Clone + Default + Serialize + DeserializeOwned + Send + 'sta
     /// Return every problem, not just the first.
     fn validate(&self) -> Vec<Problem>;
 
-    /// Work that may fail and ends initialisation, called by
-    /// `fmi2ExitInitializationMode` once [`FmuModel::validate`] passed and before the
-    /// last [`FmuModel::initialize`]: reading the data file a parameter names, say.
-    /// `resource_location` is `fmuResourceLocation` as given to fmi2Instantiate
-    /// (`None`: NULL or not UTF-8). `Ok` holds warnings, each logged as fmi2Warning;
-    /// `Err` a message that fails the call with fmi2Error. The default does nothing.
-    fn exit_initialization(
-        &mut self,
-        _start_time: f64,
-        _resource_location: Option<&str>,
-    ) -> Result<Vec<String>, String> {
+    /// Read the data the parameters name (a weather file, say), on which the initial
+    /// values depend. Called by `fmi2ExitInitializationMode` once [`FmuModel::validate`]
+    /// passed, and in Initialization Mode before a `fmi2Get*` that follows a
+    /// `fmi2Set*` (the initial unknowns a master reads there are the data's), so it
+    /// must be cheap when nothing changed (keep what was read). `resources` is the
+    /// FMU's resources folder, or why there is none. `Ok` holds warnings about the
+    /// data, which `fmi2ExitInitializationMode` delivers even with logging off and
+    /// answers with fmi2Warning; `Err` fails the call with fmi2Error. The default
+    /// reads nothing.
+    fn load(&mut self, _resources: Result<&std::path::Path, &str>) -> Result<Vec<String>, String> {
         Ok(Vec::new())
+    }
+
+    /// Checks that may fail and end initialisation, called by
+    /// `fmi2ExitInitializationMode` after [`FmuModel::load`] and before the last
+    /// [`FmuModel::initialize`] (a start time outside the data read, say); `Err` fails
+    /// the call with fmi2Error. The default has none.
+    fn exit_initialization(&mut self, _start_time: f64) -> Result<(), String> {
+        Ok(())
     }
 
     /// Compute the initial state and outputs at `start_time` from parameters and inputs.

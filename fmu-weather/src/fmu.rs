@@ -1,6 +1,8 @@
 //! The FMI face of the weather reader, BpvWeather (INTERFACE.md's table): `file` and
-//! `format` are fixed parameters, the file is read by fmi2ExitInitializationMode
-//! (against the FMU's `resources/` folder), and each step reads the weather at its end.
+//! `format` are fixed parameters, the file is read (against the FMU's `resources/`
+//! folder) by the first fmi2Get* in Initialization Mode after they are set, so that
+//! `site.*` and the outputs a master reads then are the file's, and at the latest by
+//! fmi2ExitInitializationMode; each step reads the weather at its end.
 //!
 //! `site.*` are calculated parameters, as INTERFACE.md says: the file header's site for
 //! TMY3 and EPW. The plain CSV has no header; for it they echo the fixed parameters
@@ -9,23 +11,54 @@
 //! same names: FMI fixes a variable's causality once for every file format, and a
 //! parameter that a header overwrote would break `initial="exact"`.
 
+use std::path::Path;
+use std::sync::Arc;
+
 use serde::{Deserialize, Serialize};
 
 use fmu_export::{Choice, FmuModel, ModelInfo, Problem, StepError, Variable, units};
 
-use crate::{Format, Sample, Site, Weather, WeatherParams, resources_dir};
+use crate::{Format, Sample, Site, Weather, WeatherParams, site_problem};
 
 /// The model: parameters, what was read, and the weather now.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct BpvWeather {
     /// `file` and `format`.
     pub params: WeatherFmuParams,
-    /// The weather file read at the end of initialisation (`None` before).
-    pub weather: Option<Weather>,
+    /// The weather file read (`None` before), shared: it never changes once read, so
+    /// every FMU state refers to the same table instead of copying it.
+    pub weather: Option<Shared<Weather>>,
     /// `site.*` once the file is read.
     pub site: Option<Site>,
     /// The outputs: the weather at the current time.
     pub now: Sample,
+    /// `file` and `format` that `weather` was read with, and its warnings: a get
+    /// after another parameter changed does not read the file again.
+    loaded: Option<(String, i32, Vec<String>)>,
+}
+
+/// An immutable value shared between clones, serialized as the value itself.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Shared<T>(pub Arc<T>);
+
+impl<T> std::ops::Deref for Shared<T> {
+    type Target = T;
+
+    fn deref(&self) -> &T {
+        &self.0
+    }
+}
+
+impl<T: Serialize> Serialize for Shared<T> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        (*self.0).serialize(s)
+    }
+}
+
+impl<'de, T: Deserialize<'de>> Deserialize<'de> for Shared<T> {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        T::deserialize(d).map(|t| Self(Arc::new(t)))
+    }
 }
 
 const FORMATS: &[Choice] = &[
@@ -160,27 +193,43 @@ impl FmuModel for BpvWeather {
         p
     }
 
-    fn exit_initialization(
-        &mut self,
-        start_time: f64,
-        resource_location: Option<&str>,
-    ) -> Result<Vec<String>, String> {
+    fn load(&mut self, resources: Result<&Path, &str>) -> Result<Vec<String>, String> {
         let params = self.weather_params();
-        let resources = resource_location.and_then(resources_dir);
-        let (weather, warnings) = params
-            .load(resources.as_deref())
-            .map_err(|e| e.to_string())?;
+        let key = (params.file.clone(), params.format);
+        let (weather, warnings) = match (&self.weather, &self.loaded) {
+            (Some(w), Some((file, format, warnings))) if (file, format) == (&key.0, &key.1) => {
+                (w.clone(), warnings.clone())
+            }
+            _ => {
+                let (weather, fills) = params.load(resources).map_err(|e| e.to_string())?;
+                let warnings: Vec<String> = fills
+                    .iter()
+                    .map(ToString::to_string)
+                    .chain(weather.notes().iter().cloned())
+                    .collect();
+                (Shared(Arc::new(weather)), warnings)
+            }
+        };
+        // Also on a cache hit: the plain CSV's site echoes csv.*, which may have changed.
+        self.site = Some(params.site_of(&weather));
+        self.weather = Some(weather);
+        self.loaded = Some((key.0, key.1, warnings.clone()));
+        Ok(warnings)
+    }
+
+    fn exit_initialization(&mut self, start_time: f64) -> Result<(), String> {
+        let Some(weather) = &self.weather else {
+            return Err("no weather file has been read".into());
+        };
         // A plain CSV covers a range only: a start outside it fails here, not in the
         // first step.
-        let now = weather.at(start_time).map_err(|e| e.to_string())?;
-        self.site = Some(params.site_of(&weather));
-        self.now = now;
-        self.weather = Some(weather);
-        Ok(warnings.iter().map(ToString::to_string).collect())
+        self.now = weather.at(start_time).map_err(|e| e.to_string())?;
+        Ok(())
     }
 
     fn initialize(&mut self, start_time: f64) {
-        // Before the file is read (initialisation mode) the outputs stay zero.
+        // Before the file is read the outputs stay zero (a get in Initialization Mode
+        // reads it first, see `load`).
         if let Some(now) = self.weather.as_ref().and_then(|w| w.at(start_time).ok()) {
             self.now = now;
         }
@@ -195,18 +244,36 @@ impl FmuModel for BpvWeather {
     }
 
     fn validate_state(&self) -> Vec<Problem> {
-        match &self.weather {
-            Some(w)
-                if Format::from_i32(self.params.format) != Some(w.format())
-                    && self.params.format != Format::Auto as i32 =>
-            {
-                vec![Problem::new(
-                    "format",
-                    self.params.format,
-                    "differs from the format of the weather read",
-                )]
-            }
-            _ => Vec::new(),
+        // The table itself was checked when it was deserialized (Weather::try_from);
+        // here what lies around it.
+        let mut v = Vec::new();
+        if let Some(w) = &self.weather
+            && Format::from_i32(self.params.format) != Some(w.format())
+            && self.params.format != Format::Auto as i32
+        {
+            v.push(Problem::new(
+                "format",
+                self.params.format,
+                "differs from the format of the weather read",
+            ));
         }
+        if let Some(p) = self.site.as_ref().and_then(site_problem) {
+            v.push(Problem::new("site", p, "is not a site a file can give"));
+        }
+        if let Some(p) = self.now.problem() {
+            v.push(Problem::new(
+                "outputs",
+                p,
+                "are not weather a file can give",
+            ));
+        }
+        if self.weather.is_some() != self.loaded.is_some() {
+            v.push(Problem::new(
+                "weather",
+                self.weather.is_some(),
+                "is inconsistent with the record of what was read",
+            ));
+        }
+        v
     }
 }

@@ -15,7 +15,7 @@
 //!   panics and nothing reads as a silent zero.
 //!
 //! Use: [`WeatherParams::validate`], then [`WeatherParams::load`] with the FMU's
-//! resources folder ([`resources_dir`] turns `fmuResourceLocation` into one), then
+//! resources folder (see [`fmu_export::resources`]), then
 //! [`Weather::at`] per step and [`Weather::site`] for the calculated parameters.
 #![deny(missing_docs)]
 #![forbid(unsafe_code)]
@@ -89,9 +89,9 @@ impl Format {
             .extension()
             .and_then(|e| e.to_str())
             .unwrap_or("");
-        let ls = readers::lines(text);
         let first = |n: usize| {
-            ls.get(n)
+            readers::lines(text)
+                .nth(n)
                 .map(|(_, l)| readers::fields(l)[0].trim().to_owned())
                 .unwrap_or_default()
         };
@@ -178,8 +178,12 @@ impl WeatherParams {
         v
     }
 
-    /// Resolve `file` against `resources` and read it (see [`Weather::load`]).
-    pub fn load(&self, resources: Option<&Path>) -> Result<(Weather, Vec<Warning>), WeatherError> {
+    /// Resolve `file` against `resources` (the FMU's resources folder, or why there
+    /// is none) and read it (see [`Weather::load`]).
+    pub fn load(
+        &self,
+        resources: Result<&Path, &str>,
+    ) -> Result<(Weather, Vec<Warning>), WeatherError> {
         let path = resolve_path(&self.file, resources)?;
         let format = Format::from_i32(self.format).ok_or_else(|| {
             WeatherError::file(
@@ -196,78 +200,202 @@ impl WeatherParams {
     }
 }
 
-/// The path of `file`: absolute as given, relative against `resources`.
-pub fn resolve_path(file: &str, resources: Option<&Path>) -> Result<PathBuf, WeatherError> {
+/// The path of `file`: a `file:` URI decoded, an absolute path as given, a relative
+/// one against `resources` (the FMU's resources folder, or why there is none).
+pub fn resolve_path(file: &str, resources: Result<&Path, &str>) -> Result<PathBuf, WeatherError> {
     if file.trim().is_empty() {
         return Err(WeatherError::file(
             file,
             "parameter 'file' is empty: name a TMY3, EPW or CSV weather file",
         ));
     }
+    if file
+        .get(..5)
+        .is_some_and(|s| s.eq_ignore_ascii_case("file:"))
+    {
+        return fmu_export::resources::file_uri_to_path(file)
+            .map_err(|why| WeatherError::file(file, format!("the URI {why}")));
+    }
     let p = Path::new(file);
     if p.is_absolute() {
         return Ok(p.to_path_buf());
     }
     match resources {
-        Some(dir) => Ok(dir.join(p)),
-        None => Err(WeatherError::file(
+        Ok(dir) => Ok(dir.join(p)),
+        Err(why) => Err(WeatherError::file(
             file,
-            "a relative path needs the FMU's resources folder, and none is known \
-             (fmuResourceLocation missing); give an absolute path",
+            format!(
+                "a relative path needs the FMU's resources folder, and there is none: {why}; \
+                 give an absolute path"
+            ),
         )),
     }
 }
 
-/// The local folder of `fmuResourceLocation`: a `file:` URI (`file:///a/b`,
-/// `file://localhost/a/b`, `file:/a/b`, percent-escapes decoded) or a plain path.
-/// `None` for another scheme or a remote host.
-pub fn resources_dir(location: &str) -> Option<PathBuf> {
-    let Some(rest) = location.strip_prefix("file:") else {
-        // No scheme: a directory path given directly.
-        return (!location.contains("://") && !location.is_empty())
-            .then(|| PathBuf::from(location));
-    };
-    let path = match rest.strip_prefix("//") {
-        // An authority: empty or localhost only.
-        Some(auth_path) => {
-            let slash = auth_path.find('/').unwrap_or(auth_path.len());
-            let (host, path) = auth_path.split_at(slash);
-            if !(host.is_empty() || host.eq_ignore_ascii_case("localhost")) {
-                return None;
-            }
-            path
-        }
-        None => rest,
-    };
-    let decoded = percent_decode(path)?;
-    (!decoded.is_empty()).then(|| PathBuf::from(decoded))
-}
+/// The largest weather file read, bytes. A TMY3 or EPW year is about 1.7 MB and a
+/// year of minute values as plain CSV about 25 MB; the cap keeps a wrong `file`
+/// (a device, a huge log) from exhausting memory.
+pub const MAX_FILE_BYTES: u64 = 64 << 20;
 
-/// Decode `%XX` escapes (UTF-8); `None` if malformed.
-fn percent_decode(s: &str) -> Option<String> {
-    let b = s.as_bytes();
-    let mut out = Vec::with_capacity(b.len());
-    let mut i = 0;
-    while i < b.len() {
-        if b[i] == b'%' {
-            let hex = s.get(i + 1..i + 3)?;
-            out.push(u8::from_str_radix(hex, 16).ok()?);
-            i += 3;
+/// The bytes of `path`: a regular file of at most [`MAX_FILE_BYTES`], read without
+/// blocking on a FIFO and without aborting when memory is short.
+fn read_capped(path: &Path) -> Result<Vec<u8>, WeatherError> {
+    use std::io::Read;
+    let file = path.display().to_string();
+    let io_error = |e: std::io::Error| {
+        let why = match e.kind() {
+            std::io::ErrorKind::NotFound => "no such file".to_owned(),
+            _ => format!("cannot be read: {e}"),
+        };
+        WeatherError::file(&file, why)
+    };
+    let not_regular = |meta: &std::fs::Metadata| {
+        let ft = meta.file_type();
+        let what = if ft.is_dir() {
+            "a directory"
         } else {
-            out.push(b[i]);
-            i += 1;
-        }
+            "not a regular file (a FIFO, socket or device)"
+        };
+        WeatherError::file(&file, format!("is {what}: name a weather file"))
+    };
+    // Checked before opening: opening a FIFO blocks until a writer appears.
+    let meta = std::fs::metadata(path).map_err(io_error)?;
+    if !meta.is_file() {
+        return Err(not_regular(&meta));
     }
-    String::from_utf8(out).ok()
+    let mut options = std::fs::OpenOptions::new();
+    options.read(true);
+    #[cfg(target_os = "linux")]
+    {
+        use std::os::unix::fs::OpenOptionsExt;
+        // O_NONBLOCK: should the path become a FIFO after the check, open returns.
+        options.custom_flags(0o4000);
+    }
+    let f = options.open(path).map_err(io_error)?;
+    let meta = f.metadata().map_err(io_error)?;
+    if !meta.is_file() {
+        return Err(not_regular(&meta));
+    }
+    let too_big = || {
+        WeatherError::file(
+            &file,
+            format!(
+                "is larger than {} MiB, the most a weather file may have (a TMY3 or EPW year \
+                 is about 1.7 MB)",
+                MAX_FILE_BYTES >> 20
+            ),
+        )
+    };
+    if meta.len() > MAX_FILE_BYTES {
+        return Err(too_big());
+    }
+    let mut bytes = Vec::new();
+    // The size may be 0 (procfs) or grow while read: the cap is enforced on the read.
+    bytes
+        .try_reserve_exact(meta.len() as usize + 1)
+        .map_err(|_| WeatherError::file(&file, "not enough memory to read it"))?;
+    let read = f
+        .take(MAX_FILE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(io_error)?;
+    if read as u64 > MAX_FILE_BYTES {
+        return Err(too_big());
+    }
+    Ok(bytes)
 }
 
-/// A weather file read into memory.
+/// A weather file read into memory. Deserialized (an FMU state) only when its content
+/// could have been read from a file: a crafted state is refused, not stepped.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "WeatherData")]
 pub struct Weather {
     file: String,
     format: Format,
     site: Option<Site>,
     series: Series,
+    notes: Vec<String>,
+}
+
+/// [`Weather`] as deserialized, before [`Weather::try_from`] checks it.
+#[derive(Deserialize)]
+struct WeatherData {
+    file: String,
+    format: Format,
+    site: Option<Site>,
+    series: Series,
+    notes: Vec<String>,
+}
+
+impl TryFrom<WeatherData> for Weather {
+    type Error = String;
+
+    fn try_from(d: WeatherData) -> Result<Self, String> {
+        if d.format == Format::Auto {
+            return Err("weather: the format read cannot be auto".into());
+        }
+        if let Some(site) = &d.site
+            && let Some(p) = site_problem(site)
+        {
+            return Err(format!("weather site: {p}"));
+        }
+        let rows = match &d.series {
+            Series::Hourly(rows) if rows.len() != HOURS => {
+                return Err(format!(
+                    "weather: {} hourly rows, a TMY year has {HOURS}",
+                    rows.len()
+                ));
+            }
+            Series::Hourly(rows) => &rows[..],
+            // Checked when the table was deserialized.
+            Series::Table(_) => &[],
+        };
+        for (k, r) in rows.iter().enumerate() {
+            if let Some(p) = r.problem() {
+                return Err(format!("weather row {}: {p}", k + 1));
+            }
+        }
+        Ok(Self {
+            file: d.file,
+            format: d.format,
+            site: d.site,
+            series: d.series,
+            notes: d.notes,
+        })
+    }
+}
+
+/// The first coordinate of `site` outside its physical range, if any.
+pub fn site_problem(site: &Site) -> Option<String> {
+    [
+        ("latitude", site.latitude, -90.0, 90.0, "deg"),
+        ("longitude", site.longitude, -180.0, 180.0, "deg"),
+        ("utc_offset", site.utc_offset, -14.0, 14.0, "h"),
+        ("elevation", site.elevation, -500.0, 9000.0, "m"),
+    ]
+    .into_iter()
+    .find(|&(_, x, lo, hi, _)| !(lo..=hi).contains(&x))
+    .map(|(name, x, lo, hi, unit)| format!("{name} = {x} lies outside [{lo}, {hi}] {unit}"))
+}
+
+/// How far, h, a site's time zone may lie from its longitude's solar time before it
+/// is worth a warning (real zones stray up to about 3 h, western China's for one).
+pub const TZ_SLACK_HOURS: f64 = 3.5;
+
+/// A note if the time zone contradicts the longitude: a header with the sign of one
+/// of them wrong puts the sun hours off.
+fn tz_note(file: &str, site: &Site) -> Option<String> {
+    let solar = site.longitude / 15.0;
+    let off = site.utc_offset - solar;
+    (off.abs() > TZ_SLACK_HOURS).then(|| {
+        format!(
+            "weather file '{file}': the time zone UTC{:+} is {:.1} h from the solar time of \
+             longitude {} deg (UTC{solar:+.1}); check the header's TZ and longitude (east \
+             positive)",
+            site.utc_offset,
+            off.abs(),
+            site.longitude
+        )
+    })
 }
 
 impl Weather {
@@ -275,13 +403,7 @@ impl Weather {
     /// warning per column whose missing values were filled.
     pub fn load(path: &Path, format: Format) -> Result<(Self, Vec<Warning>), WeatherError> {
         let file = path.display().to_string();
-        let bytes = std::fs::read(path).map_err(|e| {
-            let why = match e.kind() {
-                std::io::ErrorKind::NotFound => "no such file".to_owned(),
-                _ => format!("cannot be read: {e}"),
-            };
-            WeatherError::file(&file, why)
-        })?;
+        let bytes = read_capped(path)?;
         // Only numbers are read; a non-UTF-8 byte (a Latin-1 station name) must not
         // make the file unreadable.
         let text = String::from_utf8_lossy(&bytes);
@@ -303,11 +425,17 @@ impl Weather {
             Format::Epw => readers::epw(file, text)?,
             Format::Csv | Format::Auto => readers::csv(file, text)?,
         };
+        let notes = parsed
+            .site
+            .and_then(|s| tz_note(file, &s))
+            .into_iter()
+            .collect();
         let weather = Self {
             file: file.to_owned(),
             format,
             site: parsed.site,
             series: parsed.series,
+            notes,
         };
         Ok((weather, parsed.warnings))
     }
@@ -329,6 +457,12 @@ impl Weather {
     /// The site from the header; `None` for the plain CSV.
     pub fn site(&self) -> Option<Site> {
         self.site
+    }
+
+    /// Warnings about the file beyond missing values (a time zone that contradicts
+    /// the longitude).
+    pub fn notes(&self) -> &[String] {
+        &self.notes
     }
 
     /// The format read (never [`Format::Auto`]).
@@ -363,43 +497,95 @@ mod tests {
     use super::*;
 
     #[test]
-    fn resource_locations() {
-        let p = |s: &str| resources_dir(s).map(|p| p.display().to_string());
-        assert_eq!(
-            p("file:///tmp/x/resources/").as_deref(),
-            Some("/tmp/x/resources/")
-        );
-        assert_eq!(p("file://localhost/tmp/a%20b").as_deref(), Some("/tmp/a b"));
-        assert_eq!(p("file:/tmp/r").as_deref(), Some("/tmp/r"));
-        assert_eq!(p("/plain/dir").as_deref(), Some("/plain/dir"));
-        assert_eq!(p("file://server/share"), None);
-        assert_eq!(p("http://example.org/r"), None);
-        assert_eq!(p("file:///bad%zz"), None);
-        assert_eq!(p(""), None);
-    }
-
-    #[test]
     fn paths_resolve_against_resources() {
-        let r = Path::new("/fmu/resources");
+        let r = Ok(Path::new("/fmu/resources"));
         assert_eq!(
-            resolve_path("/abs/w.epw", Some(r)).unwrap(),
+            resolve_path("/abs/w.epw", r).unwrap(),
             PathBuf::from("/abs/w.epw")
         );
         assert_eq!(
-            resolve_path("w.epw", Some(r)).unwrap(),
+            resolve_path("w.epw", r).unwrap(),
             PathBuf::from("/fmu/resources/w.epw")
         );
         assert_eq!(
-            resolve_path("sub/w.csv", Some(r)).unwrap(),
+            resolve_path("sub/w.csv", r).unwrap(),
             PathBuf::from("/fmu/resources/sub/w.csv")
         );
-        let e = resolve_path("w.epw", None).unwrap_err();
+        let e = resolve_path("w.epw", Err("fmuResourceLocation is NULL")).unwrap_err();
         assert!(
-            e.to_string().contains("'w.epw'") && e.message.contains("resources"),
+            e.to_string().contains("'w.epw'")
+                && e.message.contains("resources folder")
+                && e.message.contains("fmuResourceLocation is NULL"),
             "{e}"
         );
-        let e = resolve_path("  ", Some(r)).unwrap_err();
+        let e = resolve_path("  ", r).unwrap_err();
         assert!(e.message.contains("'file' is empty"), "{e}");
+    }
+
+    #[test]
+    fn a_file_uri_as_file_is_a_uri_not_a_relative_path() {
+        let r = Ok(Path::new("/fmu/resources"));
+        assert_eq!(
+            resolve_path("file:///data/a%20b.epw", r).unwrap(),
+            PathBuf::from("/data/a b.epw")
+        );
+        let e = resolve_path("file://host/w.epw", r).unwrap_err();
+        assert!(e.message.contains("remote host 'host'"), "{e}");
+    }
+
+    #[test]
+    fn crafted_states_are_refused_on_deserialization() {
+        let row = Sample {
+            dni: 500.0,
+            dhi: 100.0,
+            ghi: 400.0,
+            t_amb: 20.0,
+            wind_speed: 2.0,
+            wind_dir: 90.0,
+        };
+        let table = |times: Vec<f64>, rows: Vec<Sample>| Weather {
+            file: "w.csv".into(),
+            format: Format::Csv,
+            site: None,
+            series: Series::Table(series::Table::new_unchecked(times, rows)),
+            notes: Vec::new(),
+        };
+        let hourly = |rows: Vec<Sample>| Weather {
+            file: "w.epw".into(),
+            format: Format::Epw,
+            site: Some(WeatherParams::default().site),
+            series: Series::Hourly(rows),
+            notes: Vec::new(),
+        };
+        let nan = Sample {
+            t_amb: f64::NAN,
+            ..row
+        };
+        let huge = Sample { dni: -1e308, ..row };
+        let round_trip =
+            |w: &Weather| postcard::from_bytes::<Weather>(&postcard::to_stdvec(w).unwrap());
+        // A good one comes back whole.
+        let good = Weather {
+            series: Series::Table(series::Table::new(vec![0.0, 60.0], vec![row, row])),
+            ..table(vec![], vec![])
+        };
+        assert_eq!(round_trip(&good).unwrap(), good);
+        let mut year = vec![row; HOURS];
+        assert!(round_trip(&hourly(year.clone())).is_ok());
+        for (what, w) in [
+            ("empty table", table(vec![], vec![])),
+            ("one row", table(vec![0.0], vec![row])),
+            ("NaN row", table(vec![0.0, 1.0], vec![row, nan])),
+            ("-1e308 row", table(vec![0.0, 1.0], vec![huge, row])),
+            ("decreasing times", table(vec![1.0, 0.0], vec![row, row])),
+            ("5 hourly rows", hourly(vec![row; 5])),
+            ("NaN hourly row", {
+                year[77] = nan;
+                hourly(year.clone())
+            }),
+        ] {
+            assert!(round_trip(&w).is_err(), "{what} accepted");
+        }
     }
 
     #[test]

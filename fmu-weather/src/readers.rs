@@ -4,7 +4,9 @@
 
 use crate::Site;
 use crate::error::{Warning, WeatherError};
-use crate::series::{HOURS, Sample, Series, Table, fill_missing};
+use crate::series::{
+    HOURS, Sample, Series, Table, dhi_exceeds_ghi, fill_missing, longest_gap, out_of_bounds,
+};
 
 /// What a reader returns: the series, the site (from the header, if the format has
 /// one) and a warning per column with missing values.
@@ -16,18 +18,61 @@ pub(crate) struct Parsed {
 
 /// The lines of a file with their 1-based numbers: line ends `\n` or `\r\n`, a UTF-8
 /// byte-order mark dropped, trailing blank lines ignored (a blank line inside the
-/// data is a malformed line).
-pub(crate) fn lines(text: &str) -> Vec<(usize, &str)> {
+/// data is a malformed line). An iterator, so that no reader holds a table of every
+/// line (a file of newlines would cost many times its size).
+pub(crate) fn lines(text: &str) -> Lines<'_> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let mut v: Vec<(usize, &str)> = text
-        .split('\n')
-        .enumerate()
-        .map(|(i, l)| (i + 1, l.strip_suffix('\r').unwrap_or(l)))
-        .collect();
-    while v.last().is_some_and(|(_, l)| l.trim().is_empty()) {
-        v.pop();
+    // Trailing blank lines end where the last non-blank character is.
+    let end = text
+        .char_indices()
+        .rev()
+        .find(|(_, c)| !c.is_whitespace())
+        .map_or(0, |(i, c)| i + c.len_utf8());
+    Lines {
+        rest: Some(&text[..end]).filter(|t| !t.is_empty()),
+        number: 0,
     }
-    v
+}
+
+/// See [`lines`].
+#[derive(Clone)]
+pub(crate) struct Lines<'a> {
+    rest: Option<&'a str>,
+    number: usize,
+}
+
+impl<'a> Iterator for Lines<'a> {
+    type Item = (usize, &'a str);
+
+    fn next(&mut self) -> Option<(usize, &'a str)> {
+        let rest = self.rest?;
+        let (line, tail) = match rest.find('\n') {
+            Some(i) => (&rest[..i], Some(&rest[i + 1..])),
+            None => (rest, None),
+        };
+        self.rest = tail;
+        self.number += 1;
+        Some((self.number, line.strip_suffix('\r').unwrap_or(line)))
+    }
+}
+
+/// The longest excerpt of file content quoted in a message, characters.
+pub const EXCERPT_CHARS: usize = 40;
+
+/// File content as quoted in a message: at most [`EXCERPT_CHARS`] characters,
+/// control characters shown as `?`, and `...` when cut, so that a wrong `file`
+/// (a secret, a binary, a huge field) neither leaks into nor floods the log.
+pub(crate) fn excerpt(s: &str) -> String {
+    let s = s.trim();
+    let mut out: String = s
+        .chars()
+        .take(EXCERPT_CHARS)
+        .map(|c| if c.is_control() { '?' } else { c })
+        .collect();
+    if s.chars().nth(EXCERPT_CHARS).is_some() {
+        out.push_str("...");
+    }
+    out
 }
 
 /// Split one CSV line into fields: commas separate, double quotes enclose a field
@@ -60,7 +105,7 @@ pub(crate) fn number(s: &str, file: &str, line: usize, field: &str) -> Result<f6
             file,
             line,
             field,
-            format!("'{}' is not a finite number", s.trim()),
+            format!("'{}' is not a finite number", excerpt(s)),
         )),
     }
 }
@@ -118,7 +163,7 @@ fn integer(s: &str, file: &str, line: usize, field: &str) -> Result<usize, Weath
             file,
             line,
             field,
-            format!("'{}' is not a whole number", s.trim()),
+            format!("'{}' is not a whole number", excerpt(s)),
         )
     })
 }
@@ -156,6 +201,13 @@ struct Column {
     angle: bool,
 }
 
+/// The longest run of missing values a column may have, h: a day can be interpolated
+/// across, a longer gap would invent its weather.
+pub const MAX_GAP_HOURS: usize = 24;
+
+/// The largest fraction of a column that may be missing.
+pub const MAX_MISSING_FRACTION: f64 = 0.1;
+
 /// Fill each column's missing values, warn once per column that had any, and build
 /// the rows. `cols` and `values` are in the order dni, dhi, ghi, t_amb, wind_speed,
 /// wind_dir.
@@ -167,6 +219,36 @@ fn hourly(
 ) -> Result<(Series, Vec<Warning>), WeatherError> {
     let mut warnings = Vec::new();
     for (col, v) in cols.iter().zip(values.iter_mut()) {
+        if let Some((start, len)) = longest_gap(v, col.missing)
+            && len > MAX_GAP_HOURS
+            && len < v.len()
+        {
+            return Err(WeatherError::field(
+                file,
+                first_line + start,
+                &col.name,
+                format!(
+                    "{len} consecutive values missing (marker {}) from this line on: a gap \
+                     of more than {MAX_GAP_HOURS} h cannot be filled by interpolation",
+                    col.marker
+                ),
+            ));
+        }
+        let missing = v.iter().filter(|&&x| (col.missing)(x)).count();
+        if missing as f64 > MAX_MISSING_FRACTION * v.len() as f64 && missing < v.len() {
+            return Err(WeatherError::field(
+                file,
+                first_line,
+                &col.name,
+                format!(
+                    "{missing} of {} values missing (marker {}): more than {} % of a column \
+                     cannot be filled by interpolation",
+                    v.len(),
+                    col.marker,
+                    100.0 * MAX_MISSING_FRACTION
+                ),
+            ));
+        }
         match fill_missing(v, col.missing, col.angle) {
             None => {
                 return Err(WeatherError::field(
@@ -204,9 +286,9 @@ fn hourly(
 
 /// Read the six columns of the data lines into vectors (in `cols` order), checking
 /// field counts; `stamp` checks the row's date and hour.
-fn read_rows(
+fn read_rows<'a>(
     file: &str,
-    data: &[(usize, &str)],
+    data: impl Iterator<Item = (usize, &'a str)>,
     n_fields: usize,
     cols: &[Column; 6],
     mut stamp: impl FnMut(&[String], usize, usize) -> Result<(), WeatherError>,
@@ -215,7 +297,7 @@ fn read_rows(
     for v in &mut values {
         v.reserve(HOURS);
     }
-    for (k, &(n, line)) in data.iter().enumerate() {
+    for (k, (n, line)) in data.enumerate() {
         let f = fields(line);
         if f.len() != n_fields {
             return Err(WeatherError::line(
@@ -225,19 +307,37 @@ fn read_rows(
             ));
         }
         stamp(&f, n, k)?;
-        for (col, v) in cols.iter().zip(values.iter_mut()) {
-            v.push(number(&f[col.index], file, n, &col.name)?);
+        for (i, (col, v)) in cols.iter().zip(values.iter_mut()).enumerate() {
+            let x = number(&f[col.index], file, n, &col.name)?;
+            if !(col.missing)(x)
+                && let Some(why) = out_of_bounds(i, x)
+            {
+                return Err(WeatherError::field(file, n, &col.name, why));
+            }
+            v.push(x);
+        }
+        let (dhi, ghi) = (values[1][k], values[2][k]);
+        if !(cols[1].missing)(dhi)
+            && !(cols[2].missing)(ghi)
+            && let Some(why) = dhi_exceeds_ghi(dhi, ghi)
+        {
+            return Err(WeatherError::field(file, n, &cols[1].name, why));
         }
     }
     Ok(values)
+}
+
+/// How many lines `rest` has and the number of the last (`before` if none).
+fn count(rest: &Lines<'_>, before: usize) -> (usize, usize) {
+    rest.clone().fold((0, before), |(c, _), (n, _)| (c + 1, n))
 }
 
 /// NREL TMY3 CSV: line 1 the site (USAF, name, state, TZ, latitude, longitude,
 /// elevation), line 2 the column names, then 8760 hourly rows. Columns are found by
 /// name. −9900 marks a missing value.
 pub(crate) fn tmy3(file: &str, text: &str) -> Result<Parsed, WeatherError> {
-    let ls = lines(text);
-    let Some(&(n1, l1)) = ls.first() else {
+    let mut ls = lines(text);
+    let Some((n1, l1)) = ls.next() else {
         return Err(WeatherError::file(file, "the file is empty"));
     };
     let h = fields(l1);
@@ -262,7 +362,7 @@ pub(crate) fn tmy3(file: &str, text: &str) -> Result<Parsed, WeatherError> {
             ("elevation", &h[6]),
         ],
     )?;
-    let Some(&(n2, l2)) = ls.get(1) else {
+    let Some((n2, l2)) = ls.next() else {
         return Err(WeatherError::line(
             file,
             2,
@@ -275,7 +375,8 @@ pub(crate) fn tmy3(file: &str, text: &str) -> Result<Parsed, WeatherError> {
             WeatherError::field(file, n2, name, "no such column in the TMY3 column names")
         })
     };
-    let missing: fn(f64) -> bool = |x| x <= -9900.0;
+    // The marker itself: another impossible value is an error, not a gap to fill.
+    let missing: fn(f64) -> bool = |x| x == -9900.0;
     let col = |name: &str, angle: bool| -> Result<Column, WeatherError> {
         Ok(Column {
             index: find(name)?,
@@ -294,9 +395,8 @@ pub(crate) fn tmy3(file: &str, text: &str) -> Result<Parsed, WeatherError> {
         col("Wdir (degrees)", true)?,
     ];
     let (date, time) = (find("Date (MM/DD/YYYY)")?, find("Time (HH:MM)")?);
-    let data = &ls[2..];
-    let end = ls.last().map_or(2, |l| l.0);
-    check_row_count(file, "TMY3", data.len(), 3, end)?;
+    let (rows, end) = count(&ls, n2);
+    check_row_count(file, "TMY3", rows, 3, end)?;
     let stamp = |f: &[String], n: usize, k: usize| {
         let (m, d, hr) = expected_stamp(k);
         let bad_date = |what: &str| {
@@ -306,7 +406,7 @@ pub(crate) fn tmy3(file: &str, text: &str) -> Result<Parsed, WeatherError> {
                 "Date (MM/DD/YYYY)",
                 format!(
                     "'{}' {what}; data row {} of a TMY3 year is {m:02}/{d:02}",
-                    f[date],
+                    excerpt(&f[date]),
                     k + 1
                 ),
             )
@@ -332,14 +432,14 @@ pub(crate) fn tmy3(file: &str, text: &str) -> Result<Parsed, WeatherError> {
                 "Time (HH:MM)",
                 format!(
                     "'{}': data row {} of a TMY3 year ends at {hr:02}:00",
-                    f[time],
+                    excerpt(&f[time]),
                     k + 1
                 ),
             ));
         }
         Ok(())
     };
-    let values = read_rows(file, data, names.len(), &cols, stamp)?;
+    let values = read_rows(file, ls, names.len(), &cols, stamp)?;
     let (series, warnings) = hourly(file, &cols, values, 3)?;
     Ok(Parsed {
         series,
@@ -355,12 +455,14 @@ pub const EPW_FIELDS: usize = 35;
 /// TZ,elevation`, lines 2-8 the other header records ending with `DATA PERIODS`, then
 /// 8760 hourly lines of 35 fields. Fields used (1-based, as pvlib's `read_epw` names
 /// them): 2 month, 3 day, 4 hour, 7 `temp_air`, 14 `ghi`, 15 `dni`, 16 `dhi`,
-/// 21 `wind_direction`, 22 `wind_speed`. Missing values are those at or above the
-/// field's marker in the EnergyPlus weather-file definition: 99.9 for the dry bulb,
-/// 9999 for radiation, 999 for wind direction and speed.
+/// 21 `wind_direction`, 22 `wind_speed`. Missing values are the field's marker in the
+/// EnergyPlus weather-file definition: 99.9 for the dry bulb, 9999 for radiation, 999
+/// for wind direction and speed. EnergyPlus takes anything at or above it as missing;
+/// here another value beyond the physical range is an error, since filling it would
+/// hide a broken file.
 pub(crate) fn epw(file: &str, text: &str) -> Result<Parsed, WeatherError> {
-    let ls = lines(text);
-    let Some(&(n1, l1)) = ls.first() else {
+    let mut ls = lines(text);
+    let Some((n1, l1)) = ls.next() else {
         return Err(WeatherError::file(file, "the file is empty"));
     };
     let h = fields(l1);
@@ -371,7 +473,7 @@ pub(crate) fn epw(file: &str, text: &str) -> Result<Parsed, WeatherError> {
             "LOCATION",
             format!(
                 "an EPW file starts with a LOCATION record, not '{}'",
-                h[0].trim()
+                excerpt(&h[0])
             ),
         ));
     }
@@ -396,10 +498,10 @@ pub(crate) fn epw(file: &str, text: &str) -> Result<Parsed, WeatherError> {
             ("elevation", &h[9]),
         ],
     )?;
-    let Some(&(n8, l8)) = ls.get(7) else {
+    let Some((n8, l8)) = ls.nth(6) else {
         return Err(WeatherError::line(
             file,
-            ls.len() + 1,
+            lines(text).count() + 1,
             "the EPW header has 8 lines; the file ends before",
         ));
     };
@@ -411,7 +513,7 @@ pub(crate) fn epw(file: &str, text: &str) -> Result<Parsed, WeatherError> {
             "DATA PERIODS",
             format!(
                 "line 8 of an EPW header is the DATA PERIODS record, not '{}'",
-                dp[0].trim()
+                excerpt(&dp[0])
             ),
         ));
     }
@@ -434,16 +536,15 @@ pub(crate) fn epw(file: &str, text: &str) -> Result<Parsed, WeatherError> {
         angle: field == 21,
     };
     let cols = [
-        col(15, "dni", "9999", |x| x >= 9999.0),
-        col(16, "dhi", "9999", |x| x >= 9999.0),
-        col(14, "ghi", "9999", |x| x >= 9999.0),
-        col(7, "temp_air", "99.9", |x| x >= 99.9),
-        col(22, "wind_speed", "999", |x| x >= 999.0),
-        col(21, "wind_direction", "999", |x| x >= 999.0),
+        col(15, "dni", "9999", |x| x == 9999.0),
+        col(16, "dhi", "9999", |x| x == 9999.0),
+        col(14, "ghi", "9999", |x| x == 9999.0),
+        col(7, "temp_air", "99.9", |x| x == 99.9),
+        col(22, "wind_speed", "999", |x| x == 999.0),
+        col(21, "wind_direction", "999", |x| x == 999.0),
     ];
-    let data = &ls[8..];
-    let end = ls.last().map_or(8, |l| l.0);
-    check_row_count(file, "EPW", data.len(), 9, end)?;
+    let (rows, end) = count(&ls, n8);
+    check_row_count(file, "EPW", rows, 9, end)?;
     let stamp = |f: &[String], n: usize, k: usize| {
         let (m, d, hr) = expected_stamp(k);
         for (idx, name, want) in [
@@ -466,7 +567,7 @@ pub(crate) fn epw(file: &str, text: &str) -> Result<Parsed, WeatherError> {
         }
         Ok(())
     };
-    let values = read_rows(file, data, EPW_FIELDS, &cols, stamp)?;
+    let values = read_rows(file, ls, EPW_FIELDS, &cols, stamp)?;
     let (series, warnings) = hourly(file, &cols, values, 9)?;
     Ok(Parsed {
         series,
@@ -491,8 +592,8 @@ pub const CSV_COLUMNS: [&str; 7] = [
 /// other; then at least two rows at strictly increasing times (s, FMI time). No
 /// missing-value markers: every field is a finite number. No site header.
 pub(crate) fn csv(file: &str, text: &str) -> Result<Parsed, WeatherError> {
-    let ls = lines(text);
-    let Some(&(n1, l1)) = ls.first() else {
+    let mut ls = lines(text);
+    let Some((n1, l1)) = ls.next() else {
         return Err(WeatherError::file(file, "the file is empty"));
     };
     let names: Vec<String> = fields(l1).iter().map(|s| s.trim().to_owned()).collect();
@@ -502,7 +603,7 @@ pub(crate) fn csv(file: &str, text: &str) -> Result<Parsed, WeatherError> {
             return Err(WeatherError::field(
                 file,
                 n1,
-                name,
+                &excerpt(name),
                 format!("unknown column; the columns are {}", CSV_COLUMNS.join(", ")),
             ));
         };
@@ -521,21 +622,24 @@ pub(crate) fn csv(file: &str, text: &str) -> Result<Parsed, WeatherError> {
             ));
         }
     }
-    let data = &ls[1..];
-    if data.len() < 2 {
-        let end = ls.last().map_or(1, |l| l.0);
+    let (n_rows, end) = count(&ls, n1);
+    if n_rows < 2 {
         return Err(WeatherError::line(
             file,
             end,
-            format!(
-                "{} data rows: at least 2 are needed to interpolate",
-                data.len()
-            ),
+            format!("{n_rows} data rows: at least 2 are needed to interpolate"),
         ));
     }
-    let mut times = Vec::with_capacity(data.len());
-    let mut rows = Vec::with_capacity(data.len());
-    for &(n, line) in data {
+    let mut times: Vec<f64> = Vec::new();
+    let mut rows: Vec<Sample> = Vec::new();
+    // A failed allocation is an error, never an abort of the host process.
+    if times.try_reserve_exact(n_rows).is_err() || rows.try_reserve_exact(n_rows).is_err() {
+        return Err(WeatherError::file(
+            file,
+            format!("not enough memory for its {n_rows} rows"),
+        ));
+    }
+    for (n, line) in ls {
         let f = fields(line);
         if f.len() != names.len() {
             return Err(WeatherError::line(
@@ -559,22 +663,24 @@ pub(crate) fn csv(file: &str, text: &str) -> Result<Parsed, WeatherError> {
                 format!("{t} s does not follow {prev} s on the line before: times must increase"),
             ));
         }
-        let wind_dir = get(6)?;
-        if !(0.0..=360.0).contains(&wind_dir) {
-            return Err(WeatherError::field(
-                file,
-                n,
-                "wind_dir",
-                format!("{wind_dir} deg lies outside [0, 360]"),
-            ));
+        let mut v = [0.0; 6];
+        for (i, x) in v.iter_mut().enumerate() {
+            *x = get(i + 1)?;
+            if let Some(why) = out_of_bounds(i, *x) {
+                return Err(WeatherError::field(file, n, CSV_COLUMNS[i + 1], why));
+            }
+        }
+        let [dni, dhi, ghi, t_amb, wind_speed, wind_dir] = v;
+        if let Some(why) = dhi_exceeds_ghi(dhi, ghi) {
+            return Err(WeatherError::field(file, n, "dhi", why));
         }
         times.push(t);
         rows.push(Sample {
-            dni: get(1)?,
-            dhi: get(2)?,
-            ghi: get(3)?,
-            t_amb: get(4)?,
-            wind_speed: get(5)?,
+            dni,
+            dhi,
+            ghi,
+            t_amb,
+            wind_speed,
             wind_dir,
         });
     }
@@ -601,8 +707,11 @@ mod tests {
 
     #[test]
     fn lines_drop_bom_cr_and_trailing_blanks() {
-        let l = lines("\u{feff}a\r\nb\n\n  \n");
+        let l: Vec<_> = lines("\u{feff}a\r\nb\n\n  \n").collect();
         assert_eq!(l, vec![(1, "a"), (2, "b")]);
+        let l: Vec<_> = lines("a\n\nb\n").collect();
+        assert_eq!(l, vec![(1, "a"), (2, ""), (3, "b")]);
+        assert_eq!(lines("\n\n \r\n").count(), 0);
     }
 
     #[test]

@@ -26,7 +26,62 @@ pub struct Sample {
     pub wind_dir: f64,
 }
 
+/// The physical range of each quantity, in the order dni, dhi, ghi, t_amb,
+/// wind_speed, wind_dir: (name, lowest, highest, unit). Irradiances lie below what
+/// reaches the ground under a clear sky with cloud enhancement (the solar constant
+/// is 1361 W/m2), temperatures within the records (-89 and 57 degC) with margin,
+/// wind below the BpvThermal input's 100 m/s.
+pub const BOUNDS: [(&str, f64, f64, &str); 6] = [
+    ("dni", 0.0, 1500.0, "W/m2"),
+    ("dhi", 0.0, 1200.0, "W/m2"),
+    ("ghi", 0.0, 1600.0, "W/m2"),
+    ("t_amb", -90.0, 70.0, "degC"),
+    ("wind_speed", 0.0, 100.0, "m/s"),
+    ("wind_dir", 0.0, 360.0, "deg"),
+];
+
+/// How far the diffuse irradiance may exceed the global, W/m2 plus a fraction of
+/// the global: the diffuse part of the global irradiance cannot exceed it, beyond
+/// measurement and rounding error.
+pub const DHI_OVER_GHI: (f64, f64) = (25.0, 0.1);
+
+/// Why `x`, the value of quantity `i` of [`BOUNDS`], is impossible, if it is.
+pub fn out_of_bounds(i: usize, x: f64) -> Option<String> {
+    let (_, lo, hi, unit) = BOUNDS[i];
+    (!(lo..=hi).contains(&x))
+        .then(|| format!("{x} {unit} lies outside the physical range [{lo}, {hi}] {unit}"))
+}
+
+/// Why diffuse `dhi` with global `ghi` is impossible, if it is.
+pub fn dhi_exceeds_ghi(dhi: f64, ghi: f64) -> Option<String> {
+    let limit = ghi + DHI_OVER_GHI.0 + DHI_OVER_GHI.1 * ghi;
+    (dhi > limit).then(|| {
+        format!("dhi = {dhi} W/m2 exceeds ghi = {ghi} W/m2: the diffuse part of the global irradiance cannot exceed it")
+    })
+}
+
 impl Sample {
+    /// The values in the order of [`BOUNDS`].
+    pub fn values(&self) -> [f64; 6] {
+        [
+            self.dni,
+            self.dhi,
+            self.ghi,
+            self.t_amb,
+            self.wind_speed,
+            self.wind_dir,
+        ]
+    }
+
+    /// The first value outside its physical range (NaN is outside), or a diffuse
+    /// irradiance beyond the global, if any.
+    pub fn problem(&self) -> Option<String> {
+        let v = self.values();
+        (0..6)
+            .find_map(|i| out_of_bounds(i, v[i]).map(|p| format!("{}: {p}", BOUNDS[i].0)))
+            .or_else(|| dhi_exceeds_ghi(self.dhi, self.ghi))
+    }
+
     /// Linear interpolation from `a` (w = 0) to `b` (w = 1); w = 0 gives `a` exactly.
     /// The wind direction goes the short way round the circle (see [`lerp_angle`]).
     pub fn lerp(a: &Self, b: &Self, w: f64) -> Self {
@@ -71,16 +126,60 @@ pub enum Series {
     Table(Table),
 }
 
-/// Rows at strictly increasing times with a bucket index for O(1) look-up.
+/// Rows at strictly increasing times with a bucket index for O(1) look-up. Only the
+/// times and rows are serialized; deserializing checks them and rebuilds the index.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "TableData")]
 pub struct Table {
     times: Vec<f64>,
     rows: Vec<Sample>,
     /// `first[b]`: the last row at or before the start of bucket b; the buckets split
     /// [t_0, t_last] into `rows − 1` equal parts, so evenly spaced rows (the usual
-    /// case) need no search and uneven ones a short one.
+    /// case) need no search, and uneven ones a binary search between the bucket's
+    /// bounds.
+    #[serde(skip_serializing)]
     first: Vec<usize>,
+    #[serde(skip_serializing)]
     inv_width: f64,
+}
+
+/// A [`Table`] as deserialized, before [`Table::try_from`] checks it.
+#[derive(Deserialize)]
+struct TableData {
+    times: Vec<f64>,
+    rows: Vec<Sample>,
+}
+
+impl TryFrom<TableData> for Table {
+    type Error = String;
+
+    fn try_from(d: TableData) -> Result<Self, String> {
+        let n = d.times.len();
+        if n < 2 || d.rows.len() != n {
+            return Err(format!(
+                "weather table: {n} times and {} rows, at least 2 of each and as many rows \
+                 as times are needed",
+                d.rows.len()
+            ));
+        }
+        for (k, w) in d.times.windows(2).enumerate() {
+            if !(w[0].is_finite() && w[1].is_finite() && w[0] < w[1]) {
+                return Err(format!(
+                    "weather table: times {} and {} (rows {} and {}) are not finite and increasing",
+                    w[0],
+                    w[1],
+                    k + 1,
+                    k + 2
+                ));
+            }
+        }
+        for (k, r) in d.rows.iter().enumerate() {
+            if let Some(p) = r.problem() {
+                return Err(format!("weather table row {}: {p}", k + 1));
+            }
+        }
+        Ok(Self::new(d.times, d.rows))
+    }
 }
 
 impl Table {
@@ -108,6 +207,17 @@ impl Table {
         }
     }
 
+    /// A table as a crafted state could hold it, for the tests of deserialization.
+    #[cfg(test)]
+    pub(crate) fn new_unchecked(times: Vec<f64>, rows: Vec<Sample>) -> Self {
+        Self {
+            times,
+            rows,
+            first: Vec::new(),
+            inv_width: 0.0,
+        }
+    }
+
     /// First and last time, s.
     pub fn range(&self) -> (f64, f64) {
         (self.times[0], self.times[self.times.len() - 1])
@@ -127,15 +237,17 @@ impl Table {
     fn at(&self, t: f64) -> Sample {
         let n = self.times.len();
         let (t0, _) = self.range();
-        let b = ((t - t0) * self.inv_width).max(0.0) as usize;
-        let mut i = self.first[b.min(n - 2)];
-        // The bucket is a starting point; these loops make the result exact whatever
-        // the round-off in the bucket arithmetic.
-        while i + 1 < n && self.times[i + 1] <= t {
-            i += 1;
-        }
-        while i > 0 && self.times[i] > t {
-            i -= 1;
+        let b = (((t - t0) * self.inv_width).max(0.0) as usize).min(n - 2);
+        // The row at or before t lies between the bucket's first row and the next
+        // bucket's (widened by one for round-off in the bucket arithmetic): a binary
+        // search there, so one outlying time costs O(log n), never a walk over rows.
+        let lo = self.first[b].saturating_sub(1);
+        let hi = (self.first[b + 1] + 2).min(n);
+        let mut i = lo + self.times[lo..hi].partition_point(|&x| x <= t);
+        i = i.saturating_sub(1);
+        // Round-off beyond the widened bounds (never seen): a search over all rows.
+        if self.times[i] > t || (i + 1 < n && self.times[i + 1] <= t) {
+            i = self.times.partition_point(|&x| x <= t).saturating_sub(1);
         }
         if i + 1 == n {
             return self.rows[i];
@@ -201,6 +313,31 @@ fn hourly_at(rows: &[Sample], t: f64) -> Sample {
     };
     let j = if i + 1 == n { 0 } else { i + 1 };
     Sample::lerp(&rows[i], &rows[j], w)
+}
+
+/// The longest run of values flagged by `missing` in a periodic column (a run may
+/// wrap from the end to the start): its first index and length, `None` if no value
+/// is missing.
+pub fn longest_gap(values: &[f64], missing: impl Fn(f64) -> bool) -> Option<(usize, usize)> {
+    let n = values.len();
+    let Some(valid) = values.iter().position(|&x| !missing(x)) else {
+        return (n > 0).then_some((0, n));
+    };
+    // Walk once round the circle, starting just after a valid value.
+    let mut best: Option<(usize, usize)> = None;
+    let mut run = 0;
+    for s in 1..=n {
+        let i = (valid + s) % n;
+        if missing(values[i]) {
+            run += 1;
+            if best.is_none_or(|(_, len)| run > len) {
+                best = Some(((i + n + 1 - run) % n, run));
+            }
+        } else {
+            run = 0;
+        }
+    }
+    best
 }
 
 /// Fill the values flagged by `missing` in a periodic column by linear interpolation

@@ -12,6 +12,7 @@ use fmu_weather::{BpvWeather, HOURS};
 use common::*;
 
 const OK: u32 = 0;
+const WARNING: u32 = 1;
 const ERROR: u32 = 3;
 
 const OUTS: [u32; 6] = [
@@ -139,16 +140,20 @@ fn missing_values_are_filled_with_a_logged_warning() {
         r
     });
     let path = write(&dir, "gap.csv", &text);
-    let mut h = Harness::<BpvWeather>::new("weather");
+    // Logging off, as the project's masters run: the fill count still reaches the
+    // master, and the call says so with fmi2Warning.
+    let mut h = Harness::<BpvWeather>::try_instantiate("weather", None, 1, false).unwrap();
     assert_eq!(
         h.set_strings(&[vr::FILE], &[&path.display().to_string()]),
         OK
     );
-    h.init(0.0, None);
+    assert_eq!(h.setup(0.0, None), OK);
+    assert_eq!(h.enter_init(), OK);
+    assert_eq!(h.exit_init(), WARNING, "{:?}", h.log());
     assert!(
-        h.log()
-            .iter()
-            .any(|r| r.status == 1 && r.category == "logStatusWarning"),
+        h.log().iter().any(|r| r.status == 1
+            && r.category == "logStatusWarning"
+            && r.message.contains("1 missing value")),
         "{:?}",
         h.log()
     );

@@ -182,14 +182,15 @@ fn missing_values_are_filled_with_one_warning_per_column() {
     assert!((rows[42].t_amb - 0.5 * (row(41).t_amb + row(43).t_amb)).abs() < 1e-12);
     assert_eq!(rows[43], row(43));
 
-    // EPW: each field's own marker (at or above it), one gap wrapping the year.
+    // EPW: each field's own marker, one gap wrapping the year (a value beyond the
+    // marker is impossible, not missing: tests/hardening.rs).
     let ep = |k: usize| {
         let mut r = row(k);
         if k == 0 || k == HOURS - 1 {
             r.ghi = 9999.0;
         }
         if k == 7 {
-            r.dhi = 99999.0;
+            r.dhi = 9999.0;
         }
         if k == 100 {
             r.t_amb = 99.9;
@@ -272,7 +273,7 @@ fn plain_csv_interpolates_within_and_refuses_outside() {
         format: 3,
         ..WeatherParams::default()
     };
-    let (w, _) = params.load(None).unwrap();
+    let (w, _) = params.load(Err("no resources")).unwrap();
     let s = w.at(30.0).unwrap();
     assert_eq!(
         (s.dni, s.dhi, s.ghi, s.t_amb, s.wind_speed),
@@ -291,14 +292,14 @@ fn relative_paths_resolve_in_resources() {
         "time,dni,dhi,ghi,t_amb,wind_speed\n0,1,1,1,1,1\n10,2,2,2,2,2\n",
     );
     let uri = format!("file://{}", d.display());
-    let dir = fmu_weather::resources_dir(&uri).unwrap();
+    let dir = fmu_export::resources::resources_dir(Some(uri.as_bytes())).unwrap();
     let params = WeatherParams {
         file: "w.csv".into(),
         ..WeatherParams::default()
     };
-    let (w, _) = params.load(Some(&dir)).unwrap();
+    let (w, _) = params.load(Ok(&dir)).unwrap();
     assert_eq!(w.at(5.0).unwrap().dni, 1.5);
-    let e = WeatherParams::default().load(Some(&dir)).unwrap_err();
+    let e = WeatherParams::default().load(Ok(&dir)).unwrap_err();
     assert!(e.to_string().contains("'file' is empty"), "{e}");
 }
 
