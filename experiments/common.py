@@ -5,6 +5,8 @@ the interface from the model descriptions (``experiments.interface``)."""
 
 from __future__ import annotations
 
+import math
+import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -117,8 +119,34 @@ class Result:
 
 
 def gain_pct(new: float, base: float) -> float:
-    """Relative gain of ``new`` over ``base`` in percent."""
+    """Relative gain of ``new`` over ``base`` in percent; NaN over a base that is not
+    positive (no percentage of nothing, and over a loss a better result would show as
+    a negative gain)."""
+    if not (base > 0.0 and math.isfinite(base)):
+        return math.nan
     return 100.0 * (new / base - 1.0)
+
+
+def fmt_or_na(x: float, fmt: str) -> str:
+    """``fmt.format(x)``, or "n/a" where a ratio has no value (NaN, infinite)."""
+    return fmt.format(x) if math.isfinite(x) else "n/a"
+
+
+def write_atomic(path: Path, data: str | bytes) -> Path:
+    """Write ``path`` through a temporary file beside it and ``os.replace``: an
+    interrupted run (Ctrl-C) leaves the old file or none, never a truncated one."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        if isinstance(data, bytes):
+            tmp.write_bytes(data)
+        else:
+            tmp.write_text(data)
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
+    return path
 
 
 #: The paper's numbers (MODEL.md section 10): value, absolute tolerance, unit.  Where

@@ -13,13 +13,14 @@ of T(t) and f_T(t) is written beside the others.
 
 from __future__ import annotations
 
+import io
 import math
 from pathlib import Path
 
 import numpy as np
 
 from . import figures, interface
-from .common import LABELS, PAPER, REPO, THERMAL_FMU, WEATHER_FMU, Result, gain_pct
+from .common import LABELS, PAPER, REPO, THERMAL_FMU, WEATHER_FMU, Result, fmt_or_na, gain_pct, write_atomic
 from .master import FmuFiles, Options, run
 from .sweep import run_tasks, tasks_for_all
 
@@ -57,7 +58,10 @@ DOSE_LABEL = "exposure dose above I_sat, H_over"
 
 
 def dose_reduction_pct(dual: Result, b: Result) -> float:
-    """How much less exposure dose the dual mode takes than continuous tracking, in %."""
+    """How much less exposure dose the dual mode takes than continuous tracking, in %;
+    NaN when tracking takes none (I_eff never above I_sat: nothing to reduce)."""
+    if not b.H_over > 0.0:
+        return math.nan
     return 100.0 * (1.0 - dual.H_over / b.H_over)
 
 
@@ -76,11 +80,13 @@ def budget_rows(res: dict[str, Result], eta: float, band: float | None = None) -
         ours = " / ".join(f"{getattr(r, attr) / 1e3:.1f}" for r in (a, b, d)) + " kJ"
         rows.append((q + " (A / B / dual)", ours, paper))
     rows += [
-        ("dual-mode gain over A", f"{gain_pct(d.E_net, a.E_net):+.2f} %", f"{PAPER['gain_vs_A'][0]:+.1f} % (paper)"),
-        ("dual-mode gain over B", f"{gain_pct(d.E_net, b.E_net):+.2f} %", f"{PAPER['gain_vs_B'][0]:+.1f} % (paper)"),
+        ("dual-mode gain over A", fmt_or_na(gain_pct(d.E_net, a.E_net), "{:+.2f} %"),
+         f"{PAPER['gain_vs_A'][0]:+.1f} % (paper)"),
+        ("dual-mode gain over B", fmt_or_na(gain_pct(d.E_net, b.E_net), "{:+.2f} %"),
+         f"{PAPER['gain_vs_B'][0]:+.1f} % (paper)"),
         (DOSE_LABEL + " (A / B / dual)",
          " / ".join(f"{r.H_over / 1e3:.1f}" for r in (a, b, d)) + " kJ/m²", "- (not printed)"),
-        ("dose reduction, dual vs B", f"{dose_reduction_pct(d, b):.1f} %", "- (not printed)"),
+        ("dose reduction, dual vs B", fmt_or_na(dose_reduction_pct(d, b), "{:.1f} %"), "- (not printed)"),
         (T_BAND_LABEL.format(band=band) + " (A / B / dual)",
          " / ".join(f"{r.t_over_band / 3600:.2f}" for r in (a, b, d)) + " h", "- (not printed)"),
         (T_OVER_LABEL + " (A / B / dual)",
@@ -143,9 +149,9 @@ def write_trajectories(res: dict[str, Result], path: Path) -> Path:
             if k != "time":
                 cols.append(signal)
                 names.append(f"{c}.{k}")
-    path.parent.mkdir(parents=True, exist_ok=True)
-    np.savetxt(path, np.column_stack(cols), delimiter=",", header=",".join(names), comments="", fmt="%.10g")
-    return path
+    buf = io.StringIO()
+    np.savetxt(buf, np.column_stack(cols), delimiter=",", header=",".join(names), comments="", fmt="%.10g")
+    return write_atomic(path, buf.getvalue())
 
 
 def write_figures(res: dict[str, Result], out: Path, overrides: dict | None) -> list[Path]:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import io
 from pathlib import Path
 
 import matplotlib
@@ -11,7 +12,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from . import interface  # noqa: E402
-from .common import LABELS, Result  # noqa: E402
+from .common import LABELS, Result, write_atomic  # noqa: E402
 
 COLORS = {"A": "tab:gray", "B": "tab:blue", "dual": "tab:red"}
 
@@ -43,11 +44,11 @@ def _shade_mode2(ax, traj: dict) -> None:
 
 
 def _save(fig, path: Path) -> Path:
-    path.parent.mkdir(parents=True, exist_ok=True)
     fig.tight_layout()
-    fig.savefig(path, dpi=130)
+    buf = io.BytesIO()
+    fig.savefig(buf, dpi=130, format=Path(path).suffix.lstrip(".") or "png")
     plt.close(fig)
-    return path
+    return write_atomic(path, buf.getvalue())   # never a truncated figure after Ctrl-C
 
 
 def fig7_tracking(dual: Result, path: Path) -> Path:

@@ -150,11 +150,31 @@ def coerce(var, value, choices: dict[str, int] | None = None):
             if value not in choices:
                 raise ValueError(f"{var.name}: {value!r} is not one of {list(choices)}")
             return choices[value]
-        f = float(value)
-        if f != int(f):
-            raise ValueError(f"{var.name}: {value!r} is not an integer")
-        return int(f)
+        try:
+            # int() of the text keeps every digit (float() would round 4294967468).
+            i = int(value) if isinstance(value, str) and value.strip().lstrip("-+").isdigit() \
+                else _whole(float(value))
+        except (ValueError, OverflowError):
+            raise ValueError(f"{var.name}: {value!r} is not an integer") from None
+        # fmi2Integer is 32 bits: a larger value would reach the FMU modulo 2**32.
+        lo = int(var.min) if var.min is not None else INT32[0]
+        hi = int(var.max) if var.max is not None else INT32[1]
+        if not (max(lo, INT32[0]) <= i <= min(hi, INT32[1])):
+            raise ValueError(f"{var.name} = {value}: must lie in [{max(lo, INT32[0])}, "
+                             f"{min(hi, INT32[1])}] (the variable's declared range, within "
+                             f"the 32 bits of an FMI Integer)")
+        return i
     return float(value)
+
+
+#: The range of an fmi2Integer.
+INT32 = (-2**31, 2**31 - 1)
+
+
+def _whole(f: float) -> int:
+    if f != int(f):
+        raise ValueError
+    return int(f)
 
 
 def set_values(fmu: FMU2Slave, file: FmuFile, values: dict) -> None:
@@ -172,6 +192,38 @@ def set_values(fmu: FMU2Slave, file: FmuFile, values: dict) -> None:
             fmu.setString([var.valueReference], [v])
         else:
             raise TypeError(f"{name}: unsupported type {var.type}")
+
+
+def check_overrides(overrides: dict[str, dict]) -> None:
+    """Convert every override with its FMU's declared type and range (as ``set_values``
+    will), so that a bad value fails here naming the variable, before any simulation."""
+    for fmu, values in overrides.items():
+        if not values:
+            continue
+        iface = interface.of(fmu)
+        for name, value in values.items():
+            var = iface.var(name)
+            coerce(var, value, iface.choices(name) if iface.is_choice(name) else None)
+
+
+def refuse_configured(overrides: dict[str, dict]) -> None:
+    """Refuse an override of a parameter that each configuration sets itself (the
+    mount, the controller's strategy): the configuration would win without a word."""
+    for config, (plant, ctrl) in CONFIGURATIONS.items():
+        for fmu, fixed in (("plant", plant), ("controller", ctrl or {})):
+            clash = sorted(set(overrides.get(fmu) or {}) & set(fixed))
+            if clash:
+                raise ValueError(
+                    f"{', '.join(f'{fmu}.{n}' for n in clash)} cannot be overridden: each "
+                    f"configuration sets it (A, B and dual differ in "
+                    f"{', '.join(f'{f}.{n}' for f, n in _configured())}); leave it out")
+
+
+def _configured() -> list[tuple[str, str]]:
+    names = set()
+    for plant, ctrl in CONFIGURATIONS.values():
+        names |= {("plant", n) for n in plant} | {("controller", n) for n in ctrl or {}}
+    return sorted(names)
 
 
 def parse_set(items: list[str]) -> dict[str, dict]:
@@ -295,14 +347,16 @@ def config_values(files: FmuFiles, config: str) -> tuple[dict, dict | None]:
     return resolve(files.plant, plant), None if ctrl is None else resolve(files.controller, ctrl)
 
 
-def _free(fmu: FMU2Slave | None) -> None:
-    """terminate + freeInstance, tolerating an instance already in error."""
+def _free(fmu: FMU2Slave | None, terminate: bool = True) -> None:
+    """terminate + freeInstance; after a failure freeInstance only (FMI 2.0 allows
+    fmi2Terminate only after success: the FMU would log an illegal call sequence)."""
     if fmu is None:
         return
-    try:
-        fmu.terminate()
-    except Exception:
-        pass
+    if terminate:
+        try:
+            fmu.terminate()
+        except Exception:
+            pass
     fmu.freeInstance()
 
 
@@ -335,6 +389,7 @@ def run(files: FmuFiles, config: str = "dual", overrides: dict | None = None,
     plant overrides win over the values copied from the weather file."""
     opt = opt or Options()
     overrides = overrides or {}
+    refuse_configured(overrides)
     for g in ("weather", "thermal"):
         if overrides.get(g) and getattr(files, g) is None:
             raise ValueError(f"{g} overrides {sorted(overrides[g])} given, but no {g} FMU "
@@ -344,6 +399,7 @@ def run(files: FmuFiles, config: str = "dual", overrides: dict | None = None,
     plant_cfg, ctrl_cfg = config_values(files, config)
     plant_values = {**overrides.get("plant", {}), **plant_cfg}
     plant = ctrl = None
+    ok = False
     try:
         plant = files.plant.instantiate(f"plant{name}")
         _initialise(plant, files.plant, plant_values, opt)
@@ -351,10 +407,11 @@ def run(files: FmuFiles, config: str = "dual", overrides: dict | None = None,
         res = _loop(files, plant, ctrl, config, opt)
         res.limits = tuple(plant.getReal([files.plant.vr("linkage.beta_min"),
                                           files.plant.vr("linkage.beta_max")]))
+        ok = True
         return res
     finally:
-        _free(ctrl)
-        _free(plant)
+        _free(ctrl, terminate=ok)
+        _free(plant, terminate=ok)
 
 
 def _controller(files: FmuFiles, plant: FMU2Slave, ctrl_cfg: dict | None, overrides: dict,
@@ -373,7 +430,7 @@ def _controller(files: FmuFiles, plant: FMU2Slave, ctrl_cfg: dict | None, overri
     try:
         _initialise(ctrl, files.controller, ctrl_values, opt, inputs=coupled)
     except Exception:
-        _free(ctrl)
+        _free(ctrl, terminate=False)
         raise
     return ctrl
 
@@ -391,6 +448,7 @@ def _run_coupled(files: FmuFiles, config: str, overrides: dict, opt: Options, na
                              "give them only without one")
         ambient = {**DESIGN_DAY_AMBIENT, **given}
     plant = ctrl = weather = thermal = None
+    ok = False
     try:
         site, plant_inputs = {}, {}
         if wf is not None:
@@ -417,10 +475,11 @@ def _run_coupled(files: FmuFiles, config: str, overrides: dict, opt: Options, na
         ctrl = _controller(files, plant, ctrl_cfg, overrides, opt, name)
         res = _loop_coupled(files, plant, ctrl, weather, thermal, config, opt)
         res.limits = tuple(plant.getReal([pf.vr("linkage.beta_min"), pf.vr("linkage.beta_max")]))
+        ok = True
         return res
     finally:
         for fmu in (ctrl, thermal, plant, weather):
-            _free(fmu)
+            _free(fmu, terminate=ok)
 
 
 def _arr(ctype, values):
@@ -677,8 +736,10 @@ def plant_only(files: FmuFiles, plant_values: dict, opt: Options | None = None) 
 def instance(file: FmuFile, name: str, values: dict, opt: Options, inputs: dict | None = None):
     """An initialised slave (setup, parameters, initialization mode, inputs), freed on exit."""
     fmu = file.instantiate(name)
+    ok = False
     try:
         _initialise(fmu, file, values, opt, inputs)
         yield fmu
+        ok = True
     finally:
-        _free(fmu)
+        _free(fmu, terminate=ok)

@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from . import figures, interface, practitioner
-from .common import PAPER, PROVENANCE, PROVENANCE_TEXT, REPO, gain_pct
+from .common import PAPER, PROVENANCE, PROVENANCE_TEXT, REPO, gain_pct, write_atomic
 from .design_day import (DOSE_LABEL, T_BAND_LABEL, T_OVER_LABEL, dose_reduction_pct, eta_drive,
                          i_sat, value)
 from .master import Options, merge
@@ -583,7 +583,7 @@ def write_report(s: dict, out: Path, elapsed: float, n_sims: int, backend: str, 
     for para in differences(s, rows) + practitioner.provenance_notes(s):
         lines += [para, ""]
     path = out / "REPORT.md"
-    path.write_text("\n".join(lines))
+    write_atomic(path, "\n".join(lines))
     return path
 
 
@@ -614,7 +614,7 @@ def main(base: dict | None = None, window: Options | None = None, backend: str =
     s["breakaway_error_deg"] = (value(base, "plant", "mech.tau_s") / value(base, "plant", "mech.K_v")
                                 / value(base, "controller", "K_p"))
     out.mkdir(parents=True, exist_ok=True)
-    (out / "summary.json").write_text(json.dumps(s, indent=1))
+    write_atomic(out / "summary.json", json.dumps(s, indent=1))
     nominal = {c: res[("nominal", c)] for c in ("A", "B", "dual")}
     figures.fig7_tracking(nominal["dual"], out / "fig7_tracking.png")
     figures.fig8_irradiance(nominal, i_sat(base), out / "fig8_irradiance.png",

@@ -14,7 +14,7 @@ import time
 from pathlib import Path
 
 from . import year
-from .common import REPO
+from .common import REPO, write_atomic
 
 OUT = REPO / "results" / "sites"
 
@@ -35,8 +35,8 @@ def run_sites(weather_files: list[Path], days: int = 365, workers: int = 2, out:
     summary = {"provenance": year.OURS, "sites": sites, "wall_s": time.perf_counter() - t0}
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    (out / "summary.json").write_text(json.dumps(year._clean(summary), indent=1) + "\n")
-    (out / "REPORT.md").write_text(report(summary))
+    write_atomic(out / "summary.json", json.dumps(year._clean(summary), indent=1) + "\n")
+    write_atomic(out / "REPORT.md", report(summary))
     return summary
 
 

@@ -36,7 +36,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .common import CONTROLLER_FMU, FMU_DIR, PLANT_FMU, REPO
+from .common import CONTROLLER_FMU, FMU_DIR, PLANT_FMU, REPO, write_atomic
 from .executor import execute
 
 OUT = REPO / "results" / "year"
@@ -808,8 +808,8 @@ def run_study(weather_file: Path | str | None = None, strategies=STRATEGIES, day
         out.mkdir(parents=True, exist_ok=True)
         figures = _figures(s, main, out)
         s["wall_s"] = time.perf_counter() - t0
-        (out / "summary.json").write_text(json.dumps(_clean(s), indent=1) + "\n")
-        (out / "REPORT.md").write_text(report(s, figures))
+        write_atomic(out / "summary.json", json.dumps(_clean(s), indent=1) + "\n")
+        write_atomic(out / "REPORT.md", report(s, figures))
     else:
         s["wall_s"] = time.perf_counter() - t0
     return s

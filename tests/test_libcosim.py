@@ -194,3 +194,17 @@ def test_weather_systems_from_ssp(name, fmu_files):
     assert run.real("plant", "E_net")["E_net"] == pytest.approx(ref.E_net, rel=1e-12)
     if thermal:
         assert 0.0 < run.real("thermal", "f_T")["f_T"] < 1.0    # a January night: cold culture
+
+
+def test_thermal_system_starts_the_culture_at_the_files_ambient():
+    """libcosim reads the initial unknowns in Initialization Mode and passes the
+    weather's t_amb to the thermal FMU then: they must be the file's (6.1 degC on
+    1 January at Greensboro), not the defaults (0 degC), so the culture starts there."""
+    path = SSP.parent / "BpvSystemThermal.ssp"
+    assert path.is_file(), f"{path} is missing: run `cargo run --release -p build-fmu`"
+    run = Run(CosimExecution.from_ssp_file(str(path)))
+    run.until(1.0)
+    t_amb = run.real("weather", "t_amb")["t_amb"]
+    assert 5.0 < t_amb < 7.0, t_amb
+    # One second of a January night cannot move the culture by more than a few mK.
+    assert run.real("thermal", "T")["T"] == pytest.approx(t_amb, abs=0.01)

@@ -379,7 +379,7 @@ def test_unreadable_file_is_an_error_naming_it(weather_fmu, tmp_path):
     folder = tmp_path / "a_folder.csv"
     folder.mkdir()
     log = _error_log(weather_fmu, tmp_path, "unreadable", str(folder))
-    assert f"'{folder}'" in log and "cannot be read" in log, log
+    assert f"'{folder}'" in log and "is a directory" in log, log
 
 
 def test_empty_file_parameter_is_an_error_naming_it(weather_fmu, tmp_path):
