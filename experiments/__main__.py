@@ -21,7 +21,8 @@ import sys
 from pathlib import Path
 
 from . import interface
-from .master import Options, load_scenario, merge, parse_set
+from .executor import check_scheduler, max_workers
+from .master import Options, check_overrides, load_scenario, merge, parse_set, refuse_configured
 
 
 def _common_args(p: argparse.ArgumentParser) -> None:
@@ -33,7 +34,7 @@ def _common_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--stop", type=float, help="stop time (default: the plant FMU's DefaultExperiment)")
     p.add_argument("--backend", choices=("fmu", "reference"), default="fmu",
                    help="simulate with the FMUs (default) or the Python reference model")
-    p.add_argument("--workers", type=int, default=2, help="worker processes (default 2)")
+    p.add_argument("--workers", type=int, help="worker processes (default 2)")
     _executor_args(p)
 
 
@@ -48,10 +49,22 @@ def _executor_args(p: argparse.ArgumentParser) -> None:
 def _overrides_and_window(args) -> tuple[dict, float, float]:
     scenario, window = load_scenario(args.scenario) if args.scenario else ({}, {})
     overrides = merge(scenario, parse_set(args.set))   # command line beats scenario file
+    check_overrides(overrides)
+    refuse_configured(overrides)
     start0, stop0, _ = interface.experiment("plant")
     start = args.start if args.start is not None else window.get("start", start0)
     stop = args.stop if args.stop is not None else window.get("stop", stop0)
     return overrides, start, stop
+
+
+def _workers(args, parser) -> int:
+    """``--workers``, 2 if not given; at least 1 and at most what the machine runs."""
+    n = 2 if args.workers is None else args.workers
+    limit = max_workers()
+    if not 1 <= n <= limit:
+        parser.error(f"--workers {n}: must lie in [1, {limit}] ({limit // 2} CPUs here, "
+                     f"at most 2 processes each)")
+    return n
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -115,6 +128,23 @@ def main(argv: list[str] | None = None) -> int:
         from . import bench_python
         return bench_python.main(args.rel_tol, args.json, args.rust_json, args.paper, args.repeat,
                                  scaling=args.scaling, year=args.year)
+    if args.scheduler is not None:
+        try:
+            check_scheduler(args.scheduler)
+        except ValueError as e:
+            parser.error(str(e))
+    if args.command == "run" and (args.thermal or args.weather is not None):
+        # The coupled runs go one after the other through this process's master.
+        ignored = [o for o, given in (("--scheduler", args.scheduler), ("--resume", args.resume),
+                                      ("--workers", args.workers)) if given is not None]
+        if ignored:
+            parser.error(f"run --thermal/--weather runs the three configurations in this process: "
+                         f"{', '.join(ignored)} would be ignored; leave {'them' if len(ignored) > 1 else 'it'} out")
+        if args.weather is not None and not Path(args.weather).is_file():
+            # A FIFO or device would block the reader; a missing file would fail later.
+            what = "no such file" if not Path(args.weather).exists() else "not a regular file"
+            parser.error(f"--weather {args.weather}: {what}")
+    workers = _workers(args, parser)
     from . import sweep
     sweep.DEFAULTS.update(scheduler=args.scheduler, resume=args.resume)
     overrides, start, stop = _overrides_and_window(args)
@@ -127,22 +157,30 @@ def main(argv: list[str] | None = None) -> int:
         if n_sub < 1 or abs(n_sub * plant_step - comm) > 1e-12 * comm:
             parser.error(f"--plant-step must divide the communication step {comm:g} s")
         design_day.main(overrides, Options(start, stop, comm, n_sub, True), args.backend,
-                        workers=args.workers, thermal=args.thermal, weather=args.weather)
+                        workers=workers, thermal=args.thermal, weather=args.weather)
         return 0
     from . import paper
     out = Path(args.out) if args.out else paper.OUT
-    paper.main(overrides, Options(start, stop), args.backend, args.workers, out=out)
+    paper.main(overrides, Options(start, stop), args.backend, workers, out=out)
     return 0
 
 
 def cli(argv: list[str] | None = None) -> int:
-    """``main`` with failed simulations as exit code 1 and their list on stderr."""
+    """``main`` with failed simulations as exit code 1 and their list on stderr, and a
+    bad argument, file or parameter value as one line on stderr and exit code 2 (no
+    traceback: the message names what to change)."""
+    from fmpy.fmi1 import FMICallException
+
     from .executor import StudyFailed
+    from .master import FmuError
     try:
         return main(argv)
     except StudyFailed as failed:
         print(f"\n{failed}", file=sys.stderr)
         return 1
+    except (ValueError, KeyError, OSError, FmuError, FMICallException) as e:
+        print(f"python -m experiments: error: {e}", file=sys.stderr)
+        return 2
 
 
 if __name__ == "__main__":

@@ -136,17 +136,33 @@ def _files_digest(digests: dict[str, str]) -> str:
     return hashlib.sha256(json.dumps(digests, sort_keys=True).encode()).hexdigest()[:32]
 
 
-def _read_resume(path: Path, files: str) -> dict[str, Any]:
-    """Finished results by key; a torn last line (a run killed mid-write) is ignored."""
+def _read_resume(path: Path, files: str, report=None) -> dict[str, Any]:
+    """Finished results by key. A line that is not a record ``{"key", "files",
+    "result"}`` with a result (a torn last line of a run killed mid-write, a list, a
+    null result) is skipped, and its task runs again; ``report(message)`` hears about
+    each but a torn last line (default: stderr)."""
+    if report is None:
+        def report(message):
+            print(message, file=sys.stderr)
     done = {}
     if not path.is_file():
         return done
-    for line in path.read_text().splitlines():
+    lines = path.read_text(errors="replace").splitlines()
+    for n, line in enumerate(lines, start=1):
+        if not line.strip():
+            continue
         try:
             rec = json.loads(line)
         except json.JSONDecodeError:
+            if n < len(lines):
+                report(f"resume file {path}, line {n}: not JSON; skipped (its task runs again)")
             continue
-        if rec.get("files") == files:
+        if not (isinstance(rec, dict) and {"key", "files", "result"} <= rec.keys()
+                and rec["result"] is not None):
+            report(f"resume file {path}, line {n}: not a record with key, files and a result "
+                   f"({line[:60]!r}); skipped (its task runs again)")
+            continue
+        if rec["files"] == files:
             done[json.dumps(rec["key"])] = rec["result"]
     return done
 
@@ -390,12 +406,64 @@ def _package_zip(fn) -> tuple[str, bytes] | None:
     return top, buf.getvalue()
 
 
+def max_workers() -> int:
+    """The most worker processes a study may start here: two per CPU this process may
+    use (more only queue for the same cores, each with its own memory)."""
+    try:
+        cpus = len(os.sched_getaffinity(0))
+    except AttributeError:
+        cpus = os.cpu_count() or 1
+    return 2 * max(1, cpus)
+
+
 def _local_workers(scheduler: str) -> int:
-    """N of ``local:N``."""
+    """N of ``local:N``, at least 1 and at most :func:`max_workers`."""
     n = scheduler.partition(":")[2]
     if not n.isdigit() or int(n) < 1:
         raise ValueError(f"scheduler: local:N needs a number of workers N >= 1, got {scheduler!r}")
+    if int(n) > max_workers():
+        raise ValueError(f"scheduler {scheduler!r}: at most {max_workers()} local workers on this "
+                         f"machine ({max_workers() // 2} CPUs, 2 processes each)")
     return int(n)
+
+
+def check_scheduler(scheduler: str) -> None:
+    """Refuse a ``--scheduler`` value that cannot work, before anything runs."""
+    if scheduler.startswith("local:"):
+        _local_workers(scheduler)
+    elif not scheduler.strip():
+        raise ValueError("scheduler: empty address")
+
+
+#: How long connecting to a Dask scheduler may take, s.
+CONNECT_TIMEOUT = 30.0
+
+
+def connect(address: str, timeout: float = CONNECT_TIMEOUT):
+    """A ``distributed.Client`` of the scheduler at ``address``, or a clear error after
+    ``timeout`` s. Dask's own connect timeout does not cover a peer that accepts the
+    connection and never answers the handshake, so the connection is made in a thread
+    and waited for here."""
+    import threading
+
+    from distributed import Client
+    box: dict = {}
+
+    def attempt():
+        try:
+            box["client"] = Client(address, timeout=timeout)
+        except BaseException as exc:   # handed to the caller
+            box["error"] = exc
+    t = threading.Thread(target=attempt, name=f"connect {address}", daemon=True)
+    t.start()
+    t.join(timeout + 5.0)
+    if t.is_alive():
+        raise TimeoutError(f"scheduler {address}: no answer within {timeout:g} s (the port accepts "
+                           f"connections but nothing there speaks Dask's protocol?); check the "
+                           f"address")
+    if "error" in box:
+        raise ConnectionError(f"scheduler {address}: {_message(box['error'])}") from box["error"]
+    return box["client"]
 
 
 def local_cluster(n: int):
@@ -430,7 +498,7 @@ def _run_dask(fn, todo, files, digests, scheduler, label, retries, on_result, on
         cluster = local_cluster(_local_workers(scheduler))
         client = Client(cluster)
     else:
-        client = Client(scheduler)
+        client = connect(scheduler)
     futures = []
     try:
         blobs = {name: (digests[name], p.name, p.read_bytes()) for name, p in files.items()}

@@ -310,6 +310,32 @@ def test_each_fmu_alone_agrees_with_linux64(fmu, masters):
                                     for v in outputs})
 
 
+def test_relative_weather_file_resolves_in_the_resources_on_both(fmu, masters):
+    """BpvWeather's `file` relative to fmuResourceLocation, given as each platform's
+    master gives it (file:///Z:/... under Wine, RFC 8089 E.2): the shipped TMY3 file is
+    found on both and the outputs are those of the absolute path."""
+    if fmu.id != "BpvWeather":
+        pytest.skip("the resource location matters to BpvWeather only")
+    resources = fmu.dir / "resources"
+    assert (resources / "723170TYA.CSV").is_file()
+    location = {"linux64": resources.resolve().as_uri(),
+                "win64": "file:///" + wine_path(resources).replace("\\", "/")}
+    file_vr = fmu.variables["file"].vr
+    gets = []
+    for v in fmu.outputs():
+        gets += ["get-real", v.name, v.vr]
+    results = {}
+    for platform in ("linux64", "win64"):
+        env = dict(masters.env, FMI2_RESOURCE_LOCATION=location[platform])
+        results[platform] = run_master(Masters(masters.linux, masters.windows, env), platform,
+                                       ["alone", fmu.binary(platform), fmu.guid, fmu.start, fmu.stop,
+                                        fmu.step, "set-string", file_vr, "723170TYA.CSV", *gets])[0]
+    absolute = run_master(masters, "linux64",
+                          ["alone", fmu.binary("linux64"), fmu.guid, fmu.start, fmu.stop, fmu.step,
+                           "set-string", file_vr, resources / "723170TYA.CSV", *gets])[0]
+    assert results["win64"] == results["linux64"] == absolute
+
+
 def test_wrong_guid_is_refused_under_wine(fmu, masters):
     values, logs = run_master(masters, "win64", ["wrong-guid", fmu.binary("win64"), fmu.guid])
     assert values == {"wrong_guid": "refused", "right_guid": "accepted"}

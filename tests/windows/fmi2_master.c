@@ -22,6 +22,8 @@
  *       fmi2DoStep and fmi2GetReal (of the Real VR) while only instantiated must
  *       return fmi2Error.
  *
+ * fmuResourceLocation is the environment variable FMI2_RESOURCE_LOCATION, NULL if unset.
+ *
  * Output: NAME=VALUE lines on stdout (reals with 17 significant digits), the FMU's
  * log messages as "log: ..." lines. Exit status 0 on success, 1 when a check or an
  * FMI call fails, 2 on bad usage.
@@ -127,7 +129,10 @@ static void check(fmi2Status s, const char *what) {
 }
 
 static fmi2Component instantiate(Fmu *f, const char *name, const char *guid) {
-    fmi2Component c = f->instantiate(name, fmi2CoSimulation, guid, NULL, &callbacks,
+    /* fmuResourceLocation from the environment, NULL without: the URI a master on
+     * this platform would give, so that each platform's decoding is exercised. */
+    const char *resources = getenv("FMI2_RESOURCE_LOCATION");
+    fmi2Component c = f->instantiate(name, fmi2CoSimulation, guid, resources, &callbacks,
                                      fmi2False, fmi2False);
     if (!c) {
         fprintf(stderr, "fmi2Instantiate(%s) returned NULL\n", f->path);
