@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="BpvThermal" guid="{429f70cf-811a-c820-164b-bbf4e0aa4f50}" description="Lumped heat balance of a bio-photovoltaic array's culture: absorbed sunlight, McAdams convection, Swinbank sky radiation, optional proportional cooling (RK4 at h), and the cardinal temperature factor f_T for the plant's bio_scale" author="BPV FMU project" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="BpvThermal" guid="{390bd4ed-5bcc-bbfb-45fd-b8c0d9fb63a4}" description="Lumped heat balance of a bio-photovoltaic array's culture: absorbed sunlight, McAdams convection, Swinbank sky radiation, optional proportional cooling (RK4 at h), and the cardinal temperature factor f_T for the plant's bio_scale" author="BPV FMU project" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="BpvThermal" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -77,17 +77,17 @@
     <ScalarVariable name="F_sky" valueReference="105" description="View factor from the tube surface to the sky" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0" max="1" start="0.5"/>
     </ScalarVariable>
-    <ScalarVariable name="area" valueReference="106" description="Aperture area A that receives I_eff (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m2" min="0" max="100000" start="8"/>
+    <ScalarVariable name="area" valueReference="106" description="Aperture area A that receives I_eff (&gt;= 0.01 m2)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2" min="0.01" max="100000" start="8"/>
     </ScalarVariable>
     <ScalarVariable name="tubes" valueReference="107" description="Number of tubes N (outer surface A_s = N pi D L_tube)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="1000000" start="77"/>
     </ScalarVariable>
-    <ScalarVariable name="D" valueReference="108" description="Tube outer diameter (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="mm" min="0" max="10000" start="50"/>
+    <ScalarVariable name="D" valueReference="108" description="Tube outer diameter (&gt;= 1 mm)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="mm" min="1" max="10000" start="50"/>
     </ScalarVariable>
-    <ScalarVariable name="L_tube" valueReference="109" description="Tube length (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" max="10000" start="1.5"/>
+    <ScalarVariable name="L_tube" valueReference="109" description="Tube length (&gt;= 0.01 m)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0.01" max="10000" start="1.5"/>
     </ScalarVariable>
     <ScalarVariable name="T_min" valueReference="110" description="Minimum cardinal temperature: f_T = 0 at and below it" causality="parameter" variability="fixed" initial="exact">
       <Real unit="degC" min="-100" max="150" start="5"/>
@@ -110,8 +110,8 @@
     <ScalarVariable name="cool.Q_max" valueReference="123" description="Cooling capacity" causality="parameter" variability="fixed" initial="exact">
       <Real unit="W" min="0" max="1000000000" start="5000"/>
     </ScalarVariable>
-    <ScalarVariable name="cool.COP" valueReference="124" description="Coefficient of performance: P_cool = Q_cool / cool.COP (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" min="0" max="100" start="3"/>
+    <ScalarVariable name="cool.COP" valueReference="124" description="Coefficient of performance: P_cool = Q_cool / cool.COP (&gt;= 0.1)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0.1" max="100" start="3"/>
     </ScalarVariable>
     <ScalarVariable name="h" valueReference="130" description="RK4 substep, aligned to startTime + k h (within RK4's stability limit)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.001" max="86400" start="1"/>
