@@ -12,7 +12,7 @@ use crate::model::FmuModel;
 /// Identifies the frame.
 pub const MAGIC: [u8; 8] = *b"BPVFMUS\0";
 /// Bumped whenever the frame or the snapshot layout changes.
-pub const FORMAT_VERSION: u32 = 2;
+pub const FORMAT_VERSION: u32 = 3;
 
 /// Encode a snapshot of the FMU with this GUID.
 pub fn encode<M: FmuModel>(guid: &str, snapshot: &Snapshot<M>) -> Vec<u8> {
