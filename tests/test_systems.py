@@ -29,9 +29,11 @@ TMY3 = Path(pvlib.__file__).parent / "data" / "723170TYA.CSV"
 JUNE21 = 171 * 86400.0
 DAY = Options(start=JUNE21 + 28800.0, stop=JUNE21 + 64800.0)
 #: A culture that exchanges no heat it could notice: the increments of T round away
-#: against T = T_opt, so f_T is exactly f_T(T_opt) = 1 at every step.
+#: against T = T_opt, so f_T is exactly f_T(T_opt) = 1 at every step. (The geometry at
+#: its physical floors; no sky exchange, and convection to the design day's 30 degC air
+#: vanishes at T = 30 degC.)
 F_T_ONE = {"T_start": 30.0, "T_opt": 30.0, "start_at_ambient": False, "C": 1e12,
-           "area": 1e-6, "D": 1e-3, "L_tube": 1e-3}
+           "area": 0.01, "D": 1.0, "L_tube": 0.01, "absorptance": 1e-12, "F_sky": 0.0}
 
 
 def _require(path: Path) -> Path:
