@@ -17,6 +17,7 @@ Examples::
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from pathlib import Path
 
@@ -54,6 +55,10 @@ def _overrides_and_window(args) -> tuple[dict, float, float]:
     start0, stop0, _ = interface.experiment("plant")
     start = args.start if args.start is not None else window.get("start", start0)
     stop = args.stop if args.stop is not None else window.get("stop", stop0)
+    if not (math.isfinite(start) and math.isfinite(stop) and stop > start):
+        # Every figure per unit of run time (the duty cycle) needs a run.
+        raise ValueError(f"the window start = {start:g} s, stop = {stop:g} s: stop must be "
+                         f"after start, both finite")
     return overrides, start, stop
 
 

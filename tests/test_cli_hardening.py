@@ -57,6 +57,15 @@ def test_run_where_tracking_never_exceeds_i_sat_prints_na(run_into, capsys, plan
     assert "wrote" in out
 
 
+@pytest.mark.parametrize("window", [["--start", "43200", "--stop", "43200"],
+                                    ["--start", "43200", "--stop", "40000"],
+                                    ["--start", "nan"]])
+def test_a_window_without_a_run_is_refused_not_divided_by(plant_fmu, capsys, window):
+    # The duty cycle is t_moving over the run's length.
+    assert cli(["run", *window]) == 2
+    assert "stop must be after start" in capsys.readouterr().err
+
+
 # ------------------------------------------------------------------ 8: 32-bit integers
 
 @pytest.mark.parametrize("name, value", [("site.day_of_year", "4294967468"),
