@@ -310,12 +310,11 @@ def test_each_fmu_alone_agrees_with_linux64(fmu, masters):
                                     for v in outputs})
 
 
+@pytest.mark.parametrize("fmu", ["BpvWeather"], indirect=True)
 def test_relative_weather_file_resolves_in_the_resources_on_both(fmu, masters):
     """BpvWeather's `file` relative to fmuResourceLocation, given as each platform's
     master gives it (file:///Z:/... under Wine, RFC 8089 E.2): the shipped TMY3 file is
     found on both and the outputs are those of the absolute path."""
-    if fmu.id != "BpvWeather":
-        pytest.skip("the resource location matters to BpvWeather only")
     resources = fmu.dir / "resources"
     assert (resources / "723170TYA.CSV").is_file()
     location = {"linux64": resources.resolve().as_uri(),
