@@ -470,6 +470,10 @@ impl Controller {
     }
 }
 
+/// Light below this (W/m²) is darkness for §8.2's "R_m = 0 (no light)": nine orders of
+/// magnitude below a sensor's resolution.
+pub const NO_LIGHT: f64 = 1e-9;
+
 /// The closed-form optimum of §8.2 over the tracker's tilt β:
 /// `I_eff(β) = R_m·cos(β − β_opt) + D_h/2`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -496,14 +500,27 @@ impl Optimum {
         } else {
             0.0
         };
-        let c = beam * cos_z + 0.5 * d_h;
-        let s = beam * sin_z;
-        let r_m = c.hypot(s);
-        // No light: the paper's Mode I target.
-        let beta_opt = if r_m > 0.0 {
-            s.atan2(c).to_degrees()
+        let (r_m, beta_opt) = if d_h == 0.0 {
+            // No sky: exactly R_m = B and β_opt = θ_z (the paper's Mode I target), taken
+            // as such rather than through hypot and atan2's round-off, so that strategy 3
+            // gives strategy 1's bits without diffuse light.
+            (beam, theta_z)
         } else {
-            theta_z
+            let c = beam * cos_z + 0.5 * d_h;
+            let s = beam * sin_z;
+            let r_m = c.hypot(s);
+            // No light at all: the paper's Mode I target. The filters decay to a
+            // subnormal residue after dark and stay there (a·x rounds back to x), so
+            // "no light" is R_m below any irradiance that matters, not R_m = 0.
+            let lit = r_m > NO_LIGHT;
+            (
+                r_m,
+                if lit {
+                    s.atan2(c).to_degrees()
+                } else {
+                    theta_z
+                },
+            )
         };
         Self {
             i_max: r_m + 0.5 * d_h,
