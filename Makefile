@@ -59,7 +59,7 @@ test: deps venv lint fmus rust-test py-test
 bench: deps venv fmus
 	$(CARGO) run --release -q -p importer-tests --bin bench -- --json target/bench/rust.json
 	$(CARGO) build --release -q -p importer-tests --bin year
-	$(PY) -m experiments bench --rust-json target/bench/rust.json --paper --scaling --year
+	$(PY) -m experiments bench --rust-json target/bench/rust.json --paper --scaling --year --design
 
 ## Longer property-based fuzzing than the bounded run in `make test`.
 fuzz: deps fmus

@@ -98,6 +98,8 @@ def main(argv: list[str] | None = None) -> int:
                          help="also time `python -m experiments paper` (about a minute)")
     p_bench.add_argument("--year", action="store_true",
                          help="also time the year study (python -m experiments year, a few minutes)")
+    p_bench.add_argument("--design", action="store_true",
+                         help="also time `python -m experiments design` (make design, several minutes)")
     p_bench.add_argument("--repeat", type=int, default=5, help="best of N for the FMU timings")
     p_bench.add_argument("--scaling", action="store_true",
                          help="also time a 24-task sweep on 1 and 2 local workers and on local:1 "
@@ -150,7 +152,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.command == "bench":
         from . import bench_python
         return bench_python.main(args.rel_tol, args.json, args.rust_json, args.paper, args.repeat,
-                                 scaling=args.scaling, year=args.year)
+                                 scaling=args.scaling, year=args.year, design=args.design)
     if args.scheduler is not None:
         try:
             check_scheduler(args.scheduler)

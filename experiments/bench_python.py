@@ -195,15 +195,21 @@ def print_scaling(s: dict) -> None:
     print(f"  Dask per-task overhead (no-op tasks on local:1): {s['dask_noop_per_task_s'] * 1e3:.1f} ms, "
           f"{100 * s['dask_noop_per_task_s'] / task:.1f} % of a {task * 1e3:.0f} ms task")
     print(f"  every run gives the same bits: {'yes' if s['identical'] else 'NO'}")
-def time_year(*extra: str) -> tuple[float, int]:
-    """(wall seconds, exit code) of ``python -m experiments year [extra]`` into a temporary
-    directory (``make year`` runs it with no extra arguments)."""
-    with tempfile.TemporaryDirectory(prefix="bench_year_") as out:
+def time_study(study: str, *extra: str) -> tuple[float, int]:
+    """(wall seconds, exit code) of ``python -m experiments STUDY [extra]`` into a temporary
+    directory."""
+    with tempfile.TemporaryDirectory(prefix=f"bench_{study}_") as out:
         env = {**os.environ, "PYTHONPATH": str(REPO)}
         t0 = time.perf_counter()
-        proc = subprocess.run([sys.executable, "-m", "experiments", "year", "--out", out, *extra],
+        proc = subprocess.run([sys.executable, "-m", "experiments", study, "--out", out, *extra],
                               cwd=REPO, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         return time.perf_counter() - t0, proc.returncode
+
+
+def time_year(*extra: str) -> tuple[float, int]:
+    """(wall seconds, exit code) of ``python -m experiments year [extra]`` (``make year``
+    runs it with no extra arguments)."""
+    return time_study("year", *extra)
 
 
 def time_tracker_years(configs=("B", "dual")) -> dict[str, float]:
@@ -254,7 +260,8 @@ def load() -> str:
 
 
 def main(rel_tol: float = 1e-3, json_path: str | None = None, rust_json: str | None = None,
-         paper: bool = False, repeat: int = 5, scaling: bool = False, year: bool = False) -> int:
+         paper: bool = False, repeat: int = 5, scaling: bool = False, year: bool = False,
+         design: bool = False) -> int:
     """Print timings, the FMPy split and the ratios (optionally also as JSON); non-zero
     exit code if the results disagree."""
     print("== Python benchmarks: reference model, FMPy master ==")
@@ -366,7 +373,6 @@ def main(rel_tol: float = 1e-3, json_path: str | None = None, rust_json: str | N
         per = ", ".join(f"{c} {t:.1f} s" for c, t in trackers.items())
         print(f"  one tracker year run alone: {t_tracker:.1f} s (target ≤ 20 s)   ({per}; the slower)")
         ok = ok and not math.isnan(t_tracker)
-        # `make design` wall time: the lead adds its figure here.
         print()
         print("-- the year study: 365 days at Greensboro, Rust year master, 2 parallel runs --")
         t_year3, code3 = time_year("--no-diffuse-runs")
@@ -376,6 +382,15 @@ def main(rel_tol: float = 1e-3, json_path: str | None = None, rust_json: str | N
         print(f"  make year (the same plus the three runs without diffuse light):    {t_year:6.1f} s"
               f"{'' if code == 0 else f'   (FAILED, exit code {code})'}")
         ok = ok and code == 0 and code3 == 0
+
+    t_design = math.nan
+    if design:
+        print()
+        print("-- make design: both pvlib TMY3 files x 3 spacings, 31 FMU years, 2 parallel runs --")
+        t_design, code = time_study("design")
+        print(f"  python -m experiments design: {t_design:6.1f} s"
+              f"{'' if code == 0 else f'   (FAILED, exit code {code})'}")
+        ok = ok and code == 0
 
     def mark(good: bool) -> str:
         return "met" if good else "NOT MET"
@@ -400,6 +415,9 @@ def main(rel_tol: float = 1e-3, json_path: str | None = None, rust_json: str | N
               f"{t_year3:7.1f} s   {mark(t_year3 <= 90)}")
         print(f"  {f'make year <= 5 min on {os.cpu_count()} cores:':<58} "
               f"{t_year:7.1f} s   {mark(t_year <= 300)}")
+    if design:
+        print(f"  {f'make design <= 10 min on {os.cpu_count()} cores:':<58} "
+              f"{t_design:7.1f} s   {mark(t_design <= 600)}")
     print(f"load average at end: {load()}")
 
     if json_path:
@@ -409,6 +427,7 @@ def main(rel_tol: float = 1e-3, json_path: str | None = None, rust_json: str | N
              "reference_A_s": t_ref_a, "fmu_A_s": t_fmu_a, "ratio_A": ratio_a,
              "E_net_reference_dual": e_ref, "E_net_fmu_dual": e_fmu, "paper_s": t_paper,
              "tracker_year_alone_s": t_tracker, "tracker_years_s": trackers,
-             "year_three_strategies_s": t_year3, "make_year_s": t_year, "agree": ok,
+             "year_three_strategies_s": t_year3, "make_year_s": t_year, "make_design_s": t_design,
+             "agree": ok,
              "scaling": scale}, indent=1))
     return 0 if ok else 1
