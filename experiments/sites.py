@@ -44,11 +44,12 @@ def report(summary: dict) -> str:
     L = ["# Siting study: the year at each weather file", "",
          f"*{year.OURS}.* For each file: {summary['sites'][0]['days'] if summary['sites'] else 0} days "
          "from 1 January, the plant's site from the file's header, Baseline A tilted at |latitude| "
-         "facing the equator; Rust year master, 1 s Gauss-Seidel.", "",
+         "facing the equator, A* at the best fixed tilt of the year (MODEL.md §13; "
+         "`results/design/` for every strategy and spacing); Rust year master, 1 s Gauss-Seidel.", "",
          "| weather file | latitude, longitude | A E_net (MJ) | B E_net all day / sun up (MJ) | "
-         "dual E_net all day / sun up (MJ) | dual over A all day / sun up | dual over B all day / sun up | "
-         "days without direct light | dual switches/day median, max |",
-         "|---|---|---|---|---|---|---|---|---|"]
+         "dual E_net all day / sun up (MJ) | dual over A all day / sun up | dual over A* all day / sun up | "
+         "dual over B all day / sun up | days without direct light | dual switches/day median, max |",
+         "|---|---|---|---|---|---|---|---|---|---|"]
     for s in summary["sites"]:
         st, g = s["strategies"], s["gains_pct"]
 
@@ -63,7 +64,8 @@ def report(summary: dict) -> str:
             return "n/a" if v is None else f"{v['whole_day']:+.1f} % / {v['sun_up']:+.1f} %"
         sw = st.get("dual", {}).get("switches_per_day", {})
         L.append(f"| {s['weather_file']} | {s['site']['latitude']:g}°, {s['site']['longitude']:g}° | "
-                 f"{e('A')} | {e('B')} | {e('dual')} | {gain('dual_over_A')} | {gain('dual_over_B')} | "
+                 f"{e('A')} | {e('B')} | {e('dual')} | {gain('dual_over_A')} | {gain('dual_over_Astar')} | "
+                 f"{gain('dual_over_B')} | "
                  f"{s['days_without_direct_light']} | {sw.get('median', 'n/a')}, {sw.get('max', 'n/a')} |")
     L += ["", f"Wall time {summary['wall_s']:.0f} s.", ""]
     return "\n".join(L)
