@@ -1,15 +1,18 @@
 # Every target installs what it needs: Debian packages (libclang-dev for the fmi
 # crate's bindgen, valgrind for the memory checks, mingw-w64 and Wine for the win64
-# binaries and their tests), the Rust windows-gnu target, the Python virtual environment
-# with pinned versions, and the Rust crates (through cargo).
+# binaries and their tests, the aarch64 cross gcc, its libc and qemu-user for the
+# aarch64-linux test), the Rust windows-gnu and aarch64 targets, the Python virtual
+# environment with pinned versions (it holds zig and cargo-zigbuild, which link the
+# Linux binaries), and the Rust crates (through cargo).
 
 SHELL   := /bin/bash
 VENV    := .venv
 PY      := $(VENV)/bin/python
 CARGO   ?= cargo
-APT_PKGS := libclang-dev valgrind libtbb12 gcc-mingw-w64-x86-64 wine64
+APT_PKGS := libclang-dev valgrind libtbb12 gcc-mingw-w64-x86-64 wine64 gcc-aarch64-linux-gnu libc6-dev-arm64-cross qemu-user
 FMUS    := target/fmu/BpvPlant.fmu target/fmu/BpvController.fmu
 WIN_TARGET := x86_64-pc-windows-gnu
+ARM_TARGET := aarch64-unknown-linux-gnu
 SUDO    := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
 .PHONY: all run paper year year-thermal sites design test bench fuzz windows fmus deps venv lint rust-test py-test clean
@@ -71,7 +74,8 @@ fuzz: deps fmus
 windows: deps venv fmus
 	$(PY) -m pytest tests/test_windows.py -q -rs
 
-fmus: deps
+# venv: it holds cargo-zigbuild and zig, with which build-fmu links the Linux binaries.
+fmus: deps venv
 	$(CARGO) run --release -p build-fmu
 
 deps:
@@ -85,6 +89,10 @@ deps:
 	@if command -v rustup >/dev/null 2>&1 && ! rustup target list --installed | grep -qx $(WIN_TARGET); then \
 	  echo "adding the Rust target $(WIN_TARGET)"; \
 	  timeout 600 rustup target add $(WIN_TARGET) || echo "rustup could not add $(WIN_TARGET): the FMUs get linux64 binaries only"; \
+	fi
+	@if command -v rustup >/dev/null 2>&1 && ! rustup target list --installed | grep -qx $(ARM_TARGET); then \
+	  echo "adding the Rust target $(ARM_TARGET)"; \
+	  timeout 600 rustup target add $(ARM_TARGET) || echo "rustup could not add $(ARM_TARGET): the FMUs get no aarch64-linux binaries"; \
 	fi
 
 venv: $(VENV)/.installed

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="BpvWeather" guid="{b48e4f57-b540-0509-616e-dc5476a6af75}" description="Weather from an NREL TMY3, EnergyPlus EPW or plain CSV file: irradiance, air temperature and wind, linear between the hourly midpoints and periodic over the year (MODEL.md section 11)" author="BPV FMU project" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="BpvWeather" guid="{481848a1-d149-3a80-f049-570146269da8}" description="Weather from an NREL TMY3, EnergyPlus EPW or plain CSV file: irradiance, air temperature and wind, linear between the hourly midpoints and periodic over the year (MODEL.md section 11)" author="BPV FMU project" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="BpvWeather" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="deg">
@@ -31,8 +31,8 @@
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="31536000" stepSize="60"/>
   <ModelVariables>
-    <ScalarVariable name="file" valueReference="100" description="Weather file: an absolute path, or relative to the FMU's resources folder" causality="parameter" variability="fixed" initial="exact">
-      <String start=""/>
+    <ScalarVariable name="file" valueReference="100" description="Weather file: an absolute path, or relative to the FMU's resources folder (default: the TMY3 file shipped there, so the FMU runs on its defaults)" causality="parameter" variability="fixed" initial="exact">
+      <String start="723170TYA.CSV"/>
     </ScalarVariable>
     <ScalarVariable name="format" valueReference="101" description="File format. 0 = auto: by extension and content; 1 = tmy3: NREL TMY3 CSV; 2 = epw: EnergyPlus EPW; 3 = csv: plain CSV time,dni,dhi,ghi,t_amb,wind_speed[,wind_dir]" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" max="3" start="0"/>

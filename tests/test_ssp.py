@@ -181,25 +181,19 @@ class _ParameterSet:
 
 
 @pytest.fixture
-def fmpy_ssp_with_bindings(monkeypatch):
+def fmpy_ssp_with_bindings():
     """simulate_ssp with the SSD's ParameterBindings applied.  fmpy.ssp does not read
-    an SSD's bindings (only a ``parameter_set`` argument) and cannot set a String, so
-    the bindings are passed as that argument and String support is added to its
-    setter; everything else is fmpy.ssp's own master (Jacobi, connectors start at 0)."""
+    an SSD's bindings (only a ``parameter_set`` argument), so they are passed as that
+    argument; everything else is fmpy.ssp's own master (Jacobi, connectors start at 0).
+    It cannot set a String either, and need not: the one String binding, the weather
+    file, is the weather FMU's default (test_out_of_the_box.py checks), so it is left
+    out rather than patched into fmpy.ssp."""
     import fmpy.ssp.simulation as sim
-    plain = sim.set_value
-
-    def set_value(component, name, value):
-        var = component.variables[name]
-        if var.type == "String":
-            component.fmu.setString([var.valueReference], [value])
-        else:
-            plain(component, name, value)
-    monkeypatch.setattr(sim, "set_value", set_value)
 
     def simulate(path: Path, extra: dict | None = None, **kw):
         ssd, _ = _ssd(path)
-        values = {**bound_parameters(ssd), **(extra or {})}
+        values = {k: v for k, v in {**bound_parameters(ssd), **(extra or {})}.items()
+                  if not isinstance(v, str)}
         return sim.simulate_ssp(str(path), parameter_set=_ParameterSet(values), **kw)
     return simulate
 

@@ -4,6 +4,7 @@
 #![forbid(unsafe_code)]
 
 pub mod docs;
+pub mod reference;
 pub mod ssp;
 
 use std::io::Write;
@@ -68,7 +69,7 @@ impl Fmu {
 /// A binary platform of FMI 2.0 that the packager builds for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Platform {
-    /// The folder under `binaries/` (FMI 2.0 §2.3).
+    /// The folder under `binaries/` (FMI 2.0 §2.3; `aarch64-linux` from FMI 2.0.4).
     pub fmi_name: &'static str,
     /// The Rust target triple; `None` is the host, built without `--target`.
     pub rust_target: Option<&'static str>,
@@ -78,16 +79,49 @@ pub struct Platform {
     pub extension: &'static str,
     /// Extra `rustc` arguments for the final link of the cdylib.
     pub link_args: &'static [&'static str],
+    /// The glibc version to link against with cargo-zigbuild (zig ships the symbol
+    /// tables of every glibc), `None` for the target's own linker.
+    pub glibc: Option<&'static str>,
 }
 
-/// 64-bit GNU/Linux, the host.
+/// The oldest glibc the Linux binaries need: manylinux2014 (RHEL 7, Debian 9, Ubuntu
+/// 18.04 and later), also the oldest Rust's std supports. Linked against the build
+/// machine's glibc instead they need its newest symbol versions (2.33 on Debian 12:
+/// `stat64`, `fstat64`; 2.29: `exp`, `log`) and do not load on Debian 11, Ubuntu 20.04
+/// or RHEL 8.
+pub const GLIBC: &str = "2.17";
+
+/// 64-bit GNU/Linux, linked against glibc [`GLIBC`] with cargo-zigbuild.
 pub const LINUX64: Platform = Platform {
     fmi_name: "linux64",
-    rust_target: None,
+    rust_target: Some("x86_64-unknown-linux-gnu"),
     lib_prefix: "lib",
     extension: "so",
     link_args: &[],
+    glibc: Some(GLIBC),
 };
+
+/// 64-bit GNU/Linux linked by the host's own linker against the host's glibc: what
+/// the packager falls back to, saying why, where cargo-zigbuild is missing.
+pub const LINUX64_HOST: Platform = Platform {
+    rust_target: None,
+    glibc: None,
+    ..LINUX64
+};
+
+/// 64-bit ARM GNU/Linux (FMI 2.0.4's `aarch64-linux` folder), cross-linked by zig
+/// against glibc [`GLIBC`], so no cross gcc is needed to build it.
+pub const AARCH64: Platform = Platform {
+    fmi_name: "aarch64-linux",
+    rust_target: Some(AARCH64_TARGET),
+    lib_prefix: "lib",
+    extension: "so",
+    link_args: &[],
+    glibc: Some(GLIBC),
+};
+
+/// The Rust target of the aarch64-linux binaries.
+pub const AARCH64_TARGET: &str = "aarch64-unknown-linux-gnu";
 
 /// 64-bit Windows, cross-compiled with MinGW-w64.
 pub const WIN64: Platform = Platform {
@@ -98,6 +132,7 @@ pub const WIN64: Platform = Platform {
     // GNU ld writes the link time into the PE header unless told not to, and the
     // same sources must give the same archive.
     link_args: &["-C", "link-arg=-Wl,--no-insert-timestamp"],
+    glibc: None,
 };
 
 /// The Rust target of the win64 binaries: the GNU ABI, so that the MinGW-w64 linker
@@ -112,6 +147,40 @@ pub const WIN64_LINKER: &str = "x86_64-w64-mingw32-gcc";
 /// removed when they do, so that tests can skip with that reason instead of failing.
 pub const WIN64_SKIP_FILE: &str = "win64-skipped.txt";
 
+/// Like [`WIN64_SKIP_FILE`], for the aarch64-linux binaries.
+pub const AARCH64_SKIP_FILE: &str = "aarch64-skipped.txt";
+
+/// Written into `target/fmu/` with the reason when linux64 was linked against the
+/// host's glibc (no cargo-zigbuild), removed when it was not.
+pub const GLIBC_SKIP_FILE: &str = "linux64-host-glibc.txt";
+
+/// The cargo-zigbuild program: on `PATH`, or in the project's virtual environment
+/// (`requirements.txt` installs it with the `ziglang` package, which holds zig), or
+/// why there is none.
+pub fn zigbuild(workspace: &Path) -> Result<PathBuf, String> {
+    let path = std::env::var_os("PATH").unwrap_or_default();
+    find_program("cargo-zigbuild", &path)
+        .or_else(|| {
+            let p = workspace.join(".venv/bin/cargo-zigbuild");
+            p.is_file().then_some(p)
+        })
+        .ok_or_else(|| {
+            "cargo-zigbuild is neither on PATH nor in .venv/bin (requirements.txt installs it \
+             and zig, from the PyPI packages cargo-zigbuild and ziglang: `make venv`)"
+                .to_owned()
+        })
+}
+
+/// Why the aarch64-linux binaries cannot be built here, or `None`: they need zig
+/// (through cargo-zigbuild, `zig` is the result of [`zigbuild`]) and Rust's standard
+/// library for [`AARCH64_TARGET`].
+pub fn aarch64_unavailable(zig: &Result<PathBuf, String>) -> Option<String> {
+    if let Err(e) = zig {
+        return Some(e.clone());
+    }
+    std_unavailable(AARCH64_TARGET)
+}
+
 impl Platform {
     /// Path of the model's binary inside the FMU archive.
     pub fn archive_path(&self, model_identifier: &str) -> String {
@@ -121,7 +190,16 @@ impl Platform {
         )
     }
 
-    /// Where `cargo rustc --release [--target]` leaves the cdylib of `crate_name`.
+    /// The `--target` argument: the triple, for cargo-zigbuild with `.<glibc>`.
+    pub fn cargo_target(&self) -> Option<String> {
+        self.rust_target.map(|t| match self.glibc {
+            Some(v) => format!("{t}.{v}"),
+            None => t.to_owned(),
+        })
+    }
+
+    /// Where `cargo rustc --release [--target]` leaves the cdylib of `crate_name`
+    /// (cargo-zigbuild's too: the glibc suffix is not part of the folder).
     pub fn cargo_output(&self, target_dir: &Path, crate_name: &str) -> PathBuf {
         let mut dir = target_dir.to_path_buf();
         if let Some(triple) = self.rust_target {
@@ -141,23 +219,7 @@ impl Platform {
 /// installs the matching one; a std of another compiler version is unusable) and the
 /// MinGW-w64 linker must be on `PATH`.
 pub fn win64_unavailable() -> Option<String> {
-    let rustc = std::env::var("RUSTC").unwrap_or_else(|_| "rustc".into());
-    let libdir = Command::new(&rustc)
-        .args(["--print", "target-libdir", "--target", WIN64_TARGET])
-        .output();
-    let libdir = match libdir {
-        Ok(out) if out.status.success() => {
-            PathBuf::from(String::from_utf8_lossy(&out.stdout).trim())
-        }
-        Ok(out) => {
-            return Some(format!(
-                "`{rustc}` does not know the target {WIN64_TARGET}: {}",
-                String::from_utf8_lossy(&out.stderr).trim()
-            ));
-        }
-        Err(e) => return Some(format!("cannot run `{rustc}`: {e}")),
-    };
-    if let Some(reason) = missing_std(&libdir) {
+    if let Some(reason) = std_unavailable(WIN64_TARGET) {
         return Some(reason);
     }
     let linker_var = "CARGO_TARGET_X86_64_PC_WINDOWS_GNU_LINKER";
@@ -172,9 +234,33 @@ pub fn win64_unavailable() -> Option<String> {
     None
 }
 
+/// Why this `rustc` has no standard library for `triple`, or `None`.
+fn std_unavailable(triple: &str) -> Option<String> {
+    let rustc = std::env::var("RUSTC").unwrap_or_else(|_| "rustc".into());
+    let libdir = Command::new(&rustc)
+        .args(["--print", "target-libdir", "--target", triple])
+        .output();
+    match libdir {
+        Ok(out) if out.status.success() => missing_std_for(
+            &PathBuf::from(String::from_utf8_lossy(&out.stdout).trim()),
+            triple,
+        ),
+        Ok(out) => Some(format!(
+            "`{rustc}` does not know the target {triple}: {}",
+            String::from_utf8_lossy(&out.stderr).trim()
+        )),
+        Err(e) => Some(format!("cannot run `{rustc}`: {e}")),
+    }
+}
+
 /// `None` when `libdir` (rustc's target-libdir for [`WIN64_TARGET`]) holds the
 /// standard library, else the reason, with how to get it.
 pub fn missing_std(libdir: &Path) -> Option<String> {
+    missing_std_for(libdir, WIN64_TARGET)
+}
+
+/// [`missing_std`] for the target `triple`.
+pub fn missing_std_for(libdir: &Path, triple: &str) -> Option<String> {
     let has_std = std::fs::read_dir(libdir).is_ok_and(|entries| {
         entries.flatten().any(|e| {
             let name = e.file_name();
@@ -184,8 +270,8 @@ pub fn missing_std(libdir: &Path) -> Option<String> {
     });
     (!has_std).then(|| {
         format!(
-            "the Rust standard library for {WIN64_TARGET} is not installed for this rustc \
-             (no libstd in {}; `rustup target add {WIN64_TARGET}` downloads it from the Rust \
+            "the Rust standard library for {triple} is not installed for this rustc \
+             (no libstd in {}; `rustup target add {triple}` downloads it from the Rust \
              distribution server)",
             libdir.display()
         )
@@ -248,13 +334,31 @@ mod tests {
         );
         let t = Path::new("/t");
         assert_eq!(
-            LINUX64.cargo_output(t, "fmu-plant"),
-            Path::new("/t/release/libfmu_plant.so")
-        );
-        assert_eq!(
             WIN64.cargo_output(t, "fmu-plant"),
             Path::new("/t/x86_64-pc-windows-gnu/release/fmu_plant.dll")
         );
+        assert_eq!(
+            LINUX64.cargo_output(t, "fmu-plant"),
+            Path::new("/t/x86_64-unknown-linux-gnu/release/libfmu_plant.so")
+        );
+        assert_eq!(
+            LINUX64_HOST.cargo_output(t, "fmu-plant"),
+            Path::new("/t/release/libfmu_plant.so")
+        );
+        assert_eq!(
+            AARCH64.archive_path("BpvPlant"),
+            "binaries/aarch64-linux/BpvPlant.so"
+        );
+        assert_eq!(
+            LINUX64.cargo_target().as_deref(),
+            Some("x86_64-unknown-linux-gnu.2.17")
+        );
+        assert_eq!(
+            AARCH64.cargo_target().as_deref(),
+            Some("aarch64-unknown-linux-gnu.2.17")
+        );
+        assert_eq!(WIN64.cargo_target().as_deref(), Some(WIN64_TARGET));
+        assert_eq!(LINUX64_HOST.cargo_target(), None);
     }
 
     #[test]
@@ -270,8 +374,36 @@ mod tests {
         );
         assert!(!reason.contains('\n'), "one line: {reason}");
         assert!(missing_std(&dir.join("absent")).is_some());
+        let arm = missing_std_for(&dir, AARCH64_TARGET).expect("no libstd there");
+        assert!(
+            arm.contains("rustup target add aarch64-unknown-linux-gnu"),
+            "{arm}"
+        );
         std::fs::write(dir.join("libstd-0123.rlib"), b"").unwrap();
         assert_eq!(missing_std(&dir), None);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn zigbuild_is_found_in_the_venv_or_named_as_missing() {
+        let dir = scratch("zig");
+        // Only when it is not installed on PATH on this machine can the absence be seen.
+        let on_path = find_program(
+            "cargo-zigbuild",
+            &std::env::var_os("PATH").unwrap_or_default(),
+        );
+        if on_path.is_none() {
+            let reason = zigbuild(&dir).unwrap_err();
+            assert!(
+                reason.contains("ziglang") && reason.contains("make venv"),
+                "{reason}"
+            );
+            assert!(aarch64_unavailable(&Err(reason.clone())) == Some(reason));
+        }
+        std::fs::create_dir_all(dir.join(".venv/bin")).unwrap();
+        std::fs::write(dir.join(".venv/bin/cargo-zigbuild"), b"").unwrap();
+        let found = zigbuild(&dir).unwrap();
+        assert!(found.ends_with("cargo-zigbuild"));
         std::fs::remove_dir_all(&dir).unwrap();
     }
 

@@ -6,15 +6,19 @@
 //!
 //! The model descriptions come from the model crates, used as libraries; nothing is
 //! loaded at run time. The lint runs first, so an illegal description never ships.
-//! Every FMU carries `binaries/linux64` and, when the windows-gnu std and MinGW-w64
-//! are installed, `binaries/win64`, cross-compiled from the same sources; otherwise
-//! the packager says why in one line and packages linux64 only.
+//! Every FMU carries `binaries/linux64` (linked by cargo-zigbuild against glibc 2.17,
+//! so it loads on every Linux since RHEL 7), when the windows-gnu std and MinGW-w64
+//! are installed `binaries/win64`, and when zig and the aarch64 std are there
+//! `binaries/aarch64-linux`, all from the same sources; for each one missing the
+//! packager says why in one line and records it in `target/fmu/` for the tests.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
 use build_fmu::{
-    Fmu, LINUX64, Platform, WIN64, WIN64_SKIP_FILE, docs, ssp, win64_unavailable, write_zip,
+    AARCH64, AARCH64_SKIP_FILE, Fmu, GLIBC_SKIP_FILE, LINUX64, LINUX64_HOST, Platform, WIN64,
+    WIN64_SKIP_FILE, aarch64_unavailable, docs, reference, ssp, win64_unavailable, write_zip,
+    zigbuild,
 };
 
 fn main() -> ExitCode {
@@ -54,19 +58,33 @@ fn run() -> Result<(), String> {
             ));
         }
     }
-    let mut platforms = vec![LINUX64];
-    let skip_file = out.join(WIN64_SKIP_FILE);
-    match win64_unavailable() {
-        None => {
-            platforms.push(WIN64);
-            remove_if_present(&skip_file)?;
+    let zig = zigbuild(&root);
+    let linux64 = match &zig {
+        Ok(_) => LINUX64,
+        Err(reason) => {
+            println!(
+                "build-fmu: linux64 linked against this machine's glibc, not {}: {reason}",
+                build_fmu::GLIBC
+            );
+            LINUX64_HOST
         }
-        Some(reason) => {
-            println!("build-fmu: no win64 binaries, packaging linux64 only: {reason}");
-            std::fs::write(&skip_file, format!("{reason}\n"))
-                .map_err(|e| format!("{}: {e}", skip_file.display()))?;
-        }
+    };
+    record(&out.join(GLIBC_SKIP_FILE), zig.as_ref().err().cloned())?;
+    let mut platforms = vec![linux64];
+    let win64 = win64_unavailable();
+    if win64.is_none() {
+        platforms.push(WIN64);
+    } else if let Some(reason) = &win64 {
+        println!("build-fmu: no win64 binaries: {reason}");
     }
+    record(&out.join(WIN64_SKIP_FILE), win64)?;
+    let aarch64 = aarch64_unavailable(&zig);
+    if aarch64.is_none() {
+        platforms.push(AARCH64);
+    } else if let Some(reason) = &aarch64 {
+        println!("build-fmu: no aarch64-linux binaries: {reason}");
+    }
+    record(&out.join(AARCH64_SKIP_FILE), aarch64)?;
     for fmu in &fmus {
         let id = fmu.model_identifier();
         let mut files = vec![(
@@ -74,7 +92,7 @@ fn run() -> Result<(), String> {
             fmu.description.to_xml().into_bytes(),
         )];
         for platform in &platforms {
-            let lib = build_shared_library(&root, &target, fmu.crate_name, platform)?;
+            let lib = build_shared_library(&root, &target, fmu.crate_name, platform, &zig)?;
             let binary = std::fs::read(&lib).map_err(|e| format!("{}: {e}", lib.display()))?;
             files.push((platform.archive_path(id), binary));
         }
@@ -82,6 +100,13 @@ fn run() -> Result<(), String> {
             "documentation/index.html".to_owned(),
             docs::index_html(fmu).into_bytes(),
         ));
+        // The default run reads the weather FMU's file from the folder the packager
+        // ships as its resources/, so the reference is what the shipped FMU gives.
+        let resources = format!("file://{}/", ssp::weather_resources().display());
+        let resources = (fmu.crate_name == "fmu-weather").then_some(resources.as_str());
+        let csv = reference::reference_csv(fmu, resources)
+            .map_err(|e| format!("{id}: reference results: {e}"))?;
+        files.push((format!("documentation/{id}_ref.csv"), csv.into_bytes()));
         if fmu.crate_name == "fmu-weather" {
             let name = ssp::DEFAULT_WEATHER_FILE;
             let src = ssp::weather_resources().join(name);
@@ -149,16 +174,34 @@ fn build_shared_library(
     target: &Path,
     crate_name: &str,
     platform: &Platform,
+    zig: &Result<PathBuf, String>,
 ) -> Result<PathBuf, String> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let mut command = Command::new(cargo);
+    let mut command = match (platform.glibc, zig) {
+        (Some(_), Ok(zigbuild)) => {
+            let mut c = Command::new(zigbuild);
+            // cargo-zigbuild runs zig as `python3 -m ziglang` when no `zig` is on PATH:
+            // the python3 of its own virtual environment, the one that has ziglang.
+            if let Some(dir) = zigbuild.parent() {
+                let path = std::env::var_os("PATH").unwrap_or_default();
+                let paths = std::iter::once(dir.to_path_buf()).chain(std::env::split_paths(&path));
+                c.env(
+                    "PATH",
+                    std::env::join_paths(paths).map_err(|e| e.to_string())?,
+                );
+            }
+            c
+        }
+        (Some(_), Err(reason)) => return Err(reason.clone()),
+        (None, _) => Command::new(cargo),
+    };
     command
         .current_dir(root)
         .args(["rustc", "--release", "--lib", "-p", crate_name])
         .args(["--features", "export", "--crate-type", "cdylib"])
         .env("CARGO_TARGET_DIR", target);
-    if let Some(triple) = platform.rust_target {
-        command.args(["--target", triple]);
+    if let Some(triple) = platform.cargo_target() {
+        command.args(["--target", &triple]);
     }
     if !platform.link_args.is_empty() {
         // After `--`: for the cdylib's own rustc only, so dependencies are not rebuilt.
@@ -178,6 +221,17 @@ fn build_shared_library(
         Ok(lib)
     } else {
         Err(format!("{} was not produced", lib.display()))
+    }
+}
+
+/// Write `reason` into the skip file `path`, or remove it when there is none, so the
+/// tests skip with the packager's reason, and only while it holds.
+fn record(path: &Path, reason: Option<String>) -> Result<(), String> {
+    match reason {
+        Some(r) => {
+            std::fs::write(path, format!("{r}\n")).map_err(|e| format!("{}: {e}", path.display()))
+        }
+        None => remove_if_present(path),
     }
 }
 

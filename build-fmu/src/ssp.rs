@@ -13,7 +13,10 @@
 //!
 //! SSP 1.0 has no attribute for step sizes, so the DefaultExperiment carries two
 //! annotations: the natural step size of each component and OSP's fixed-step
-//! algorithm, without which libcosim's SSP loader has no step size and crashes.
+//! algorithm, without which libcosim's SSP loader has no step size and crashes. The
+//! root system carries a third with the same communication step, OpenModelica's
+//! (`oms:FixedStepMaster`): OMSimulator reads neither of the others and, without it,
+//! cannot create the system at all.
 
 use std::path::PathBuf;
 
@@ -50,7 +53,9 @@ pub const THERMAL_CONNECTIONS: [Connection; 4] = [
 
 /// The weather file that ships in BpvWeather's `resources/` (pvlib's copy of the NREL
 /// TMY3 file of Greensboro, NC), to which the systems with weather bind `file`.
-pub const DEFAULT_WEATHER_FILE: &str = "723170TYA.CSV";
+/// It is also the FMU's default of `file` (so the binding only repeats it, for
+/// importers that apply no String binding).
+pub const DEFAULT_WEATHER_FILE: &str = fmu_weather::DEFAULT_FILE;
 
 /// Annotation type for the step-size hints.
 pub const STEP_ANNOTATION: &str = "org.bpv-fmu.StepSizes";
@@ -60,6 +65,15 @@ pub const OSP_ANNOTATION: &str = "com.opensimulationplatform";
 
 /// Namespace of the OSP annotations.
 pub const OSP_NS: &str = "http://opensimulationplatform.com/SSP/OSPAnnotations";
+
+/// Annotation type OpenModelica's OMSimulator reads; it takes the system type (a
+/// fixed-step master, "weakly coupled") and the step only from this annotation on the
+/// root `ssd:System` and ignores the OSP one, without which it cannot add the system.
+pub const OMS_ANNOTATION: &str = "org.openmodelica";
+
+/// Namespace of the OMSimulator annotations (its schema's URL, as OMSimulator writes it).
+pub const OMS_NS: &str =
+    "https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd";
 
 /// Name of the controller's parameter set: Ecos applies a set only when it is named
 /// in `init`, libcosim applies a component's first set.
@@ -430,12 +444,21 @@ pub fn ssd(system: &System) -> String {
         .collect();
     format!(
         r#"<?xml version="1.0" encoding="UTF-8"?>
-<ssd:SystemStructureDescription xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" xmlns:osp="{OSP_NS}" version="1.0" name="{name}">
+<ssd:SystemStructureDescription xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" xmlns:osp="{OSP_NS}" xmlns:oms="{OMS_NS}" version="1.0" name="{name}">
   <ssd:System name="{name}" description="{description}">
     <ssd:Elements>
 {elements}    </ssd:Elements>
     <ssd:Connections>
 {connections}    </ssd:Connections>
+    <ssd:Annotations>
+      <ssc:Annotation type="{OMS_ANNOTATION}">
+        <oms:Annotations>
+          <oms:SimulationInformation>
+            <oms:FixedStepMaster description="oms-ma" stepSize="{comm}"/>
+          </oms:SimulationInformation>
+        </oms:Annotations>
+      </ssc:Annotation>
+    </ssd:Annotations>
   </ssd:System>
   <ssd:Units>
 {units}  </ssd:Units>
@@ -486,6 +509,8 @@ mod tests {
             format!(r#"<ssv:Parameter name="beta_max"><ssv:Real value="{hi}" unit="deg"/>"#),
             r#"<osp:FixedStepAlgorithm baseStepSize="1"/>"#.to_owned(),
             format!(r#"xmlns:osp="{OSP_NS}""#),
+            format!(r#"xmlns:oms="{OMS_NS}""#),
+            r#"<oms:FixedStepMaster description="oms-ma" stepSize="1"/>"#.to_owned(),
         ] {
             assert!(ssd.contains(&needle), "{needle} missing in\n{ssd}");
         }
@@ -494,6 +519,13 @@ mod tests {
         let binding = ssd.find("<ssd:ParameterBindings>").unwrap();
         assert!(binding > controller);
         assert_eq!(ssd.matches("<ssd:ParameterBinding>").count(), 1);
+        // OMSimulator reads its annotation on the root system only, not on the
+        // DefaultExperiment where the OSP one is.
+        let oms = ssd
+            .find(r#"<ssc:Annotation type="org.openmodelica">"#)
+            .unwrap();
+        assert!(oms > ssd.find("</ssd:Connections>").unwrap());
+        assert!(oms < ssd.find("</ssd:System>").unwrap());
     }
 
     #[test]
@@ -523,6 +555,7 @@ mod tests {
                 r#"<ssv:Parameter name="sky.source"><ssv:Integer value="2"/>"#.into(),
                 r#"<ssd:DefaultExperiment startTime="0" stopTime="31536000">"#.into(),
                 r#"<osp:FixedStepAlgorithm baseStepSize="1"/>"#.into(),
+                r#"<oms:FixedStepMaster description="oms-ma" stepSize="1"/>"#.into(),
             ] {
                 assert!(ssd.contains(&needle), "{needle} missing in\n{ssd}");
             }

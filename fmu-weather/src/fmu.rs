@@ -84,7 +84,8 @@ fmu_export::declare_variables! {
     #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
     pub struct WeatherFmuParams at (params) {
         /// Weather file: an absolute path, or relative to the FMU's resources folder
-        FILE = 100 => file: String = "", "file" .parameter();
+        /// (default: the TMY3 file shipped there, so the FMU runs on its defaults)
+        FILE = 100 => file: String = crate::DEFAULT_FILE, "file" .parameter();
         /// File format
         FORMAT = 101 => format: i32 = 0, "format" .choices(FORMATS).parameter();
         /// Site latitude of a plain CSV, which has no header (site.latitude echoes it;

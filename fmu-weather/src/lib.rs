@@ -113,6 +113,12 @@ impl Format {
     }
 }
 
+/// The default of `file`: pvlib's copy of the NREL TMY3 file of Greensboro, NC, which
+/// ships in the FMU's `resources/`. An empty default would make the FMU refuse to
+/// initialise on its own defaults, which is what checkers, `fmpy simulate` and
+/// importers that cannot set a String (OMSimulator, fmpy.ssp) do.
+pub const DEFAULT_FILE: &str = "723170TYA.CSV";
+
 /// The parameters of BpvWeather, named after the FMI variables (`.` → `_`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct WeatherParams {
@@ -129,7 +135,7 @@ impl Default for WeatherParams {
     /// 120° E, UTC+8, sea level).
     fn default() -> Self {
         Self {
-            file: String::new(),
+            file: DEFAULT_FILE.to_owned(),
             format: Format::Auto as i32,
             site: Site {
                 latitude: 23.5,

@@ -40,7 +40,7 @@ fn table_and_description_are_clean() {
     for needle in [
         r#"<DefaultExperiment startTime="0" stopTime="31536000" stepSize="60"/>"#,
         r#"name="file" valueReference="100""#,
-        r#"<String start=""/>"#,
+        r#"<String start="723170TYA.CSV"/>"#,
         r#"name="site.latitude" valueReference="200""#,
         r#"causality="calculatedParameter""#,
     ] {
@@ -117,7 +117,14 @@ fn errors_name_the_file_line_and_field() {
     assert_eq!(h.enter_init(), OK);
     assert_eq!(h.exit_init(), ERROR);
     assert!(h.last_message().unwrap().contains("resources"));
+    // The default name is relative too: without a resource location it is refused
+    // with the same reason.
     let mut h = Harness::<BpvWeather>::new("weather");
+    assert_eq!(h.enter_init(), OK);
+    assert_eq!(h.exit_init(), ERROR);
+    assert!(h.last_message().unwrap().contains("'723170TYA.CSV'"));
+    let mut h = Harness::<BpvWeather>::new("weather");
+    assert_eq!(h.set_strings(&[vr::FILE], &[""]), OK);
     assert_eq!(h.enter_init(), OK);
     assert_eq!(h.exit_init(), ERROR);
     assert!(
@@ -183,5 +190,26 @@ fn states_keep_the_weather_and_reset_forgets_it() {
     assert_eq!(other.get_real(&OUTS), h.get_real(&OUTS));
     assert_eq!(h.reset(), OK);
     assert_eq!(h.enter_init(), OK);
-    assert_eq!(h.get_strings(&[vr::FILE]), (OK, vec![Some(String::new())]));
+    // Reset restores the start value: the shipped file, not the one set before.
+    assert_eq!(
+        h.get_strings(&[vr::FILE]),
+        (OK, vec![Some(fmu_weather::DEFAULT_FILE.to_owned())])
+    );
+}
+
+#[test]
+fn runs_on_its_defaults_from_the_shipped_resources() {
+    // What a checker or `fmpy simulate` does first: no parameter set, the FMU's own
+    // resources folder. The default `file` is the TMY3 file the packager puts there.
+    let resources = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("resources");
+    assert!(resources.join(fmu_weather::DEFAULT_FILE).is_file());
+    let uri = format!("file://{}/", resources.display());
+    let mut h = Harness::<BpvWeather>::with_resources("weather", &uri);
+    h.init(0.0, None);
+    // Greensboro, NC: the header of pvlib's 723170TYA.CSV.
+    assert_eq!(h.get_real(&[vr::SITE_LATITUDE]), (OK, vec![36.1]));
+    assert_eq!(h.do_step(0.0, 12.0 * 3600.0), OK, "{:?}", h.log());
+    let (st, noon) = h.get_real(&[vr::DNI, vr::GHI]);
+    assert_eq!(st, OK);
+    assert!(noon[1] > 0.0, "1 January noon is daylight: {noon:?}");
 }

@@ -299,7 +299,11 @@ fn relative_paths_resolve_in_resources() {
     };
     let (w, _) = params.load(Ok(&dir)).unwrap();
     assert_eq!(w.at(5.0).unwrap().dni, 1.5);
-    let e = WeatherParams::default().load(Ok(&dir)).unwrap_err();
+    let empty = WeatherParams {
+        file: String::new(),
+        ..WeatherParams::default()
+    };
+    let e = empty.load(Ok(&dir)).unwrap_err();
     assert!(e.to_string().contains("'file' is empty"), "{e}");
 }
 
