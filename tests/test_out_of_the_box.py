@@ -53,6 +53,8 @@ def _ssd(path: Path) -> etree._Element:
 def _reference(fmu: Path, model: str) -> np.ndarray:
     with zipfile.ZipFile(fmu) as z:
         text = z.read(f"documentation/{model}_ref.csv").decode()
+        # The documentation page points to it.
+        assert f'href="{model}_ref.csv"' in z.read("documentation/index.html").decode()
     return np.genfromtxt(io.StringIO(text), delimiter=",", names=True, deletechars="")
 
 

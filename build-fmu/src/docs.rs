@@ -172,6 +172,9 @@ code, pre {{ background: #f4f4f4; }}
 <p>FMI 2.0 co-simulation, model identifier <code>{id}</code>, GUID <code>{guid}</code>.
 Default experiment: start {start} s, stop {stop} s, step {step} s.
 Simulation time is local clock seconds since midnight of the day of year.</p>
+<p>Reference results: <a href="{id}_ref.csv"><code>{id}_ref.csv</code></a>, every
+output on the defaults over the default experiment at {interval} s communication steps
+(what <code>fmpy simulate {id}.fmu</code> does); no input is set.</p>
 {model}
 {window}
 <h2>Variables</h2>
@@ -195,6 +198,8 @@ consistency between parameters is checked by
         step = de.step_size.0,
         model = fmu.documentation,
         window = window_section(de.start_time.0, de.stop_time.0),
+        interval =
+            crate::reference::output_interval(de.start_time.0, de.stop_time.0, de.step_size.0),
     )
 }
 
