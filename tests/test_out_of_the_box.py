@@ -222,7 +222,7 @@ def test_oms_annotation_changes_nothing_in_fmpy_libcosim_and_ecos(tmp_path):
         def ecos_run(p):
             with EcosSimulation(ssp_path=str(p), step_size=1.0) as sim:
                 assert sim.init(parameter_set="linkage_limits")
-                sim.step(3600)
+                sim.step(32400)         # Ecos runs from 0 only: to 09:00
                 return tuple(sim.get_real(f"plant::{k}") for k in TOTALS)
         results["Ecos"] = [ecos_run(p) for p in (shipped, plain)]
     except (ImportError, OSError) as e:
@@ -234,8 +234,9 @@ def test_oms_annotation_changes_nothing_in_fmpy_libcosim_and_ecos(tmp_path):
         assert all(np.isfinite(a)), master
     # Each master ran into the day (the plant collects energy), so equality is not 0 = 0.
     assert results["fmpy.ssp"][0][1] > 0
-    if "libcosim" in results:
-        assert results["libcosim"][0][1] > 0
+    for master in ("libcosim", "Ecos"):
+        if master in results:
+            assert results[master][0][1] > 0, master
 
 
 # ---- item 34 / 35: the weather systems in fmpy.ssp, no String workaround ------------------
