@@ -148,6 +148,11 @@ impl FmuModel for Controller {
         VARIABLES
     }
 
+    fn computed_reals(&self, out: &mut [f64]) -> bool {
+        computed_reals(self, out);
+        true
+    }
+
     fn validate(&self) -> Vec<Problem> {
         Controller::validate(self)
     }

@@ -92,6 +92,29 @@ macro_rules! declare_variables {
             )* )?
         }
 
+        /// The value of every Real the model computes (outputs, calculated parameters,
+        /// locals: the rows the export layer holds after each step), in table order,
+        /// into `out`: what [`FmuModel::computed_reals`]($crate::FmuModel::computed_reals)
+        /// returns, the table's getters inlined into one function rather than called
+        /// one by one through their pointers. Which rows those are is decided at
+        /// compile time from each row's own declaration.
+        // The getters are the table's own closures, called where they are written.
+        #[allow(unused_assignments, unused_variables, unused_mut, clippy::redundant_closure_call)]
+        pub fn computed_reals(m: &$model, out: &mut [f64]) {
+            let mut slot = 0;
+            $( $(
+                $crate::declare_variables!(@real $ty, out, slot, m, $place, $field,
+                    $crate::declare_variables!(@field $ty, $model, vr::$konst, $name,
+                        $place, $field)
+                    $(.$meth($($arg),*))*);
+            )* )*
+            $( $(
+                $crate::declare_variables!(@computed_real $cty, $model, out, slot, m, $get,
+                    $crate::declare_variables!(@computed $cty, $model, vr::$ckonst, $cname, $get)
+                    $(.$cmeth($($carg),*))*);
+            )* )?
+        }
+
         /// The variable table, in declaration order (sorted by value reference).
         pub static VARIABLES: &[$crate::Variable<$model>] = &[
             $( $(
@@ -109,6 +132,27 @@ macro_rules! declare_variables {
             )* )?
         ];
     };
+
+    (@real f64, $out:ident, $slot:ident, $m:ident, ($($at:tt)*), $field:ident, $row:expr) => {{
+        const COMPUTED: bool = $row.is_computed_real();
+        if COMPUTED {
+            $out[$slot] = $m.$($at)*.$field;
+            $slot += 1;
+        }
+    }};
+    (@real $ty:ident, $out:ident, $slot:ident, $m:ident, $place:tt, $field:ident, $row:expr) => {};
+    (@computed_real f64, $model:ty, $out:ident, $slot:ident, $m:ident, $get:expr, $row:expr) => {{
+        const COMPUTED: bool = $row.is_computed_real();
+        if COMPUTED {
+            // The table's own type for the getter (its closures leave the argument's
+            // type to it); a known function, so the call is direct and inlined.
+            let get: fn(&$model) -> f64 = $get;
+            $out[$slot] = get($m);
+            $slot += 1;
+        }
+    }};
+    (@computed_real $ty:ident, $model:ty, $out:ident, $slot:ident, $m:ident, $get:expr,
+        $row:expr) => {};
 
     (@default $ty:ident) => { <$ty as ::core::default::Default>::default() };
     (@default String, $start:expr) => { ::std::string::String::from($start) };

@@ -416,6 +416,11 @@ impl FmuModel for Plant {
         VARIABLES
     }
 
+    fn computed_reals(&self, out: &mut [f64]) -> bool {
+        computed_reals(self, out);
+        true
+    }
+
     fn validate(&self) -> Vec<Problem> {
         Plant::validate(self)
     }

@@ -173,6 +173,11 @@ impl FmuModel for Thermal {
         VARIABLES
     }
 
+    fn computed_reals(&self, out: &mut [f64]) -> bool {
+        computed_reals(self, out);
+        true
+    }
+
     fn validate(&self) -> Vec<Problem> {
         Thermal::validate(self)
     }

@@ -181,6 +181,11 @@ impl FmuModel for BpvWeather {
         VARIABLES
     }
 
+    fn computed_reals(&self, out: &mut [f64]) -> bool {
+        computed_reals(self, out);
+        true
+    }
+
     fn validate(&self) -> Vec<Problem> {
         let mut p = fmu_export::declared_problems(self);
         // `format` and the site (`csv.*` here) are declared with their bounds: report

@@ -106,7 +106,7 @@ impl Sample {
 /// Interpolating the angle itself would swing a wind that veers through north by
 /// almost a full turn; interpolating the unit vector would not keep w = 0 exact.
 pub fn lerp_angle(a: f64, b: f64, w: f64) -> f64 {
-    let d = (b - a + 180.0).rem_euclid(360.0) - 180.0;
+    let d = rem_euclid(b - a + 180.0, 360.0) - 180.0;
     // rem_euclid gives [0, 360), so d ∈ [−180, 180); −180 means opposite: go clockwise.
     let d = if d == -180.0 { 180.0 } else { d };
     let x = a + w * d;
@@ -114,6 +114,19 @@ pub fn lerp_angle(a: f64, b: f64, w: f64) -> f64 {
         x
     } else {
         x.rem_euclid(360.0)
+    }
+}
+
+/// `x.rem_euclid(m)` for m > 0, without its `fmod` call where x already lies in
+/// [0, m): there `fmod` returns x itself (it is exact), so this is the same value, bit
+/// for bit (−0 included). The weather is read once per communication step, mostly at
+/// times within the first year and directions less than 180° apart.
+#[inline]
+fn rem_euclid(x: f64, m: f64) -> f64 {
+    if (0.0..m).contains(&x) {
+        x
+    } else {
+        x.rem_euclid(m)
     }
 }
 
@@ -302,14 +315,17 @@ fn hourly_at(rows: &[Sample], t: f64) -> Sample {
     // Row k's midpoint is (k + 0.5) h: u is the position in rows, w the fraction past
     // row i. Midpoints are multiples of 1800 s, so there u is integral and w = 0
     // exactly.
-    let u = t.rem_euclid(YEAR) / 3600.0 - 0.5;
+    let u = rem_euclid(t, YEAR) / 3600.0 - 0.5;
     let (i, w) = if u < 0.0 {
         // Before the first midpoint: between the last row and the first.
         (n - 1, u + 1.0)
     } else {
-        let f = u.floor();
+        // floor(u) for 0 ≤ u ≤ 8760 by truncation (exact there, and u is not −0: a
+        // difference x − 0.5 that is zero is +0), without floor's libm call.
+        let k = u as usize;
+        let f = k as f64;
         // rem_euclid may round up to YEAR itself: u = 8759.5, the same place.
-        ((f as usize).min(n - 1), u - f)
+        (k.min(n - 1), u - f)
     };
     let j = if i + 1 == n { 0 } else { i + 1 };
     Sample::lerp(&rows[i], &rows[j], w)
@@ -392,6 +408,37 @@ mod tests {
     }
 
     #[test]
+    fn rem_euclid_without_fmod_is_the_same_bits() {
+        let below = |x: f64| f64::from_bits(x.to_bits() - 1);
+        let mut xs = vec![0.0, -0.0, 1e-300, -1e-300, 0.5, 179.9, 180.0, 359.0];
+        for m in [360.0, YEAR] {
+            xs.extend([
+                m,
+                below(m),
+                -m,
+                below(-m),
+                2.0 * m,
+                -2.5 * m,
+                m / 3.0,
+                1e9 + 0.25,
+            ]);
+        }
+        // A year of whole seconds and then some, and every direction difference.
+        xs.extend((0..40_000).map(|k| f64::from(k) * 800.0 - 1e6));
+        xs.extend((0..72_000).map(|k| f64::from(k) * 0.01 - 180.0));
+        for m in [360.0, YEAR] {
+            for &x in &xs {
+                let (fast, libm) = (rem_euclid(x, m), x.rem_euclid(m));
+                assert_eq!(
+                    fast.to_bits(),
+                    libm.to_bits(),
+                    "{x} mod {m}: {fast} vs {libm}"
+                );
+            }
+        }
+    }
+
+    #[test]
     fn angles_take_the_short_way() {
         // Reaching north exactly: 360 turning clockwise, 0 the other way (both north).
         assert_eq!(lerp_angle(350.0, 10.0, 0.5), 360.0);
@@ -437,6 +484,51 @@ mod tests {
             for y in [-1.0, 1.0, 3.0] {
                 let b = s.at(t + y * YEAR).unwrap();
                 assert!((a.dni - b.dni).abs() < 1e-9, "{t} + {y} years");
+            }
+        }
+    }
+
+    #[test]
+    fn hourly_lookup_is_the_floor_formula_bit_for_bit() {
+        // The lookup as it was written with floor and rem_euclid, against the one used,
+        // at every 7th second of a year and a half and at the midpoints' neighbours.
+        let reference = |rows: &[Sample], t: f64| {
+            let n = rows.len();
+            let u = t.rem_euclid(YEAR) / 3600.0 - 0.5;
+            let (i, w) = if u < 0.0 {
+                (n - 1, u + 1.0)
+            } else {
+                let f = u.floor();
+                ((f as usize).min(n - 1), u - f)
+            };
+            Sample::lerp(&rows[i], &rows[if i + 1 == n { 0 } else { i + 1 }], w)
+        };
+        let rows: Vec<Sample> = (0..HOURS)
+            .map(|k| Sample {
+                wind_dir: (k * 37 % 360) as f64,
+                ..row(((k * 7919) % 1013) as f64 / 3.0)
+            })
+            .collect();
+        let below = |x: f64| f64::from_bits(x.to_bits() - 1);
+        let mut ts: Vec<f64> = (0..(3 * 86_400 * 365 / 2 / 7))
+            .map(|k| (7 * k) as f64)
+            .collect();
+        for k in 0..HOURS {
+            let m = (k as f64 + 0.5) * 3600.0;
+            ts.extend([m, below(m), m + 0.25, m - 1e-7]);
+        }
+        ts.extend([-0.0, -1.0, YEAR, below(YEAR), -YEAR - 0.5, 3.0 * YEAR + 1.0]);
+        for t in ts {
+            let (got, want) = (hourly_at(&rows, t), reference(&rows, t));
+            for (a, b) in [
+                (got.dni, want.dni),
+                (got.dhi, want.dhi),
+                (got.ghi, want.ghi),
+                (got.t_amb, want.t_amb),
+                (got.wind_speed, want.wind_speed),
+                (got.wind_dir, want.wind_dir),
+            ] {
+                assert_eq!(a.to_bits(), b.to_bits(), "t = {t}: {a} vs {b}");
             }
         }
     }
