@@ -258,3 +258,69 @@ def test_weather_systems_run_in_plain_fmpy_ssp(path):
         assert np.all(np.isfinite(r[name].astype(float))), name
     assert r["weather.dni"].min() > 0
     assert r["plant.E_net"][-1] > 0
+
+
+# ---- item 36: InitialUnknowns dependencies, no algebraic loop at initialisation ----------
+
+def _init_graph(path: Path, honour_dependencies: bool = True) -> dict[tuple, set[tuple]]:
+    """The Initialization Mode dependency graph of an SSP: (element, output) -> (element,
+    input) for each connection, and (element, input) -> (element, initial unknown) where
+    the unknown depends on that input (on every input where `dependencies` is absent, as
+    FMI 2.0 says an importer must assume)."""
+    ssd = _ssd(path)
+    graph: dict[tuple, set[tuple]] = {}
+    with zipfile.ZipFile(path) as z:
+        for c in ssd.iterfind("ssd:System/ssd:Elements/ssd:Component", NS):
+            name = c.get("name")
+            with zipfile.ZipFile(io.BytesIO(z.read(c.get("source")))) as fmu:
+                md = etree.fromstring(fmu.read("modelDescription.xml"))
+            variables = md.findall("ModelVariables/ScalarVariable")
+            inputs = {i + 1 for i, v in enumerate(variables) if v.get("causality") == "input"}
+            for u in md.iterfind("ModelStructure/InitialUnknowns/Unknown"):
+                deps = u.get("dependencies")
+                on = (inputs if deps is None or not honour_dependencies
+                      else {int(i) for i in deps.split()} & inputs)
+                for i in on:
+                    graph.setdefault((name, variables[i - 1].get("name")), set()).add(
+                        (name, variables[int(u.get("index")) - 1].get("name")))
+    for c in ssd.iterfind(".//ssd:Connection", NS):
+        graph.setdefault((c.get("startElement"), c.get("startConnector")), set()).add(
+            (c.get("endElement"), c.get("endConnector")))
+    return graph
+
+
+def _cycle(graph: dict[tuple, set[tuple]]) -> list[tuple] | None:
+    state: dict[tuple, int] = {}
+    path: list[tuple] = []
+
+    def visit(n):
+        state[n] = 1
+        path.append(n)
+        for m in graph.get(n, ()):
+            if state.get(m) == 1:
+                return path[path.index(m):] + [m]
+            if m not in state and (found := visit(m)):
+                return found
+        state[n] = 2
+        path.pop()
+        return None
+    for n in list(graph):
+        if n not in state and (found := visit(n)):
+            return found
+    return None
+
+
+@pytest.mark.parametrize("path", SSPS, ids=lambda p: p.stem)
+def test_no_algebraic_loop_at_initialisation(path):
+    """With the plant's InitialUnknowns dependencies an importer sees no loop between
+    plant and controller (nor through the thermal FMU) in Initialization Mode; without
+    them (every initial unknown on every input) it must assume one, as OMSimulator did
+    (`Alg. loop (size 4/10)`)."""
+    assert _cycle(_init_graph(path)) is None, _cycle(_init_graph(path))
+    assumed = _init_graph(path, honour_dependencies=False)
+    assert _cycle(assumed) is not None
+    # The loop OMSimulator reported is there among plant and controller alone.
+    pair = {n: {m for m in to if m[0] in ("plant", "controller")}
+            for n, to in assumed.items() if n[0] in ("plant", "controller")}
+    loop = _cycle(pair)
+    assert loop is not None and {e for e, _ in loop} == {"plant", "controller"}, loop

@@ -42,6 +42,14 @@ pub fn model_description<M: FmuModel>() -> md::ModelDescription {
         })
         .collect();
 
+    // The knowns of Initialization Mode other than inputs (FMI 2.0: "variables with
+    // initial = exact"): the parameters.
+    let parameters: Vec<usize> = vars
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.causality == Causality::Parameter)
+        .map(|(i, _)| i + 1)
+        .collect();
     let initial_unknowns = vars
         .iter()
         .enumerate()
@@ -53,9 +61,19 @@ pub fn model_description<M: FmuModel>() -> md::ModelDescription {
             (v.causality == Causality::Output && calculated)
                 || v.causality == Causality::CalculatedParameter
         })
-        .map(|(i, _)| md::Unknown {
+        .map(|(i, v)| md::Unknown {
             index: i + 1,
-            dependencies: None,
+            dependencies: M::initial_input_dependencies(v.vr).map(|inputs| {
+                let mut known: Vec<usize> = inputs.iter().filter_map(|&vr| index_of(vr)).collect();
+                known.extend(parameters.iter().copied());
+                known.sort_unstable();
+                known.dedup();
+                known
+                    .iter()
+                    .map(usize::to_string)
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            }),
         })
         .collect();
 

@@ -332,6 +332,16 @@ pub trait FmuModel: Clone + Default + Serialize + DeserializeOwned + Send + 'sta
         Ok(())
     }
 
+    /// The inputs on which the value of the initial unknown `vr` (an output or a
+    /// calculated parameter) depends in Initialization Mode, for its `InitialUnknowns`
+    /// `dependencies` (which then also list every parameter, a superset of what it
+    /// depends on, so that only the inputs need declaring). `None`, the default: not
+    /// declared, and importers must assume it depends on every known, which makes any
+    /// feedback coupling an algebraic loop at initialisation.
+    fn initial_input_dependencies(_vr: u32) -> Option<&'static [u32]> {
+        None
+    }
+
     /// Compute the initial state and outputs at `start_time` from parameters and inputs.
     ///
     /// Called on entering initialisation mode, before any `fmi2Get*` during

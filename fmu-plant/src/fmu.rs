@@ -408,6 +408,27 @@ static INFO: ModelInfo = ModelInfo {
 };
 
 impl FmuModel for Plant {
+    /// From `Plant::update_outputs`, which computes the initial outputs from the state
+    /// and the held inputs: the light on the sensor and the array follows `dni_in`
+    /// (sky.source = 2) and `dhi_in`, the biological power also `bio_scale`, the drive
+    /// standby power (asleep when idle, with `mech.sleep_delay = 0`) `u_cmd`. The drive
+    /// power does not: the axis starts at rest and the drive's power is torque times
+    /// rate. `tau_ext` acts only within a step.
+    /// The tilt, sun angles and totals start from parameters alone, so the signals to
+    /// the controller do not wait for its `u_cmd`: no loop at initialisation.
+    fn initial_input_dependencies(v: u32) -> Option<&'static [u32]> {
+        use vr::*;
+        Some(match v {
+            DNI => &[DNI_IN],
+            I_AV | I_EFF | F_BIO => &[DNI_IN, DHI_IN],
+            I_DIF_AV => &[DHI_IN],
+            P_BIO => &[DNI_IN, BIO_SCALE, DHI_IN],
+            P_STANDBY => &[U_CMD],
+            P_NET => &[U_CMD, DNI_IN, BIO_SCALE, DHI_IN],
+            _ => &[],
+        })
+    }
+
     fn info() -> &'static ModelInfo {
         &INFO
     }
