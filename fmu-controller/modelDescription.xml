@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="BpvController" guid="{ad271bf1-5f2f-0d93-fcc4-dda8d9e84944}" description="Dual-mode tilt controller of a bio-photovoltaic tube array: sampled PID on the tilt with irradiance-triggered defocusing (hysteresis), anti-windup, slew-rate limit and rigid dead zone" author="BPV FMU project" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="BpvController" guid="{93b632dd-9f90-c1d2-3cf6-94c5a60a2382}" description="Dual-mode tilt controller of a bio-photovoltaic tube array: sampled PID on the tilt with irradiance-triggered defocusing (hysteresis), anti-windup, slew-rate limit and rigid dead zone" author="BPV FMU project" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="BpvController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -122,14 +122,14 @@
       <Unknown index="25" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="18"/>
-      <Unknown index="19"/>
-      <Unknown index="20"/>
-      <Unknown index="21"/>
-      <Unknown index="22"/>
-      <Unknown index="23"/>
-      <Unknown index="24"/>
-      <Unknown index="25"/>
+      <Unknown index="18" dependencies="5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="19" dependencies="5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="20" dependencies="5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="21" dependencies="5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="22" dependencies="5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="23" dependencies="5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="24" dependencies="5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="25" dependencies="5 6 7 8 9 10 11 12 13 14 15 16 17"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="BpvThermal" guid="{390bd4ed-5bcc-bbfb-45fd-b8c0d9fb63a4}" description="Lumped heat balance of a bio-photovoltaic array's culture: absorbed sunlight, McAdams convection, Swinbank sky radiation, optional proportional cooling (RK4 at h), and the cardinal temperature factor f_T for the plant's bio_scale" author="BPV FMU project" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="BpvThermal" guid="{8f294b18-c9af-ed66-eaf6-8b2e9c660830}" description="Lumped heat balance of a bio-photovoltaic array's culture: absorbed sunlight, McAdams convection, Swinbank sky radiation, optional proportional cooling (RK4 at h), and the cardinal temperature factor f_T for the plant's bio_scale" author="BPV FMU project" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="BpvThermal" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -161,16 +161,16 @@
       <Unknown index="32" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="23"/>
-      <Unknown index="24"/>
-      <Unknown index="25"/>
-      <Unknown index="26"/>
-      <Unknown index="27"/>
-      <Unknown index="28"/>
-      <Unknown index="29"/>
-      <Unknown index="30"/>
-      <Unknown index="31"/>
-      <Unknown index="32"/>
+      <Unknown index="23" dependencies="2 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
+      <Unknown index="24" dependencies="2 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
+      <Unknown index="25" dependencies="2 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
+      <Unknown index="26" dependencies="1 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
+      <Unknown index="27" dependencies="2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
+      <Unknown index="28" dependencies="2 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
+      <Unknown index="29" dependencies="2 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
+      <Unknown index="30" dependencies="2 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
+      <Unknown index="31" dependencies="4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
+      <Unknown index="32" dependencies="4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="BpvWeather" guid="{481848a1-d149-3a80-f049-570146269da8}" description="Weather from an NREL TMY3, EnergyPlus EPW or plain CSV file: irradiance, air temperature and wind, linear between the hourly midpoints and periodic over the year (MODEL.md section 11)" author="BPV FMU project" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="BpvWeather" guid="{83c25554-afcf-45d7-92a8-ae2cead37eb8}" description="Weather from an NREL TMY3, EnergyPlus EPW or plain CSV file: irradiance, air temperature and wind, linear between the hourly midpoints and periodic over the year (MODEL.md section 11)" author="BPV FMU project" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="BpvWeather" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="deg">
@@ -90,16 +90,16 @@
       <Unknown index="16" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="7"/>
-      <Unknown index="8"/>
-      <Unknown index="9"/>
-      <Unknown index="10"/>
-      <Unknown index="11"/>
-      <Unknown index="12"/>
-      <Unknown index="13"/>
-      <Unknown index="14"/>
-      <Unknown index="15"/>
-      <Unknown index="16"/>
+      <Unknown index="7" dependencies="1 2 3 4 5 6"/>
+      <Unknown index="8" dependencies="1 2 3 4 5 6"/>
+      <Unknown index="9" dependencies="1 2 3 4 5 6"/>
+      <Unknown index="10" dependencies="1 2 3 4 5 6"/>
+      <Unknown index="11" dependencies="1 2 3 4 5 6"/>
+      <Unknown index="12" dependencies="1 2 3 4 5 6"/>
+      <Unknown index="13" dependencies="1 2 3 4 5 6"/>
+      <Unknown index="14" dependencies="1 2 3 4 5 6"/>
+      <Unknown index="15" dependencies="1 2 3 4 5 6"/>
+      <Unknown index="16" dependencies="1 2 3 4 5 6"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

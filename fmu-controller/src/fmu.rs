@@ -144,6 +144,12 @@ impl FmuModel for Controller {
         &INFO
     }
 
+    /// Before the first sample every output is a constant (`Controller::initialize`):
+    /// no initial unknown depends on an input.
+    fn initial_input_dependencies(_vr: u32) -> Option<&'static [u32]> {
+        Some(&[])
+    }
+
     fn variables() -> &'static [Variable<Self>] {
         VARIABLES
     }

@@ -203,3 +203,34 @@ fn a_vanishing_sample_period_is_refused_and_a_huge_step_too() {
         fmu.log()
     );
 }
+
+/// FMI.md item 36: before the first sample the controller's initial unknowns are
+/// constants, so no input changes them in Initialization Mode (they declare none).
+#[test]
+fn initial_unknowns_depend_on_no_input() {
+    use fmu_controller::Controller;
+    use fmu_controller::fmu::vr;
+    use fmu_export::FmuModel;
+    use fmu_export::harness::{Harness, real_output_vrs};
+    let reals = real_output_vrs::<Controller>();
+    let ints = [vr::MODE, vr::SWITCHES];
+    let initial = |inputs: [f64; 4]| {
+        let mut h = Harness::<Controller>::new("deps");
+        assert_eq!(h.setup(28_800.0, None), 0);
+        assert_eq!(h.enter_init(), 0);
+        assert_eq!(h.set_integer(&[vr::STRATEGY], &[3]), 0);
+        assert_eq!(
+            h.set_real(&[vr::I_AV, vr::BETA, vr::SUN_ZENITH, vr::I_DIF], &inputs),
+            0
+        );
+        let (st, r) = h.get_real(&reals);
+        let (st2, i) = h.get_integer(&ints);
+        assert_eq!((st, st2), (0, 0));
+        (r.iter().map(|x| x.to_bits()).collect::<Vec<_>>(), i)
+    };
+    let base = initial([0.0, 0.0, 0.0, 0.0]);
+    assert_eq!(initial([900.0, 30.0, 40.0, 120.0]), base);
+    for &u in reals.iter().chain(&ints) {
+        assert_eq!(Controller::initial_input_dependencies(u), Some(&[][..]));
+    }
+}

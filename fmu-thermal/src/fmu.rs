@@ -169,6 +169,20 @@ impl FmuModel for Thermal {
         &INFO
     }
 
+    /// From `Thermal::initialize` and `Thermal::outputs`: the culture starts at `t_amb`
+    /// (with `start_at_ambient`), so T and everything that follows from T alone depend
+    /// on it; Q_sun on I_eff; Q_conv and Q_rad also on the air they exchange with; the
+    /// totals start at 0.
+    fn initial_input_dependencies(v: u32) -> Option<&'static [u32]> {
+        use vr::*;
+        Some(match v {
+            T | T_PEAK | F_T | Q_COOL | P_COOL | Q_RAD => &[T_AMB],
+            Q_SUN => &[I_EFF],
+            Q_CONV => &[T_AMB, WIND_SPEED],
+            _ => &[],
+        })
+    }
+
     fn variables() -> &'static [Variable<Self>] {
         VARIABLES
     }

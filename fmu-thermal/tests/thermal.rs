@@ -537,3 +537,57 @@ fn rejected_parameters_do_not_panic() {
         let _ = m.outputs();
     }
 }
+
+/// FMI.md item 36: a change of an input that an initial unknown does not list leaves it
+/// unchanged in Initialization Mode (with and without starting at ambient, cooling on),
+/// and each listed input shows.
+#[test]
+fn initial_unknowns_depend_only_on_the_inputs_they_list() {
+    use fmu_export::FmuModel;
+    use fmu_export::harness::{Harness, real_output_vrs};
+    use fmu_thermal::Thermal;
+    use fmu_thermal::fmu::vr;
+    let inputs = [(vr::I_EFF, 700.0), (vr::T_AMB, 38.0), (vr::WIND_SPEED, 6.0)];
+    let vrs = real_output_vrs::<Thermal>();
+    let mut seen = std::collections::BTreeSet::new();
+    for ambient in [true, false] {
+        let initial = |change: Option<(u32, f64)>| {
+            let mut h = Harness::<Thermal>::new("deps");
+            assert_eq!(h.setup(43_200.0, None), 0);
+            assert_eq!(h.enter_init(), 0);
+            assert_eq!(
+                h.set_boolean(&[vr::START_AT_AMBIENT, vr::COOL_ENABLED], &[ambient, true]),
+                0
+            );
+            assert_eq!(h.set_real(&[vr::T_START, vr::COOL_T_SET], &[33.0, 30.0]), 0);
+            if let Some((v, x)) = change {
+                assert_eq!(h.set_real(&[v], &[x]), 0);
+            }
+            let (st, values) = h.get_real(&vrs);
+            assert_eq!(st, 0, "{:?}", h.log());
+            values
+        };
+        let base = initial(None);
+        for (input, x) in inputs {
+            let changed = initial(Some((input, x)));
+            for ((&u, a), b) in vrs.iter().zip(&base).zip(&changed) {
+                let listed = Thermal::initial_input_dependencies(u).expect("declared");
+                if a.to_bits() != b.to_bits() {
+                    assert!(
+                        listed.contains(&input),
+                        "vr {u} changed with input {input}, unlisted"
+                    );
+                    seen.insert((u, input));
+                }
+            }
+        }
+    }
+    for &u in &vrs {
+        for &input in Thermal::initial_input_dependencies(u).unwrap() {
+            assert!(
+                seen.contains(&(u, input)),
+                "vr {u} lists input {input} idly"
+            );
+        }
+    }
+}

@@ -177,6 +177,11 @@ impl FmuModel for BpvWeather {
         &INFO
     }
 
+    /// The weather has no inputs: its initial values follow from its parameters alone.
+    fn initial_input_dependencies(_vr: u32) -> Option<&'static [u32]> {
+        Some(&[])
+    }
+
     fn variables() -> &'static [Variable<Self>] {
         VARIABLES
     }
