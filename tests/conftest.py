@@ -13,6 +13,7 @@ sys.path.insert(0, str(REPO))   # `experiments` importable however pytest is sta
 
 from experiments import reference  # noqa: E402
 from experiments.common import CONTROLLER_FMU, PLANT_FMU  # noqa: E402
+from experiments.__main__ import main  # noqa: E402
 from experiments.master import FmuFiles, Options, run  # noqa: E402
 
 
@@ -55,3 +56,21 @@ def fmu_day(fmu_files):
 def reference_day():
     """The nominal design day with the Python reference model (about 15 s)."""
     return reference.design_day(record=True)
+
+
+@pytest.fixture
+def run_into(tmp_path, monkeypatch):
+    """`experiments.__main__.main(["run", ...])` with design_day writing into tmp_path instead of results/."""
+    from experiments import design_day
+    plain = design_day.main
+    captured = {}
+
+    def wrapped(*a, **k):
+        captured["res"] = plain(*a, out=tmp_path, **k)
+        return captured["res"]
+    monkeypatch.setattr(design_day, "main", wrapped)
+
+    def call(args):
+        assert main(["run", *args]) == 0
+        return captured["res"]
+    return call

@@ -97,23 +97,6 @@ def test_run_rejects_bad_plant_step():
         main(["run", "--plant-step", "0.3"])
 
 
-@pytest.fixture
-def run_into(tmp_path, monkeypatch):
-    """`main(["run", ...])` with design_day writing into tmp_path instead of results/."""
-    from experiments import design_day
-    plain = design_day.main
-    captured = {}
-
-    def wrapped(*a, **k):
-        captured["res"] = plain(*a, out=tmp_path, **k)
-        return captured["res"]
-    monkeypatch.setattr(design_day, "main", wrapped)
-
-    def call(args):
-        assert main(["run", *args]) == 0
-        return captured["res"]
-    return call
-
 
 def test_run_thermal_design_day_with_cooling(run_into, tmp_path, capsys, plant_fmu, controller_fmu):
     res = run_into(["--thermal", "--start", "43200", "--stop", "43800",

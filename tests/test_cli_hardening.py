@@ -22,23 +22,6 @@ from experiments.common import REPO, fmt_or_na, gain_pct, write_atomic
 from experiments.master import check_overrides, coerce, parse_set, refuse_configured
 
 
-@pytest.fixture
-def run_into(tmp_path, monkeypatch):
-    """`main(["run", ...])` with design_day writing into tmp_path instead of results/."""
-    from experiments import design_day
-    plain = design_day.main
-    captured = {}
-
-    def wrapped(*a, **k):
-        captured["res"] = plain(*a, out=tmp_path, **k)
-        return captured["res"]
-    monkeypatch.setattr(design_day, "main", wrapped)
-
-    def call(args):
-        assert main(["run", *args]) == 0
-        return captured["res"]
-    return call
-
 
 # ------------------------------------------------------------------ 7: ratios
 

@@ -482,13 +482,7 @@ impl<M: FmuModel> Instance<M> {
             input: None,
         };
         let vars = M::variables();
-        let len = vars
-            .iter()
-            .map(|v| v.vr)
-            .filter(|&vr| vr < DENSE_VR_LIMIT)
-            .max()
-            .map_or(0, |vr| vr as usize + 1);
-        let mut table = vec![none; len];
+        let mut table = vec![none; Self::dense_len()];
         for v in vars {
             let (Some(slot), Access::Real { get, set }) = (table.get_mut(v.vr as usize), v.access)
             else {
@@ -517,18 +511,23 @@ impl<M: FmuModel> Instance<M> {
         table.into_boxed_slice()
     }
 
+    /// Length of a table indexed by value reference: one past the largest below
+    /// `DENSE_VR_LIMIT`.
+    fn dense_len() -> usize {
+        M::variables()
+            .iter()
+            .map(|v| v.vr)
+            .filter(|&vr| vr < DENSE_VR_LIMIT)
+            .max()
+            .map_or(0, |vr| vr as usize + 1)
+    }
+
     fn vr_table() -> Box<[u16]> {
         let vars = M::variables();
         if vars.len() >= usize::from(u16::MAX) {
             return Box::default(); // u16::MAX must mean "none": binary search only
         }
-        let len = vars
-            .iter()
-            .map(|v| v.vr)
-            .filter(|&vr| vr < DENSE_VR_LIMIT)
-            .max()
-            .map_or(0, |vr| vr as usize + 1);
-        let mut table = vec![u16::MAX; len];
+        let mut table = vec![u16::MAX; Self::dense_len()];
         for (i, v) in vars.iter().enumerate() {
             if let (Some(slot), Ok(i)) = (table.get_mut(v.vr as usize), u16::try_from(i)) {
                 *slot = i;
