@@ -1,4 +1,4 @@
-"""The command line and the executor under abuse (issue 23, items 7-9 and 15-20):
+"""The command line and the executor under abuse:
 ratios without a base, integers beyond 32 bits, FIFOs, silent schedulers, broken
 resume files, interrupted writes, ignored options and the messages of failures."""
 

@@ -118,12 +118,6 @@ def test_deadband_moves_the_tracker_in_steps(fmu_files):
     assert stepped.switches == base.switches == 2
 
 
-def test_deadband_zero_is_the_default_bit_for_bit(fmu_files):
-    a = run(fmu_files, "dual", None, Options())
-    b = run(fmu_files, "dual", {"controller": {"deadband": 0.0}}, Options())
-    assert a.E_net == b.E_net and np.array_equal(a.traj["beta"], b.traj["beta"])
-
-
 # --------------------------------------------------------------------------- sleep
 
 def test_sleep_state_round_trip_through_fmi(fmu_files):

@@ -1,4 +1,4 @@
-"""Out of the box in every importer (FMI.md items 34, 35, 38, 39; issue 24): each FMU runs
+"""Out of the box in every importer (FMI.md items 34, 35, 38, 39): each FMU runs
 on its own defaults over its DefaultExperiment and reproduces the reference results it
 ships, every modelDescription.xml and SSD validates against the standards' own schemas
 in ../shared/schemas/, the SSDs carry OMSimulator's annotation (which changes nothing

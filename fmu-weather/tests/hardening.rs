@@ -1,4 +1,4 @@
-//! BpvWeather under abuse (issue 23): files that are not files or are too big,
+//! BpvWeather under abuse: files that are not files or are too big,
 //! impossible values, mostly missing columns, content quoted in messages, the values a
 //! master reads in Initialization Mode, resource locations, shared and crafted states,
 //! and look-ups in an uneven table.
