@@ -6,8 +6,8 @@
 //! `magic[8] | format u32 | guid_len u32 | guid | payload_len u64 | payload | fnv64 u64`,
 //! where the checksum covers everything before it.
 
-use crate::instance::{Snapshot, State};
 use crate::model::FmuModel;
+use crate::snapshot::{Snapshot, State};
 
 /// Identifies the frame.
 pub const MAGIC: [u8; 8] = *b"BPVFMUS\0";

@@ -18,6 +18,7 @@ pub mod instance;
 mod macros;
 pub mod model;
 pub mod resources;
+mod snapshot;
 pub mod substeps;
 pub mod units;
 
