@@ -3,29 +3,122 @@
 
 use model_description as md;
 
-use crate::model::{Causality, FmuModel, Initial, VarType, Variability};
+use crate::model::{
+    Causality, FmuModel, Initial, ModelInfo, UnitDef, VarType, Variability, Variable,
+};
 
 /// The typed model description of `M`, GUID included.
 pub fn model_description<M: FmuModel>() -> md::ModelDescription {
     let info = M::info();
     let vars = M::variables();
-    let index_of = |vr: u32| vars.iter().position(|v| v.vr == vr).map(|i| i + 1);
+    md::ModelDescription {
+        fmi_version: "2.0",
+        model_name: info.model_name.into(),
+        guid: String::new(),
+        description: info.description.into(),
+        author: info.author.into(),
+        version: info.version.into(),
+        generation_tool: concat!("fmu-export ", env!("CARGO_PKG_VERSION")).into(),
+        variable_naming_convention: "structured",
+        number_of_event_indicators: 0,
+        co_simulation: co_simulation(info),
+        unit_definitions: md::UnitDefinitions {
+            units: info.units.iter().map(unit).collect(),
+        },
+        type_definitions: type_definitions(info),
+        log_categories: log_categories(),
+        default_experiment: md::DefaultExperiment {
+            start_time: md::Num(info.default_experiment.0),
+            stop_time: md::Num(info.default_experiment.1),
+            step_size: md::Num(info.default_experiment.2),
+        },
+        model_variables: md::ModelVariables {
+            variables: vars.iter().map(scalar_variable).collect(),
+        },
+        model_structure: md::ModelStructure {
+            outputs: md::Unknowns {
+                unknowns: outputs(vars),
+            },
+            initial_unknowns: md::Unknowns {
+                unknowns: initial_unknowns(vars),
+            },
+        },
+    }
+    .with_guid()
+}
 
-    let variables = vars
-        .iter()
-        .map(|v| md::ScalarVariable {
-            name: v.name.into(),
-            value_reference: v.vr,
-            description: description(v.description, v.ty),
-            causality: causality(v.causality),
-            variability: variability(v.variability),
-            initial: v.initial.map(initial),
-            ty: type_element(v.ty),
-        })
-        .collect();
+/// The capabilities: what the export layer implements, the same for every model.
+fn co_simulation(info: &ModelInfo) -> md::CoSimulation {
+    md::CoSimulation {
+        model_identifier: info.model_identifier.into(),
+        needs_execution_tool: false,
+        can_handle_variable_communication_step_size: true,
+        can_interpolate_inputs: false,
+        max_output_derivative_order: 0,
+        can_run_asynchronuously: false,
+        can_be_instantiated_only_once_per_process: false,
+        can_not_use_memory_management_functions: true,
+        can_get_and_set_fmu_state: true,
+        can_serialize_fmu_state: true,
+        provides_directional_derivative: false,
+    }
+}
 
-    let outputs = vars
-        .iter()
+fn type_definitions(info: &ModelInfo) -> md::TypeDefinitions {
+    md::TypeDefinitions {
+        simple_types: info
+            .enumerations
+            .iter()
+            .map(|e| md::SimpleType {
+                name: e.name.into(),
+                enumeration: md::EnumerationType {
+                    items: e
+                        .items
+                        .iter()
+                        .map(|&(name, value, description)| md::Item {
+                            name: name.into(),
+                            value,
+                            description: description.into(),
+                        })
+                        .collect(),
+                },
+            })
+            .collect(),
+    }
+}
+
+fn log_categories() -> md::LogCategories {
+    md::LogCategories {
+        categories: md::LOG_CATEGORIES
+            .iter()
+            .map(|(name, description)| md::Category {
+                name: (*name).into(),
+                description: (*description).into(),
+            })
+            .collect(),
+    }
+}
+
+fn scalar_variable<M>(v: &Variable<M>) -> md::ScalarVariable {
+    md::ScalarVariable {
+        name: v.name.into(),
+        value_reference: v.vr,
+        description: description(v.description, v.ty),
+        causality: causality(v.causality),
+        variability: variability(v.variability),
+        initial: v.initial.map(initial),
+        ty: type_element(v.ty),
+    }
+}
+
+/// The 1-based index in `ModelVariables` of value reference `vr`.
+fn index_of<M>(vars: &[Variable<M>], vr: u32) -> Option<usize> {
+    vars.iter().position(|v| v.vr == vr).map(|i| i + 1)
+}
+
+/// `ModelStructure/Outputs`: every output with its declared dependencies.
+fn outputs<M>(vars: &[Variable<M>]) -> Vec<md::Unknown> {
+    vars.iter()
         .enumerate()
         .filter(|(_, v)| v.causality == Causality::Output)
         .map(|(i, v)| md::Unknown {
@@ -34,14 +127,18 @@ pub fn model_description<M: FmuModel>() -> md::ModelDescription {
                 deps.iter()
                     .map(|&vr| {
                         // An unknown reference is left as is; the lint reports it.
-                        index_of(vr).map_or_else(|| format!("vr{vr}"), |i| i.to_string())
+                        index_of(vars, vr).map_or_else(|| format!("vr{vr}"), |i| i.to_string())
                     })
                     .collect::<Vec<_>>()
                     .join(" ")
             }),
         })
-        .collect();
+        .collect()
+}
 
+/// `ModelStructure/InitialUnknowns`: the calculated outputs and calculated
+/// parameters, each depending on the inputs the model names and on every parameter.
+fn initial_unknowns<M: FmuModel>(vars: &[Variable<M>]) -> Vec<md::Unknown> {
     // The knowns of Initialization Mode other than inputs (FMI 2.0: "variables with
     // initial = exact"): the parameters.
     let parameters: Vec<usize> = vars
@@ -50,8 +147,7 @@ pub fn model_description<M: FmuModel>() -> md::ModelDescription {
         .filter(|(_, v)| v.causality == Causality::Parameter)
         .map(|(i, _)| i + 1)
         .collect();
-    let initial_unknowns = vars
-        .iter()
+    vars.iter()
         .enumerate()
         .filter(|(_, v)| {
             let calculated = matches!(
@@ -64,7 +160,8 @@ pub fn model_description<M: FmuModel>() -> md::ModelDescription {
         .map(|(i, v)| md::Unknown {
             index: i + 1,
             dependencies: M::initial_input_dependencies(v.vr).map(|inputs| {
-                let mut known: Vec<usize> = inputs.iter().filter_map(|&vr| index_of(vr)).collect();
+                let mut known: Vec<usize> =
+                    inputs.iter().filter_map(|&vr| index_of(vars, vr)).collect();
                 known.extend(parameters.iter().copied());
                 known.sort_unstable();
                 known.dedup();
@@ -75,77 +172,7 @@ pub fn model_description<M: FmuModel>() -> md::ModelDescription {
                     .join(" ")
             }),
         })
-        .collect();
-
-    md::ModelDescription {
-        fmi_version: "2.0",
-        model_name: info.model_name.into(),
-        guid: String::new(),
-        description: info.description.into(),
-        author: info.author.into(),
-        version: info.version.into(),
-        generation_tool: concat!("fmu-export ", env!("CARGO_PKG_VERSION")).into(),
-        variable_naming_convention: "structured",
-        number_of_event_indicators: 0,
-        co_simulation: md::CoSimulation {
-            model_identifier: info.model_identifier.into(),
-            needs_execution_tool: false,
-            can_handle_variable_communication_step_size: true,
-            can_interpolate_inputs: false,
-            max_output_derivative_order: 0,
-            can_run_asynchronuously: false,
-            can_be_instantiated_only_once_per_process: false,
-            can_not_use_memory_management_functions: true,
-            can_get_and_set_fmu_state: true,
-            can_serialize_fmu_state: true,
-            provides_directional_derivative: false,
-        },
-        unit_definitions: md::UnitDefinitions {
-            units: info.units.iter().map(unit).collect(),
-        },
-        type_definitions: md::TypeDefinitions {
-            simple_types: info
-                .enumerations
-                .iter()
-                .map(|e| md::SimpleType {
-                    name: e.name.into(),
-                    enumeration: md::EnumerationType {
-                        items: e
-                            .items
-                            .iter()
-                            .map(|&(name, value, description)| md::Item {
-                                name: name.into(),
-                                value,
-                                description: description.into(),
-                            })
-                            .collect(),
-                    },
-                })
-                .collect(),
-        },
-        log_categories: md::LogCategories {
-            categories: md::LOG_CATEGORIES
-                .iter()
-                .map(|(name, description)| md::Category {
-                    name: (*name).into(),
-                    description: (*description).into(),
-                })
-                .collect(),
-        },
-        default_experiment: md::DefaultExperiment {
-            start_time: md::Num(info.default_experiment.0),
-            stop_time: md::Num(info.default_experiment.1),
-            step_size: md::Num(info.default_experiment.2),
-        },
-        model_variables: md::ModelVariables { variables },
-        model_structure: md::ModelStructure {
-            outputs: md::Unknowns { unknowns: outputs },
-            initial_unknowns: md::Unknowns {
-                unknowns: initial_unknowns,
-            },
-        },
-    }
-    .with_guid()
+        .collect()
 }
 
 /// The GUID of `M`'s description (what `fmi2Instantiate` checks).
@@ -153,7 +180,7 @@ pub fn guid<M: FmuModel>() -> String {
     model_description::<M>().guid
 }
 
-fn unit(u: &crate::model::UnitDef) -> md::Unit {
+fn unit(u: &UnitDef) -> md::Unit {
     let nz = |x: i32| (x != 0).then_some(x);
     let b = &u.base;
     md::Unit {

@@ -228,7 +228,7 @@ fn set_refuses_bad_values_and_changes_nothing() {
 #[test]
 fn inputs_set_while_stepping_are_checked_like_any_set() {
     // While stepping, fmi2SetReal and fmi2GetReal of inputs take a shortcut past the
-    // variable table (instance.rs, `reals_by_vr`); what they accept, refuse and report
+    // variable table (instance/access.rs, `reals_by_vr`); what they accept, refuse and report
     // must be what the general path does.
     let cases: [(&str, &[u32], &[f64]); 6] = [
         ("u = 10.5: above the maximum 10", &[U], &[10.5]),
