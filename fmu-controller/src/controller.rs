@@ -14,29 +14,23 @@ use fmu_export::Problem;
 /// far below any meaningful step.
 pub const SAMPLE_TOLERANCE: f64 = 1e-6;
 
-/// Which control law runs (the `strategy` parameter).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Strategy {
-    /// Dual mode: track the sun below I_sat, defocus above it (paper 2.3).
-    DualMode = 1,
-    /// Continuous sun tracking, never defocus (Baseline B).
-    Tracking = 2,
-    /// Diffuse-optimal dual mode (MODEL.md §8.2): the same filter, hysteresis and PID,
-    /// with the targets of the closed-form optimum of beam plus isotropic diffuse light.
-    DiffuseOptimal = 3,
+fmu_export::declare_choices! {
+    /// Which control law runs (the `strategy` parameter).
+    #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+    pub enum Strategy {
+        /// Dual mode: track the sun below I_sat, defocus above it (paper 2.3).
+        DualMode = 1 => "dual_mode", "track the sun below I_sat, defocus above it (paper 2.3)";
+        /// Continuous sun tracking, never defocus (Baseline B).
+        Tracking = 2 => "tracking", "continuous sun tracking (Baseline B)";
+        /// Diffuse-optimal dual mode (MODEL.md §8.2): the same filter, hysteresis and PID,
+        /// with the targets of the closed-form optimum of beam plus isotropic diffuse light.
+        DiffuseOptimal = 3 => "diffuse_optimal",
+            "dual mode on the closed-form optimum of beam plus diffuse light: face beta_opt \
+             (flat under overcast), defocus to I_sat toward the horizontal (MODEL.md 8.2)";
+    }
 }
 
 impl Strategy {
-    /// The enumeration item with FMI value `value`, if there is one.
-    pub fn from_value(value: i32) -> Option<Self> {
-        match value {
-            1 => Some(Self::DualMode),
-            2 => Some(Self::Tracking),
-            3 => Some(Self::DiffuseOptimal),
-            _ => None,
-        }
-    }
-
     /// The FMI enumeration value.
     pub fn value(self) -> i32 {
         self as i32
@@ -64,7 +58,7 @@ pub use crate::fmu::{ControllerInputs, ControllerParams};
 impl ControllerParams {
     /// The control law; an invalid value reads as dual mode (validation reports it).
     pub fn strategy(&self) -> Strategy {
-        Strategy::from_value(self.strategy).unwrap_or(Strategy::DualMode)
+        Strategy::try_from(self.strategy).unwrap_or(Strategy::DualMode)
     }
 }
 

@@ -4,25 +4,9 @@
 use serde::{Deserialize, Serialize};
 
 use fmu_export::instance::StepWork;
-use fmu_export::{Choice, FmuModel, ModelInfo, Problem, StepError, Variable, units};
+use fmu_export::{FmuModel, ModelInfo, Problem, StepError, Variable, units};
 
-use crate::controller::{Controller, SAMPLE_TOLERANCE};
-
-/// `strategy`: which control law runs.
-pub const STRATEGIES: &[Choice] = &[
-    (
-        1,
-        "dual_mode",
-        "track the sun below I_sat, defocus above it (paper 2.3)",
-    ),
-    (2, "tracking", "continuous sun tracking (Baseline B)"),
-    (
-        3,
-        "diffuse_optimal",
-        "dual mode on the closed-form optimum of beam plus diffuse light: face beta_opt \
-         (flat under overcast), defocus to I_sat toward the horizontal (MODEL.md 8.2)",
-    ),
-];
+use crate::controller::{Controller, SAMPLE_TOLERANCE, Strategy};
 
 // Value references: inputs 1–9, parameters 100–199, outputs 300–399. Held outputs
 // change only at samples, inside `fmi2DoStep`: discrete, and with no direct dependency
@@ -49,7 +33,7 @@ fmu_export::declare_variables! {
     #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
     pub struct ControllerParams at (params) {
         /// Control law
-        STRATEGY = 100 => strategy: i32 = 1, "strategy" .choices(STRATEGIES).parameter();
+        STRATEGY = 100 => strategy: i32 = 1, "strategy" .choices(Strategy::CHOICES).parameter();
         /// Saturation irradiance: the defocusing setpoint (must be > 0)
         I_SAT = 101 => i_sat: f64 = 450.0, "I_sat" .unit("W/m2").range(1.0, 1e4).tunable();
         /// Hysteresis half-band: Mode II above I_sat + dI_hys, Mode I below I_sat - dI_hys

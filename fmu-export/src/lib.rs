@@ -8,6 +8,7 @@
 #![deny(missing_docs)]
 #![deny(unsafe_op_in_unsafe_fn)]
 
+mod choices;
 pub mod codec;
 mod declare;
 pub mod description;
@@ -22,6 +23,7 @@ mod snapshot;
 pub mod substeps;
 pub mod units;
 
+pub use choices::UnknownChoice;
 pub use description::{guid, model_description};
 pub use instance::{Instance, Status};
 pub use model::*;

@@ -6,9 +6,10 @@
 use serde::{Deserialize, Serialize};
 
 use fmu_export::instance::StepWork;
-use fmu_export::{Choice, FmuModel, ModelInfo, Problem, StepError, Variable, units};
+use fmu_export::{FmuModel, ModelInfo, Problem, StepError, Variable, units};
 
-use crate::plant::Plant;
+use crate::physics::dynamics::Stiction;
+use crate::plant::{MountType, Plant, SkySource, StandbyMode};
 
 const INF: f64 = f64::INFINITY;
 /// Ceiling for irradiances and areal power densities (W/m²): seven times the solar
@@ -27,64 +28,6 @@ const MIN_I_SAT: f64 = 1.0;
 /// The shortest RK4 substep and noise hold period (s): a day at this substep is 8.6e8
 /// substeps, and the work of one step is bounded anyway (`step_work`).
 const MIN_SUBSTEP: f64 = 1e-4;
-
-/// `sky.source`: where the DNI comes from.
-pub const SKY_SOURCES: &[Choice] = &[
-    (
-        1,
-        "clear_sky",
-        "clear-sky Meinel DNI, normalised to sky.I_peak at solar noon",
-    ),
-    (
-        2,
-        "input",
-        "DNI from the dni_in input (measured or TMY data)",
-    ),
-];
-
-/// `mech.stiction`: the stick-slip rule (MODEL.md §6).
-pub const STICTION_RULES: &[Choice] = &[
-    (
-        1,
-        "capture",
-        "end-of-substep capture, the first version (ill-conditioned exposure and duty cycle)",
-    ),
-    (
-        2,
-        "event_located",
-        "stops located inside the substep by bisection, at most 4 pieces per substep",
-    ),
-];
-
-/// `mech.standby_mode`: when the tracker electronics draw standby power (MODEL.md §7).
-pub const STANDBY_MODES: &[Choice] = &[
-    (1, "whole_run", "the whole run (the paper)"),
-    (
-        2,
-        "sun_up",
-        "only while the sun is above the horizon (electronics that sleep at night)",
-    ),
-    (
-        3,
-        "sleep_when_idle",
-        "mech.P_standby while awake, mech.P_sleep once the axis has been idle (u_cmd = 0, \
-         omega = 0) for mech.sleep_delay",
-    ),
-];
-
-/// `mount.type`: what carries the array.
-pub const MOUNT_TYPES: &[Choice] = &[
-    (
-        1,
-        "tracker",
-        "tilt tracker on the linkage, azimuth following the sun",
-    ),
-    (
-        2,
-        "fixed",
-        "fixed plane (Baseline A): no dynamics, no actuator losses",
-    ),
-];
 
 // Value references: inputs 1–9, parameters 100–199 (by group in tens), calculated
 // parameters 200–209, outputs 300–399.
@@ -133,7 +76,7 @@ fmu_export::declare_variables! {
     #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
     pub struct SkyParams at (params.sky) {
         /// Where the DNI comes from
-        SKY_SOURCE = 110 => source: i32 = 1, "sky.source" .choices(SKY_SOURCES).parameter();
+        SKY_SOURCE = 110 => source: i32 = 1, "sky.source" .choices(SkySource::CHOICES).parameter();
         /// DNI at solar noon; <= 0 selects raw Meinel (sky.I_sc times transmittance)
         SKY_I_PEAK = 111 => i_peak: f64 = 1000.0, "sky.I_peak"
             .unit("W/m2").range(-INF, MAX_IRRADIANCE).parameter();
@@ -186,7 +129,7 @@ fmu_export::declare_variables! {
     #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
     pub struct MountParams at (params.mount) {
         /// Tracker or fixed plane (Baseline A)
-        MOUNT_TYPE = 140 => kind: i32 = 1, "mount.type" .choices(MOUNT_TYPES).parameter();
+        MOUNT_TYPE = 140 => kind: i32 = 1, "mount.type" .choices(MountType::CHOICES).parameter();
         /// Tilt of the fixed plane (mount.type = 2, fixed)
         MOUNT_FIXED_TILT = 141 => fixed_tilt: f64 = 23.5, "mount.fixed_tilt"
             .unit("deg").range(0.0, 90.0).parameter();
@@ -248,10 +191,10 @@ fmu_export::declare_variables! {
             .unit("deg").range(-90.0, 90.0).parameter();
         /// Stick-slip rule of the tilt axis
         MECH_STICTION = 171 => stiction: i32 = 2, "mech.stiction"
-            .choices(STICTION_RULES).parameter();
+            .choices(Stiction::CHOICES).parameter();
         /// When the tracker electronics draw mech.P_standby
         MECH_STANDBY_MODE = 172 => standby_mode: i32 = 1, "mech.standby_mode"
-            .choices(STANDBY_MODES).parameter();
+            .choices(StandbyMode::CHOICES).parameter();
         /// Draw of the tracker electronics while asleep (mech.standby_mode = 3)
         MECH_P_SLEEP = 173 => p_sleep: f64 = 0.35, "mech.P_sleep"
             .unit("W").range(0.0, 1e6).parameter();

@@ -16,7 +16,7 @@ use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 
-use fmu_export::{Choice, FmuModel, ModelInfo, Problem, StepError, Variable, units};
+use fmu_export::{FmuModel, ModelInfo, Problem, StepError, Variable, units};
 
 use crate::{Format, Sample, Site, Weather, WeatherParams, site_problem};
 
@@ -61,17 +61,6 @@ impl<'de, T: Deserialize<'de>> Deserialize<'de> for Shared<T> {
     }
 }
 
-const FORMATS: &[Choice] = &[
-    (0, "auto", "by extension and content"),
-    (1, "tmy3", "NREL TMY3 CSV"),
-    (2, "epw", "EnergyPlus EPW"),
-    (
-        3,
-        "csv",
-        "plain CSV time,dni,dhi,ghi,t_amb,wind_speed[,wind_dir]",
-    ),
-];
-
 fn site(m: &BpvWeather) -> Site {
     m.site.unwrap_or_else(|| m.weather_params().site)
 }
@@ -87,7 +76,7 @@ fmu_export::declare_variables! {
         /// (default: the TMY3 file shipped there, so the FMU runs on its defaults)
         FILE = 100 => file: String = crate::DEFAULT_FILE, "file" .parameter();
         /// File format
-        FORMAT = 101 => format: i32 = 0, "format" .choices(FORMATS).parameter();
+        FORMAT = 101 => format: i32 = 0, "format" .choices(Format::CHOICES).parameter();
         /// Site latitude of a plain CSV, which has no header (site.latitude echoes it;
         /// TMY3 and EPW take their header's)
         CSV_LATITUDE = 110 => csv_latitude: f64 = 23.5, "csv.latitude"
@@ -259,7 +248,7 @@ impl FmuModel for BpvWeather {
         // here what lies around it.
         let mut v = Vec::new();
         if let Some(w) = &self.weather
-            && Format::from_i32(self.params.format) != Some(w.format())
+            && Format::try_from(self.params.format).ok() != Some(w.format())
             && self.params.format != Format::Auto as i32
         {
             v.push(Problem::new(

@@ -53,33 +53,24 @@ pub struct Site {
     pub elevation: f64,
 }
 
-/// The file format (`format`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Format {
-    /// By extension and content.
-    Auto = 0,
-    /// NREL TMY3 CSV.
-    Tmy3 = 1,
-    /// EnergyPlus EPW.
-    Epw = 2,
-    /// Plain CSV `time,dni,dhi,ghi,t_amb,wind_speed[,wind_dir]`.
-    Csv = 3,
+fmu_export::declare_choices! {
+    /// The file format (`format`).
+    #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+    pub enum Format {
+        /// By extension and content.
+        Auto = 0 => "auto", "by extension and content";
+        /// NREL TMY3 CSV.
+        Tmy3 = 1 => "tmy3", "NREL TMY3 CSV";
+        /// EnergyPlus EPW.
+        Epw = 2 => "epw", "EnergyPlus EPW";
+        /// Plain CSV `time,dni,dhi,ghi,t_amb,wind_speed[,wind_dir]`.
+        Csv = 3 => "csv", "plain CSV time,dni,dhi,ghi,t_amb,wind_speed[,wind_dir]";
+    }
 }
 
 impl Format {
     /// The allowed values, for messages and the variable's description.
     pub const ALLOWED: &'static str = "0 (auto), 1 (TMY3), 2 (EPW) or 3 (CSV)";
-
-    /// The format with FMI value `v`.
-    pub fn from_i32(v: i32) -> Option<Self> {
-        match v {
-            0 => Some(Self::Auto),
-            1 => Some(Self::Tmy3),
-            2 => Some(Self::Epw),
-            3 => Some(Self::Csv),
-            _ => None,
-        }
-    }
 
     /// Decide [`Format::Auto`] from the extension and the first two lines: `.epw` or
     /// a `LOCATION` record is EPW, a line 2 beginning `Date (MM/DD/YYYY)` is TMY3, a
@@ -159,7 +150,7 @@ impl WeatherParams {
                 "is empty: name a TMY3, EPW or CSV weather file",
             ));
         }
-        if Format::from_i32(self.format).is_none() {
+        if Format::try_from(self.format).is_err() {
             v.push(Problem::new(
                 "format",
                 self.format,
@@ -191,7 +182,7 @@ impl WeatherParams {
         resources: Result<&Path, &str>,
     ) -> Result<(Weather, Vec<Warning>), WeatherError> {
         let path = resolve_path(&self.file, resources)?;
-        let format = Format::from_i32(self.format).ok_or_else(|| {
+        let format = Format::try_from(self.format).map_err(|_| {
             WeatherError::file(
                 &path.display().to_string(),
                 format!("format = {} must be {}", self.format, Format::ALLOWED),

@@ -262,25 +262,20 @@ impl SubstepInput {
     }
 }
 
-/// The stick-slip rule, parameter `mech.stiction` (§6).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-pub enum Stiction {
-    /// End-of-substep capture, the model's first version ([`capture_substep`]).
-    Capture = 1,
-    /// Event-located stops, the default ([`event_located_substep`]).
-    EventLocated = 2,
+fmu_export::declare_choices! {
+    /// The stick-slip rule, parameter `mech.stiction` (§6).
+    #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+    pub enum Stiction {
+        /// End-of-substep capture, the model's first version ([`capture_substep`]).
+        Capture = 1 => "capture",
+            "end-of-substep capture, the first version (ill-conditioned exposure and duty cycle)";
+        /// Event-located stops, the default ([`event_located_substep`]).
+        EventLocated = 2 => "event_located",
+            "stops located inside the substep by bisection, at most 4 pieces per substep";
+    }
 }
 
 impl Stiction {
-    /// The rule with parameter value `v`.
-    pub fn from_i32(v: i32) -> Option<Self> {
-        match v {
-            1 => Some(Self::Capture),
-            2 => Some(Self::EventLocated),
-            _ => None,
-        }
-    }
-
     /// Whether a substep that starts from (β, ω) is stuck throughout under this rule
     /// ([`stuck_at`] or [`held_at_rest`]). A stuck substep leaves β and ω as they are,
     /// so with held inputs every following substep is stuck too.
@@ -1163,9 +1158,9 @@ mod tests {
         assert!(a.stuck && b.stuck);
         assert_eq!(a.y.map(f64::to_bits), b.y.map(f64::to_bits));
         assert_eq!(a.y.map(f64::to_bits), c.map(f64::to_bits));
-        assert_eq!(Stiction::from_i32(1), Some(Stiction::Capture));
-        assert_eq!(Stiction::from_i32(2), Some(Stiction::EventLocated));
-        assert_eq!(Stiction::from_i32(0), None);
+        assert_eq!(Stiction::try_from(1), Ok(Stiction::Capture));
+        assert_eq!(Stiction::try_from(2), Ok(Stiction::EventLocated));
+        assert!(Stiction::try_from(0).is_err());
     }
 
     #[test]

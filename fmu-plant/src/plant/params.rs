@@ -11,55 +11,43 @@ use crate::physics::sun::Site;
 
 use super::PlantParams;
 
-/// Where the DNI comes from (`sky.source`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum SkySource {
-    /// Clear-sky Meinel model (§3).
-    ClearSky = 1,
-    /// The `dni_in` input (measured or TMY data).
-    Input = 2,
-}
-
-impl SkySource {
-    /// The item with FMI enumeration value `v`.
-    pub fn from_i32(v: i32) -> Option<Self> {
-        match v {
-            1 => Some(Self::ClearSky),
-            2 => Some(Self::Input),
-            _ => None,
-        }
+fmu_export::declare_choices! {
+    /// Where the DNI comes from (`sky.source`).
+    #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+    pub enum SkySource {
+        /// Clear-sky Meinel model (§3).
+        ClearSky = 1 => "clear_sky",
+            "clear-sky Meinel DNI, normalised to sky.I_peak at solar noon";
+        /// The `dni_in` input (measured or TMY data).
+        Input = 2 => "input", "DNI from the dni_in input (measured or TMY data)";
     }
 }
 
-/// What carries the array (`mount.type`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum MountType {
-    /// Single-axis tilt tracker with the linkage and servo (the azimuth follows the sun).
-    Tracker = 1,
-    /// Fixed plane (Baseline A): no dynamics, no actuator losses.
-    Fixed = 2,
-}
-
-impl MountType {
-    /// The item with FMI enumeration value `v`.
-    pub fn from_i32(v: i32) -> Option<Self> {
-        match v {
-            1 => Some(Self::Tracker),
-            2 => Some(Self::Fixed),
-            _ => None,
-        }
+fmu_export::declare_choices! {
+    /// What carries the array (`mount.type`).
+    #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+    pub enum MountType {
+        /// Single-axis tilt tracker with the linkage and servo (the azimuth follows the sun).
+        Tracker = 1 => "tracker", "tilt tracker on the linkage, azimuth following the sun";
+        /// Fixed plane (Baseline A): no dynamics, no actuator losses.
+        Fixed = 2 => "fixed", "fixed plane (Baseline A): no dynamics, no actuator losses";
     }
 }
 
-/// When the tracker draws its standby power (`mech.standby_mode`, §7).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum StandbyMode {
-    /// The whole run (the paper).
-    WholeRun = 1,
-    /// Only while the sun is above the horizon (electronics that sleep at night).
-    SunUp = 2,
-    /// While awake; `mech.P_sleep` once the axis has been idle for `mech.sleep_delay`.
-    SleepWhenIdle = 3,
+fmu_export::declare_choices! {
+    /// When the tracker draws its standby power (`mech.standby_mode`, §7).
+    #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+    pub enum StandbyMode {
+        /// The whole run (the paper).
+        WholeRun = 1 => "whole_run", "the whole run (the paper)";
+        /// Only while the sun is above the horizon (electronics that sleep at night).
+        SunUp = 2 => "sun_up",
+            "only while the sun is above the horizon (electronics that sleep at night)";
+        /// While awake; `mech.P_sleep` once the axis has been idle for `mech.sleep_delay`.
+        SleepWhenIdle = 3 => "sleep_when_idle",
+            "mech.P_standby while awake, mech.P_sleep once the axis has been idle (u_cmd = 0, \
+             omega = 0) for mech.sleep_delay";
+    }
 }
 
 impl PlantParams {
@@ -99,16 +87,12 @@ impl PlantParams {
 
     /// When the standby power is drawn; an invalid value reads as the default.
     pub fn standby_mode(&self) -> StandbyMode {
-        match self.mech.standby_mode {
-            2 => StandbyMode::SunUp,
-            3 => StandbyMode::SleepWhenIdle,
-            _ => StandbyMode::WholeRun,
-        }
+        StandbyMode::try_from(self.mech.standby_mode).unwrap_or(StandbyMode::WholeRun)
     }
 
     /// The stick-slip rule; an invalid value reads as the default (validation reports it).
     pub fn stiction(&self) -> Stiction {
-        Stiction::from_i32(self.mech.stiction).unwrap_or(Stiction::EventLocated)
+        Stiction::try_from(self.mech.stiction).unwrap_or(Stiction::EventLocated)
     }
 
     /// The culture on the aperture.
@@ -134,12 +118,12 @@ impl PlantParams {
 
     /// The mount; an invalid value reads as the tracker (validation reports it).
     pub fn mount(&self) -> MountType {
-        MountType::from_i32(self.mount.kind).unwrap_or(MountType::Tracker)
+        MountType::try_from(self.mount.kind).unwrap_or(MountType::Tracker)
     }
 
     /// The DNI source; an invalid value reads as clear sky (validation reports it).
     pub fn source(&self) -> SkySource {
-        SkySource::from_i32(self.sky.source).unwrap_or(SkySource::ClearSky)
+        SkySource::try_from(self.sky.source).unwrap_or(SkySource::ClearSky)
     }
 }
 
