@@ -8,6 +8,10 @@ use serde::{Deserialize, Serialize};
 
 use fmu_export::Problem;
 
+pub mod variables;
+
+pub use variables::{ControllerInputs, ControllerParams};
+
 /// Samples within this fraction of `Ts` of a step boundary count as lying on it, so a
 /// master whose clock has drifted by round-off neither skips nor doubles a sample.
 /// 1e-6 s at Ts = 1 s: far above f64 round-off at t ≈ 1e5 s (≈ 1e-11 s per operation),
@@ -52,8 +56,6 @@ impl Mode {
         self as i32
     }
 }
-
-pub use crate::fmu::{ControllerInputs, ControllerParams};
 
 impl ControllerParams {
     /// The control law; an invalid value reads as dual mode (validation reports it).

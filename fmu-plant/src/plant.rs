@@ -24,15 +24,16 @@ use crate::physics::clamp;
 use crate::physics::dynamics;
 use crate::physics::irradiance::{clear_sky_dni, external_dni};
 
-pub use crate::fmu::{
-    ArrayParams, BioParams, LinkageParams, MechParams, MountParams, PlantInputs, PlantOutputs,
-    PlantParams, SensorParams, SiteParams, SkyParams,
-};
-
 mod cache;
 pub mod params;
 mod step;
 pub mod validate;
+pub mod variables;
+
+pub use variables::{
+    ArrayParams, BioParams, LinkageParams, MechParams, MountParams, PlantInputs, PlantOutputs,
+    PlantParams, SensorParams, SiteParams, SkyParams,
+};
 
 use cache::{DarkFixedPoint, Day, LastS, Light, Optics, StageMemo};
 use params::Derived;

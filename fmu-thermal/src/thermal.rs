@@ -1,6 +1,6 @@
 //! The BpvThermal model: parameters, inputs, state and outputs around the heat
 //! balance of [`crate::physics`]. No FMI types except [`fmu_export::Problem`]; the
-//! variables themselves are declared in [`crate::fmu`].
+//! variables themselves are declared in [`variables`], which the FMI face serves.
 //!
 //! One communication step is cut into RK4 substeps aligned to `startTime + k·h`, as
 //! the plant does ([`fmu_export::substeps`]): a step that ends off the grid ends with one shorter substep and the
@@ -13,7 +13,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::physics::{Cooling, Drive, HeatBalance, RK4_STABLE, SIGMA, f_t, surface_area};
 
-pub use crate::fmu::{ThermalInputs, ThermalParams};
+pub mod variables;
+
+pub use variables::{ThermalInputs, ThermalParams};
 
 /// Physical range of the input `I_eff`, W/m² (the plant's I_eff is at most a few
 /// hundred; ten suns leaves room for any concentrator).
