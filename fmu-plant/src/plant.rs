@@ -7,10 +7,10 @@
 //! - [`validate`]: the rules that relate several parameters;
 //! - `step`: time slicing into RK4 substeps aligned to `startTime + k·h` (MODEL.md §6),
 //!   and the substep itself;
-//! - `cache`: what is kept between substeps because it is expensive and a pure
-//!   function of its key (the day's sun constants and dark window, the optics of stage
-//!   times, the last I_eff evaluation, the last actuator displacement), each with the
-//!   inputs its key covers.
+//! - `optics`: the light at given times and what is kept between substeps because it is
+//!   expensive and a pure function of its key (the day's sun constants and dark window,
+//!   the optics of stage times, the last I_eff evaluation, the last actuator
+//!   displacement), each with the inputs its key covers.
 //!
 //! The fast paths (blocks of substeps whose optics are computed together, the rest
 //! block, the dark window) change no bit of the result: the tests step a copy along the
@@ -24,7 +24,7 @@ use crate::physics::clamp;
 use crate::physics::dynamics;
 use crate::physics::irradiance::{clear_sky_dni, external_dni};
 
-mod cache;
+mod optics;
 pub mod params;
 mod step;
 pub mod validate;
@@ -35,7 +35,7 @@ pub use variables::{
     PlantParams, SensorParams, SiteParams, SkyParams,
 };
 
-use cache::{DarkFixedPoint, Day, LastS, Light, Optics, StageMemo};
+use optics::{DarkFixedPoint, Day, LastS, Light, Optics, StageMemo};
 use params::Derived;
 pub use params::{MountType, SkySource, StandbyMode};
 use step::State;

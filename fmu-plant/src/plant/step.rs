@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 use crate::physics::dynamics::{self, Augmented5, Rates, SubstepInput};
 use crate::physics::irradiance::external_dni;
 
-use super::cache::{DarkFixedPoint, Light, Optics, bio_response, optics_at};
+use super::optics::{DarkFixedPoint, Light, Optics, bio_response, optics_at};
 use super::params::{Derived, StandbyMode};
 use super::{MountType, Plant, SkySource};
 

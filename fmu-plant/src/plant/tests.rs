@@ -1,7 +1,7 @@
 //! Tests of the composed plant: the paper's Baseline A, energy bookkeeping, time
 //! slicing, robustness by day and night, validation.
 
-use super::cache::Dark;
+use super::optics::Dark;
 use super::*;
 
 fn fixed() -> Plant {

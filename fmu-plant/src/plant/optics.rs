@@ -1,5 +1,7 @@
-//! What the plant keeps between substeps because it is expensive and a pure function of
-//! its key. Each cache says which inputs its key covers; the tests change every input
+//! The optics pipeline: the light on the array and the sensor at given times, and what
+//! the plant keeps between substeps because it is expensive and a pure function of its
+//! key (the day's sun constants and dark window, the optics of stage times, the last
+//! I_eff evaluation, the last actuator displacement). Each cache says which inputs its key covers; the tests change every input
 //! that feeds a cached quantity and check that the cache follows.
 
 use crate::physics::irradiance::{
