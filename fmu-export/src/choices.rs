@@ -5,7 +5,7 @@
 use crate::model::{Choice, choice_list};
 
 /// A value that is none of an enum's choices (what `TryFrom<i32>` of a
-/// [`declare_choices!`] enum refuses).
+/// [`declare_choices!`](crate::declare_choices) enum refuses).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct UnknownChoice {
     /// The refused value.

@@ -19,7 +19,7 @@
 //! states it handed out (see [`Instance::set_state`]).
 //!
 //! By job: this file the C types, the master's logger and the shared pointer
-//! handling ([`with_instance`], the slices); `lifetime` inquiry, instantiation and
+//! handling (`with_instance`, the slices); `lifetime` inquiry, instantiation and
 //! the calls without arguments, `variables` fmi2Get*/fmi2Set*, `fmu_state` the FMU
 //! states, `cosim` fmi2DoStep, the status queries and the capabilities declared
 //! false. Each `unsafe fn` there keeps this contract.
