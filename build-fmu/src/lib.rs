@@ -19,6 +19,8 @@ pub struct Fmu {
     pub crate_name: &'static str,
     /// The generated description.
     pub description: ModelDescription,
+    /// The FMI 3.0 description of the same model, for its FMI 3.0 archive.
+    pub description3: model_description::fmi3::ModelDescription,
     /// HTML fragment with the model's equations and coupling notes.
     pub documentation: &'static str,
 }
@@ -29,6 +31,7 @@ impl Fmu {
         Self {
             crate_name: "fmu-plant",
             description: fmu_export::model_description::<fmu_plant::Plant>(),
+            description3: fmu_export::fmi3::model_description::<fmu_plant::Plant>(),
             documentation: include_str!("../../fmu-plant/doc/model.html"),
         }
     }
@@ -38,6 +41,7 @@ impl Fmu {
         Self {
             crate_name: "fmu-controller",
             description: fmu_export::model_description::<fmu_controller::Controller>(),
+            description3: fmu_export::fmi3::model_description::<fmu_controller::Controller>(),
             documentation: include_str!("../../fmu-controller/doc/model.html"),
         }
     }
@@ -47,6 +51,7 @@ impl Fmu {
         Self {
             crate_name: "fmu-thermal",
             description: fmu_export::model_description::<fmu_thermal::Thermal>(),
+            description3: fmu_export::fmi3::model_description::<fmu_thermal::Thermal>(),
             documentation: include_str!("../../fmu-thermal/doc/model.html"),
         }
     }
@@ -56,6 +61,7 @@ impl Fmu {
         Self {
             crate_name: "fmu-weather",
             description: fmu_export::model_description::<fmu_weather::BpvWeather>(),
+            description3: fmu_export::fmi3::model_description::<fmu_weather::BpvWeather>(),
             documentation: include_str!("../../fmu-weather/doc/model.html"),
         }
     }

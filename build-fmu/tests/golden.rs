@@ -6,12 +6,15 @@ use build_fmu::{Fmu, ssp};
 use std::path::Path;
 
 fn check(fmu: &Fmu, golden: &str) {
+    compare(&fmu.description.to_xml(), golden);
+}
+
+fn compare(xml: &str, golden: &str) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("..")
         .join(golden);
-    let xml = fmu.description.to_xml();
     if std::env::var_os("UPDATE_GOLDEN").is_some() {
-        std::fs::write(&path, &xml).expect("write golden file");
+        std::fs::write(&path, xml).expect("write golden file");
     }
     let expected = std::fs::read_to_string(&path)
         .unwrap_or_else(|e| panic!("{}: {e} (set UPDATE_GOLDEN=1 to create it)", path.display()));
@@ -49,6 +52,21 @@ fn thermal_description_matches_golden_file() {
 #[test]
 fn weather_description_matches_golden_file() {
     check(&Fmu::weather(), "fmu-weather/modelDescription.xml");
+}
+
+#[test]
+fn fmi3_descriptions_match_golden_files() {
+    for (fmu, dir) in [
+        (Fmu::plant(), "fmu-plant"),
+        (Fmu::controller(), "fmu-controller"),
+        (Fmu::thermal(), "fmu-thermal"),
+        (Fmu::weather(), "fmu-weather"),
+    ] {
+        compare(
+            &fmu.description3.to_xml(),
+            &format!("{dir}/fmi3/modelDescription.xml"),
+        );
+    }
 }
 
 #[test]

@@ -153,7 +153,7 @@ pub fn guid<M: FmuModel>() -> String {
     model_description::<M>().guid
 }
 
-fn unit(u: &crate::model::UnitDef) -> md::Unit {
+pub(crate) fn unit(u: &crate::model::UnitDef) -> md::Unit {
     let nz = |x: i32| (x != 0).then_some(x);
     let b = &u.base;
     md::Unit {
@@ -184,7 +184,7 @@ fn unit(u: &crate::model::UnitDef) -> md::Unit {
 
 /// The description as written, and for a choice its values with their meanings:
 /// `"Where the DNI comes from. 1 = clear_sky: …; 2 = input: …"`.
-fn description(text: &str, ty: VarType) -> String {
+pub(crate) fn description(text: &str, ty: VarType) -> String {
     match ty {
         VarType::Integer {
             choices: Some(list),
@@ -205,7 +205,7 @@ fn description(text: &str, ty: VarType) -> String {
     }
 }
 
-fn causality(c: Causality) -> &'static str {
+pub(crate) fn causality(c: Causality) -> &'static str {
     match c {
         Causality::Parameter => "parameter",
         Causality::CalculatedParameter => "calculatedParameter",
@@ -215,7 +215,7 @@ fn causality(c: Causality) -> &'static str {
     }
 }
 
-fn variability(v: Variability) -> &'static str {
+pub(crate) fn variability(v: Variability) -> &'static str {
     match v {
         Variability::Constant => "constant",
         Variability::Fixed => "fixed",
@@ -225,7 +225,7 @@ fn variability(v: Variability) -> &'static str {
     }
 }
 
-fn initial(i: Initial) -> &'static str {
+pub(crate) fn initial(i: Initial) -> &'static str {
     match i {
         Initial::Exact => "exact",
         Initial::Approx => "approx",

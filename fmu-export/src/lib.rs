@@ -12,6 +12,7 @@ pub mod codec;
 mod declare;
 pub mod description;
 pub mod ffi;
+pub mod fmi3;
 #[cfg(feature = "harness")]
 pub mod harness;
 pub mod instance;

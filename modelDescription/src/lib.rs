@@ -1,12 +1,13 @@
 //! Typed FMI 2.0 model description (`modelDescription.xml`), rendered with serde and
 //! quick-xml, with a lint for the rules the FMI 2.0 standard and its checkers impose,
-//! and a GUID derived from the content.
+//! and a GUID derived from the content; the FMI 3.0 description in [`fmi3`].
 //!
 //! The structs mirror the FMI 2.0 XSD (`fmi2ModelDescription.xsd`): field order is
 //! element order, `@`-prefixed names are attributes.
 #![deny(missing_docs)]
 #![forbid(unsafe_code)]
 
+pub mod fmi3;
 mod lint;
 
 pub use lint::lint;
@@ -448,16 +449,7 @@ impl ModelDescription {
     /// an empty GUID. Deterministic across builds; any interface change changes it.
     pub fn with_guid(mut self) -> Self {
         self.guid.clear();
-        let h = fnv1a_128(self.to_xml().as_bytes());
-        let hex = format!("{h:032x}");
-        self.guid = format!(
-            "{{{}-{}-{}-{}-{}}}",
-            &hex[0..8],
-            &hex[8..12],
-            &hex[12..16],
-            &hex[16..20],
-            &hex[20..32]
-        );
+        self.guid = guid_text(fnv1a_128(self.to_xml().as_bytes()));
         self
     }
 
@@ -469,6 +461,19 @@ impl ModelDescription {
             .position(|v| v.value_reference == value_reference)
             .map(|i| i + 1)
     }
+}
+
+/// A 128-bit hash in GUID form, `{8-4-4-4-12}` hex digits.
+fn guid_text(h: u128) -> String {
+    let hex = format!("{h:032x}");
+    format!(
+        "{{{}-{}-{}-{}-{}}}",
+        &hex[0..8],
+        &hex[8..12],
+        &hex[12..16],
+        &hex[16..20],
+        &hex[20..32]
+    )
 }
 
 /// 128-bit FNV-1a (stable, dependency-free; collisions are irrelevant here since the
