@@ -203,6 +203,25 @@ consistency between parameters is checked by
     )
 }
 
+/// The page of the FMI 3.0 archive: the same model and variables, saying which
+/// standard the archive implements and naming FMI 3.0's functions.
+pub fn index_html_fmi3(fmu: &Fmu) -> String {
+    let id = escape(fmu.model_identifier());
+    let fmi2 = format!(
+        "<p>FMI 2.0 co-simulation, model identifier <code>{id}</code>, GUID <code>{}</code>.",
+        escape(&fmu.description.guid)
+    );
+    let fmi3 = format!(
+        "<p>FMI 3.0 co-simulation (this archive, <code>fmi3/{id}.fmu</code>; its FMI 2.0 \
+         twin <code>{id}.fmu</code> has the same model and variables), model identifier \
+         <code>{id}</code>, instantiationToken <code>{}</code>. FMI 3.0 adds the \
+         independent variable <code>time</code> (value reference 0); the Real variables \
+         below are <code>Float64</code>, the Integer ones <code>Int32</code>.",
+        escape(&fmu.description3.instantiation_token)
+    );
+    fmu_export::fmi3::ffi::fmi3_message(&index_html(fmu).replacen(&fmi2, &fmi3, 1))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -224,6 +243,24 @@ mod tests {
                     fmu.model_identifier()
                 );
             }
+        }
+    }
+
+    #[test]
+    fn each_page_says_which_standard_its_archive_implements() {
+        for fmu in [
+            Fmu::plant(),
+            Fmu::controller(),
+            Fmu::thermal(),
+            Fmu::weather(),
+        ] {
+            let (two, three) = (index_html(&fmu), index_html_fmi3(&fmu));
+            assert!(two.contains("<p>FMI 2.0 co-simulation, model identifier"));
+            assert!(!two.contains("FMI 3.0"));
+            assert!(three.contains("<p>FMI 3.0 co-simulation (this archive"));
+            assert!(three.contains(&fmu.description3.instantiation_token));
+            assert!(!three.contains(&fmu.description.guid));
+            assert!(!three.contains("fmi2"), "{}", fmu.model_identifier());
         }
     }
 

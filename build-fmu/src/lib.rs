@@ -141,6 +141,29 @@ pub const WIN64: Platform = Platform {
     glibc: None,
 };
 
+/// FMI 3.0's name for [`LINUX64`]'s binaries (`binaries/x86_64-linux/`), the same
+/// build otherwise.
+pub const X86_64_LINUX: Platform = Platform {
+    fmi_name: "x86_64-linux",
+    ..LINUX64
+};
+
+/// [`X86_64_LINUX`] linked like [`LINUX64_HOST`], where cargo-zigbuild is missing.
+pub const X86_64_LINUX_HOST: Platform = Platform {
+    fmi_name: "x86_64-linux",
+    ..LINUX64_HOST
+};
+
+/// FMI 3.0's name for [`WIN64`]'s binaries (`binaries/x86_64-windows/`).
+pub const X86_64_WINDOWS: Platform = Platform {
+    fmi_name: "x86_64-windows",
+    ..WIN64
+};
+
+/// The folder under `target/fmu/` that holds the FMI 3.0 archives, beside the FMI
+/// 2.0 ones of the same names.
+pub const FMI3_DIR: &str = "fmi3";
+
 /// The Rust target of the win64 binaries: the GNU ABI, so that the MinGW-w64 linker
 /// of a Linux distribution links them (no MSVC needed).
 pub const WIN64_TARGET: &str = "x86_64-pc-windows-gnu";
@@ -364,6 +387,16 @@ mod tests {
             Some("aarch64-unknown-linux-gnu.2.17")
         );
         assert_eq!(WIN64.cargo_target().as_deref(), Some(WIN64_TARGET));
+        assert_eq!(
+            X86_64_LINUX.archive_path("BpvPlant"),
+            "binaries/x86_64-linux/BpvPlant.so"
+        );
+        assert_eq!(
+            X86_64_WINDOWS.archive_path("BpvPlant"),
+            "binaries/x86_64-windows/BpvPlant.dll"
+        );
+        assert_eq!(X86_64_LINUX.cargo_target(), LINUX64.cargo_target());
+        assert_eq!(X86_64_LINUX_HOST.cargo_target(), None);
         assert_eq!(LINUX64_HOST.cargo_target(), None);
     }
 

@@ -2,7 +2,8 @@
 //! packages `target/fmu/BpvPlant.fmu`, `target/fmu/BpvController.fmu`,
 //! `target/fmu/BpvThermal.fmu`, `target/fmu/BpvWeather.fmu` (with the weather file
 //! of `fmu-weather/resources/` in its `resources/`) and the SSP systems
-//! `target/fmu/BpvSystem.ssp`, `BpvSystemWeather.ssp` and `BpvSystemThermal.ssp`.
+//! `target/fmu/BpvSystem.ssp`, `BpvSystemWeather.ssp` and `BpvSystemThermal.ssp`, and
+//! the FMI 3.0 twins of the four FMUs in `target/fmu/fmi3/`.
 //!
 //! The model descriptions come from the model crates, used as libraries; nothing is
 //! loaded at run time. The lint runs first, so an illegal description never ships.
@@ -16,9 +17,9 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
 use build_fmu::{
-    AARCH64, AARCH64_SKIP_FILE, Fmu, GLIBC_SKIP_FILE, LINUX64, LINUX64_HOST, Platform, WIN64,
-    WIN64_SKIP_FILE, aarch64_unavailable, docs, reference, ssp, win64_unavailable, write_zip,
-    zigbuild,
+    AARCH64, AARCH64_SKIP_FILE, FMI3_DIR, Fmu, GLIBC_SKIP_FILE, LINUX64, LINUX64_HOST, Platform,
+    WIN64, WIN64_SKIP_FILE, X86_64_LINUX, X86_64_LINUX_HOST, X86_64_WINDOWS, aarch64_unavailable,
+    docs, reference, ssp, win64_unavailable, write_zip, zigbuild,
 };
 
 fn main() -> ExitCode {
@@ -40,7 +41,8 @@ fn run() -> Result<(), String> {
         .map(PathBuf::from)
         .unwrap_or_else(|| root.join("target"));
     let out = target.join("fmu");
-    std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let out3 = out.join(FMI3_DIR);
+    std::fs::create_dir_all(&out3).map_err(|e| format!("{}: {e}", out3.display()))?;
 
     let fmus = [
         Fmu::plant(),
@@ -71,9 +73,16 @@ fn run() -> Result<(), String> {
     };
     record(&out.join(GLIBC_SKIP_FILE), zig.as_ref().err().cloned())?;
     let mut platforms = vec![linux64];
+    // FMI 3.0's platform tuples for the same two builds; no aarch64-linux there yet.
+    let mut platforms3 = vec![if zig.is_ok() {
+        X86_64_LINUX
+    } else {
+        X86_64_LINUX_HOST
+    }];
     let win64 = win64_unavailable();
     if win64.is_none() {
         platforms.push(WIN64);
+        platforms3.push(X86_64_WINDOWS);
     } else if let Some(reason) = &win64 {
         println!("build-fmu: no win64 binaries: {reason}");
     }
@@ -92,7 +101,8 @@ fn run() -> Result<(), String> {
             fmu.description.to_xml().into_bytes(),
         )];
         for platform in &platforms {
-            let lib = build_shared_library(&root, &target, fmu.crate_name, platform, &zig)?;
+            let lib =
+                build_shared_library(&root, &target, fmu.crate_name, platform, &zig, "export")?;
             let binary = std::fs::read(&lib).map_err(|e| format!("{}: {e}", lib.display()))?;
             files.push((platform.archive_path(id), binary));
         }
@@ -121,6 +131,34 @@ fn run() -> Result<(), String> {
             path.display(),
             names.join(", "),
             fmu.description.guid
+        );
+        // The FMI 3.0 twin: the same model built with the FMI 3.0 C API, the same
+        // documentation (naming its standard), reference results and resources.
+        let mut files3 = vec![(
+            "modelDescription.xml".to_owned(),
+            fmu.description3.to_xml().into_bytes(),
+        )];
+        for platform in &platforms3 {
+            let lib =
+                build_shared_library(&root, &target, fmu.crate_name, platform, &zig, "export3")?;
+            let binary = std::fs::read(&lib).map_err(|e| format!("{}: {e}", lib.display()))?;
+            files3.push((platform.archive_path(id), binary));
+        }
+        for (name, data) in &files {
+            if name == "documentation/index.html" {
+                files3.push((name.clone(), docs::index_html_fmi3(fmu).into_bytes()));
+            } else if !name.starts_with("binaries/") && name != "modelDescription.xml" {
+                files3.push((name.clone(), data.clone()));
+            }
+        }
+        let path = out3.join(format!("{id}.fmu"));
+        write_zip(&path, &files3)?;
+        let names: Vec<_> = platforms3.iter().map(|p| p.fmi_name).collect();
+        println!(
+            "wrote {} ({}; instantiationToken {})",
+            path.display(),
+            names.join(", "),
+            fmu.description3.instantiation_token
         );
     }
     let plant = std::fs::read(out.join("BpvPlant.fmu")).map_err(|e| e.to_string())?;
@@ -166,7 +204,8 @@ fn run() -> Result<(), String> {
     Ok(())
 }
 
-/// `cargo rustc --release -p <crate> --features export --crate-type cdylib [--target]`:
+/// `cargo rustc --release -p <crate> --features <export|export3> --crate-type cdylib
+/// [--target]`:
 /// the model crates are plain rlibs otherwise, so both can be linked into one test
 /// binary. Only the one cdylib is built per target, none of the workspace's tests.
 fn build_shared_library(
@@ -175,6 +214,7 @@ fn build_shared_library(
     crate_name: &str,
     platform: &Platform,
     zig: &Result<PathBuf, String>,
+    feature: &str,
 ) -> Result<PathBuf, String> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let mut command = match (platform.glibc, zig) {
@@ -198,7 +238,7 @@ fn build_shared_library(
     command
         .current_dir(root)
         .args(["rustc", "--release", "--lib", "-p", crate_name])
-        .args(["--features", "export", "--crate-type", "cdylib"])
+        .args(["--features", feature, "--crate-type", "cdylib"])
         .env("CARGO_TARGET_DIR", target);
     if let Some(triple) = platform.cargo_target() {
         command.args(["--target", &triple]);

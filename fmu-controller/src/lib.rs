@@ -18,3 +18,5 @@ pub use controller::{
 // lives in fmu-export.
 #[cfg(feature = "export")]
 fmu_export::export_fmu!(Controller);
+#[cfg(feature = "export3")]
+fmu_export::export_fmu3!(Controller);

@@ -21,3 +21,5 @@ pub use plant::{MountType, Plant, PlantInputs, PlantOutputs, PlantParams, SkySou
 // lives in fmu-export.
 #[cfg(feature = "export")]
 fmu_export::export_fmu!(Plant);
+#[cfg(feature = "export3")]
+fmu_export::export_fmu3!(Plant);

@@ -21,3 +21,5 @@ pub use thermal::{StepFailure, Thermal, ThermalInputs, ThermalOutputs, ThermalPa
 // lives in fmu-export.
 #[cfg(feature = "export")]
 fmu_export::export_fmu!(Thermal);
+#[cfg(feature = "export3")]
+fmu_export::export_fmu3!(Thermal);

@@ -39,6 +39,8 @@ pub use series::{HOURS, OutOfRange, Sample, Series, YEAR};
 // lives in fmu-export.
 #[cfg(feature = "export")]
 fmu_export::export_fmu!(BpvWeather);
+#[cfg(feature = "export3")]
+fmu_export::export_fmu3!(BpvWeather);
 
 /// The site of the weather data, from the file header (TMY3, EPW).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
