@@ -1,0 +1,160 @@
+"""The x86_64-windows binaries of the FMI 3.0 archives (target/fmu/fmi3/), as
+test_windows.py checks the FMI 2.0 ones: the DLL exports exactly the functions of
+fmi3FunctionTypes.h and imports only Windows system DLLs, and a C master written against
+the FMI 3.0 headers (tests/windows/fmi3_master.c), built with MinGW-w64 and with the
+host's gcc, runs the coupled design day under Wine and natively: Windows agrees with
+x86_64-linux within 1e-6 relative on E_net and exactly on the switches, and the native
+run gives the FMPy master's FMI 2.0 figures exactly. Skipped with build-fmu's reason
+where there are no Windows binaries."""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import shutil
+import subprocess
+import zipfile
+from pathlib import Path
+
+import pytest
+
+from experiments.fmi3 import FMI3_DIR
+from experiments.master import run as fmpy_run
+from test_windows import (BUILD, MINGW_GCC, RTOL, WINDOWS_SYSTEM_DLLS, WINE, exported_names,
+                          objdump, wine_path, win64_skip_reason)
+
+ROOT = Path(__file__).resolve().parents[1]
+MASTER_C = ROOT / "tests" / "windows" / "fmi3_master.c"
+PLATFORMS = {"x86_64-linux": "so", "x86_64-windows": "dll"}
+
+
+def fmi3_headers() -> Path:
+    """The FMI 3.0 headers in the fmi-sys crate's sources, located through cargo."""
+    cargo = os.environ.get("CARGO") or shutil.which("cargo") or str(Path.home() / ".cargo/bin/cargo")
+    meta = json.loads(subprocess.run([cargo, "metadata", "--format-version", "1", "--locked"],
+                                     cwd=ROOT, check=True, capture_output=True, text=True,
+                                     timeout=600).stdout)
+    for package in meta["packages"]:
+        if package["name"] == "fmi-sys":
+            headers = Path(package["manifest_path"]).parent / "fmi-standard3" / "headers"
+            if (headers / "fmi3FunctionTypes.h").is_file():
+                return headers
+    pytest.fail("the FMI 3.0 headers were not found in the fmi-sys crate's sources")
+
+
+class Unpacked:
+    def __init__(self, model: str, out: Path):
+        path = FMI3_DIR / f"{model}.fmu"
+        if not path.is_file():
+            pytest.fail(f"{path} is missing: build the FMUs first (`cargo run --release -p build-fmu`)")
+        with zipfile.ZipFile(path) as z:
+            if f"binaries/x86_64-windows/{model}.dll" not in z.namelist():
+                pytest.skip(f"no Windows binaries: {win64_skip_reason() or 'rebuild the FMUs'}")
+            z.extractall(out)
+        from fmpy import read_model_description
+        md = read_model_description(str(out / "modelDescription.xml"))
+        self.id, self.dir, self.token = model, out, md.instantiationToken
+        self.start, self.stop = md.defaultExperiment.startTime, md.defaultExperiment.stopTime
+        self.vr = {v.name: v.valueReference for v in md.modelVariables}
+
+    def binary(self, platform: str) -> Path:
+        return self.dir / "binaries" / platform / f"{self.id}.{PLATFORMS[platform]}"
+
+
+@pytest.fixture(scope="module")
+def pair(tmp_path_factory) -> tuple[Unpacked, Unpacked]:
+    if win64_skip_reason() is not None:
+        pytest.skip(f"no Windows binaries: {win64_skip_reason()}")
+    return tuple(Unpacked(m, tmp_path_factory.mktemp(f"fmi3-{m}")) for m in ("BpvPlant", "BpvController"))
+
+
+@pytest.mark.parametrize("model", ["BpvPlant", "BpvController", "BpvThermal", "BpvWeather"])
+def test_dll_exports_exactly_the_fmi3_functions(model, tmp_path):
+    if win64_skip_reason() is not None:
+        pytest.skip(f"no Windows binaries: {win64_skip_reason()}")
+    fmu = Unpacked(model, tmp_path)
+    expected = set(re.findall(r"\b(fmi3\w+)TYPE\b", (fmi3_headers() / "fmi3FunctionTypes.h").read_text()))
+    assert len(expected) == 75
+    dump = objdump(fmu.binary("x86_64-windows"))
+    names = exported_names(dump)
+    assert names == expected, (names - expected, expected - names)
+    imported = {line.split(":", 1)[1].strip().lower() for line in dump.splitlines()
+                if line.strip().startswith("DLL Name:")}
+    assert imported <= WINDOWS_SYSTEM_DLLS, imported - WINDOWS_SYSTEM_DLLS
+
+
+@pytest.fixture(scope="module")
+def masters3():
+    """The FMI 3.0 C master for both platforms and a Wine environment of its own."""
+    if win64_skip_reason() is not None:
+        pytest.skip(f"no Windows binaries: {win64_skip_reason()}")
+    for tool, package in ((MINGW_GCC, "gcc-mingw-w64-x86-64"), (str(WINE), "wine64")):
+        if shutil.which(tool) is None:
+            pytest.skip(f"{tool} is not installed (Debian package {package}; `make deps` installs it)")
+    BUILD.mkdir(parents=True, exist_ok=True)
+    flags = ["-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", f"-I{fmi3_headers()}"]
+    linux, windows = BUILD / "fmi3_master", BUILD / "fmi3_master.exe"
+    subprocess.run(["gcc", *flags, str(MASTER_C), "-ldl", "-o", str(linux)], check=True)
+    subprocess.run([MINGW_GCC, *flags, "-static", str(MASTER_C), "-o", str(windows)], check=True)
+    env = dict(os.environ, WINEPREFIX=str(BUILD / "wineprefix3"), WINEDEBUG="-all",
+               WINEDLLOVERRIDES="mscoree,mshtml=")
+    wineserver = str(WINE.with_name("wineserver64"))
+    (BUILD / "wineprefix3").mkdir(exist_ok=True)
+    subprocess.run([wineserver, "-p"], env=env, check=True)
+    try:
+        subprocess.run([str(WINE), "wineboot"], env=env, check=True, timeout=600,
+                       stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                       stderr=subprocess.DEVNULL)
+        yield {"x86_64-linux": [str(linux)], "x86_64-windows": [str(WINE), str(windows)]}, env
+    finally:
+        subprocess.run([wineserver, "-k"], env=env, check=False)
+
+
+def run3(masters3, platform: str, args: list) -> tuple[dict[str, str], list[str]]:
+    cmds, env = masters3
+    win = platform == "x86_64-windows"
+    cmd = cmds[platform] + [(wine_path(a) if win else str(a)) if isinstance(a, Path) else str(a)
+                            for a in args]
+    out = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=600)
+    if out.returncode != 0:
+        pytest.fail(f"{platform} FMI 3.0 master {args[0]} exited with {out.returncode}\n"
+                    f"stdout:\n{out.stdout}\nstderr:\n{out.stderr}")
+    values, logs = {}, []
+    for line in out.stdout.splitlines():
+        if line.startswith("log: "):
+            logs.append(line)
+        elif "=" in line:
+            name, value = line.split("=", 1)
+            values[name] = value
+    return values, logs
+
+
+def test_coupled_design_day_agrees_with_x86_64_linux_and_fmi2(pair, masters3, fmu_files):
+    plant, controller = pair
+    keys = [f"plant.{n}={plant.vr[n]}" for n in
+            ("I_av", "beta", "sun_zenith", "u_cmd", "E_net", "linkage.beta_min", "linkage.beta_max")]
+    keys += [f"controller.{n}={controller.vr[n]}" for n in
+             ("I_av", "beta", "sun_zenith", "u_cmd", "switches", "beta_min", "beta_max")]
+    results = {p: run3(masters3, p, ["coupled", plant.binary(p), plant.token, controller.binary(p),
+                                     controller.token, plant.start, plant.stop, *keys])[0]
+               for p in PLATFORMS}
+    print("FMI 3.0 coupled design day:", results)
+    linux, windows = results["x86_64-linux"], results["x86_64-windows"]
+    a, b = float(linux["E_net"]), float(windows["E_net"])
+    assert abs(a - b) <= RTOL * max(abs(a), abs(b)), (a, b)
+    assert int(linux["switches"]) == int(windows["switches"])
+    reference = fmpy_run(fmu_files, "dual")     # the FMI 2.0 FMUs through FMPy
+    assert a == reference.E_net
+    assert int(linux["switches"]) == reference.switches > 0
+
+
+def test_wrong_token_and_illegal_sequence_are_refused_under_wine(pair, masters3):
+    plant, _ = pair
+    dll = plant.binary("x86_64-windows")
+    values, logs = run3(masters3, "x86_64-windows", ["wrong-token", dll, plant.token])
+    assert values == {"wrong_token": "refused", "right_token": "accepted"}
+    assert any("instantiationToken" in line and "does not match" in line for line in logs), logs
+    values, logs = run3(masters3, "x86_64-windows", ["bad-sequence", dll, plant.token])
+    assert values == {"doStep_before_initialization": "fmi3Error"}
+    assert any("fmi3DoStep: illegal call sequence" in line for line in logs), logs
