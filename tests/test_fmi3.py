@@ -6,6 +6,7 @@ for bit; FMU states, serialization and reset behave as in FMI 2.0."""
 
 from __future__ import annotations
 
+import subprocess
 import zipfile
 from pathlib import Path
 
@@ -101,6 +102,23 @@ def test_archive_has_the_fmi_3_platforms_and_says_its_standard(model):
     assert "<p>FMI 3.0 co-simulation (this archive" in page
     with zipfile.ZipFile(FMUS[model]) as z:
         assert "<p>FMI 2.0 co-simulation, model identifier" in z.read("documentation/index.html").decode()
+
+
+@pytest.mark.parametrize("model", sorted(FMUS))
+def test_x86_64_linux_exports_the_fmi3_functions_and_needs_no_glibc_newer_than_2_17(model, tmp_path):
+    """As test_linux_binaries.py checks linux64: the same glibc 2.17 link, and the FMI 3.0
+    symbols instead of FMI 2.0's."""
+    from test_linux_binaries import GLIBC_SKIP, glibc_versions, too_new
+    with zipfile.ZipFile(_fmu3(model)) as z:
+        so = Path(z.extract(f"binaries/x86_64-linux/{model}.so", tmp_path))
+    dump = subprocess.run(["objdump", "-T", str(so)], check=True, capture_output=True,
+                          text=True).stdout
+    why = GLIBC_SKIP.read_text().strip() if GLIBC_SKIP.is_file() else None
+    assert glibc_versions(dump), f"{model}: no GLIBC versions read"
+    assert too_new(dump) == {}, f"{model}: {too_new(dump)}" + (f" (build-fmu: {why})" if why else "")
+    exported = {line.split()[-1] for line in dump.splitlines()
+                if " .text" in line and line.split()[-1].startswith(("fmi2", "fmi3"))}
+    assert len(exported) == 75 and all(n.startswith("fmi3") for n in exported), sorted(exported)
 
 
 def _assert_same(r2, r3):

@@ -4,7 +4,8 @@
 //! A model implements [`FmuModel`] (a variable table, validation, initialisation and a
 //! step) and invokes [`export_fmu!`] once; this crate supplies the 34 C functions, the
 //! state machine ([`instance::allowed`]), GUID check, logging, panic containment and
-//! FMU-state serialization.
+//! FMU-state serialization. [`export_fmu3!`] exports the same model through the FMI 3.0
+//! co-simulation API instead ([`fmi3`]), over the same instance.
 #![deny(missing_docs)]
 #![deny(unsafe_op_in_unsafe_fn)]
 
