@@ -96,6 +96,7 @@ const RENAMES: &[(&str, &str)] = &[
     ("fmi2SerializedFMUstateSize", "fmi3SerializedFMUStateSize"),
     ("fmi2SerializeFMUstate", "fmi3SerializeFMUState"),
     ("fmi2DeSerializeFMUstate", "fmi3DeserializeFMUState"),
+    ("fmi2Instantiate", "fmi3InstantiateCoSimulation"),
     ("fmuResourceLocation", "resourcePath"),
     ("FMUstate", "FMUState"),
     ("a Real variable", "a Float64 variable"),
