@@ -19,6 +19,8 @@ pub struct Fmu {
     pub crate_name: &'static str,
     /// The generated description.
     pub description: ModelDescription,
+    /// The FMI 3.0 description of the same model, for its FMI 3.0 archive.
+    pub description3: model_description::fmi3::ModelDescription,
     /// HTML fragment with the model's equations and coupling notes.
     pub documentation: &'static str,
 }
@@ -29,6 +31,7 @@ impl Fmu {
         Self {
             crate_name: "fmu-plant",
             description: fmu_export::model_description::<fmu_plant::Plant>(),
+            description3: fmu_export::fmi3::model_description::<fmu_plant::Plant>(),
             documentation: include_str!("../../fmu-plant/doc/model.html"),
         }
     }
@@ -38,6 +41,7 @@ impl Fmu {
         Self {
             crate_name: "fmu-controller",
             description: fmu_export::model_description::<fmu_controller::Controller>(),
+            description3: fmu_export::fmi3::model_description::<fmu_controller::Controller>(),
             documentation: include_str!("../../fmu-controller/doc/model.html"),
         }
     }
@@ -47,6 +51,7 @@ impl Fmu {
         Self {
             crate_name: "fmu-thermal",
             description: fmu_export::model_description::<fmu_thermal::Thermal>(),
+            description3: fmu_export::fmi3::model_description::<fmu_thermal::Thermal>(),
             documentation: include_str!("../../fmu-thermal/doc/model.html"),
         }
     }
@@ -56,6 +61,7 @@ impl Fmu {
         Self {
             crate_name: "fmu-weather",
             description: fmu_export::model_description::<fmu_weather::BpvWeather>(),
+            description3: fmu_export::fmi3::model_description::<fmu_weather::BpvWeather>(),
             documentation: include_str!("../../fmu-weather/doc/model.html"),
         }
     }
@@ -134,6 +140,29 @@ pub const WIN64: Platform = Platform {
     link_args: &["-C", "link-arg=-Wl,--no-insert-timestamp"],
     glibc: None,
 };
+
+/// FMI 3.0's name for [`LINUX64`]'s binaries (`binaries/x86_64-linux/`), the same
+/// build otherwise.
+pub const X86_64_LINUX: Platform = Platform {
+    fmi_name: "x86_64-linux",
+    ..LINUX64
+};
+
+/// [`X86_64_LINUX`] linked like [`LINUX64_HOST`], where cargo-zigbuild is missing.
+pub const X86_64_LINUX_HOST: Platform = Platform {
+    fmi_name: "x86_64-linux",
+    ..LINUX64_HOST
+};
+
+/// FMI 3.0's name for [`WIN64`]'s binaries (`binaries/x86_64-windows/`).
+pub const X86_64_WINDOWS: Platform = Platform {
+    fmi_name: "x86_64-windows",
+    ..WIN64
+};
+
+/// The folder under `target/fmu/` that holds the FMI 3.0 archives, beside the FMI
+/// 2.0 ones of the same names.
+pub const FMI3_DIR: &str = "fmi3";
 
 /// The Rust target of the win64 binaries: the GNU ABI, so that the MinGW-w64 linker
 /// of a Linux distribution links them (no MSVC needed).
@@ -358,6 +387,16 @@ mod tests {
             Some("aarch64-unknown-linux-gnu.2.17")
         );
         assert_eq!(WIN64.cargo_target().as_deref(), Some(WIN64_TARGET));
+        assert_eq!(
+            X86_64_LINUX.archive_path("BpvPlant"),
+            "binaries/x86_64-linux/BpvPlant.so"
+        );
+        assert_eq!(
+            X86_64_WINDOWS.archive_path("BpvPlant"),
+            "binaries/x86_64-windows/BpvPlant.dll"
+        );
+        assert_eq!(X86_64_LINUX.cargo_target(), LINUX64.cargo_target());
+        assert_eq!(X86_64_LINUX_HOST.cargo_target(), None);
         assert_eq!(LINUX64_HOST.cargo_target(), None);
     }
 
