@@ -41,6 +41,10 @@ fn run() -> Result<(), String> {
         .map(PathBuf::from)
         .unwrap_or_else(|| root.join("target"));
     let out = target.join("fmu");
+    // The FMI 3.0 cdylibs differ from the FMI 2.0 ones only by a feature; a cdylib's file
+    // name has no feature hash, so in one target directory each `make` would rebuild
+    // every model twice. Their own target directory keeps both builds cached.
+    let target3 = target.join("fmi3-build");
     let out3 = out.join(FMI3_DIR);
     std::fs::create_dir_all(&out3).map_err(|e| format!("{}: {e}", out3.display()))?;
 
@@ -140,7 +144,7 @@ fn run() -> Result<(), String> {
         )];
         for platform in &platforms3 {
             let lib =
-                build_shared_library(&root, &target, fmu.crate_name, platform, &zig, "export3")?;
+                build_shared_library(&root, &target3, fmu.crate_name, platform, &zig, "export3")?;
             let binary = std::fs::read(&lib).map_err(|e| format!("{}: {e}", lib.display()))?;
             files3.push((platform.archive_path(id), binary));
         }
