@@ -22,9 +22,9 @@ import math
 import sys
 from pathlib import Path
 
-from . import interface
-from .executor import check_scheduler, max_workers
-from .master import Options, check_overrides, load_scenario, merge, parse_set, refuse_configured
+from .engine import interface
+from .engine.executor import check_scheduler, max_workers
+from .engine.master import Options, check_overrides, load_scenario, merge, parse_set, refuse_configured
 
 
 def _common_args(p: argparse.ArgumentParser) -> None:
@@ -141,17 +141,17 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
 
     if args.command == "year":
-        from . import year
+        from .studies import year
         return year.main(args)
     if args.command == "sites":
-        from . import sites
+        from .studies import sites
         return sites.main(args)
     if args.command == "design":
-        from . import design
+        from .studies import design
         return design.main(args)
     if args.command == "bench":
-        from . import bench_python
-        return bench_python.main(args.rel_tol, args.json, args.rust_json, args.paper, args.repeat,
+        from . import bench
+        return bench.main(args.rel_tol, args.json, args.rust_json, args.paper, args.repeat,
                                  scaling=args.scaling, year=args.year, design=args.design)
     if args.scheduler is not None:
         try:
@@ -170,11 +170,11 @@ def main(argv: list[str] | None = None) -> int:
             what = "no such file" if not Path(args.weather).exists() else "not a regular file"
             parser.error(f"--weather {args.weather}: {what}")
     workers = _workers(args, parser)
-    from . import sweep
+    from .engine import sweep
     sweep.DEFAULTS.update(scheduler=args.scheduler, resume=args.resume)
     overrides, start, stop = _overrides_and_window(args)
     if args.command == "run":
-        from . import design_day
+        from .studies import design_day
         # The controller's natural step is the communication step; the plant may take smaller ones.
         comm = interface.experiment("controller")[2]
         plant_step = args.plant_step if args.plant_step is not None else interface.experiment("plant")[2]
@@ -184,7 +184,7 @@ def main(argv: list[str] | None = None) -> int:
         design_day.main(overrides, Options(start, stop, comm, n_sub, True), args.backend,
                         workers=workers, thermal=args.thermal, weather=args.weather)
         return 0
-    from . import paper
+    from .studies import paper
     out = Path(args.out) if args.out else paper.OUT
     paper.main(overrides, Options(start, stop), args.backend, workers, out=out)
     return 0
@@ -196,8 +196,8 @@ def cli(argv: list[str] | None = None) -> int:
     traceback: the message names what to change)."""
     from fmpy.fmi1 import FMICallException
 
-    from .executor import StudyFailed
-    from .master import FmuError
+    from .engine.executor import StudyFailed
+    from .engine.master import FmuError
     try:
         return main(argv)
     except StudyFailed as failed:

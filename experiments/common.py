@@ -1,7 +1,7 @@
 """Things the reference model, the FMU master and the reports share: the FMU paths, the
 result record, the three configurations, the paper's numbers (MODEL.md section 10), and
 the reference model's own copy of the interface constants it needs.  The FMU side reads
-the interface from the model descriptions (``experiments.interface``)."""
+the interface from the model descriptions (``experiments.engine.interface``)."""
 
 from __future__ import annotations
 
@@ -21,7 +21,7 @@ THERMAL_FMU = FMU_DIR / "BpvThermal.fmu"
 
 #: The reference model's own copy of part of the interface: reference.py imports these and
 #: stays independent of the FMUs on purpose.  The FMU side reads the same things from the
-#: model descriptions (experiments.interface); tests/test_interface.py checks they agree.
+#: model descriptions (experiments.engine.interface); tests/test_interface.py checks they agree.
 #: Design day window (21 June, 08:00-18:00 local clock) and solar noon, s.
 START, STOP = 28800.0, 64800.0
 NOON = 43200.0

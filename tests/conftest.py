@@ -11,10 +11,10 @@ import pytest
 REPO = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(REPO))   # `experiments` importable however pytest is started
 
-from experiments import reference  # noqa: E402
+from experiments.reference import model as reference  # noqa: E402
 from experiments.common import CONTROLLER_FMU, PLANT_FMU  # noqa: E402
 from experiments.__main__ import main  # noqa: E402
-from experiments.master import FmuFiles, Options, run  # noqa: E402
+from experiments.engine.master import FmuFiles, Options, run  # noqa: E402
 
 
 def _require(path: Path) -> Path:
@@ -61,7 +61,7 @@ def reference_day():
 @pytest.fixture
 def run_into(tmp_path, monkeypatch):
     """`experiments.__main__.main(["run", ...])` with design_day writing into tmp_path instead of results/."""
-    from experiments import design_day
+    from experiments.studies import design_day
     plain = design_day.main
     captured = {}
 

@@ -1,5 +1,5 @@
 """What tests/test_libcosim.py and tests/test_ecos.py share: the FMPy reference (the
-Gauss-Seidel master of experiments/master.py), the tolerance, and the check that a
+Gauss-Seidel master of experiments/engine/master.py), the tolerance, and the check that a
 choice parameter is an FMI Integer, which is all libcosim and Ecos can set."""
 
 from __future__ import annotations
@@ -11,11 +11,11 @@ import pytest
 from fmpy import read_model_description
 
 from experiments.common import CONTROLLER_FMU, FMU_DIR, PLANT_FMU, START, STOP
-from experiments.master import FmuFiles, Options, run
+from experiments.engine.master import FmuFiles, Options, run
 
 SSP = FMU_DIR / "BpvSystem.ssp"
 #: libcosim and Ecos are Jacobi masters (both FMUs step from the same communication
-#: point), experiments/master.py is Gauss-Seidel: close, not bit-identical.
+#: point), experiments/engine/master.py is Gauss-Seidel: close, not bit-identical.
 REL = 5e-4
 #: The four totals of the plant read at the end of a run.
 TOTALS = ("E_bio", "E_drive", "E_standby", "E_net")

@@ -11,9 +11,9 @@ import pytest
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Slave
 
-from experiments import interface
+from experiments.engine import interface
 from experiments.common import PAPER, gain_pct
-from experiments.master import Options, run
+from experiments.engine.master import Options, run
 
 #: The choice parameters the configurations of MODEL.md section 9 need.
 REQUIRED = {("plant", "mount.type"), ("plant", "sky.source"), ("controller", "strategy")}

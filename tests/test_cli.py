@@ -6,10 +6,10 @@ import json
 
 import pytest
 
-from experiments import interface
+from experiments.engine import interface
 from experiments.__main__ import main
 from experiments.common import REPO
-from experiments.master import coerce, load_scenario, merge, parse_set
+from experiments.engine.master import coerce, load_scenario, merge, parse_set
 
 
 def test_parse_set():
@@ -135,8 +135,8 @@ def test_run_thermal_with_weather_on_the_design_days_date(run_into, plant_fmu, c
 
 def test_reference_backend_refuses_weather_and_thermal_overrides():
     # The NumPy reference has no weather or thermal model: such overrides must not be dropped.
-    from experiments.master import Options
-    from experiments.sweep import ReferenceSimulator
+    from experiments.engine.master import Options
+    from experiments.engine.sweep import ReferenceSimulator
 
     opt = Options(start=43200.0, stop=43210.0, comm_step=1.0, record=False)
     with pytest.raises(ValueError, match=r"reference backend has no thermal model.*cool\.enabled"):

@@ -16,10 +16,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from experiments import executor
+from experiments.engine import executor
 from experiments.__main__ import cli, main
 from experiments.common import REPO, fmt_or_na, gain_pct, write_atomic
-from experiments.master import check_overrides, coerce, parse_set, refuse_configured
+from experiments.engine.master import check_overrides, coerce, parse_set, refuse_configured
 
 
 
@@ -61,7 +61,7 @@ def test_integers_beyond_their_range_are_refused_naming_the_variable(plant_fmu, 
 
 
 def test_integers_within_range_keep_every_digit(plant_fmu):
-    from experiments import interface
+    from experiments.engine import interface
     var = interface.var("plant", "sensor.noise_seed")
     assert coerce(var, "2147483647") == 2**31 - 1
     assert coerce(var, "-2147483648") == -2**31
@@ -157,7 +157,7 @@ def test_an_interrupted_write_leaves_the_old_file_whole(tmp_path, monkeypatch):
 
 
 def test_trajectories_are_never_left_truncated(tmp_path, monkeypatch):
-    from experiments import design_day
+    from experiments.studies import design_day
     from experiments.common import Result
     traj = {"time": np.arange(3.0), "I_eff": np.ones(3)}
     res = {c: Result(config=c, E_bio=0, E_drive=0, E_standby=0, E_net=0, t_over=0, t_moving=0,
@@ -201,7 +201,7 @@ def test_overriding_what_the_configurations_set_is_refused(item):
 # ------------------------------------------------------------------ 19: messages
 
 def test_a_failed_run_does_not_terminate_the_failed_instances(fmu_files, capfd):
-    from experiments.master import run
+    from experiments.engine.master import run
     with pytest.raises(Exception):
         run(fmu_files, "dual", {"plant": {"array.P": 1e9}})
     out = capfd.readouterr()

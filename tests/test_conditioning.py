@@ -12,9 +12,9 @@ from __future__ import annotations
 
 import pytest
 
-from experiments import interface
-from experiments.master import Options
-from experiments.sweep import run_tasks
+from experiments.engine import interface
+from experiments.engine.master import Options
+from experiments.engine.sweep import run_tasks
 
 EPS = (-1e-10, 1e-10)
 #: How far K_v * (1 +- 1e-10) may move the dual-mode figures under the event-located rule.

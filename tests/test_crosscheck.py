@@ -3,7 +3,7 @@
 `tests/reference/BpvPlant/` holds, in the FMI cross-check layout, an input file
 (`BpvPlant_in.csv`: time, u_cmd, dni_in, tau_ext, bio_scale; zero-order hold written
 as double rows), the reference outputs (`BpvPlant_ref.csv`) and the options
-(`BpvPlant_ref.opt`).  They were generated once by `python -m experiments.make_reference`
+(`BpvPlant_ref.opt`).  They were generated once by `python -m experiments.reference.make_reference`
 from the independent Python reference model - not from the FMU - for 11:30-12:30 of
 the design day in dual-mode (switch to Mode II, slew, linkage limit, stick-slip).
 """
@@ -15,7 +15,8 @@ import pytest
 from fmpy import simulate_fmu
 from fmpy.util import read_csv, read_ref_opt_file
 
-from experiments import interface, make_reference, reference
+from experiments.engine import interface
+from experiments.reference import make_reference, model as reference
 from experiments.common import REPO
 
 REF_DIR = REPO / "tests" / "reference" / "BpvPlant"

@@ -14,9 +14,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from experiments import ceiling, design, year
+from experiments.studies import ceiling, design, year
 from experiments.common import WEATHER_FMU
-from experiments.master import FmuFiles, Options, run
+from experiments.engine.master import FmuFiles, Options, run
 
 ROOT = Path(__file__).resolve().parent.parent
 SUMMER = 171 * 86400.0     # 21 June 00:00 in a weather file's time (t = 0 is 1 January)
@@ -123,7 +123,7 @@ def test_deadband_moves_the_tracker_in_steps(fmu_files):
 def test_sleep_state_round_trip_through_fmi(fmu_files):
     """Section 7 mode 3: a state taken mid-sleep, serialized and restored, continues
     identically; E_standby is P_standby t_awake + P_sleep (run - t_awake)."""
-    from experiments.master import instance
+    from experiments.engine.master import instance
     pf = fmu_files.plant
     vr = [pf.vr(n) for n in ("E_standby", "t_awake", "P_standby", "E_net")]
     values = {"mech.standby_mode": 3, "mech.sleep_delay": 120.0}
@@ -183,7 +183,7 @@ def test_interpolation_is_the_weather_fmus(weather, tmp_path):
 
 
 def test_sun_is_the_reference_models(weather):
-    from experiments import reference
+    from experiments.reference import model as reference
     t = np.array([1800.0, 36000.0, SUMMER + 43200.0, 200 * 86400.0 + 30000.0, 364 * 86400.0 + 50000.0])
     lat, lon, utc = 36.1, -79.95, -5.0
     sn = ceiling.sun(t, lat, lon, utc)

@@ -10,10 +10,11 @@ from __future__ import annotations
 
 import pytest
 
-from experiments import interface, paper
+from experiments.engine import interface
+from experiments.studies import paper
 from experiments.common import PAPER
-from experiments.master import Options
-from experiments.sweep import run_tasks
+from experiments.engine.master import Options
+from experiments.engine.sweep import run_tasks
 
 REDUCED = paper.Study(grid_p=(63.0, 75.0), grid_l=(250.0, 400.0), mc_n=8, mc_seed=42,
                       cond_params=("mech.K_v",), cond_eps=(1e-10,), conv_h=(0.1, 0.05))

@@ -1,4 +1,4 @@
-"""The study executor (experiments.executor) on local processes and on Dask.
+"""The study executor (experiments.engine.executor) on local processes and on Dask.
 
 Six one-hour day simulations (recorded) through the local pool and through a Dask
 LocalCluster give the same bits; a worker killed mid-study costs only its tasks; a task
@@ -21,10 +21,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from experiments import executor, sweep
+from experiments.engine import executor, sweep
 from experiments.common import REPO
-from experiments.executor import StudyFailed, cache_dir, execute
-from experiments.master import Options
+from experiments.engine.executor import StudyFailed, cache_dir, execute
+from experiments.engine.master import Options
 
 # Every field given: Dask workers import this module to run its task functions, and a
 # default would read the FMU's description from a path of this checkout.

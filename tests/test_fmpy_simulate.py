@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from fmpy import read_model_description, simulate_fmu
 
-from experiments import interface
+from experiments.engine import interface
 
 
 @pytest.fixture(scope="module", params=["plant", "controller"])

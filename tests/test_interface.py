@@ -14,8 +14,10 @@ from __future__ import annotations
 
 import pytest
 
-from experiments import common, interface, make_reference, reference
-from experiments.master import Options, instance
+from experiments import common
+from experiments.engine import interface
+from experiments.reference import make_reference, model as reference
+from experiments.engine.master import Options, instance
 
 #: Reference parameter -> plant variable.
 PLANT_MAP = {
@@ -104,7 +106,7 @@ REFERENCE_CHOICES = {
 }
 
 
-#: The reference model's stick-slip rules (experiments/reference.py) -> mech.stiction item.
+#: The reference model's stick-slip rules (experiments/reference/model.py) -> mech.stiction item.
 REFERENCE_STICTION = {"CAPTURE": "capture", "EVENT_LOCATED": "event_located"}
 
 

@@ -9,7 +9,7 @@ import math
 
 import pytest
 
-from experiments import reference as R
+from experiments.reference import model as R
 from experiments.common import PAPER, gain_pct
 
 

@@ -11,7 +11,7 @@ import random
 
 import pytest
 
-from experiments import reference as R
+from experiments.reference import model as R
 
 #: A linear slip branch: tau_s = tau_c makes the friction on branch d equal d*tau_c + b*omega.
 LINEAR = {"mech.tau_s": 40.0, "mech.tau_c": 40.0, "mech.start_aligned": False}

@@ -18,9 +18,9 @@ from pathlib import Path
 
 import pytest
 
-from experiments import paper, practitioner
-from experiments.master import Options, merge, run
-from experiments.sweep import run_tasks, tasks_for_all
+from experiments.studies import paper, practitioner
+from experiments.engine.master import Options, merge, run
+from experiments.engine.sweep import run_tasks, tasks_for_all
 
 REPO = Path(__file__).resolve().parent.parent
 RESULTS = REPO / "results" / "paper"

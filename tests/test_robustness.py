@@ -26,7 +26,7 @@ from fmpy.logging import addLoggerProxy
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))   # `experiments` importable in the fresh-process worker too
 
-from experiments import interface  # noqa: E402
+from experiments.engine import interface  # noqa: E402
 
 FMU_DIR = ROOT / "target" / "fmu"
 OK, WARNING, DISCARD, ERROR, FATAL = range(5)

@@ -1,6 +1,6 @@
 """A second, independent importer agrees with FMPy (FMI.md item 26): the coupled nominal
 design day through the Rust `fmi` crate's importer (tests/importer, the `cosim` program)
-equals the FMPy master's (experiments/master.py) to 1e-9 relative, for the three
+equals the FMPy master's (experiments/engine/master.py) to 1e-9 relative, for the three
 configurations: the end-of-day figures and the trajectories of beta, u_cmd and E_net at
 every communication point."""
 

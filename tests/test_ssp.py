@@ -15,7 +15,7 @@ import fmpy.ssp
 from fmpy.ssp.simulation import simulate_ssp
 from fmpy.ssp.ssd import read_ssd
 
-from experiments.master import Options, run
+from experiments.engine.master import Options, run
 
 ROOT = Path(__file__).resolve().parents[1]
 SSP = ROOT / "target" / "fmu" / "BpvSystem.ssp"
@@ -201,7 +201,7 @@ def fmpy_ssp_with_bindings():
 @pytest.fixture(scope="module")
 def weather_files(plant_fmu, controller_fmu, tmp_path_factory):
     from experiments.common import THERMAL_FMU, WEATHER_FMU
-    from experiments.master import FmuFiles
+    from experiments.engine.master import FmuFiles
     f = FmuFiles(plant_fmu, controller_fmu, root=tmp_path_factory.mktemp("ssp_sys"),
                  weather=WEATHER_FMU, thermal=THERMAL_FMU)
     yield f
@@ -248,7 +248,7 @@ def test_weather_systems_valid_and_complete(path):
 def test_bindings_are_what_the_weather_fmu_reports(path, weather_files):
     """The plant's site is the header of the weather file bound to `file`, which ships
     in the weather FMU's resources: read back through the FMU itself."""
-    from experiments.master import weather_site
+    from experiments.engine.master import weather_site
     ssd, _ = _ssd(path)
     bound = bound_parameters(ssd)
     file = bound["weather.file"]
@@ -287,7 +287,7 @@ def test_weather_systems_run_in_fmpy_ssp(path, fmpy_ssp_with_bindings):
 
 
 def _master_week(files, config, path, opt_start, opt_stop, step, thermal=None):
-    from experiments.master import Options, run
+    from experiments.engine.master import Options, run
     overrides = {"weather": {"file": "723170TYA.CSV"}, "thermal": thermal or {}}
     if path == WEATHER_SSP:
         files = type(files)(files.plant.path, files.controller.path, weather=files.weather.path)
@@ -309,7 +309,7 @@ def test_a_week_in_fmpy_ssp_agrees_with_the_master(path, weather_files, fmpy_ssp
     (The fixed mount ignores u_cmd, the one signal the Jacobi master delays; its other
     differences are the connectors' zero start (at midnight, in the dark) and, with the
     thermal FMU, the culture's start at the input's default 25 °C instead of t_amb.)"""
-    from experiments.master import baseline_a_mount
+    from experiments.engine.master import baseline_a_mount
     ssd, _ = _ssd(path)
     lat = bound_parameters(ssd)["plant.site.latitude"]
     mount = {"plant.mount.type": 2, **{f"plant.{k}": v for k, v in baseline_a_mount(lat).items()}}

@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from experiments import interface
-from experiments.master import Options, instance, run
+from experiments.engine import interface
+from experiments.engine.master import Options, instance, run
 
 #: Relative tolerance: the plant substeps on the same grid start + k*0.1 s whatever the
 #: communication step, so only floating-point round-off may differ.

@@ -15,8 +15,8 @@ import pandas as pd
 import pvlib
 import pytest
 
-from experiments import reference
-from experiments.master import Options, plant_only
+from experiments.reference import model as reference
+from experiments.engine.master import Options, plant_only
 
 LAT, LON, UTC, DOY = 23.5, 120.0, 8.0, 172
 START, STOP, EVERY = 28800.0, 64800.0, 600.0

@@ -1,4 +1,4 @@
-"""The coupled systems through the FMPy master (experiments/master.py): plant + controller
+"""The coupled systems through the FMPy master (experiments/engine/master.py): plant + controller
 with BpvWeather (MODEL.md section 11) and BpvThermal (section 12).
 
 - a thermal FMU whose f_T is held at exactly 1 leaves the plant bit for bit as without it;
@@ -19,9 +19,9 @@ import numpy as np
 import pvlib
 import pytest
 
-from experiments import interface
+from experiments.engine import interface
 from experiments.common import THERMAL_FMU, WEATHER_FMU
-from experiments.master import (DESIGN_DAY_AMBIENT, FmuFiles, Options, baseline_a_mount, run,
+from experiments.engine.master import (DESIGN_DAY_AMBIENT, FmuFiles, Options, baseline_a_mount, run,
                                 weather_site)
 
 TMY3 = Path(pvlib.__file__).parent / "data" / "723170TYA.CSV"

@@ -197,7 +197,7 @@ class Slave:
 
 
 def design_day(plant_fmu, controller_fmu, thermal: dict | None):
-    """The dual-mode design day with 1 s Gauss-Seidel steps, as experiments/master.py
+    """The dual-mode design day with 1 s Gauss-Seidel steps, as experiments/engine/master.py
     runs it, optionally with BpvThermal (parameters `thermal`, air at 30 degC) feeding
     the plant's bio_scale. Returns per communication point: E_bio, E_net, beta, f_T."""
     start, stop, dt = 28800.0, 64800.0, 1.0

@@ -23,7 +23,7 @@ from pathlib import Path
 
 import pytest
 
-from experiments.master import run as fmpy_run
+from experiments.engine.master import run as fmpy_run
 from fmi2_functions import FMI2_FUNCTIONS
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -15,8 +15,8 @@ from pathlib import Path
 
 import pytest
 
-from experiments import year
-from experiments.master import FmuFiles, Options, run
+from experiments.studies import year
+from experiments.engine.master import FmuFiles, Options, run
 
 ROOT = Path(__file__).resolve().parent.parent
 WEATHER = year.default_weather()
@@ -126,7 +126,7 @@ def test_standby_modes_differ_only_in_the_standby_account(paths):
 @pytest.mark.parametrize("config,day", [("dual", 171), ("B", 200), ("A", 100)])
 def test_rust_year_master_matches_fmpy(paths, config, day):
     """A sample day of the year through the Rust master and through the FMPy reference
-    master (experiments.master with the weather FMU), same coupling order: 1e-9."""
+    master (experiments.engine.master with the weather FMU), same coupling order: 1e-9."""
     rust = _task(paths, config=config, start_day=day, standby_mode=2)["daily"]
     files = FmuFiles(weather=year.WEATHER_FMU)
     try:

@@ -4,7 +4,7 @@ Runs the nominal day, Fig. 9 (canyon factor for three pitches), the 7 x 9 (P, L)
 (Fig. 10), the Monte Carlo study (Fig. 12), the sensor-noise run and the P_max = 0.54
 bound, and, for both stick-slip rules (mech.stiction, MODEL.md section 6), the nominal
 day, its conditioning (K_v, J, tau_s perturbed by round-off-sized amounts) and its
-convergence in the substep, and the practitioner's studies of ``experiments.practitioner``
+convergence in the substep, and the practitioner's studies of ``experiments.studies.practitioner``
 (break-even, sensitivity, miscalibration, noise at the switching instants), on a pool of
 two workers; then writes
 ``results/paper/REPORT.md``, ``results/paper/summary.json`` and the figures.  The report
@@ -23,12 +23,13 @@ from pathlib import Path
 
 import numpy as np
 
-from . import figures, interface, practitioner
-from .common import PAPER, PROVENANCE, PROVENANCE_TEXT, REPO, gain_pct, write_atomic
+from . import figures, practitioner
+from ..engine import interface
+from ..common import PAPER, PROVENANCE, PROVENANCE_TEXT, REPO, gain_pct, write_atomic
 from .design_day import (DOSE_LABEL, T_BAND_LABEL, T_OVER_LABEL, dose_reduction_pct, eta_drive,
                          i_sat, value)
-from .master import Options, merge
-from .sweep import run_tasks, tasks_for_all
+from ..engine.master import Options, merge
+from ..engine.sweep import run_tasks, tasks_for_all
 
 OUT = REPO / "results" / "paper"
 

@@ -28,7 +28,7 @@ from pathlib import Path
 
 from fmpy import read_model_description
 
-from .common import CONTROLLER_FMU, PLANT_FMU, THERMAL_FMU, WEATHER_FMU
+from ..common import CONTROLLER_FMU, PLANT_FMU, THERMAL_FMU, WEATHER_FMU
 
 #: The FMUs by key.
 PATHS = {"plant": PLANT_FMU, "controller": CONTROLLER_FMU, "weather": WEATHER_FMU,

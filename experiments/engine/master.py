@@ -56,7 +56,7 @@ from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
 from . import interface
-from .common import CONFIGURATIONS, CONTROLLER_FMU, PAPER_CONFIGS, PLANT_FMU, Result
+from ..common import CONFIGURATIONS, CONTROLLER_FMU, PAPER_CONFIGS, PLANT_FMU, Result
 from .interface import Interface
 
 #: Plant outputs wired to the controller's inputs of the same name, in this order.

@@ -1,7 +1,7 @@
 """``python -m experiments sites``: the year study (A, B, dual-mode) at each weather file
 given (default: the TMY3 files pvlib ships), tabulated into ``results/sites/``.
 
-Each site is one year study (``experiments.year.run_study``, its tasks through the same
+Each site is one year study (``experiments.studies.year.run_study``, its tasks through the same
 executor seam), without the runs that isolate diffuse light and without figures; the
 table gives the annual net energy under both standby modes and the gains of dual-mode.
 """
@@ -14,7 +14,7 @@ import time
 from pathlib import Path
 
 from . import year
-from .common import REPO, write_atomic
+from ..common import REPO, write_atomic
 
 OUT = REPO / "results" / "sites"
 

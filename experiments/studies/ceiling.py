@@ -10,7 +10,7 @@ fixed mount uses the same integral with its own incidence; the best fixed tilt A
 maximum over tilt in [0, 90] deg facing the equator (golden section to 0.1 deg).
 
 The weather comes through BpvWeather (the file's values at its hour midpoints, read by
-:func:`experiments.year.read_weather`) and is interpolated here exactly as the FMU does
+:func:`experiments.studies.year.read_weather`) and is interpolated here exactly as the FMU does
 (section 11: linearly between the midpoints (k - 0.5) * 3600 s, periodic over the
 8760-hour year), then evaluated at the midpoints of ``step``-second intervals.  The
 plant's parameters are the FMU's defaults (read from its model description) with the
@@ -27,7 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import interface
+from ..engine import interface
 
 DAY = 86400.0
 YEAR_DAYS = 365
@@ -86,7 +86,7 @@ def plant_params(overrides: dict | None = None) -> dict[str, float]:
 
 def linkage_limits(overrides: dict | None = None) -> tuple[float, float]:
     """The plant FMU's linkage limits (its calculated parameters) for these overrides."""
-    from .master import FmuFiles, Options, instance
+    from ..engine.master import FmuFiles, Options, instance
     files = FmuFiles()
     try:
         pf = files.plant

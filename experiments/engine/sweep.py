@@ -1,7 +1,7 @@
 """Running many day simulations: simulator back ends and ``run_tasks`` on the executor.
 
 A *task* is ``(key, config, overrides, options)``; ``run_tasks`` runs a list of them
-through :func:`experiments.executor.execute` (local worker processes or a Dask cluster)
+through :func:`experiments.engine.executor.execute` (local worker processes or a Dask cluster)
 and returns ``{key: Result}``.  The FMUs are the study's files: each worker process
 extracts them once and creates and frees its own FMU instances per run.  A worker sends
 its Result back as plain data (:func:`encode_result`), which is also what a resume file
@@ -25,8 +25,8 @@ from typing import Iterable
 
 import numpy as np
 
-from . import reference
-from .common import CONTROLLER_FMU, PLANT_FMU, Result
+from ..reference import model as reference
+from ..common import CONTROLLER_FMU, PLANT_FMU, Result
 from .executor import Progress, StudyFailed, execute, stable_key  # noqa: F401 (Progress: for the studies)
 from .master import FmuFiles, Options, run
 
@@ -197,7 +197,7 @@ def run_tasks(tasks: list, backend: str = "fmu", workers: int = 2, label: str = 
 
     ``workers`` local processes, or the Dask ``scheduler`` (``"local:N"`` or an address);
     ``resume``: a JSON-lines file of finished tasks to skip and to append to (see
-    :mod:`experiments.executor`).  Raises ``StudyFailed`` (results: ``{key: Result}`` of
+    :mod:`experiments.engine.executor`).  Raises ``StudyFailed`` (results: ``{key: Result}`` of
     the tasks that succeeded) if some failed.
     """
     scheduler = scheduler if scheduler is not None else DEFAULTS["scheduler"]

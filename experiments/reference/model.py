@@ -6,8 +6,8 @@ over the 0.1 s RK4 substeps, the controller sampled every 1 s and coupled to the
 plant in Gauss-Seidel order.  It shares no code with the Rust FMUs, so it serves
 
 * as the cross-check of the FMUs (``tests/test_reference_model.py``,
-  ``experiments/make_reference.py``), and
-* as the speed baseline of the performance requirement (``experiments/bench_python.py``).
+  ``experiments/reference/make_reference.py``), and
+* as the speed baseline of the performance requirement (``experiments/bench.py``).
 
 Parameters use exactly the FMU variable names of INTERFACE.md (``"array.P"``,
 ``"bio.I_sat"``, ...), so one override dict ``{"plant": {...}, "controller": {...}}``
@@ -25,7 +25,7 @@ import math
 
 import numpy as np
 
-from .common import (CONFIGS, CONTROLLER_OUTPUTS, DUAL_MODE, EXTERNAL, PLANT_OUTPUTS, START, STOP,
+from ..common import (CONFIGS, CONTROLLER_OUTPUTS, DUAL_MODE, EXTERNAL, PLANT_OUTPUTS, START, STOP,
                      TRACKER, Result)
 
 DEG = math.pi / 180.0
@@ -751,7 +751,7 @@ def design_day(plant: dict | None = None, controller: dict | None = None,
     return {c: simulate(c, plant, controller, **kw) for c in CONFIGS}
 
 
-if __name__ == "__main__":  # quick look: python -m experiments.reference [--stiction 1|2]
+if __name__ == "__main__":  # quick look: python -m experiments.reference.model [--stiction 1|2]
     import argparse
     import time as _time
     ap = argparse.ArgumentParser(description="The reference model's nominal design day.")

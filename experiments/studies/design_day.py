@@ -19,10 +19,11 @@ from pathlib import Path
 
 import numpy as np
 
-from . import figures, interface
-from .common import LABELS, PAPER, REPO, THERMAL_FMU, WEATHER_FMU, Result, fmt_or_na, gain_pct, write_atomic
-from .master import FmuFiles, Options, run
-from .sweep import run_tasks, tasks_for_all
+from . import figures
+from ..engine import interface
+from ..common import LABELS, PAPER, REPO, THERMAL_FMU, WEATHER_FMU, Result, fmt_or_na, gain_pct, write_atomic
+from ..engine.master import FmuFiles, Options, run
+from ..engine.sweep import run_tasks, tasks_for_all
 
 OUT = REPO / "results" / "design_day"
 

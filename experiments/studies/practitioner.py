@@ -17,9 +17,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .common import PAPER, gain_pct
+from ..common import PAPER, gain_pct
 from .design_day import value
-from .master import Options, merge
+from ..engine.master import Options, merge
 
 #: L up to which the paper calls the (P, L) surface flat (mm).
 FLAT_L = 275.0

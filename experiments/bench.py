@@ -3,7 +3,7 @@
 Times the dual-mode design day (one controller sample per second, plant RK4 substeps
 of mech.h) several ways in one run, checks that they agree, and prints the ratios:
 
-* the Python reference model (``experiments.reference``), the way the paper's authors
+* the Python reference model (``experiments.reference.model``), the way the paper's authors
   worked: one Python loop over 0.1 s RK4 substeps;
 * the FMUs coupled by the FMPy master at 1 s (the plant substeps internally), split
   into FMPy's own per-call cost (the same loop with every FMI call replaced by a call
@@ -38,10 +38,10 @@ import tempfile
 import time
 from pathlib import Path
 
-from . import reference
-from . import interface
+from .reference import model as reference
+from .engine import interface
 from .common import REPO
-from .master import FmuFiles, Options, instance, run
+from .engine.master import FmuFiles, Options, instance, run
 
 #: Where the Rust benchmark writes its figures (``make bench``).
 RUST_JSON = REPO / "target" / "bench" / "rust.json"
@@ -146,8 +146,8 @@ def time_scaling(n: int = 24, repeat: int = 3) -> dict:
     of the same ``n``-task sweep on 1 and 2 local processes and on Dask LocalClusters of 1
     and 2 workers (cluster start-up timed apart), the Dask cost of a task that does
     nothing, and whether all runs gave the same bits."""
-    from . import sweep
-    from .executor import execute, local_cluster
+    from .engine import sweep
+    from .engine.executor import execute, local_cluster
 
     tasks = scaling_tasks(n)
     out, results = {}, {}
@@ -217,7 +217,7 @@ def time_tracker_years(configs=("B", "dual")) -> dict[str, float]:
     through the Rust year master (weather + plant + controller, 1 s Gauss-Seidel, long
     night steps), with the study's two recorded weeks, as ``python -m experiments year``
     runs each strategy, one at a time on an otherwise idle master (NaN if it fails)."""
-    from experiments import year as y
+    from experiments.studies import year as y
     paths = y.default_paths()
     if not Path(paths["year_master"]).is_file():
         y.build_master()

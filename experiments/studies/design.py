@@ -3,7 +3,7 @@
 For each weather file (default: the two TMY3 files pvlib ships) and each tube spacing D/P
 (default: the paper's 50/69, 0.5 and 0.3) this study gives
 
-- the quasi-static figures of :mod:`experiments.ceiling`: the ceiling E_bio* (the best
+- the quasi-static figures of :mod:`experiments.studies.ceiling`: the ceiling E_bio* (the best
   any controller could do), the net ceiling, the best fixed tilt A*, the horizontal and
   the latitude-tilted (Baseline A) fixed arrays;
 - FMU year runs through the Rust year master (weather + plant [+ controller], 1 s
@@ -37,8 +37,9 @@ from pathlib import Path
 
 import numpy as np
 
-from . import ceiling, interface
-from .common import REPO
+from . import ceiling
+from ..engine import interface
+from ..common import REPO
 from .year import (_clean, _execute, build_master, check_site, default_paths, pvlib_tmy3_files,
                    read_weather, year_task)
 
@@ -123,7 +124,7 @@ def tasks(cases: list[dict], sets: list[str], days: int) -> list[dict]:
 
 
 def design_task(item: dict, paths: dict[str, Path]) -> dict:
-    """One FMU run of the study: :func:`experiments.year.year_task` on the item's weather
+    """One FMU run of the study: :func:`experiments.studies.year.year_task` on the item's weather
     file, reduced to its totals."""
     res = year_task(item, {**paths, "weather_file": Path(item["weather_file"])})
     totals = {k: float(np.nansum([np.nan if x is None else x for x in res["daily"][k]]))

@@ -11,8 +11,8 @@ matplotlib.use("Agg")   # files only; no display on the build machine
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from . import interface  # noqa: E402
-from .common import LABELS, Result, write_atomic  # noqa: E402
+from ..engine import interface  # noqa: E402
+from ..common import LABELS, Result, write_atomic  # noqa: E402
 
 COLORS = {"A": "tab:gray", "B": "tab:blue", "dual": "tab:red"}
 

@@ -36,8 +36,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .common import CONTROLLER_FMU, FMU_DIR, PLANT_FMU, REPO, write_atomic
-from .executor import execute
+from ..common import CONTROLLER_FMU, FMU_DIR, PLANT_FMU, REPO, write_atomic
+from ..engine.executor import execute
 
 OUT = REPO / "results" / "year"
 WEATHER_FMU = FMU_DIR / "BpvWeather.fmu"

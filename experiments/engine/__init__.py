@@ -1,0 +1,2 @@
+"""The co-simulation engine: the FMPy master, the FMU interface, the executor and the
+day-simulation runner."""

@@ -1,0 +1,1 @@
+"""The independent NumPy reference model and the FMI cross-check files made from it."""
