@@ -52,7 +52,7 @@ design: deps venv fmus
 	$(CARGO) build --release -q -p importer-tests --bin year
 	$(PY) -m experiments design
 
-## Every test: formatting, lints, Rust unit and black-box tests, FMPy tests.
+## Every test: formatting and lints (Rust and Python), Rust unit and black-box tests, FMPy tests.
 test: deps venv lint fmus rust-test py-test
 
 ## Performance figures: Rust benchmarks through the fmi crate (plant, controller,
@@ -97,14 +97,21 @@ deps:
 
 venv: $(VENV)/.installed
 
-$(VENV)/.installed: requirements.txt
+# The project itself editable on top of the pinned list, so that `import experiments` and the
+# `bpv-experiments` command work from any directory.
+$(VENV)/.installed: requirements.txt pyproject.toml
 	python3 -m venv $(VENV)
 	$(VENV)/bin/pip install -q --disable-pip-version-check -r requirements.txt
+	$(VENV)/bin/pip install -q --disable-pip-version-check --no-deps -e .
 	touch $@
 
-lint:
+PY_SOURCES := experiments tests/*.py
+
+lint: venv
 	$(CARGO) fmt --all -- --check
 	$(CARGO) clippy --workspace --all-targets -- -D warnings
+	$(VENV)/bin/ruff format --check $(PY_SOURCES)
+	$(VENV)/bin/ruff check $(PY_SOURCES)
 
 rust-test: fmus
 	$(CARGO) test --workspace

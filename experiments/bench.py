@@ -38,10 +38,10 @@ import tempfile
 import time
 from pathlib import Path
 
-from .reference import model as reference
-from .engine import interface
 from .common import REPO
+from .engine import interface
 from .engine.master import FmuFiles, Options, instance, run
+from .reference import model as reference
 
 #: Where the Rust benchmark writes its figures (``make bench``).
 RUST_JSON = REPO / "target" / "bench" / "rust.json"
@@ -54,8 +54,9 @@ def time_reference_design_day(config: str = "dual") -> tuple[float, float]:
     return time.perf_counter() - t0, res.E_net
 
 
-def time_fmu_design_day(files: FmuFiles, config: str = "dual", repeat: int = 3,
-                        opt: Options | None = None) -> tuple[float, float]:
+def time_fmu_design_day(
+    files: FmuFiles, config: str = "dual", repeat: int = 3, opt: Options | None = None
+) -> tuple[float, float]:
     """(best-of-``repeat`` seconds, E_net in J) of one design day through FMPy."""
     opt = opt or Options(record=False)
     best, e_net = float("inf"), float("nan")
@@ -79,8 +80,10 @@ def time_fmpy_call_overhead(files: FmuFiles, repeat: int = 3) -> float:
     n_steps = int(round((opt.stop - opt.start) / opt.comm_step))
     dt, start = opt.comm_step, opt.start
     best = float("inf")
-    with instance(files.plant, "plant_noop", {}, opt) as plant, \
-            instance(files.controller, "controller_noop", {}, opt) as ctrl:
+    with (
+        instance(files.plant, "plant_noop", {}, opt) as plant,
+        instance(files.controller, "controller_noop", {}, opt) as ctrl,
+    ):
         p_c, p_get = plant.component, plant._functions["fmi2GetReal"]
         c_c, c_get = ctrl.component, ctrl._functions["fmi2GetReal"]
         vr = (ctypes.c_uint * 3)()
@@ -88,13 +91,15 @@ def time_fmpy_call_overhead(files: FmuFiles, repeat: int = 3) -> float:
         for _ in range(repeat):
             t0 = time.perf_counter()
             for i in range(n_steps):
-                t = start + i * dt   # as the master computes its communication points
-                status = (p_get(p_c, vr, 0, val)      # plant outputs
-                          | c_get(c_c, vr, 0, val)    # controller inputs
-                          | c_get(c_c, vr, 0, val)    # controller doStep
-                          | c_get(c_c, vr, 0, val)    # controller u_cmd
-                          | p_get(p_c, vr, 0, val))   # plant u_cmd
-                status |= p_get(p_c, vr, 0, val)      # plant doStep
+                t = start + i * dt  # as the master computes its communication points
+                status = (
+                    p_get(p_c, vr, 0, val)  # plant outputs
+                    | c_get(c_c, vr, 0, val)  # controller inputs
+                    | c_get(c_c, vr, 0, val)  # controller doStep
+                    | c_get(c_c, vr, 0, val)  # controller u_cmd
+                    | p_get(p_c, vr, 0, val)
+                )  # plant u_cmd
+                status |= p_get(p_c, vr, 0, val)  # plant doStep
                 if status > 1:
                     raise RuntimeError(f"no-op call failed at t = {t}")
             best = min(best, time.perf_counter() - t0)
@@ -106,8 +111,12 @@ def time_rust_design_day(exe: Path, repeat: int) -> dict | None:
     ``repeat``: ``bench --coupled-only`` (built by ``make bench``); None if missing."""
     if not exe.is_file():
         return None
-    proc = subprocess.run([str(exe), "--coupled-only", "--repeat", str(repeat)], cwd=REPO,
-                          capture_output=True, text=True)
+    proc = subprocess.run(
+        [str(exe), "--coupled-only", "--repeat", str(repeat)],
+        cwd=REPO,
+        capture_output=True,
+        text=True,
+    )
     if proc.returncode != 0:
         print(f"  ({exe} failed: {proc.stderr.strip()})")
         return None
@@ -120,12 +129,18 @@ def time_paper() -> tuple[float, int, int]:
     with tempfile.TemporaryDirectory(prefix="bench_paper_") as out:
         env = {**os.environ, "PYTHONPATH": str(REPO)}
         t0 = time.perf_counter()
-        proc = subprocess.run([sys.executable, "-m", "experiments", "paper", "--out", out],
-                              cwd=REPO, env=env, stdout=subprocess.DEVNULL,
-                              stderr=subprocess.DEVNULL)
+        proc = subprocess.run(
+            [sys.executable, "-m", "experiments", "paper", "--out", out],
+            cwd=REPO,
+            env=env,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+        )
         wall = time.perf_counter() - t0
         report = Path(out) / "REPORT.md"
-        found = re.search(r"(\d+) day simulations", report.read_text()) if report.is_file() else None
+        found = (
+            re.search(r"(\d+) day simulations", report.read_text()) if report.is_file() else None
+        )
         return wall, proc.returncode, int(found.group(1)) if found else 0
 
 
@@ -166,14 +181,24 @@ def time_scaling(n: int = 24, repeat: int = 3) -> dict:
         t0 = time.perf_counter()
         with local_cluster(workers) as cluster:
             out[f"dask_{workers}_startup_s"] = time.perf_counter() - t0
-            out[f"dask_{workers}_s"] = best_of(f"local:{workers}", scheduler=cluster.scheduler_address)
+            out[f"dask_{workers}_s"] = best_of(
+                f"local:{workers}", scheduler=cluster.scheduler_address
+            )
             if workers == 1:
                 t0 = time.perf_counter()
-                execute(_noop, range(4 * n), files={"plant": sweep.PLANT_FMU, "controller": sweep.CONTROLLER_FMU},
-                        scheduler=cluster.scheduler_address, label="no-op tasks")
+                execute(
+                    _noop,
+                    range(4 * n),
+                    files={"plant": sweep.PLANT_FMU, "controller": sweep.CONTROLLER_FMU},
+                    scheduler=cluster.scheduler_address,
+                    label="no-op tasks",
+                )
                 out["dask_noop_per_task_s"] = (time.perf_counter() - t0) / (4 * n)
     # As JSON: NaN (Mode II time of an unrecorded run) then compares equal to itself.
-    bits = {name: json.dumps([sweep.encode_result(r[t[0]]) for t in tasks]) for name, r in results.items()}
+    bits = {
+        name: json.dumps([sweep.encode_result(r[t[0]]) for t in tasks])
+        for name, r in results.items()
+    }
     out["identical"] = len(set(bits.values())) == 1
     out["tasks"], out["repeat"] = n, max(1, repeat)
     return out
@@ -182,27 +207,51 @@ def time_scaling(n: int = 24, repeat: int = 3) -> dict:
 def print_scaling(s: dict) -> None:
     n = s["tasks"]
     print()
-    print(f"-- scaling: the same {n}-task sweep (dual-mode, 10:00-14:00, 1 s steps), best of "
-          f"{s.get('repeat', 1)} --")
-    for name, label in (("local_1", "local executor, 1 process"), ("local_2", "local executor, 2 processes"),
-                        ("dask_1", "Dask LocalCluster, 1 worker (local:1)"),
-                        ("dask_2", "Dask LocalCluster, 2 workers (local:2)")):
-        extra = f"   (+ {s[name + '_startup_s']:.1f} s cluster start-up)" if name.startswith("dask") else ""
-        print(f"  {label:<40s} {s[name + '_s']:7.2f} s  {s[name + '_s'] / n * 1e3:7.1f} ms per task{extra}")
-    print(f"  speed-up 1 -> 2 workers: local {s['local_1_s'] / s['local_2_s']:.2f} x, "
-          f"Dask {s['dask_1_s'] / s['dask_2_s']:.2f} x   (target >= 1.7 x)")
+    print(
+        f"-- scaling: the same {n}-task sweep (dual-mode, 10:00-14:00, 1 s steps), best of "
+        f"{s.get('repeat', 1)} --"
+    )
+    for name, label in (
+        ("local_1", "local executor, 1 process"),
+        ("local_2", "local executor, 2 processes"),
+        ("dask_1", "Dask LocalCluster, 1 worker (local:1)"),
+        ("dask_2", "Dask LocalCluster, 2 workers (local:2)"),
+    ):
+        extra = (
+            f"   (+ {s[name + '_startup_s']:.1f} s cluster start-up)"
+            if name.startswith("dask")
+            else ""
+        )
+        print(
+            f"  {label:<40s} {s[name + '_s']:7.2f} s  {s[name + '_s'] / n * 1e3:7.1f} ms per "
+            f"task{extra}"
+        )
+    print(
+        f"  speed-up 1 -> 2 workers: local {s['local_1_s'] / s['local_2_s']:.2f} x, "
+        f"Dask {s['dask_1_s'] / s['dask_2_s']:.2f} x   (target >= 1.7 x)"
+    )
     task = s["local_1_s"] / n
-    print(f"  Dask per-task overhead (no-op tasks on local:1): {s['dask_noop_per_task_s'] * 1e3:.1f} ms, "
-          f"{100 * s['dask_noop_per_task_s'] / task:.1f} % of a {task * 1e3:.0f} ms task")
+    print(
+        "  Dask per-task overhead (no-op tasks on local:1): "
+        f"{s['dask_noop_per_task_s'] * 1e3:.1f} ms, "
+        f"{100 * s['dask_noop_per_task_s'] / task:.1f} % of a {task * 1e3:.0f} ms task"
+    )
     print(f"  every run gives the same bits: {'yes' if s['identical'] else 'NO'}")
+
+
 def time_study(study: str, *extra: str) -> tuple[float, int]:
     """(wall seconds, exit code) of ``python -m experiments STUDY [extra]`` into a temporary
     directory."""
     with tempfile.TemporaryDirectory(prefix=f"bench_{study}_") as out:
         env = {**os.environ, "PYTHONPATH": str(REPO)}
         t0 = time.perf_counter()
-        proc = subprocess.run([sys.executable, "-m", "experiments", study, "--out", out, *extra],
-                              cwd=REPO, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        proc = subprocess.run(
+            [sys.executable, "-m", "experiments", study, "--out", out, *extra],
+            cwd=REPO,
+            env=env,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+        )
         return time.perf_counter() - t0, proc.returncode
 
 
@@ -218,15 +267,23 @@ def time_tracker_years(configs=("B", "dual")) -> dict[str, float]:
     night steps), with the study's two recorded weeks, as ``python -m experiments year``
     runs each strategy, one at a time on an otherwise idle master (NaN if it fails)."""
     from experiments.studies import year as y
+
     paths = y.default_paths()
     if not Path(paths["year_master"]).is_file():
         y.build_master()
-    weeks = sorted(set(y.pick_weeks(y.read_weather(paths["weather"], paths["weather_file"]),
-                                    365).values()))
+    weeks = sorted(
+        set(y.pick_weeks(y.read_weather(paths["weather"], paths["weather_file"]), 365).values())
+    )
     out = {}
     for config in configs:
-        item = {"config": config, "days": 365, "start_day": 0, "standby_mode": 2,
-                "set": [], "weeks": weeks}
+        item = {
+            "config": config,
+            "days": 365,
+            "start_day": 0,
+            "standby_mode": 2,
+            "set": [],
+            "weeks": weeks,
+        }
         t0 = time.perf_counter()
         try:
             y.year_task(item, paths)
@@ -248,8 +305,11 @@ def machine() -> str:
         pass
     import fmpy
     import numpy
-    return (f"{cpu} | {os.cpu_count()} cores | Python {platform.python_version()}, "
-            f"NumPy {numpy.__version__}, FMPy {fmpy.__version__}")
+
+    return (
+        f"{cpu} | {os.cpu_count()} cores | Python {platform.python_version()}, "
+        f"NumPy {numpy.__version__}, FMPy {fmpy.__version__}"
+    )
 
 
 def load() -> str:
@@ -259,9 +319,16 @@ def load() -> str:
         return "n/a"
 
 
-def main(rel_tol: float = 1e-3, json_path: str | None = None, rust_json: str | None = None,
-         paper: bool = False, repeat: int = 5, scaling: bool = False, year: bool = False,
-         design: bool = False) -> int:
+def main(
+    rel_tol: float = 1e-3,
+    json_path: str | None = None,
+    rust_json: str | None = None,
+    paper: bool = False,
+    repeat: int = 5,
+    scaling: bool = False,
+    year: bool = False,
+    design: bool = False,
+) -> int:
     """Print timings, the FMPy split and the ratios (optionally also as JSON); non-zero
     exit code if the results disagree."""
     print("== Python benchmarks: reference model, FMPy master ==")
@@ -296,8 +363,13 @@ def main(rel_tol: float = 1e-3, json_path: str | None = None, rust_json: str | N
         ("dual-mode, FMUs via FMPy master (1 s steps)", t_fmu, e_fmu),
     ]
     if rust:
-        rows.append(("dual-mode, FMUs via the Rust fmi-crate master", rust["coupled_dual_s_best"],
-                     rust["coupled_dual_E_net_J"]))
+        rows.append(
+            (
+                "dual-mode, FMUs via the Rust fmi-crate master",
+                rust["coupled_dual_s_best"],
+                rust["coupled_dual_E_net_J"],
+            )
+        )
     rows += [
         ("Baseline A, Python reference", t_ref_a, e_ref_a),
         ("Baseline A, plant FMU, one doStep per day", t_fmu_a, e_fmu_a),
@@ -306,7 +378,7 @@ def main(rel_tol: float = 1e-3, json_path: str | None = None, rust_json: str | N
     day = Options()
     samples = round((day.stop - day.start) / day.comm_step)
     substeps = round((day.stop - day.start) / interface.default("plant", "mech.h"))
-    calls = 6 * samples          # the master's FMI calls per communication step
+    calls = 6 * samples  # the master's FMI calls per communication step
     print(f"-- design day: {samples:,} controller samples, {substeps:,} plant substeps --")
     for label, t, e in rows:
         print(f"  {label:<48s} {t * 1e3:10.1f} ms   E_net = {e / 1e3:9.3f} kJ")
@@ -314,25 +386,36 @@ def main(rel_tol: float = 1e-3, json_path: str | None = None, rust_json: str | N
     in_fmu = t_fmu - t_over
     print()
     print("-- where the FMPy coupled day goes --")
-    print(f"  FMPy/ctypes calls alone ({calls:,} no-op FMI calls)   {t_over * 1e3:8.1f} ms "
-          f"({100 * t_over / t_fmu:4.1f} %, {t_over / calls * 1e9:.0f} ns per call)")
-    print(f"  the rest: inside the FMUs                           {in_fmu * 1e3:8.1f} ms "
-          f"({100 * in_fmu / t_fmu:4.1f} %)")
+    print(
+        f"  FMPy/ctypes calls alone ({calls:,} no-op FMI calls)   {t_over * 1e3:8.1f} ms "
+        f"({100 * t_over / t_fmu:4.1f} %, {t_over / calls * 1e9:.0f} ns per call)"
+    )
+    print(
+        f"  the rest: inside the FMUs                           {in_fmu * 1e3:8.1f} ms "
+        f"({100 * in_fmu / t_fmu:4.1f} %)"
+    )
     if rust:
         t_rust = rust["coupled_dual_s_best"]
-        print(f"  for comparison, the whole day via the Rust master   {t_rust * 1e3:8.1f} ms "
-              f"(FMPy takes {t_fmu / t_rust:.1f} x as long)")
+        print(
+            f"  for comparison, the whole day via the Rust master   {t_rust * 1e3:8.1f} ms "
+            f"(FMPy takes {t_fmu / t_rust:.1f} x as long)"
+        )
 
     ratio, ratio_a = t_ref / t_fmu, t_ref_a / t_fmu_a
     print()
     print("-- speed-up over the Python reference, measured in this run --")
     if rust:
         ratio_rust = t_ref / rust["coupled_dual_s_best"]
-        print(f"  coupled dual-mode day, Rust fmi-crate master:          {ratio_rust:8.1f} x"
-              f"   (Rust day measured {rust['measured']})")
+        print(
+            f"  coupled dual-mode day, Rust fmi-crate master:          {ratio_rust:8.1f} x"
+            f"   (Rust day measured {rust['measured']})"
+        )
     else:
         ratio_rust = math.nan
-        print(f"  coupled dual-mode day, Rust fmi-crate master:          (no {exe}: build the Rust bench first)")
+        print(
+            f"  coupled dual-mode day, Rust fmi-crate master:          (no {exe}: build the Rust "
+            "bench first)"
+        )
     print(f"  coupled dual-mode day, FMPy master (incl. its overhead): {ratio:8.1f} x")
     print(f"  plant physics alone (Baseline A, one doStep):          {ratio_a:8.1f} x")
     print(f"  (reference: best of 2 runs, {t_ref1:.2f} s and {t_ref2:.2f} s)")
@@ -342,20 +425,26 @@ def main(rel_tol: float = 1e-3, json_path: str | None = None, rust_json: str | N
     ok_rust = rust is None or rust["coupled_dual_E_net_J"] == e_fmu
     ok = ok_fmu and ok_rust
     print()
-    print(f"agreement of E_net with the reference within {rel_tol:g} relative: "
-          f"{'yes' if ok_fmu else 'NO'} (dual {100 * (e_fmu / e_ref - 1):+.4f} %, "
-          f"A {100 * (e_fmu_a / e_ref_a - 1):+.4f} %)")
+    print(
+        f"agreement of E_net with the reference within {rel_tol:g} relative: "
+        f"{'yes' if ok_fmu else 'NO'} (dual {100 * (e_fmu / e_ref - 1):+.4f} %, "
+        f"A {100 * (e_fmu_a / e_ref_a - 1):+.4f} %)"
+    )
     if rust:
-        print(f"FMPy and Rust masters give the same E_net bit for bit: {'yes' if ok_rust else 'NO'} "
-              f"({e_fmu!r} J vs {rust['coupled_dual_E_net_J']!r} J)")
+        print(
+            f"FMPy and Rust masters give the same E_net bit for bit: {'yes' if ok_rust else 'NO'} "
+            f"({e_fmu!r} J vs {rust['coupled_dual_E_net_J']!r} J)"
+        )
 
     t_paper = math.nan
     if paper:
         print()
         print("-- python -m experiments paper (what make paper runs), 2 worker processes --")
         t_paper, code, n_sims = time_paper()
-        print(f"  wall time {t_paper:6.1f} s for {n_sims} day simulations"
-              f"{'' if code == 0 else f'   (FAILED, exit code {code})'}")
+        print(
+            f"  wall time {t_paper:6.1f} s for {n_sims} day simulations"
+            f"{'' if code == 0 else f'   (FAILED, exit code {code})'}"
+        )
         ok = ok and code == 0
 
     scale = None
@@ -371,63 +460,106 @@ def main(rel_tol: float = 1e-3, json_path: str | None = None, rust_json: str | N
         trackers = time_tracker_years()
         t_tracker = max(trackers.values())
         per = ", ".join(f"{c} {t:.1f} s" for c, t in trackers.items())
-        print(f"  one tracker year run alone: {t_tracker:.1f} s (target ≤ 20 s)   ({per}; the slower)")
+        print(
+            f"  one tracker year run alone: {t_tracker:.1f} s (target ≤ 20 s)   ({per}; the slower)"
+        )
         ok = ok and not math.isnan(t_tracker)
         print()
         print("-- the year study: 365 days at Greensboro, Rust year master, 2 parallel runs --")
         t_year3, code3 = time_year("--no-diffuse-runs")
-        print(f"  A, B and dual-mode (python -m experiments year --no-diffuse-runs): {t_year3:6.1f} s"
-              f"{'' if code3 == 0 else f'   (FAILED, exit code {code3})'}")
+        print(
+            f"  A, B and dual-mode (python -m experiments year --no-diffuse-runs): {t_year3:6.1f} s"
+            f"{'' if code3 == 0 else f'   (FAILED, exit code {code3})'}"
+        )
         t_year, code = time_year()
-        print(f"  make year (the same plus the three runs without diffuse light):    {t_year:6.1f} s"
-              f"{'' if code == 0 else f'   (FAILED, exit code {code})'}")
+        print(
+            f"  make year (the same plus the three runs without diffuse light):    {t_year:6.1f} s"
+            f"{'' if code == 0 else f'   (FAILED, exit code {code})'}"
+        )
         ok = ok and code == 0 and code3 == 0
 
     t_design = math.nan
     if design:
         print()
-        print("-- make design: both pvlib TMY3 files x 3 spacings, 31 FMU years, 2 parallel runs --")
+        print(
+            "-- make design: both pvlib TMY3 files x 3 spacings, 31 FMU years, 2 parallel runs --"
+        )
         t_design, code = time_study("design")
-        print(f"  python -m experiments design: {t_design:6.1f} s"
-              f"{'' if code == 0 else f'   (FAILED, exit code {code})'}")
+        print(
+            f"  python -m experiments design: {t_design:6.1f} s"
+            f"{'' if code == 0 else f'   (FAILED, exit code {code})'}"
+        )
         ok = ok and code == 0
 
     def mark(good: bool) -> str:
         return "met" if good else "NOT MET"
+
     print()
     print("-- against the performance targets (Python side) --")
     if rust:
-        print(f"  {'>= 100 x faster than the Python reference (Rust master):':<58} "
-              f"{ratio_rust:7.1f} x   {mark(ratio_rust >= 100)}")
-    print(f"  {'FMPy run dominated by its own per-call overhead:':<58} "
-          f"{100 * t_over / t_fmu:7.1f} %   {mark(t_over > in_fmu)}")
+        print(
+            f"  {'>= 100 x faster than the Python reference (Rust master):':<58} "
+            f"{ratio_rust:7.1f} x   {mark(ratio_rust >= 100)}"
+        )
+    print(
+        f"  {'FMPy run dominated by its own per-call overhead:':<58} "
+        f"{100 * t_over / t_fmu:7.1f} %   {mark(t_over > in_fmu)}"
+    )
     if paper:
-        print(f"  {f'make paper <= 3 min on {os.cpu_count()} cores:':<58} "
-              f"{t_paper:7.1f} s   {mark(t_paper <= 180)}")
+        print(
+            f"  {f'make paper <= 3 min on {os.cpu_count()} cores:':<58} "
+            f"{t_paper:7.1f} s   {mark(t_paper <= 180)}"
+        )
     if scale:
         speedup = scale["local_1_s"] / scale["local_2_s"]
-        print(f"  {'sweep >= 1.7 x faster on 2 workers than on 1 (local):':<58} "
-              f"{speedup:7.2f} x   {mark(speedup >= 1.7)}")
+        print(
+            f"  {'sweep >= 1.7 x faster on 2 workers than on 1 (local):':<58} "
+            f"{speedup:7.2f} x   {mark(speedup >= 1.7)}"
+        )
     if year:
-        print(f"  {'one tracker year run alone <= 20 s:':<58} "
-              f"{t_tracker:7.1f} s   {mark(t_tracker <= 20)}")
-        print(f"  {f'three-strategy year <= 90 s on {os.cpu_count()} cores:':<58} "
-              f"{t_year3:7.1f} s   {mark(t_year3 <= 90)}")
-        print(f"  {f'make year <= 5 min on {os.cpu_count()} cores:':<58} "
-              f"{t_year:7.1f} s   {mark(t_year <= 300)}")
+        print(
+            f"  {'one tracker year run alone <= 20 s:':<58} "
+            f"{t_tracker:7.1f} s   {mark(t_tracker <= 20)}"
+        )
+        print(
+            f"  {f'three-strategy year <= 90 s on {os.cpu_count()} cores:':<58} "
+            f"{t_year3:7.1f} s   {mark(t_year3 <= 90)}"
+        )
+        print(
+            f"  {f'make year <= 5 min on {os.cpu_count()} cores:':<58} "
+            f"{t_year:7.1f} s   {mark(t_year <= 300)}"
+        )
     if design:
-        print(f"  {f'make design <= 10 min on {os.cpu_count()} cores:':<58} "
-              f"{t_design:7.1f} s   {mark(t_design <= 600)}")
+        print(
+            f"  {f'make design <= 10 min on {os.cpu_count()} cores:':<58} "
+            f"{t_design:7.1f} s   {mark(t_design <= 600)}"
+        )
     print(f"load average at end: {load()}")
 
     if json_path:
-        Path(json_path).write_text(json.dumps(
-            {"reference_dual_s": t_ref, "fmu_dual_s": t_fmu, "fmpy_overhead_s": t_over,
-             "ratio_dual": ratio, "ratio_dual_rust": ratio_rust,
-             "reference_A_s": t_ref_a, "fmu_A_s": t_fmu_a, "ratio_A": ratio_a,
-             "E_net_reference_dual": e_ref, "E_net_fmu_dual": e_fmu, "paper_s": t_paper,
-             "tracker_year_alone_s": t_tracker, "tracker_years_s": trackers,
-             "year_three_strategies_s": t_year3, "make_year_s": t_year, "make_design_s": t_design,
-             "agree": ok,
-             "scaling": scale}, indent=1))
+        Path(json_path).write_text(
+            json.dumps(
+                {
+                    "reference_dual_s": t_ref,
+                    "fmu_dual_s": t_fmu,
+                    "fmpy_overhead_s": t_over,
+                    "ratio_dual": ratio,
+                    "ratio_dual_rust": ratio_rust,
+                    "reference_A_s": t_ref_a,
+                    "fmu_A_s": t_fmu_a,
+                    "ratio_A": ratio_a,
+                    "E_net_reference_dual": e_ref,
+                    "E_net_fmu_dual": e_fmu,
+                    "paper_s": t_paper,
+                    "tracker_year_alone_s": t_tracker,
+                    "tracker_years_s": trackers,
+                    "year_three_strategies_s": t_year3,
+                    "make_year_s": t_year,
+                    "make_design_s": t_design,
+                    "agree": ok,
+                    "scaling": scale,
+                },
+                indent=1,
+            )
+        )
     return 0 if ok else 1

@@ -25,14 +25,35 @@ THERMAL_FMU = FMU_DIR / "BpvThermal.fmu"
 #: Design day window (21 June, 08:00-18:00 local clock) and solar noon, s.
 START, STOP = 28800.0, 64800.0
 NOON = 43200.0
-TRACKER, FIXED = 1, 2          # plant mount.type
-DUAL_MODE, TRACKING = 1, 2     # controller strategy
-CLEAR_SKY, EXTERNAL = 1, 2     # plant sky.source
+TRACKER, FIXED = 1, 2  # plant mount.type
+DUAL_MODE, TRACKING = 1, 2  # controller strategy
+CLEAR_SKY, EXTERNAL = 1, 2  # plant sky.source
 #: Plant and controller outputs the reference model records.
-PLANT_OUTPUTS = ("beta", "omega", "s_actuator", "sun_zenith", "sun_azimuth", "sun_altitude",
-                 "dni", "xi", "I_av", "I_eff", "f_bio", "P_bio", "P_drive", "P_standby",
-                 "P_net", "E_bio", "E_drive", "E_standby", "E_net", "t_over", "t_moving",
-                 "t_over_band", "H_over")
+PLANT_OUTPUTS = (
+    "beta",
+    "omega",
+    "s_actuator",
+    "sun_zenith",
+    "sun_azimuth",
+    "sun_altitude",
+    "dni",
+    "xi",
+    "I_av",
+    "I_eff",
+    "f_bio",
+    "P_bio",
+    "P_drive",
+    "P_standby",
+    "P_net",
+    "E_bio",
+    "E_drive",
+    "E_standby",
+    "E_net",
+    "t_over",
+    "t_moving",
+    "t_over_band",
+    "H_over",
+)
 CONTROLLER_OUTPUTS = ("u_cmd", "beta_ref", "I_filt", "error", "mode", "switches")
 
 #: Configurations (MODEL.md section 9) by choice name: plant choices, controller choices
@@ -47,14 +68,26 @@ CONFIGURATIONS: dict[str, tuple[dict[str, str], dict[str, str] | None]] = {
 }
 #: The paper's three configurations (the design day, the reference model).
 PAPER_CONFIGS = ("A", "B", "dual")
-_REFERENCE_VALUES = {"tracker": TRACKER, "fixed": FIXED, "dual_mode": DUAL_MODE, "tracking": TRACKING}
-CONFIGS: dict[str, tuple[dict, dict | None]] = {
-    c: ({k: _REFERENCE_VALUES[v] for k, v in plant.items()},
-        None if ctrl is None else {k: _REFERENCE_VALUES[v] for k, v in ctrl.items()})
-    for c, (plant, ctrl) in CONFIGURATIONS.items() if c in PAPER_CONFIGS
+_REFERENCE_VALUES = {
+    "tracker": TRACKER,
+    "fixed": FIXED,
+    "dual_mode": DUAL_MODE,
+    "tracking": TRACKING,
 }
-LABELS = {"A": "Baseline A (fixed mount)", "B": "Baseline B (tracking)", "dual": "Dual-mode",
-          "diffopt": "Diffuse-optimal dual-mode (strategy 3)"}
+CONFIGS: dict[str, tuple[dict, dict | None]] = {
+    c: (
+        {k: _REFERENCE_VALUES[v] for k, v in plant.items()},
+        None if ctrl is None else {k: _REFERENCE_VALUES[v] for k, v in ctrl.items()},
+    )
+    for c, (plant, ctrl) in CONFIGURATIONS.items()
+    if c in PAPER_CONFIGS
+}
+LABELS = {
+    "A": "Baseline A (fixed mount)",
+    "B": "Baseline B (tracking)",
+    "dual": "Dual-mode",
+    "diffopt": "Diffuse-optimal dual-mode (strategy 3)",
+}
 
 
 @dataclass
@@ -63,10 +96,11 @@ class Result:
 
     Energies in J, times in s, the exposure dose ``H_over`` in J/m² (MODEL.md section 7:
     ``t_over`` is the knife-edge count of time above I_sat, ``t_over_band`` the time above
-    I_sat + bio.exposure_band, ``H_over`` the integral of max(0, I_eff - I_sat)).  ``traj`` maps signal names (``"time"``, plant and
-    controller outputs) to arrays sampled at the communication points; empty when the
-    run was not recorded.
+    I_sat + bio.exposure_band, ``H_over`` the integral of max(0, I_eff - I_sat)).  ``traj``
+    maps signal names (``"time"``, plant and controller outputs) to arrays sampled at the
+    communication points; empty when the run was not recorded.
     """
+
     config: str
     E_bio: float
     E_drive: float
@@ -111,16 +145,30 @@ class Result:
     def summary(self) -> dict[str, float]:
         """The scalar figures in report units (kJ, h)."""
         return {
-            "E_net_kJ": self.E_net / 1e3, "E_bio_kJ": self.E_bio / 1e3,
-            "E_drive_kJ": self.E_drive / 1e3, "E_standby_kJ": self.E_standby / 1e3,
-            "t_over_h": self.t_over / 3600.0, "t_moving_s": self.t_moving,
-            "t_over_band_h": self.t_over_band / 3600.0, "H_over_kJm2": self.H_over / 1e3,
-            "switches": int(self.switches), "mode2_h": self.mode2_time / 3600.0,
-            "I_eff_peak": self.I_eff_peak, "P_drive_peak_W": self.P_drive_peak,
+            "E_net_kJ": self.E_net / 1e3,
+            "E_bio_kJ": self.E_bio / 1e3,
+            "E_drive_kJ": self.E_drive / 1e3,
+            "E_standby_kJ": self.E_standby / 1e3,
+            "t_over_h": self.t_over / 3600.0,
+            "t_moving_s": self.t_moving,
+            "t_over_band_h": self.t_over_band / 3600.0,
+            "H_over_kJm2": self.H_over / 1e3,
+            "switches": int(self.switches),
+            "mode2_h": self.mode2_time / 3600.0,
+            "I_eff_peak": self.I_eff_peak,
+            "P_drive_peak_W": self.P_drive_peak,
             "duty_cycle_pct": 100.0 * self.duty_cycle,
-        } | ({"T_peak_C": self.T_peak, "t_above_T_max_h": self.t_above_T_max / 3600.0,
-              "f_T_mean": self.f_T_mean, "E_cool_kJ": self.E_cool / 1e3,
-              "E_system_kJ": self.E_system / 1e3} if self.thermal else {})
+        } | (
+            {
+                "T_peak_C": self.T_peak,
+                "t_above_T_max_h": self.t_above_T_max / 3600.0,
+                "f_T_mean": self.f_T_mean,
+                "E_cool_kJ": self.E_cool / 1e3,
+                "E_system_kJ": self.E_system / 1e3,
+            }
+            if self.thermal
+            else {}
+        )
 
 
 def gain_pct(new: float, base: float) -> float:
@@ -185,6 +233,9 @@ PAPER = {
 #: "implied" = follows from printed figures (the paper prints no Baseline A energy; its
 #: +6.3 % over A implies 1482.6 / 1.063 = 1394.7 kJ), "ours" = this model's own figure,
 #: which the paper does not print (Baseline A's 1393.7 kJ and 4.24 h), kept as checks.
-PROVENANCE = {k: "paper" for k in PAPER} | {"E_net_A_implied": "implied", "E_net_A": "ours",
-                                            "t_over_A": "ours"}
+PROVENANCE = {k: "paper" for k in PAPER} | {
+    "E_net_A_implied": "implied",
+    "E_net_A": "ours",
+    "t_over_A": "ours",
+}
 PROVENANCE_TEXT = {"paper": "paper", "implied": "implied by the paper", "ours": "ours"}

@@ -3,25 +3,23 @@ extracted files, and the design day simulated once per session by FMUs and refer
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 import pytest
 
-REPO = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(REPO))   # `experiments` importable however pytest is started
-
-from experiments.reference import model as reference  # noqa: E402
-from experiments.common import CONTROLLER_FMU, PLANT_FMU  # noqa: E402
-from experiments.__main__ import main  # noqa: E402
-from experiments.engine.master import FmuFiles, Options, run  # noqa: E402
+from experiments.__main__ import main
+from experiments.common import CONTROLLER_FMU, PLANT_FMU, REPO
+from experiments.engine.master import FmuFiles, Options, run
+from experiments.reference import model as reference
 
 
 def _require(path: Path) -> Path:
     if not path.is_file():
-        pytest.fail(f"{path.relative_to(REPO)} is missing: build the FMUs first "
-                    f"(`cargo run --release -p build-fmu`, or `make test` which does it)",
-                    pytrace=False)
+        pytest.fail(
+            f"{path.relative_to(REPO)} is missing: build the FMUs first "
+            f"(`cargo run --release -p build-fmu`, or `make test` which does it)",
+            pytrace=False,
+        )
     return path
 
 
@@ -60,17 +58,21 @@ def reference_day():
 
 @pytest.fixture
 def run_into(tmp_path, monkeypatch):
-    """`experiments.__main__.main(["run", ...])` with design_day writing into tmp_path instead of results/."""
+    """`experiments.__main__.main(["run", ...])` with design_day writing into tmp_path
+    instead of results/."""
     from experiments.studies import design_day
+
     plain = design_day.main
     captured = {}
 
     def wrapped(*a, **k):
         captured["res"] = plain(*a, out=tmp_path, **k)
         return captured["res"]
+
     monkeypatch.setattr(design_day, "main", wrapped)
 
     def call(args):
         assert main(["run", *args]) == 0
         return captured["res"]
+
     return call

@@ -4,7 +4,7 @@ choice parameter is an FMI Integer, which is all libcosim and Ecos can set."""
 
 from __future__ import annotations
 
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
 
 import pytest
@@ -24,11 +24,14 @@ PARAMETER_SET = "linkage_limits"
 DESIGN_DAY = (START, STOP)
 COUPLED = ("I_av", "beta", "sun_zenith")
 #: The choice parameters: (instance name, FMU, variable).
-CHOICES = (("plant", PLANT_FMU, "mount.type"), ("plant", PLANT_FMU, "sky.source"),
-           ("controller", CONTROLLER_FMU, "strategy"))
+CHOICES = (
+    ("plant", PLANT_FMU, "mount.type"),
+    ("plant", PLANT_FMU, "sky.source"),
+    ("controller", CONTROLLER_FMU, "strategy"),
+)
 
 
-@lru_cache(maxsize=None)
+@cache
 def fmpy_reference(config: str):
     """The design day of one configuration ("A", "B", "dual") through the FMPy master."""
     files = FmuFiles(PLANT_FMU, CONTROLLER_FMU)
@@ -38,7 +41,7 @@ def fmpy_reference(config: str):
         files.cleanup()
 
 
-@lru_cache(maxsize=None)
+@cache
 def _variables(fmu: Path) -> dict:
     return {v.name: v for v in read_model_description(str(fmu)).modelVariables}
 
@@ -58,8 +61,10 @@ def require_integer(fmu: Path, name: str, master: str, case: str) -> None:
     an Integer the test runs."""
     ty = variable_type(fmu, name)
     if ty == "Enumeration":
-        pytest.skip(f"{case} needs {fmu.stem}.{name} = Integer, but it is an FMI Enumeration, "
-                    f"which {master} ignores")
+        pytest.skip(
+            f"{case} needs {fmu.stem}.{name} = Integer, but it is an FMI Enumeration, "
+            f"which {master} ignores"
+        )
     assert ty == "Integer", f"{fmu.stem}.{name} is {ty}"
 
 

@@ -11,8 +11,8 @@ import pytest
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Slave
 
-from experiments.engine import interface
 from experiments.common import PAPER, gain_pct
+from experiments.engine import interface
 from experiments.engine.master import Options, run
 
 #: The choice parameters the configurations of MODEL.md section 9 need.
@@ -21,15 +21,23 @@ REQUIRED = {("plant", "mount.type"), ("plant", "sky.source"), ("controller", "st
 
 def choice_parameters() -> list[tuple[str, str]]:
     """Every parameter of either FMU that the description declares as a choice."""
-    return sorted((fmu, name) for fmu in ("plant", "controller")
-                  for name in interface.of(fmu).parameters() if interface.is_choice(fmu, name))
+    return sorted(
+        (fmu, name)
+        for fmu in ("plant", "controller")
+        for name in interface.of(fmu).parameters()
+        if interface.is_choice(fmu, name)
+    )
 
 
 def slave(fmu_files, fmu: str, name: str) -> FMU2Slave:
     """An instance with FMPy's own logger callbacks, logging on."""
     file = getattr(fmu_files, fmu)
-    s = FMU2Slave(guid=file.md.guid, unzipDirectory=str(file.dir), modelIdentifier=file.identifier,
-                  instanceName=name)
+    s = FMU2Slave(
+        guid=file.md.guid,
+        unzipDirectory=str(file.dir),
+        modelIdentifier=file.identifier,
+        instanceName=name,
+    )
     s.instantiate(loggingOn=True)
     return s
 
@@ -65,13 +73,15 @@ def test_every_choice_value_is_taken_through_set_integer(fmu_files):
 def test_sky_source_selects_the_dni_input(fmu_files):
     """sky.source = input: the DNI is the dni_in input; clear_sky: it is not."""
     start, stop, _ = interface.experiment("plant")
-    noon = (start + stop) / 2        # mid design day: the sun is up
+    noon = (start + stop) / 2  # mid design day: the sun is up
     dni_in = 777.0
     out = {}
     for item in ("clear_sky", "input"):
         s = slave(fmu_files, "plant", f"sky-{item}")
         s.setupExperiment(startTime=noon)
-        s.setInteger([interface.vr("plant", "sky.source")], [interface.choice("plant", "sky.source", item)])
+        s.setInteger(
+            [interface.vr("plant", "sky.source")], [interface.choice("plant", "sky.source", item)]
+        )
         s.enterInitializationMode()
         s.setReal([interface.vr("plant", "dni_in")], [dni_in])
         s.exitInitializationMode()
@@ -92,15 +102,22 @@ def test_baselines_are_selected_by_integer_choices(fmu_files, monkeypatch):
     def spy(self, vr, values):
         calls.append((self.instanceName, list(vr), list(values)))
         return set_integer(self, vr, values)
+
     monkeypatch.setattr(FMU2Slave, "setInteger", spy)
     res = {c: run(fmu_files, c, None, Options(record=False), name=c) for c in ("A", "B", "dual")}
 
     mount, strategy = interface.vr("plant", "mount.type"), interface.vr("controller", "strategy")
     fixed, tracker = (interface.choice("plant", "mount.type", x) for x in ("fixed", "tracker"))
-    dual_mode, tracking = (interface.choice("controller", "strategy", x) for x in ("dual_mode", "tracking"))
+    dual_mode, tracking = (
+        interface.choice("controller", "strategy", x) for x in ("dual_mode", "tracking")
+    )
     assert ("plantA", [mount], [fixed]) in calls
     assert not any(name == "controllerA" for name, _, _ in calls), "Baseline A has no controller"
-    assert ("plantB", [mount], [tracker]) in calls and ("controllerB", [strategy], [tracking]) in calls
+    assert ("plantB", [mount], [tracker]) in calls and (
+        "controllerB",
+        [strategy],
+        [tracking],
+    ) in calls
     assert ("plantdual", [mount], [tracker]) in calls
     assert ("controllerdual", [strategy], [dual_mode]) in calls
 
@@ -116,7 +133,9 @@ def test_baselines_are_selected_by_integer_choices(fmu_files, monkeypatch):
 
 
 @pytest.mark.parametrize("side", ["below", "above"])
-def test_a_value_outside_the_list_is_refused_naming_the_variable_and_the_values(fmu_files, capsys, side):
+def test_a_value_outside_the_list_is_refused_naming_the_variable_and_the_values(
+    fmu_files, capsys, side
+):
     for fmu, name in choice_parameters():
         allowed = interface.choices(fmu, name)
         bad = min(allowed.values()) - 1 if side == "below" else max(allowed.values()) + 1
@@ -125,12 +144,15 @@ def test_a_value_outside_the_list_is_refused_naming_the_variable_and_the_values(
         capsys.readouterr()
         with pytest.raises(FMICallException):
             s.setInteger([interface.vr(fmu, name)], [bad])
-        logged = capsys.readouterr().out      # FMPy's logger prints the FMU's messages
+        logged = capsys.readouterr().out  # FMPy's logger prints the FMU's messages
         s.freeInstance()
         line = next((m for m in logged.splitlines() if name in m), None)
         assert line is not None, (name, logged)
         assert re.search(rf"(?<![\d.-]){bad}(?![\d.])", line), (bad, line)
         for item, value in allowed.items():
             # Each allowed value next to its name, in either order: "1 (tracker)", "fixed = 2".
-            near = rf"(?<![\d.]){value}\W{{1,4}}{re.escape(item)}|{re.escape(item)}\W{{1,4}}{value}(?![\d.])"
+            near = (
+                rf"(?<![\d.]){value}\W{{1,4}}{re.escape(item)}"
+                rf"|{re.escape(item)}\W{{1,4}}{value}(?![\d.])"
+            )
             assert re.search(near, line), (item, value, line)

@@ -6,16 +6,20 @@ import json
 
 import pytest
 
-from experiments.engine import interface
 from experiments.__main__ import main
 from experiments.common import REPO
+from experiments.engine import interface
 from experiments.engine.master import coerce, load_scenario, merge, parse_set
 
 
 def test_parse_set():
     o = parse_set(["plant.array.P=75", "controller.K_p=1.0", "plant.mech.start_aligned=false"])
-    assert o == {"plant": {"array.P": "75", "mech.start_aligned": "false"}, "controller": {"K_p": "1.0"},
-                 "weather": {}, "thermal": {}}
+    assert o == {
+        "plant": {"array.P": "75", "mech.start_aligned": "false"},
+        "controller": {"K_p": "1.0"},
+        "weather": {},
+        "thermal": {},
+    }
     o = parse_set(["weather.file=/data/x.epw", "thermal.cool.enabled=true"])
     assert o["weather"] == {"file": "/data/x.epw"} and o["thermal"] == {"cool.enabled": "true"}
     for bad in ("array.P=75", "plant.array.P", "model.x=1"):
@@ -38,7 +42,11 @@ def test_example_scenario_toml(plant_fmu, controller_fmu):
 
 def test_scenario_json_and_errors(tmp_path, plant_fmu):
     f = tmp_path / "s.json"
-    f.write_text(json.dumps({"geometry": {"D": 48, "stroke": 250}, "window": {"start": 43200, "stop": 45000}}))
+    f.write_text(
+        json.dumps(
+            {"geometry": {"D": 48, "stroke": 250}, "window": {"start": 43200, "stop": 45000}}
+        )
+    )
     overrides, window = load_scenario(f)
     assert overrides["plant"] == {"array.D": 48, "linkage.stroke": 250}
     assert window == {"start": 43200.0, "stop": 45000.0}
@@ -60,7 +68,7 @@ def test_scenario_weather_and_thermal_sections(tmp_path, plant_fmu):
     overrides, _ = load_scenario(f)
     assert overrides["weather"] == {"file": "/data/x.epw"}
     assert overrides["thermal"] == {"cool.enabled": True, "T_max": 40}
-    f.write_text('[thermal]\nT_maximum = 40\n')
+    f.write_text("[thermal]\nT_maximum = 40\n")
     with pytest.raises(ValueError, match="BpvThermal has no variable for scenario key 'T_maximum'"):
         load_scenario(f)
 
@@ -71,7 +79,10 @@ def test_coerce_types(plant_fmu):
     iface = interface.of("plant")
 
     def c(name, value):
-        return coerce(iface.var(name), value, iface.choices(name) if iface.is_choice(name) else None)
+        return coerce(
+            iface.var(name), value, iface.choices(name) if iface.is_choice(name) else None
+        )
+
     assert c("array.P", "75") == 75.0
     assert c("site.day_of_year", "172") == 172
     assert c("mech.start_aligned", "false") is False and c("mech.start_aligned", "true") is True
@@ -97,33 +108,52 @@ def test_run_rejects_bad_plant_step():
         main(["run", "--plant-step", "0.3"])
 
 
-
 def test_run_thermal_design_day_with_cooling(run_into, tmp_path, capsys, plant_fmu, controller_fmu):
-    res = run_into(["--thermal", "--start", "43200", "--stop", "43800",
-                    "--set", "thermal.cool.enabled=true", "--set", "thermal.cool.T_set=30.2"])
+    res = run_into(
+        [
+            "--thermal",
+            "--start",
+            "43200",
+            "--stop",
+            "43800",
+            "--set",
+            "thermal.cool.enabled=true",
+            "--set",
+            "thermal.cool.T_set=30.2",
+        ]
+    )
     out = capsys.readouterr().out
-    for row in ("culture peak temperature T_peak (A / B / dual)", "time at or above T_max = 42 °C",
-                "mean temperature factor f_T", "cooling electricity E_cool", "system net E_net - E_cool"):
+    for row in (
+        "culture peak temperature T_peak (A / B / dual)",
+        "time at or above T_max = 42 °C",
+        "mean temperature factor f_T",
+        "cooling electricity E_cool",
+        "system net E_net - E_cool",
+    ):
         assert row in out, row
     for c in ("A", "B", "dual"):
         r = res[c]
         assert r.E_cool > 0 and r.E_system == r.E_net - r.E_cool
-        assert r.traj["thermal.T"][0] == 30.0                     # constant 30 °C ambient
+        assert r.traj["thermal.T"][0] == 30.0  # constant 30 °C ambient
         assert f"{r.T_peak:.2f}" in out
     assert (tmp_path / "fig_thermal.png").stat().st_size > 0
     header = (tmp_path / "trajectories.csv").read_text().splitlines()[0].split(",")
     assert {"A.thermal.T", "dual.thermal.f_T"} <= set(header)
 
 
-def test_run_thermal_without_cooling_has_no_cooling_rows(run_into, capsys, plant_fmu, controller_fmu):
+def test_run_thermal_without_cooling_has_no_cooling_rows(
+    run_into, capsys, plant_fmu, controller_fmu
+):
     run_into(["--thermal", "--start", "43200", "--stop", "43260"])
     out = capsys.readouterr().out
     assert "mean temperature factor f_T" in out and "cooling electricity" not in out
 
 
 def test_run_thermal_with_weather_on_the_design_days_date(run_into, plant_fmu, controller_fmu):
-    import pvlib
     from pathlib import Path
+
+    import pvlib
+
     tmy3 = Path(pvlib.__file__).parent / "data" / "723170TYA.CSV"
     res = run_into(["--thermal", "--weather", str(tmy3), "--start", "43200", "--stop", "43800"])
     day = interface.default("plant", "site.day_of_year")

@@ -16,14 +16,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from experiments.engine import executor
 from experiments.__main__ import cli, main
 from experiments.common import REPO, fmt_or_na, gain_pct, write_atomic
+from experiments.engine import executor
 from experiments.engine.master import check_overrides, coerce, parse_set, refuse_configured
 
-
-
 # ------------------------------------------------------------------ 7: ratios
+
 
 def test_ratios_without_a_positive_base_are_nan_and_print_as_na():
     assert math.isnan(gain_pct(1.0, 0.0)) and math.isnan(gain_pct(1.0, -5.0))
@@ -31,7 +30,9 @@ def test_ratios_without_a_positive_base_are_nan_and_print_as_na():
     assert fmt_or_na(math.nan, "{:.1f} %") == "n/a" and fmt_or_na(2.0, "{:.1f} %") == "2.0 %"
 
 
-def test_run_where_tracking_never_exceeds_i_sat_prints_na(run_into, capsys, plant_fmu, controller_fmu):
+def test_run_where_tracking_never_exceeds_i_sat_prints_na(
+    run_into, capsys, plant_fmu, controller_fmu
+):
     res = run_into(["--set", "plant.bio.I_sat=2000", "--start", "43200", "--stop", "43260"])
     assert res["B"].H_over == 0.0
     out = capsys.readouterr().out
@@ -40,9 +41,14 @@ def test_run_where_tracking_never_exceeds_i_sat_prints_na(run_into, capsys, plan
     assert "wrote" in out
 
 
-@pytest.mark.parametrize("window", [["--start", "43200", "--stop", "43200"],
-                                    ["--start", "43200", "--stop", "40000"],
-                                    ["--start", "nan"]])
+@pytest.mark.parametrize(
+    "window",
+    [
+        ["--start", "43200", "--stop", "43200"],
+        ["--start", "43200", "--stop", "40000"],
+        ["--start", "nan"],
+    ],
+)
 def test_a_window_without_a_run_is_refused_not_divided_by(plant_fmu, capsys, window):
     # The duty cycle is t_moving over the run's length.
     assert cli(["run", *window]) == 2
@@ -51,10 +57,17 @@ def test_a_window_without_a_run_is_refused_not_divided_by(plant_fmu, capsys, win
 
 # ------------------------------------------------------------------ 8: 32-bit integers
 
-@pytest.mark.parametrize("name, value", [("site.day_of_year", "4294967468"),
-                                          ("sensor.noise_seed", "4294967303"),
-                                          ("sensor.noise_seed", "-2147483649"),
-                                          ("site.day_of_year", "367"), ("site.day_of_year", "0")])
+
+@pytest.mark.parametrize(
+    "name, value",
+    [
+        ("site.day_of_year", "4294967468"),
+        ("sensor.noise_seed", "4294967303"),
+        ("sensor.noise_seed", "-2147483649"),
+        ("site.day_of_year", "367"),
+        ("site.day_of_year", "0"),
+    ],
+)
 def test_integers_beyond_their_range_are_refused_naming_the_variable(plant_fmu, name, value):
     with pytest.raises(ValueError, match=rf"{name} = {value}: must lie in \["):
         check_overrides(parse_set([f"plant.{name}={value}"]))
@@ -62,9 +75,10 @@ def test_integers_beyond_their_range_are_refused_naming_the_variable(plant_fmu, 
 
 def test_integers_within_range_keep_every_digit(plant_fmu):
     from experiments.engine import interface
+
     var = interface.var("plant", "sensor.noise_seed")
     assert coerce(var, "2147483647") == 2**31 - 1
-    assert coerce(var, "-2147483648") == -2**31
+    assert coerce(var, "-2147483648") == -(2**31)
     assert coerce(var, "12.0") == 12
 
 
@@ -75,6 +89,7 @@ def test_run_refuses_a_wrapping_integer_before_simulating(plant_fmu, capsys):
 
 
 # ------------------------------------------------------------------ 9: FIFO
+
 
 def test_run_weather_fifo_is_refused_at_once(tmp_path, capsys):
     fifo = tmp_path / "w.csv"
@@ -88,6 +103,7 @@ def test_run_weather_fifo_is_refused_at_once(tmp_path, capsys):
 
 # ------------------------------------------------------------------ 15: silent scheduler
 
+
 def test_a_scheduler_that_never_answers_is_an_error_within_the_deadline():
     server = socket.socket()
     server.bind(("127.0.0.1", 0))
@@ -99,9 +115,10 @@ def test_a_scheduler_that_never_answers_is_an_error_within_the_deadline():
         server.settimeout(0.2)
         while not stop.is_set():
             try:
-                accepted.append(server.accept()[0])    # held open, never answered
+                accepted.append(server.accept()[0])  # held open, never answered
             except OSError:
                 pass
+
     threading.Thread(target=accept, daemon=True).start()
     address = f"tcp://127.0.0.1:{server.getsockname()[1]}"
     t0 = time.monotonic()
@@ -118,6 +135,7 @@ def test_a_scheduler_that_never_answers_is_an_error_within_the_deadline():
 
 # ------------------------------------------------------------------ 16: resume lines
 
+
 def _double(item, paths):
     return item * 2
 
@@ -128,20 +146,24 @@ def test_malformed_resume_lines_are_skipped_reported_and_run_again(tmp_path, cap
     lines = resume.read_text().splitlines()
     good = json.loads(lines[0])
     null = dict(json.loads(lines[1]), result=None)
-    resume.write_text("\n".join([json.dumps(good), "[1, 2]", json.dumps(null), "42", "{torn"]) + "\n")
+    resume.write_text(
+        "\n".join([json.dumps(good), "[1, 2]", json.dumps(null), "42", "{torn"]) + "\n"
+    )
     capsys.readouterr()
     calls = []
 
     def counted(item, paths):
         calls.append(item)
         return item * 2
+
     assert executor.execute(counted, [1, 2, 3], workers=1, resume=resume) == [2, 4, 6]
-    assert sorted(calls) == [2, 3]        # the null result's task and the missing one
+    assert sorted(calls) == [2, 3]  # the null result's task and the missing one
     err = capsys.readouterr().err
     assert "line 2" in err and "line 3" in err and "line 4" in err and "skipped" in err, err
 
 
 # ------------------------------------------------------------------ 17: atomic writes
+
 
 def test_an_interrupted_write_leaves_the_old_file_whole(tmp_path, monkeypatch):
     target = tmp_path / "summary.json"
@@ -149,20 +171,39 @@ def test_an_interrupted_write_leaves_the_old_file_whole(tmp_path, monkeypatch):
 
     def interrupted(src, dst):
         raise KeyboardInterrupt
+
     monkeypatch.setattr(os, "replace", interrupted)
     with pytest.raises(KeyboardInterrupt):
         write_atomic(target, "new " * 1000)
     assert target.read_text() == "old"
-    assert list(tmp_path.iterdir()) == [target]      # no temporary left behind
+    assert list(tmp_path.iterdir()) == [target]  # no temporary left behind
 
 
 def test_trajectories_are_never_left_truncated(tmp_path, monkeypatch):
-    from experiments.studies import design_day
     from experiments.common import Result
+    from experiments.studies import design_day
+
     traj = {"time": np.arange(3.0), "I_eff": np.ones(3)}
-    res = {c: Result(config=c, E_bio=0, E_drive=0, E_standby=0, E_net=0, t_over=0, t_moving=0,
-                     t_over_band=0, H_over=0, switches=0, mode2_time=0, I_eff_peak=1,
-                     P_drive_peak=0, run_length=2, traj=traj) for c in ("A", "B", "dual")}
+    res = {
+        c: Result(
+            config=c,
+            E_bio=0,
+            E_drive=0,
+            E_standby=0,
+            E_net=0,
+            t_over=0,
+            t_moving=0,
+            t_over_band=0,
+            H_over=0,
+            switches=0,
+            mode2_time=0,
+            I_eff_peak=1,
+            P_drive_peak=0,
+            run_length=2,
+            traj=traj,
+        )
+        for c in ("A", "B", "dual")
+    }
     path = tmp_path / "trajectories.csv"
     design_day.write_trajectories(res, path)
     whole = path.read_text()
@@ -171,12 +212,13 @@ def test_trajectories_are_never_left_truncated(tmp_path, monkeypatch):
     def savetxt_cut_by_ctrl_c(fname, *a, **k):
         buf = io.StringIO()
         real_savetxt(buf, *a, **k)
-        half = buf.getvalue()[:len(buf.getvalue()) // 2]
+        half = buf.getvalue()[: len(buf.getvalue()) // 2]
         if hasattr(fname, "write"):
             fname.write(half)
         else:
             Path(fname).write_text(half)
         raise KeyboardInterrupt
+
     monkeypatch.setattr(np, "savetxt", savetxt_cut_by_ctrl_c)
     with pytest.raises(KeyboardInterrupt):
         design_day.write_trajectories(res, path)
@@ -185,7 +227,10 @@ def test_trajectories_are_never_left_truncated(tmp_path, monkeypatch):
 
 # ------------------------------------------------------------------ 18: ignored options
 
-@pytest.mark.parametrize("extra", [["--scheduler", "local:1"], ["--resume", "r.jsonl"], ["--workers", "1"]])
+
+@pytest.mark.parametrize(
+    "extra", [["--scheduler", "local:1"], ["--resume", "r.jsonl"], ["--workers", "1"]]
+)
 def test_run_coupled_refuses_options_it_would_ignore(extra, capsys):
     with pytest.raises(SystemExit):
         main(["run", "--thermal", *extra])
@@ -200,9 +245,12 @@ def test_overriding_what_the_configurations_set_is_refused(item):
 
 # ------------------------------------------------------------------ 19: messages
 
+
 def test_a_failed_run_does_not_terminate_the_failed_instances(fmu_files, capfd):
     from experiments.engine.master import run
-    with pytest.raises(Exception):
+
+    # Whichever error the refused value raises: the test is about the cleanup after it.
+    with pytest.raises(Exception):  # noqa: B017
         run(fmu_files, "dual", {"plant": {"array.P": 1e9}})
     out = capfd.readouterr()
     assert "illegal call sequence" not in out.out + out.err, out
@@ -225,6 +273,7 @@ def test_local_scheduler_is_bounded_by_the_machine(capsys):
 
 
 # ------------------------------------------------------------------ 20: README
+
 
 def test_readme_warns_about_plain_tcp_and_shows_tls():
     text = (REPO / "README.md").read_text()

@@ -35,9 +35,16 @@ def perturbed(plant_fmu, controller_fmu):
     """{(rule, eps): Result} of the dual-mode day, eps = 0 and +-1e-10 on K_v, both rules."""
     k_v = interface.default("plant", "mech.K_v")
     opt = Options(record=False)
-    tasks = [((item, eps), "dual",
-              {"plant": {"mech.stiction": stiction(item), "mech.K_v": k_v * (1 + eps)}}, opt)
-             for item in ("event_located", "capture") for eps in (0.0, *EPS)]
+    tasks = [
+        (
+            (item, eps),
+            "dual",
+            {"plant": {"mech.stiction": stiction(item), "mech.K_v": k_v * (1 + eps)}},
+            opt,
+        )
+        for item in ("event_located", "capture")
+        for eps in (0.0, *EPS)
+    ]
     return run_tasks(tasks, backend="fmu", workers=2, label="conditioning")
 
 
@@ -47,11 +54,20 @@ def spread_line(res: dict, item: str) -> str:
     def span(attr, scale=1.0):
         values = [getattr(r, attr) * scale for r in runs]
         return min(values), max(values)
-    parts = [f"{name} {lo:.{prec}f}..{hi:.{prec}f} {unit}" for name, (lo, hi), prec, unit in (
-        ("E_net", span("E_net", 1e-3), 4, "kJ"), ("t_over", span("t_over", 1 / 3600), 3, "h"),
-        ("t_over_band", span("t_over_band", 1 / 3600), 3, "h"),
-        ("H_over", span("H_over", 1e-3), 3, "kJ/m2"), ("t_moving", span("t_moving"), 0, "s"))]
-    return f"mech.stiction = {stiction(item)} ({item}), K_v x (1 + {{0, +-1e-10}}): " + ", ".join(parts)
+
+    parts = [
+        f"{name} {lo:.{prec}f}..{hi:.{prec}f} {unit}"
+        for name, (lo, hi), prec, unit in (
+            ("E_net", span("E_net", 1e-3), 4, "kJ"),
+            ("t_over", span("t_over", 1 / 3600), 3, "h"),
+            ("t_over_band", span("t_over_band", 1 / 3600), 3, "h"),
+            ("H_over", span("H_over", 1e-3), 3, "kJ/m2"),
+            ("t_moving", span("t_moving"), 0, "s"),
+        )
+    ]
+    return f"mech.stiction = {stiction(item)} ({item}), K_v x (1 + {{0, +-1e-10}}): " + ", ".join(
+        parts
+    )
 
 
 def test_event_located_rule_is_well_conditioned(perturbed, capsys):
@@ -62,8 +78,16 @@ def test_event_located_rule_is_well_conditioned(perturbed, capsys):
     for eps in EPS:
         r = perturbed[("event_located", eps)]
         assert r.switches == nominal.switches, eps
-        assert abs(r.t_over - nominal.t_over) <= T_OVER_ABS_H * 3600.0, (eps, r.t_over, nominal.t_over)
-        assert abs(r.t_moving / nominal.t_moving - 1) <= T_MOVING_REL, (eps, r.t_moving, nominal.t_moving)
+        assert abs(r.t_over - nominal.t_over) <= T_OVER_ABS_H * 3600.0, (
+            eps,
+            r.t_over,
+            nominal.t_over,
+        )
+        assert abs(r.t_moving / nominal.t_moving - 1) <= T_MOVING_REL, (
+            eps,
+            r.t_moving,
+            nominal.t_moving,
+        )
         assert abs(r.H_over / nominal.H_over - 1) <= H_OVER_REL, (eps, r.H_over, nominal.H_over)
         assert abs(r.E_net / nominal.E_net - 1) <= E_NET_REL, (eps, r.E_net, nominal.E_net)
         assert abs(r.t_over_band - nominal.t_over_band) <= T_OVER_ABS_H * 3600.0, eps

@@ -15,9 +15,10 @@ import pytest
 from fmpy import simulate_fmu
 from fmpy.util import read_csv, read_ref_opt_file
 
-from experiments.engine import interface
-from experiments.reference import make_reference, model as reference
 from experiments.common import REPO
+from experiments.engine import interface
+from experiments.reference import make_reference
+from experiments.reference import model as reference
 
 REF_DIR = REPO / "tests" / "reference" / "BpvPlant"
 RTOL = 1e-3
@@ -31,11 +32,29 @@ RTOL = 1e-3
 #: 0.1 s substeps) on the exposure and moving-time counters, which add whole substeps
 #: when a threshold test at a substep start flips.
 ATOL = {
-    "beta": 1e-3, "omega": 1e-3, "s_actuator": 1e-2, "sun_zenith": 1e-3, "sun_azimuth": 1e-3,
-    "sun_altitude": 1e-3, "dni": 0.5, "xi": 1e-4, "I_av": 0.5, "I_eff": 0.5, "f_bio": 1e-4,
-    "P_bio": 1e-3, "P_drive": 1e-3, "P_standby": 1e-3, "P_net": 1e-3,
-    "E_bio": 1.0, "E_drive": 1.0, "E_standby": 1.0, "E_net": 1.0, "t_over": 0.2, "t_moving": 0.2,
-    "t_over_band": 0.2, "H_over": 1.0,
+    "beta": 1e-3,
+    "omega": 1e-3,
+    "s_actuator": 1e-2,
+    "sun_zenith": 1e-3,
+    "sun_azimuth": 1e-3,
+    "sun_altitude": 1e-3,
+    "dni": 0.5,
+    "xi": 1e-4,
+    "I_av": 0.5,
+    "I_eff": 0.5,
+    "f_bio": 1e-4,
+    "P_bio": 1e-3,
+    "P_drive": 1e-3,
+    "P_standby": 1e-3,
+    "P_net": 1e-3,
+    "E_bio": 1.0,
+    "E_drive": 1.0,
+    "E_standby": 1.0,
+    "E_net": 1.0,
+    "t_over": 0.2,
+    "t_moving": 0.2,
+    "t_over_band": 0.2,
+    "H_over": 1.0,
 }
 
 
@@ -64,8 +83,10 @@ def assert_within_band(result, ref):
         band = RTOL * np.abs(want) + ATOL[name]
         if (err > band).any():
             k = int(np.argmax(err / band))
-            failures.append(f"{name}: worst at t = {ref['time'][k]:g}: got {got[k]:.9g}, "
-                            f"ref {want[k]:.9g}, band {band[k]:.3g}")
+            failures.append(
+                f"{name}: worst at t = {ref['time'][k]:g}: got {got[k]:.9g}, "
+                f"ref {want[k]:.9g}, band {band[k]:.3g}"
+            )
     assert not failures, "\n".join(failures)
 
 
@@ -87,13 +108,24 @@ def test_reference_files_complete(ref, opts, plant_fmu):
 
 def test_reference_files_are_current(ref):
     """The stored files still equal what the reference model gives (not stale)."""
-    res = reference.simulate("dual", start=make_reference.START, stop=make_reference.STOP,
-                             comm_step=make_reference.STEP, record=True)
+    res = reference.simulate(
+        "dual",
+        start=make_reference.START,
+        stop=make_reference.STOP,
+        comm_step=make_reference.STEP,
+        record=True,
+    )
     assert_within_band(res.traj, ref)
 
 
 def test_plant_fmu_against_reference(plant_fmu, ref, opts):
     inputs = read_csv(REF_DIR / "BpvPlant_in.csv")
-    result = simulate_fmu(str(plant_fmu), start_time=opts["StartTime"], stop_time=opts["StopTime"],
-                          output_interval=opts["StepSize"], input=inputs, output=signals(ref))
+    result = simulate_fmu(
+        str(plant_fmu),
+        start_time=opts["StartTime"],
+        stop_time=opts["StopTime"],
+        output_interval=opts["StepSize"],
+        input=inputs,
+        output=signals(ref),
+    )
     assert_within_band(result, ref)

@@ -14,12 +14,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from experiments.studies import ceiling, design, year
 from experiments.common import WEATHER_FMU
 from experiments.engine.master import FmuFiles, Options, run
+from experiments.studies import ceiling, design, year
 
 ROOT = Path(__file__).resolve().parent.parent
-SUMMER = 171 * 86400.0     # 21 June 00:00 in a weather file's time (t = 0 is 1 January)
+SUMMER = 171 * 86400.0  # 21 June 00:00 in a weather file's time (t = 0 is 1 January)
 
 
 @pytest.fixture(scope="module")
@@ -29,13 +29,19 @@ def weather():
 
 @pytest.fixture(scope="module")
 def paths() -> dict[str, Path]:
-    cargo = os.environ.get("CARGO") or shutil.which("cargo") or str(Path.home() / ".cargo/bin/cargo")
-    subprocess.run([cargo, "build", "--release", "--quiet", "-p", "importer-tests", "--bin", "year"],
-                   cwd=ROOT, check=True)
+    cargo = (
+        os.environ.get("CARGO") or shutil.which("cargo") or str(Path.home() / ".cargo/bin/cargo")
+    )
+    subprocess.run(
+        [cargo, "build", "--release", "--quiet", "-p", "importer-tests", "--bin", "year"],
+        cwd=ROOT,
+        check=True,
+    )
     return year.default_paths()
 
 
 # --------------------------------------------------------------------------- strategy 3
+
 
 def test_strategy_three_without_diffuse_light_is_dual_mode(fmu_files):
     """Section 8.2: with I_dif = 0 strategy 3 gives strategy 1's design day."""
@@ -54,22 +60,32 @@ def _csv_weather(path: Path, dni: float, dhi: float) -> dict:
     for t in np.arange(SUMMER - 3600.0, SUMMER + 86400.0 + 3600.0, 600.0):
         rows.append(f"{t:.0f},{dni},{dhi},{dni + dhi},25,1")
     path.write_text("\n".join(rows) + "\n")
-    return {"file": str(path), "format": 3, "csv.latitude": 23.5, "csv.longitude": 120.0,
-            "csv.utc_offset": 8.0}
+    return {
+        "file": str(path),
+        "format": 3,
+        "csv.latitude": 23.5,
+        "csv.longitude": 120.0,
+        "csv.utc_offset": 8.0,
+    }
 
 
 @pytest.fixture(scope="module")
 def weather_files(plant_fmu, controller_fmu, tmp_path_factory):
-    files = FmuFiles(plant_fmu, controller_fmu, weather=WEATHER_FMU,
-                     root=tmp_path_factory.mktemp("fmus_w"))
+    files = FmuFiles(
+        plant_fmu, controller_fmu, weather=WEATHER_FMU, root=tmp_path_factory.mktemp("fmus_w")
+    )
     yield files
     files.cleanup()
 
 
 def _day(files, config, over, tmp_path, dni, dhi, extra=None):
     w = _csv_weather(tmp_path / f"w_{dni}_{dhi}.csv", dni, dhi)
-    return run(files, config, {"weather": w, **(extra or {})},
-               Options(start=SUMMER + 28800.0, stop=SUMMER + 64800.0))
+    return run(
+        files,
+        config,
+        {"weather": w, **(extra or {})},
+        Options(start=SUMMER + 28800.0, stop=SUMMER + 64800.0),
+    )
 
 
 def test_strategy_three_holds_i_sat_under_constant_diffuse_light(weather_files, tmp_path):
@@ -85,7 +101,10 @@ def test_strategy_three_holds_i_sat_under_constant_diffuse_light(weather_files, 
         mode2 = tr["mode"] == 2
         window = mode2 & (t > t[mode2][0] + 3600.0) & (t < 11.0 * 3600.0)
         assert window.sum() > 3600, config
-        held[config] = float(np.mean(tr["I_eff"][window])), float(np.max(np.abs(tr["I_eff"][window] - 450.0)))
+        held[config] = (
+            float(np.mean(tr["I_eff"][window])),
+            float(np.max(np.abs(tr["I_eff"][window] - 450.0))),
+        )
     mean3, _ = held["diffopt"]
     mean1, _ = held["dual"]
     assert abs(mean3 - 450.0) < 0.5, held
@@ -120,16 +139,18 @@ def test_deadband_moves_the_tracker_in_steps(fmu_files):
 
 # --------------------------------------------------------------------------- sleep
 
+
 def test_sleep_state_round_trip_through_fmi(fmu_files):
     """Section 7 mode 3: a state taken mid-sleep, serialized and restored, continues
     identically; E_standby is P_standby t_awake + P_sleep (run - t_awake)."""
     from experiments.engine.master import instance
+
     pf = fmu_files.plant
     vr = [pf.vr(n) for n in ("E_standby", "t_awake", "P_standby", "E_net")]
     values = {"mech.standby_mode": 3, "mech.sleep_delay": 120.0}
     with instance(pf, "sleep", values, Options(start=36000.0, stop=40000.0)) as p:
         t = 36000.0
-        for _ in range(300):          # idle: awake 120 s, then asleep
+        for _ in range(300):  # idle: awake 120 s, then asleep
             p.doStep(t, 1.0)
             t += 1.0
         blob = p.serializeFMUstate(p.getFMUstate())
@@ -152,20 +173,25 @@ def test_sleep_state_round_trip_through_fmi(fmu_files):
 
 # --------------------------------------------------------------------------- the ceiling
 
+
 def test_best_tracker_tilt_is_the_brute_force_optimum():
     rng = np.random.default_rng(13)
     n = 400
     zen = rng.uniform(0.0, 89.0, n)
-    sn = ceiling.Sun(cos_z=np.cos(np.radians(zen)), sin_z=np.sin(np.radians(zen)),
-                     azimuth=np.full(n, 180.0))
-    li = ceiling.Light(beam=rng.uniform(0.0, 1000.0, n), sky=rng.uniform(0.0, 400.0, n),
-                       has_beam=np.ones(n, bool))
+    sn = ceiling.Sun(
+        cos_z=np.cos(np.radians(zen)), sin_z=np.sin(np.radians(zen)), azimuth=np.full(n, 180.0)
+    )
+    li = ceiling.Light(
+        beam=rng.uniform(0.0, 1000.0, n), sky=rng.uniform(0.0, 400.0, n), has_beam=np.ones(n, bool)
+    )
     for limits in ((-55.6, 55.6), (-20.0, 20.0), (0.0, 10.0)):
         beta = ceiling.best_tracker_tilt(li, sn, 450.0, limits)
         f = ceiling.steele(ceiling.tracker_i_eff(li, sn, beta), 450.0)
         grid = np.linspace(*limits, 4001)
-        brute = np.max([ceiling.steele(ceiling.tracker_i_eff(li, sn, np.full(n, b)), 450.0)
-                        for b in grid], axis=0)
+        brute = np.max(
+            [ceiling.steele(ceiling.tracker_i_eff(li, sn, np.full(n, b)), 450.0) for b in grid],
+            axis=0,
+        )
         assert np.all(f >= brute - 1e-9), limits
         assert np.all((beta >= limits[0]) & (beta <= limits[1]))
 
@@ -173,9 +199,15 @@ def test_best_tracker_tilt_is_the_brute_force_optimum():
 def test_interpolation_is_the_weather_fmus(weather, tmp_path):
     """The ceiling's weather between hour midpoints is what BpvWeather outputs there."""
     from fmpy import simulate_fmu
-    r = simulate_fmu(str(WEATHER_FMU), start_time=SUMMER, stop_time=SUMMER + 7200.0,
-                     output_interval=60.0, start_values={"file": str(year.default_weather())},
-                     output=["dni", "dhi"])
+
+    r = simulate_fmu(
+        str(WEATHER_FMU),
+        start_time=SUMMER,
+        stop_time=SUMMER + 7200.0,
+        output_interval=60.0,
+        start_values={"file": str(year.default_weather())},
+        output=["dni", "dhi"],
+    )
     ours = ceiling.periodic_interp(r["time"], weather["dni"])
     assert np.allclose(ours, r["dni"], rtol=1e-12, atol=1e-9)
     ours = ceiling.periodic_interp(r["time"], weather["dhi"])
@@ -184,7 +216,10 @@ def test_interpolation_is_the_weather_fmus(weather, tmp_path):
 
 def test_sun_is_the_reference_models(weather):
     from experiments.reference import model as reference
-    t = np.array([1800.0, 36000.0, SUMMER + 43200.0, 200 * 86400.0 + 30000.0, 364 * 86400.0 + 50000.0])
+
+    t = np.array(
+        [1800.0, 36000.0, SUMMER + 43200.0, 200 * 86400.0 + 30000.0, 364 * 86400.0 + 50000.0]
+    )
     lat, lon, utc = 36.1, -79.95, -5.0
     sn = ceiling.sun(t, lat, lon, utc)
     for i, ti in enumerate(t):
@@ -222,6 +257,7 @@ def test_ceiling_bounds_every_strategy_and_a_star_matches_the_fmu_on_a_week(weat
 
 # --------------------------------------------------------------------------- make design
 
+
 def _walk(x, path=""):
     if isinstance(x, dict):
         for k, v in x.items():
@@ -240,16 +276,32 @@ def test_committed_design_summary_has_every_figure_finite():
     assert {c["weather_file"] for c in s["cases"]} == {"723170TYA.CSV", "703165TY.csv"}
     assert sorted({round(c["spacing"], 3) for c in s["cases"]}) == [0.3, 0.5, 0.725]
     for c in s["cases"]:
-        assert set(c["quasi_static_MJ"]) >= {"ceiling_J", "net_ceiling_J", "astar_J",
-                                             "horizontal_J", "latitude_J"}
+        assert set(c["quasi_static_MJ"]) >= {
+            "ceiling_J",
+            "net_ceiling_J",
+            "astar_J",
+            "horizontal_J",
+            "latitude_J",
+        }
         assert set(c["strategies"]) == {"Astar", *design.TRACKERS}
         assert not c["exceeding_the_ceiling"]
         assert abs(c["astar_fmu_vs_quasi_static_pct"]) < 0.3
         for name in design.TRACKERS:
             x = c["strategies"][name]
-            for key in ("E_bio_MJ", "E_drive_MJ", "E_net_MJ", "E_standby_MJ", "H_over_kJ_m2",
-                        "t_moving_h", "switches", "pct_of_ceiling", "gain_over_Astar_pct",
-                        "breakeven_P_standby_W", "E_net_per_m2_culture_MJ", "E_net_per_m2_land_MJ"):
+            for key in (
+                "E_bio_MJ",
+                "E_drive_MJ",
+                "E_net_MJ",
+                "E_standby_MJ",
+                "H_over_kJ_m2",
+                "t_moving_h",
+                "switches",
+                "pct_of_ceiling",
+                "gain_over_Astar_pct",
+                "breakeven_P_standby_W",
+                "E_net_per_m2_culture_MJ",
+                "E_net_per_m2_land_MJ",
+            ):
                 assert key in x, (name, key)
             assert x["pct_of_ceiling"] <= 100.0
             assert {"sun_up", "whole_run"} <= set(x["breakeven_P_standby_W"])
@@ -260,8 +312,9 @@ def test_committed_design_summary_has_every_figure_finite():
 
 def test_design_study_on_three_days(paths, tmp_path):
     out = tmp_path / "design"
-    s = design.run_study(days=3, spacings=(design.PAPER_SPACING,), out=out,
-                         weather_files=[year.default_weather()])
+    s = design.run_study(
+        days=3, spacings=(design.PAPER_SPACING,), out=out, weather_files=[year.default_weather()]
+    )
     assert (out / "REPORT.md").is_file() and (out / "tracking_gain_vs_spacing.png").is_file()
     c = s["cases"][0]
     assert c["strategies"]["Astar"]["E_bio_MJ"] <= c["quasi_static_MJ"]["ceiling_J"] * 1.0005

@@ -10,14 +10,21 @@ from __future__ import annotations
 
 import pytest
 
-from experiments.engine import interface
-from experiments.studies import paper
 from experiments.common import PAPER
+from experiments.engine import interface
 from experiments.engine.master import Options
 from experiments.engine.sweep import run_tasks
+from experiments.studies import paper
 
-REDUCED = paper.Study(grid_p=(63.0, 75.0), grid_l=(250.0, 400.0), mc_n=8, mc_seed=42,
-                      cond_params=("mech.K_v",), cond_eps=(1e-10,), conv_h=(0.1, 0.05))
+REDUCED = paper.Study(
+    grid_p=(63.0, 75.0),
+    grid_l=(250.0, 400.0),
+    mc_n=8,
+    mc_seed=42,
+    cond_params=("mech.K_v",),
+    cond_eps=(1e-10,),
+    conv_h=(0.1, 0.05),
+)
 
 
 @pytest.fixture(scope="module")
@@ -33,18 +40,21 @@ def within(value, key):
     return abs(value - target) <= tol, f"{key}: {value:.4g} {unit}, paper {target} ± {tol:.3g}"
 
 
-@pytest.mark.parametrize("key, path", [
-    ("E_net_A", ("A", "E_net_kJ")),
-    ("E_net_A_implied", ("A", "E_net_kJ")),
-    ("t_over_A", ("A", "t_over_h")),
-    ("E_net_dual", ("dual", "E_net_kJ")),
-    ("t_over_B", ("B", "t_over_h")),
-    ("t_over_dual", ("dual", "t_over_h")),
-    ("mode2", ("dual", "mode2_h")),
-    ("I_eff_peak", ("dual", "I_eff_peak")),
-    ("E_standby", ("B", "E_standby_kJ")),
-    ("E_standby", ("dual", "E_standby_kJ")),
-])
+@pytest.mark.parametrize(
+    "key, path",
+    [
+        ("E_net_A", ("A", "E_net_kJ")),
+        ("E_net_A_implied", ("A", "E_net_kJ")),
+        ("t_over_A", ("A", "t_over_h")),
+        ("E_net_dual", ("dual", "E_net_kJ")),
+        ("t_over_B", ("B", "t_over_h")),
+        ("t_over_dual", ("dual", "t_over_h")),
+        ("mode2", ("dual", "mode2_h")),
+        ("I_eff_peak", ("dual", "I_eff_peak")),
+        ("E_standby", ("B", "E_standby_kJ")),
+        ("E_standby", ("dual", "E_standby_kJ")),
+    ],
+)
 def test_nominal_within_tolerance(summary, key, path):
     ok, msg = within(summary["nominal"][path[0]][path[1]], key)
     assert ok, msg
@@ -57,7 +67,7 @@ def test_fixed_mount_has_no_actuator_losses(summary):
 
 def test_switches_exactly_two(summary):
     assert summary["nominal"]["dual"]["switches"] == 2
-    assert summary["nominal"]["B"]["switches"] == 0      # tracking never leaves Mode I
+    assert summary["nominal"]["B"]["switches"] == 0  # tracking never leaves Mode I
 
 
 def test_gains(summary):
@@ -69,14 +79,17 @@ def test_gains(summary):
 
 def test_energy_balance(summary):
     for c, r in summary["nominal"].items():
-        assert r["E_net_kJ"] == pytest.approx(r["E_bio_kJ"] - r["E_drive_kJ"] - r["E_standby_kJ"],
-                                              rel=1e-9), c
+        assert r["E_net_kJ"] == pytest.approx(
+            r["E_bio_kJ"] - r["E_drive_kJ"] - r["E_standby_kJ"], rel=1e-9
+        ), c
 
 
 def test_sensor_noise_keeps_two_switches(summary):
     assert summary["noise"]["switches"] == 2
     # The noise only perturbs the switching signal for 30 minutes around noon.
-    assert summary["noise"]["E_net_kJ"] == pytest.approx(summary["nominal"]["dual"]["E_net_kJ"], rel=0.01)
+    assert summary["noise"]["E_net_kJ"] == pytest.approx(
+        summary["nominal"]["dual"]["E_net_kJ"], rel=0.01
+    )
 
 
 @pytest.mark.parametrize("config, key", [("dual", "pmax_dual"), ("B", "pmax_B"), ("A", "pmax_A")])
@@ -114,7 +127,7 @@ def test_monte_carlo_factors():
         assert o["plant"]["bio.I_sat"] == o["controller"]["I_sat"]
         for name, x0 in nominal.items():
             assert lo * x0 <= o["plant"][name] <= hi * x0, name
-    assert sets == paper.monte_carlo_overrides(50, 42, paper.merge({}))   # reproducible
+    assert sets == paper.monte_carlo_overrides(50, 42, paper.merge({}))  # reproducible
 
 
 def test_exposure_figures(summary):
@@ -135,7 +148,9 @@ def test_versions_conditioning_and_convergence_are_reported(summary):
     v, c, cv = summary["versions"], summary["conditioning"], summary["convergence"]
     assert summary["stiction"]["nominal"] == "v2"
     assert v["v2"]["dual"]["E_net_kJ"] == summary["nominal"]["dual"]["E_net_kJ"]
-    assert v["v1"]["dual"]["t_moving_s"] != v["v2"]["dual"]["t_moving_s"]   # the rule reached the plant
+    assert (
+        v["v1"]["dual"]["t_moving_s"] != v["v2"]["dual"]["t_moving_s"]
+    )  # the rule reached the plant
     for ver in paper.VERSIONS:
         assert c[ver]["mech.K_v"]["values"]["E_net_kJ"][0] == v[ver]["dual"]["E_net_kJ"]
         assert len(c[ver]["mech.K_v"]["values"]["t_over_h"]) == 1 + len(REDUCED.cond_eps)
@@ -144,5 +159,9 @@ def test_versions_conditioning_and_convergence_are_reported(summary):
     # Halving h under the event-located rule barely moves the energy and the dose.
     assert cv["v2"]["E_net_kJ"][1] == pytest.approx(cv["v2"]["E_net_kJ"][0], rel=1e-5)
     assert cv["v2"]["H_over_kJm2"][1] == pytest.approx(cv["v2"]["H_over_kJm2"][0], rel=1e-3)
-    rows = paper.conditioning_lines(summary) + paper.version_lines(summary) + paper.exposure_lines(summary)
+    rows = (
+        paper.conditioning_lines(summary)
+        + paper.version_lines(summary)
+        + paper.exposure_lines(summary)
+    )
     assert any("knife-edge count" in line for line in rows)

@@ -11,15 +11,25 @@ short of t).
 from __future__ import annotations
 
 import pytest
+from other_masters import (
+    CHOICES,
+    PARAMETER_SET,
+    REL,
+    SSP,
+    TOTALS,
+    fmpy_reference,
+    require_integer,
+    variable_type,
+    window,
+)
 
 from experiments.common import CONTROLLER_FMU, FIXED, PLANT_FMU, START, STOP, TRACKING
-from other_masters import (CHOICES, PARAMETER_SET, REL, SSP, TOTALS, fmpy_reference,
-                           require_integer, variable_type, window)
 
 try:
-    from ecospy import EcosLib, EcosSimulation, EcosSimulationStructure   # loads libecosc.so
+    from ecospy import EcosLib, EcosSimulation, EcosSimulationStructure  # loads libecosc.so
+
     EcosLib.set_log_level("err")
-except (ImportError, OSError) as e:     # e.g. libtbb.so.12 missing (the Makefile installs it)
+except (ImportError, OSError) as e:  # e.g. libtbb.so.12 missing (the Makefile installs it)
     pytest.skip(f"ecospy cannot be used on this machine: {e}", allow_module_level=True)
 
 STEP = 1.0
@@ -69,7 +79,7 @@ def test_ssp_design_day_dual_mode():
         # The SSD's ParameterBindings reached the controller, bit for bit.
         assert sim.get_real("controller::beta_max") == sim.get_real("plant::linkage.beta_max")
         assert sim.get_real("controller::beta_min") == sim.get_real("plant::linkage.beta_min")
-        assert sim.get_real("controller::beta_max") != 55.636     # not the rounded default
+        assert sim.get_real("controller::beta_max") != 55.636  # not the rounded default
     check_against_fmpy("dual", day, switches)
     assert switches == 2
 
@@ -77,7 +87,7 @@ def test_ssp_design_day_dual_mode():
 def test_ssp_baseline_b():
     require_integer(CONTROLLER_FMU, "strategy", "Ecos", "Baseline B")
     with ssp_simulation() as sim:
-        sim.set_integer("controller::strategy", TRACKING)      # applied in init
+        sim.set_integer("controller::strategy", TRACKING)  # applied in init
         day, switches = design_day(sim, PARAMETER_SET)
         assert sim.get_integer("controller::strategy") == TRACKING
     check_against_fmpy("B", day, switches)
@@ -105,8 +115,9 @@ def test_hand_built_structure_dual_mode():
         for name in ("I_av", "beta", "sun_zenith"):
             ss.make_real_connection(f"plant::{name}", f"controller::{name}")
         ss.make_real_connection("controller::u_cmd", "plant::u_cmd")
-        ss.add_parameter_set("limits", {"controller::beta_min": ref.limits[0],
-                                        "controller::beta_max": ref.limits[1]})
+        ss.add_parameter_set(
+            "limits", {"controller::beta_min": ref.limits[0], "controller::beta_max": ref.limits[1]}
+        )
         with EcosSimulation(structure=ss, step_size=STEP) as sim:
             day, switches = design_day(sim, "limits")
     check_against_fmpy("dual", day, switches)
@@ -128,17 +139,23 @@ def test_what_ecos_does_with_the_choice_parameters():
                 assert sim.get_integer(f"{instance}::{name}") == 1
 
 
-@pytest.mark.xfail(strict=True, reason="ecospy 0.7.2: init(start_time) sets the FMUs up at "
-                   "start_time but leaves the master clock at 0; if this passes, Ecos honours "
-                   "start times and the README's Ecos recipe can start at 08:00")
+@pytest.mark.xfail(
+    strict=True,
+    reason="ecospy 0.7.2: init(start_time) sets the FMUs up at "
+    "start_time but leaves the master clock at 0; if this passes, Ecos honours "
+    "start times and the README's Ecos recipe can start at 08:00",
+)
 def test_ecos_honours_a_start_time():
     with ssp_simulation() as sim:
         sim.init(start_time=START, parameter_set=PARAMETER_SET)
         assert sim.get_time() == START
 
 
-@pytest.mark.xfail(strict=True, reason="ecospy 0.7.2: step_until(t) stops one step short of t; "
-                   "if this passes, the README's Ecos recipe can use step_until")
+@pytest.mark.xfail(
+    strict=True,
+    reason="ecospy 0.7.2: step_until(t) stops one step short of t; "
+    "if this passes, the README's Ecos recipe can use step_until",
+)
 def test_ecos_step_until_reaches_the_time():
     with ssp_simulation() as sim:
         sim.init(parameter_set=PARAMETER_SET)

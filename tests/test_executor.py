@@ -21,16 +21,19 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from experiments.engine import executor, sweep
 from experiments.common import REPO
+from experiments.engine import executor, sweep
 from experiments.engine.executor import StudyFailed, cache_dir, execute
 from experiments.engine.master import Options
 
 # Every field given: Dask workers import this module to run its task functions, and a
 # default would read the FMU's description from a path of this checkout.
 WINDOW = Options(start=43200.0, stop=46800.0, comm_step=1.0, plant_substeps=1, record=True)
-TASKS = [((c, p), c, {"plant": {"array.P": p}}, WINDOW)
-         for c in ("B", "dual") for p in (63.0, 70.0, 75.0)]
+TASKS = [
+    ((c, p), c, {"plant": {"array.P": p}}, WINDOW)
+    for c in ("B", "dual")
+    for p in (63.0, 70.0, 75.0)
+]
 
 
 def bits(res) -> dict:
@@ -38,7 +41,9 @@ def bits(res) -> dict:
     out = {}
     for name, value in vars(res).items():
         if name == "traj":
-            out.update({f"traj.{k}": np.asarray(v, dtype=np.float64).tobytes() for k, v in value.items()})
+            out.update(
+                {f"traj.{k}": np.asarray(v, dtype=np.float64).tobytes() for k, v in value.items()}
+            )
         elif isinstance(value, str):
             out[name] = value.encode()
         else:
@@ -91,27 +96,75 @@ def test_dask_local_cluster_is_bit_identical(local):
     assert_same(local, dask)
 
 
+#: Python as on a machine that has the environment but not this repository: the editable
+#: install (`make venv`) is left out of the site set-up. `-S` is inherited by the processes
+#: Dask spawns, which take their sys.path from their parent.
+WITHOUT_REPO = (
+    "import site, sys; site.main(); "
+    "sys.meta_path[:] = [f for f in sys.meta_path "
+    "if not getattr(f, '__module__', '').startswith('__editable__')]; "
+)
+
+
 def test_workers_need_only_the_python_environment(tmp_path, local):
     """A cluster started elsewhere (`dask scheduler`, `dask worker`) whose processes cannot
     import this repository: the code and the FMUs reach the workers with the study."""
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
-    check = subprocess.run([sys.executable, "-c", "import experiments"], cwd=tmp_path, env=env,
-                           capture_output=True)
+    check = subprocess.run(
+        [sys.executable, "-S", "-c", WITHOUT_REPO + "import experiments"],
+        cwd=tmp_path,
+        env=env,
+        capture_output=True,
+    )
     assert check.returncode != 0, "the workers' environment should not see the repository"
     info = tmp_path / "scheduler.json"
-    dask = [sys.executable, "-m", "dask"]
-    procs = [subprocess.Popen(dask + ["scheduler", "--host", "127.0.0.1", "--port", "0", "--no-dashboard",
-                                      "--scheduler-file", str(info)], cwd=tmp_path, env=env,
-                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
+    run_dask = "import runpy; sys.argv[0] = 'dask'; runpy.run_module('dask', run_name='__main__')"
+    dask = [sys.executable, "-S", "-c", WITHOUT_REPO + run_dask]
+    procs = [
+        subprocess.Popen(
+            dask
+            + [
+                "scheduler",
+                "--host",
+                "127.0.0.1",
+                "--port",
+                "0",
+                "--no-dashboard",
+                "--scheduler-file",
+                str(info),
+            ],
+            cwd=tmp_path,
+            env=env,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+        )
+    ]
     try:
         deadline = time.monotonic() + 60
         while not info.is_file() and time.monotonic() < deadline:
             time.sleep(0.1)
-        procs.append(subprocess.Popen(dask + ["worker", "--scheduler-file", str(info), "--nworkers", "1",
-                                              "--nthreads", "1", "--no-dashboard"], cwd=tmp_path, env=env,
-                                      stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+        procs.append(
+            subprocess.Popen(
+                dask
+                + [
+                    "worker",
+                    "--scheduler-file",
+                    str(info),
+                    "--nworkers",
+                    "1",
+                    "--nthreads",
+                    "1",
+                    "--no-dashboard",
+                ],
+                cwd=tmp_path,
+                env=env,
+                stdout=subprocess.DEVNULL,
+                stderr=subprocess.DEVNULL,
+            )
+        )
         address = json.loads(info.read_text())["address"]
         from distributed import Client
+
         with Client(address, timeout=60) as client:
             client.wait_for_workers(1, timeout=60)
         remote = sweep.run_tasks(TASKS[2:4], label="remote", scheduler=address)
@@ -137,12 +190,16 @@ def test_fmus_extracted_once_per_worker(where, files, cluster):
         per_pid.setdefault(pid, set()).add((sim, extracted))
     assert all(len(v) == 1 for v in per_pid.values()), per_pid
     # Dask workers read uploaded copies (content-hashed), never the client's path.
-    expected = (cache_dir() / executor._digest(files["plant"]) / "BpvPlant.fmu" if where == "dask"
-                else files["plant"])
+    expected = (
+        cache_dir() / executor._digest(files["plant"]) / "BpvPlant.fmu"
+        if where == "dask"
+        else files["plant"]
+    )
     assert {plant for *_, plant in out} == {str(expected)}
 
 
 # --------------------------------------------------------------------------- faults
+
 
 def slow_task(item, paths, log: str):
     """The sweep's task, logged (pid, index) when it starts and slowed down so that a
@@ -175,15 +232,22 @@ def run_with_a_kill(tmp_path, files, scheduler):
     killer = threading.Thread(target=kill_a_busy_worker, args=(resume, log, killed))
     killer.start()
     try:
-        out = execute(functools.partial(slow_task, log=str(log)), TASKS, files=files, workers=2,
-                      scheduler=scheduler, label="with a kill", resume=resume,
-                      key=lambda task: ("fmu", task[0]))
+        out = execute(
+            functools.partial(slow_task, log=str(log)),
+            TASKS,
+            files=files,
+            workers=2,
+            scheduler=scheduler,
+            label="with a kill",
+            resume=resume,
+            key=lambda task: ("fmu", task[0]),
+        )
     finally:
         killer.join()
     assert killed and killed[0][2] < len(TASKS), "no worker was killed mid-study"
     starts = [line.split()[1] for line in log.read_text().splitlines()]
     assert starts.count(killed[0][1]) >= 2, f"the killed worker's task {killed[0][1]} was not rerun"
-    return {t[0]: sweep.decode_result(r) for t, r in zip(TASKS, out)}
+    return {t[0]: sweep.decode_result(r) for t, r in zip(TASKS, out, strict=False)}
 
 
 def test_dask_survives_a_killed_worker(tmp_path, files, cluster, local):
@@ -195,6 +259,7 @@ def test_local_pool_survives_a_killed_worker(tmp_path, files, local):
 
 
 # --------------------------------------------------------------------------- failures
+
 
 @pytest.mark.parametrize("where", ["local pool", "dask"])
 def test_invalid_task_is_reported_and_the_others_complete(where, cluster, local):
@@ -229,16 +294,36 @@ def test_task_that_always_kills_its_worker_is_reported(where, request):
         execute(crash_on_negative, [1, 2, -3, 4, 5], workers=2, retries=2, scheduler=scheduler)
     assert [(f.index, f.item) for f in err.value.failed] == [(2, -3)]
     message = err.value.failed[0].message
-    assert ("worker process died 3 times" in message if where == "local pool"
-            else message.startswith("KilledWorker")), message
+    assert (
+        "worker process died 3 times" in message
+        if where == "local pool"
+        else message.startswith("KilledWorker")
+    ), message
     assert err.value.results == [2, 4, None, 8, 10]
 
 
 def test_cli_exits_non_zero_naming_the_failed_tasks(plant_fmu, controller_fmu):
-    proc = subprocess.run([sys.executable, "-m", "experiments", "run", "--set", "plant.array.P=-5",
-                           "--start", "43200", "--stop", "43260", "--workers", "1"],
-                          cwd=REPO, capture_output=True, text=True, timeout=120,
-                          env={**os.environ, "PYTHONPATH": str(REPO)})
+    proc = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "experiments",
+            "run",
+            "--set",
+            "plant.array.P=-5",
+            "--start",
+            "43200",
+            "--stop",
+            "43260",
+            "--workers",
+            "1",
+        ],
+        cwd=REPO,
+        capture_output=True,
+        text=True,
+        timeout=120,
+        env={**os.environ, "PYTHONPATH": str(REPO)},
+    )
     assert proc.returncode == 1, proc.stderr
     assert "3 of 3 tasks failed" in proc.stderr
     for config in ("A", "B", "dual"):
@@ -247,6 +332,7 @@ def test_cli_exits_non_zero_naming_the_failed_tasks(plant_fmu, controller_fmu):
 
 
 # --------------------------------------------------------------------------- resume
+
 
 class Interrupted(BaseException):
     """Stands for Ctrl-C: not an Exception, so the executor does not catch it."""
@@ -267,18 +353,36 @@ def test_resume_runs_only_the_missing_tasks(tmp_path, files, local):
     resume, calls = tmp_path / "done.jsonl", tmp_path / "calls.txt"
     key = sweep.stable_key
     with pytest.raises(Interrupted):
-        execute(functools.partial(counted_task, calls=str(calls), stop_after=4), TASKS,
-                files=files, workers=1, resume=resume, key=key)
+        execute(
+            functools.partial(counted_task, calls=str(calls), stop_after=4),
+            TASKS,
+            files=files,
+            workers=1,
+            resume=resume,
+            key=key,
+        )
     assert len(resume.read_text().splitlines()) == 4
     with resume.open("a") as f:
-        f.write('{"key": "torn')          # a run killed while writing its last record
+        f.write('{"key": "torn')  # a run killed while writing its last record
     calls.unlink()
-    out = execute(functools.partial(counted_task, calls=str(calls)), TASKS, files=files,
-                  workers=1, resume=resume, key=key)
+    out = execute(
+        functools.partial(counted_task, calls=str(calls)),
+        TASKS,
+        files=files,
+        workers=1,
+        resume=resume,
+        key=key,
+    )
     assert calls.read_text().split() == [f"{t[0][0]}-{t[0][1]}" for t in TASKS[4:]]
-    assert_same(local, {t[0]: sweep.decode_result(r) for t, r in zip(TASKS, out)})
+    assert_same(local, {t[0]: sweep.decode_result(r) for t, r in zip(TASKS, out, strict=False)})
     # A third run has nothing left to do.
     calls.unlink()
-    execute(functools.partial(counted_task, calls=str(calls)), TASKS, files=files,
-            workers=1, resume=resume, key=key)
+    execute(
+        functools.partial(counted_task, calls=str(calls)),
+        TASKS,
+        files=files,
+        workers=1,
+        resume=resume,
+        key=key,
+    )
     assert not calls.exists()

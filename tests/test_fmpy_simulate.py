@@ -38,9 +38,13 @@ def test_plant_odd_output_interval(plant_fmu):
     """0.37 s does not divide the substep 0.1 s nor the hour: substeps split at the
     communication points and the last step is shorter; the energies must not care."""
     names = outputs_of(plant_fmu)
-    start, stop = 41400.0, 45000.0     # the hour around noon: slew, limit, stick-slip
-    odd = simulate_fmu(str(plant_fmu), start_time=start, stop_time=stop, output_interval=0.37, output=names)
-    even = simulate_fmu(str(plant_fmu), start_time=start, stop_time=stop, output_interval=1.0, output=names)
+    start, stop = 41400.0, 45000.0  # the hour around noon: slew, limit, stick-slip
+    odd = simulate_fmu(
+        str(plant_fmu), start_time=start, stop_time=stop, output_interval=0.37, output=names
+    )
+    even = simulate_fmu(
+        str(plant_fmu), start_time=start, stop_time=stop, output_interval=1.0, output=names
+    )
     assert_finite(odd, names)
     assert odd["time"][-1] == pytest.approx(stop)
     assert np.all(np.diff(odd["time"]) > 0)
@@ -56,7 +60,9 @@ def test_controller_odd_output_interval(controller_fmu):
     assert result["time"][-1] == pytest.approx(interface.experiment("controller")[1])
     # Inputs at their defaults: the controller tracks the default zenith from the default
     # tilt below I_sat, so it stays in Mode I and commands nothing.
-    i_av, beta, zenith = (interface.default("controller", n) for n in ("I_av", "beta", "sun_zenith"))
+    i_av, beta, zenith = (
+        interface.default("controller", n) for n in ("I_av", "beta", "sun_zenith")
+    )
     assert beta == zenith and i_av < interface.default("controller", "I_sat")
     tracking = interface.choice("controller", "mode", "tracking")
     assert (result["mode"] == tracking).all() and (result["switches"] == 0).all()

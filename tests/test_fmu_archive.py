@@ -8,20 +8,31 @@ import zipfile
 from pathlib import Path
 
 import pytest
+from fmi2_functions import FMI2_FUNCTIONS
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
-from fmi2_functions import FMI2_FUNCTIONS
 
 ROOT = Path(__file__).resolve().parents[1]
-FMUS = {"BpvPlant": "fmu-plant", "BpvController": "fmu-controller", "BpvThermal": "fmu-thermal",
-        "BpvWeather": "fmu-weather"}
+FMUS = {
+    "BpvPlant": "fmu-plant",
+    "BpvController": "fmu-controller",
+    "BpvThermal": "fmu-thermal",
+    "BpvWeather": "fmu-weather",
+}
 
 
 #: Libraries the shared objects may need: the C runtime, and libgcc_s, GCC's
 #: unwinder, which catch_unwind at the boundary requires (FMI.md item 20); every
 #: GNU/Linux system has it and Rust cannot link it statically into a cdylib.
-ALLOWED_LIBS = {"libc.so.6", "libm.so.6", "libpthread.so.0", "libdl.so.2", "libgcc_s.so.1",
-                "ld-linux-x86-64.so.2", "linux-vdso.so.1"}
+ALLOWED_LIBS = {
+    "libc.so.6",
+    "libm.so.6",
+    "libpthread.so.0",
+    "libdl.so.2",
+    "libgcc_s.so.1",
+    "ld-linux-x86-64.so.2",
+    "linux-vdso.so.1",
+}
 
 
 @pytest.fixture(scope="module", params=sorted(FMUS))
@@ -40,8 +51,11 @@ def test_archive_layout(fmu):
     with zipfile.ZipFile(path) as z:
         names = set(z.namelist())
         assert all(not n.startswith(("./", "/")) and "\\" not in n for n in names), names
-        assert {"modelDescription.xml", f"binaries/linux64/{name}.so",
-                "documentation/index.html"} <= names
+        assert {
+            "modelDescription.xml",
+            f"binaries/linux64/{name}.so",
+            "documentation/index.html",
+        } <= names
         assert z.testzip() is None
 
 
@@ -53,8 +67,9 @@ def test_fmpy_validation_is_clean(fmu):
 def test_exports_exactly_the_34_functions(fmu):
     name, _, out = fmu
     so = out / "binaries" / "linux64" / f"{name}.so"
-    nm = subprocess.run(["nm", "-D", "--defined-only", str(so)], check=True,
-                        capture_output=True, text=True).stdout
+    nm = subprocess.run(
+        ["nm", "-D", "--defined-only", str(so)], check=True, capture_output=True, text=True
+    ).stdout
     symbols = {line.split()[-1] for line in nm.splitlines() if line.strip()}
     assert symbols == FMI2_FUNCTIONS, (symbols - FMI2_FUNCTIONS, FMI2_FUNCTIONS - symbols)
 
@@ -82,10 +97,11 @@ def test_description_declares_what_fmi_md_asks(fmu):
     assert not cs.providesDirectionalDerivative
     # Item 10.
     assert {"logEvents", "logStatusWarning", "logStatusError", "logStatusFatal", "logAll"} <= {
-        c.name for c in md.logCategories}
+        c.name for c in md.logCategories
+    }
     # Item 9.
     de = md.defaultExperiment
-    if name == "BpvWeather":    # a year (MODEL.md section 11)
+    if name == "BpvWeather":  # a year (MODEL.md section 11)
         assert (float(de.startTime), float(de.stopTime), float(de.stepSize)) == (0, 31536000, 60)
     else:
         assert (float(de.startTime), float(de.stopTime)) == (28800, 64800)

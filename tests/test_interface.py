@@ -16,8 +16,9 @@ import pytest
 
 from experiments import common
 from experiments.engine import interface
-from experiments.reference import make_reference, model as reference
 from experiments.engine.master import Options, instance
+from experiments.reference import make_reference
+from experiments.reference import model as reference
 
 #: Reference parameter -> plant variable.
 PLANT_MAP = {
@@ -86,13 +87,15 @@ ONLY_IN_FMU: dict[str, dict[str, str]] = {
         "array.glass_transmittance": "not in the reference model; its default 1 is no loss",
         "bio.eta_ext": "not in the reference model; its default 1 is the paper's numbers",
         "mech.standby_mode": "not in the reference model; its default 1 is the paper's "
-                             "standby over the whole run",
+        "standby over the whole run",
         "mech.P_sleep": "only used by mech.standby_mode = 3, which the reference model lacks",
         "mech.sleep_delay": "only used by mech.standby_mode = 3, which the reference model lacks",
     },
     "controller": {"deadband": "not in the reference model; its default 0 is the paper's PID"},
-    "inputs": {"dhi_in": "diffuse light (MODEL.md section 3) is not in the reference model; "
-                         "at its default 0 the FMU's equations are the reference's"},
+    "inputs": {
+        "dhi_in": "diffuse light (MODEL.md section 3) is not in the reference model; "
+        "at its default 0 the FMU's equations are the reference's"
+    },
 }
 
 #: The reference model's choice values (experiments/common.py) -> (FMU, parameter, item).
@@ -121,12 +124,17 @@ def same(a, b) -> bool:
     return isinstance(a, bool) == isinstance(b, bool) and a == b
 
 
-@pytest.mark.parametrize("fmu, ref_values, mapping, causality", [
-    ("plant", reference.PLANT_DEFAULTS, PLANT_MAP, "parameter"),
-    ("controller", reference.CONTROLLER_DEFAULTS, CONTROLLER_MAP, "parameter"),
-    ("inputs", None, INPUT_MAP, "input"),
-])
-def test_reference_defaults_are_the_fmus(plant_fmu, controller_fmu, fmu, ref_values, mapping, causality):
+@pytest.mark.parametrize(
+    "fmu, ref_values, mapping, causality",
+    [
+        ("plant", reference.PLANT_DEFAULTS, PLANT_MAP, "parameter"),
+        ("controller", reference.CONTROLLER_DEFAULTS, CONTROLLER_MAP, "parameter"),
+        ("inputs", None, INPUT_MAP, "input"),
+    ],
+)
+def test_reference_defaults_are_the_fmus(
+    plant_fmu, controller_fmu, fmu, ref_values, mapping, causality
+):
     ref_values = reference_inputs() if ref_values is None else ref_values
     declared = interface.of("plant" if fmu == "inputs" else fmu).defaults(causality)
     # The map names only what exists; what it leaves out on either side is exactly the
@@ -136,8 +144,11 @@ def test_reference_defaults_are_the_fmus(plant_fmu, controller_fmu, fmu, ref_val
     only_ref, only_fmu = set(ref_values) - set(mapping), set(declared) - set(mapping.values())
     assert only_ref == set(ONLY_IN_REFERENCE[fmu]), f"only in the reference: {sorted(only_ref)}"
     assert only_fmu == set(ONLY_IN_FMU[fmu]), f"only in the FMU: {sorted(only_fmu)}"
-    differ = {k: (ref_values[k], declared[v]) for k, v in mapping.items()
-              if not same(ref_values[k], declared[v])}
+    differ = {
+        k: (ref_values[k], declared[v])
+        for k, v in mapping.items()
+        if not same(ref_values[k], declared[v])
+    }
     assert not differ, f"reference vs FMU default: {differ}"
 
 
@@ -145,7 +156,9 @@ def test_reference_choice_values_are_the_fmus(plant_fmu, controller_fmu):
     for constant, (fmu, name, item) in REFERENCE_CHOICES.items():
         assert getattr(common, constant) == interface.choice(fmu, name, item), constant
     for constant, item in REFERENCE_STICTION.items():
-        assert getattr(reference, constant) == interface.choice("plant", "mech.stiction", item), constant
+        assert getattr(reference, constant) == interface.choice("plant", "mech.stiction", item), (
+            constant
+        )
     assert set(REFERENCE_STICTION.values()) == set(interface.choices("plant", "mech.stiction"))
     # The reference's configurations are the master's, value for value (the paper's
     # three: strategy 3 is beyond the paper and not in the reference model).
@@ -155,8 +168,11 @@ def test_reference_choice_values_are_the_fmus(plant_fmu, controller_fmu):
             continue
         ref_plant, ref_ctrl = common.CONFIGS[config]
         assert ref_plant == {k: interface.choice("plant", k, v) for k, v in plant.items()}
-        assert ref_ctrl == (None if ctrl is None else
-                            {k: interface.choice("controller", k, v) for k, v in ctrl.items()})
+        assert ref_ctrl == (
+            None
+            if ctrl is None
+            else {k: interface.choice("controller", k, v) for k, v in ctrl.items()}
+        )
 
 
 def test_reference_design_day_is_the_default_experiment(plant_fmu, controller_fmu):
@@ -170,7 +186,9 @@ def test_the_two_fmus_defaults_agree(fmu_files):
     the hardware limit, and the target clamp is the plant's default linkage range (to
     the three decimals the controller declares)."""
     assert interface.default("controller", "I_sat") == interface.default("plant", "bio.I_sat")
-    assert interface.default("controller", "beta_hw") == interface.default("plant", "linkage.beta_hw")
+    assert interface.default("controller", "beta_hw") == interface.default(
+        "plant", "linkage.beta_hw"
+    )
     with instance(fmu_files.plant, "limits", {}, Options()) as plant:
         pf = fmu_files.plant
         lo, hi = plant.getReal([pf.vr("linkage.beta_min"), pf.vr("linkage.beta_max")])

@@ -10,10 +10,20 @@ difference of the totals read at 08:00 and 18:00.
 from __future__ import annotations
 
 import pytest
+from other_masters import (
+    CHOICES,
+    COUPLED,
+    REL,
+    SSP,
+    TOTALS,
+    fmpy_reference,
+    require_integer,
+    value_reference,
+    variable_type,
+    window,
+)
 
 from experiments.common import CONTROLLER_FMU, FIXED, PLANT_FMU, START, STOP, TRACKING
-from other_masters import (CHOICES, COUPLED, REL, SSP, TOTALS, fmpy_reference, require_integer,
-                           value_reference, variable_type, window)
 
 try:
     from libcosimpy.CosimEnums import CosimVariableCausality
@@ -21,8 +31,9 @@ try:
     from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
     from libcosimpy.CosimObserver import CosimObserver
     from libcosimpy.CosimSlave import CosimLocalSlave
-    log_output_level(CosimLogLevel.ERROR)      # loads libcosimc.so
-except (ImportError, OSError) as e:            # the wheel's library cannot load here
+
+    log_output_level(CosimLogLevel.ERROR)  # loads libcosimc.so
+except (ImportError, OSError) as e:  # the wheel's library cannot load here
     pytest.skip(f"libcosimpy cannot be used on this machine: {e}", allow_module_level=True)
 
 NS = 1_000_000_000
@@ -40,15 +51,17 @@ class Run:
         self.obs = CosimObserver.create_last_value()
         self.ex.add_observer(self.obs)
         self.index = {i.name.decode(): i.index for i in self.ex.slave_infos()}
-        self.vars = {name: {v.name.decode(): v for v in self.ex.slave_variables(i)}
-                     for name, i in self.index.items()}
+        self.vars = {
+            name: {v.name.decode(): v for v in self.ex.slave_variables(i)}
+            for name, i in self.index.items()
+        }
 
     def vr(self, slave: str, name: str) -> int:
         return self.vars[slave][name].reference
 
     def real(self, slave: str, *names: str) -> dict:
         vals = self.obs.last_real_values(self.index[slave], [self.vr(slave, n) for n in names])
-        return dict(zip(names, vals))
+        return dict(zip(names, vals, strict=False))
 
     def integer(self, slave: str, name: str) -> int:
         return self.obs.last_integer_values(self.index[slave], [self.vr(slave, name)])[0]
@@ -77,7 +90,9 @@ def hand_built(controller: bool = True) -> Run:
     ex = CosimExecution.from_step_size(step_size=ns(1.0))
     ex.add_local_slave(CosimLocalSlave(fmu_path=str(PLANT_FMU), instance_name="plant"))
     if controller:
-        ex.add_local_slave(CosimLocalSlave(fmu_path=str(CONTROLLER_FMU), instance_name="controller"))
+        ex.add_local_slave(
+            CosimLocalSlave(fmu_path=str(CONTROLLER_FMU), instance_name="controller")
+        )
     run = Run(ex)
     if controller:
         p, c = run.index["plant"], run.index["controller"]
@@ -86,7 +101,9 @@ def hand_built(controller: bool = True) -> Run:
         ex.connect_real_variables(c, run.vr("controller", "u_cmd"), p, run.vr("plant", "u_cmd"))
         # The plant's calculated limits, copied as the README says (libcosim cannot
         # read them before the run, so they come from the FMPy run of the plant).
-        for name, value in zip(("beta_min", "beta_max"), fmpy_reference("dual").limits):
+        for name, value in zip(
+            ("beta_min", "beta_max"), fmpy_reference("dual").limits, strict=False
+        ):
             assert ex.real_initial_value(c, run.vr("controller", name), value)
     return run
 
@@ -103,7 +120,7 @@ def check_against_fmpy(config: str, totals: dict, switches: int | None) -> None:
 def test_ssp_design_day_dual_mode():
     run = from_ssp()
     assert set(run.index) == {"plant", "controller"}
-    assert run.ex.status().current_time == ns(START)    # the SSD's DefaultExperiment
+    assert run.ex.status().current_time == ns(START)  # the SSD's DefaultExperiment
     run.until(STOP)
     totals = run.totals()
     check_against_fmpy("dual", totals, run.integer("controller", "switches"))
@@ -112,8 +129,10 @@ def test_ssp_design_day_dual_mode():
     # (the controller's own defaults are the rounded ±55.636).
     limits = run.real("plant", "linkage.beta_min", "linkage.beta_max")
     clamps = run.real("controller", "beta_min", "beta_max")
-    assert (clamps["beta_min"], clamps["beta_max"]) == (limits["linkage.beta_min"],
-                                                        limits["linkage.beta_max"])
+    assert (clamps["beta_min"], clamps["beta_max"]) == (
+        limits["linkage.beta_min"],
+        limits["linkage.beta_max"],
+    )
     assert clamps["beta_max"] != 55.636
 
 
@@ -172,28 +191,35 @@ def test_weather_systems_from_ssp(name, fmu_files):
     `file` too: the weather FMU reads the TMY3 file in its resources) and starts at the
     SSD's DefaultExperiment (1 January 00:00); the first hour agrees with the FMPy master."""
     from experiments.common import THERMAL_FMU, WEATHER_FMU
-    from experiments.engine.master import FmuFiles, Options, run as master_run
+    from experiments.engine.master import FmuFiles, Options
+    from experiments.engine.master import run as master_run
+
     path = SSP.parent / f"{name}.ssp"
     assert path.is_file(), f"{path} is missing: run `cargo run --release -p build-fmu`"
     run = Run(CosimExecution.from_ssp_file(str(path)))
     thermal = name == "BpvSystemThermal"
-    assert set(run.index) == {"weather", "plant", "controller"} | ({"thermal"} if thermal else set())
+    assert set(run.index) == {"weather", "plant", "controller"} | (
+        {"thermal"} if thermal else set()
+    )
     assert run.ex.status().current_time == 0
     run.until(3600.0)
     site = ("site.latitude", "site.longitude", "site.utc_offset")
     assert run.real("plant", *site) == run.real("weather", *site)
     assert run.real("plant", *site)["site.latitude"] == pytest.approx(36.1)
-    files = FmuFiles(PLANT_FMU, CONTROLLER_FMU, weather=WEATHER_FMU,
-                     thermal=THERMAL_FMU if thermal else None)
+    files = FmuFiles(
+        PLANT_FMU, CONTROLLER_FMU, weather=WEATHER_FMU, thermal=THERMAL_FMU if thermal else None
+    )
     try:
-        ref = master_run(files, "dual", {"weather": {"file": "723170TYA.CSV"}}, Options(start=0.0, stop=3600.0))
+        ref = master_run(
+            files, "dual", {"weather": {"file": "723170TYA.CSV"}}, Options(start=0.0, stop=3600.0)
+        )
     finally:
         files.cleanup()
     outs = ("dni", "dhi", "t_amb", "wind_speed")
     assert run.real("weather", *outs) == {k: ref.traj[f"weather.{k}"][-1] for k in outs}
     assert run.real("plant", "E_net")["E_net"] == pytest.approx(ref.E_net, rel=1e-12)
     if thermal:
-        assert 0.0 < run.real("thermal", "f_T")["f_T"] < 1.0    # a January night: cold culture
+        assert 0.0 < run.real("thermal", "f_T")["f_T"] < 1.0  # a January night: cold culture
 
 
 def test_thermal_system_starts_the_culture_at_the_files_ambient():

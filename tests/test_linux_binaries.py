@@ -23,23 +23,29 @@ import zipfile
 from pathlib import Path
 
 import pytest
-
 import test_windows as win
 from fmi2_functions import FMI2_FUNCTIONS
 
 ROOT = Path(__file__).resolve().parents[1]
 FMU_DIR = ROOT / "target" / "fmu"
-GLIBC_SKIP = FMU_DIR / "linux64-host-glibc.txt"     # build_fmu::GLIBC_SKIP_FILE
-ARM_SKIP = FMU_DIR / "aarch64-skipped.txt"          # build_fmu::AARCH64_SKIP_FILE
+GLIBC_SKIP = FMU_DIR / "linux64-host-glibc.txt"  # build_fmu::GLIBC_SKIP_FILE
+ARM_SKIP = FMU_DIR / "aarch64-skipped.txt"  # build_fmu::AARCH64_SKIP_FILE
 ARM = "aarch64-linux"
 ARM_GCC = "aarch64-linux-gnu-gcc"
 ARM_OBJDUMP = "aarch64-linux-gnu-objdump"
-ARM_SYSROOT = Path("/usr/aarch64-linux-gnu")        # Debian's libc6-arm64-cross
+ARM_SYSROOT = Path("/usr/aarch64-linux-gnu")  # Debian's libc6-arm64-cross
 QEMU = "qemu-aarch64"
 BUILD = ROOT / "target" / "aarch64"
 OLDEST_GLIBC = (2, 17)
-SYSTEM_LIBS = {"libc.so.6", "libm.so.6", "libpthread.so.0", "libdl.so.2", "libgcc_s.so.1",
-               "ld-linux-x86-64.so.2", "ld-linux-aarch64.so.1"}
+SYSTEM_LIBS = {
+    "libc.so.6",
+    "libm.so.6",
+    "libpthread.so.0",
+    "libdl.so.2",
+    "libgcc_s.so.1",
+    "ld-linux-x86-64.so.2",
+    "ld-linux-aarch64.so.1",
+}
 
 
 def glibc_versions(dump: str) -> dict[tuple[int, ...], set[str]]:
@@ -58,11 +64,13 @@ def too_new(dump: str) -> dict[str, set[str]]:
 
 def test_the_version_reader_sees_a_new_symbol():
     """What today's host-linked binaries looked like (Debian 12, glibc 2.36)."""
-    dump = ("0000000000000000      DF *UND*\t0000000000000000 (GLIBC_2.29) exp\n"
-            "0000000000000000      DF *UND*\t0000000000000000 (GLIBC_2.33) fstat64\n"
-            "0000000000000000  w   DF *UND*\t0000000000000000 (GLIBC_2.28) statx\n"
-            "0000000000000000      DF *UND*\t0000000000000000  GLIBC_2.2.5 memcpy\n"
-            "0000000000012340 g    DF .text\t0000000000000010  Base        fmi2DoStep\n")
+    dump = (
+        "0000000000000000      DF *UND*\t0000000000000000 (GLIBC_2.29) exp\n"
+        "0000000000000000      DF *UND*\t0000000000000000 (GLIBC_2.33) fstat64\n"
+        "0000000000000000  w   DF *UND*\t0000000000000000 (GLIBC_2.28) statx\n"
+        "0000000000000000      DF *UND*\t0000000000000000  GLIBC_2.2.5 memcpy\n"
+        "0000000000012340 g    DF .text\t0000000000000010  Base        fmi2DoStep\n"
+    )
     assert glibc_versions(dump)[(2, 2, 5)] == {"memcpy"}
     assert too_new(dump) == {"2.29": {"exp"}, "2.33": {"fstat64"}, "2.28": {"statx"}}
 
@@ -82,21 +90,25 @@ def test_linux64_needs_no_glibc_newer_than_2_17(tmp_path):
     assert len(binaries) == 4, "build the FMUs first (`cargo run --release -p build-fmu`)"
     why = GLIBC_SKIP.read_text().strip() if GLIBC_SKIP.is_file() else None
     for name, so in binaries:
-        dump = subprocess.run(["objdump", "-T", str(so)], check=True, capture_output=True,
-                              text=True).stdout
+        dump = subprocess.run(
+            ["objdump", "-T", str(so)], check=True, capture_output=True, text=True
+        ).stdout
         assert glibc_versions(dump), f"{name}: no GLIBC versions read"
-        assert too_new(dump) == {}, (f"{name} needs newer glibc symbols: {too_new(dump)}"
-                                     + (f" (build-fmu: {why})" if why else ""))
+        assert too_new(dump) == {}, f"{name} needs newer glibc symbols: {too_new(dump)}" + (
+            f" (build-fmu: {why})" if why else ""
+        )
 
 
 # --- aarch64-linux -----------------------------------------------------------------------
+
 
 def arm_skip_reason() -> str | None:
     return ARM_SKIP.read_text().strip() if ARM_SKIP.is_file() else None
 
 
-@pytest.fixture(scope="module", params=[p.stem for p in sorted(FMU_DIR.glob("*.fmu"))]
-                or ["(none built)"])
+@pytest.fixture(
+    scope="module", params=[p.stem for p in sorted(FMU_DIR.glob("*.fmu"))] or ["(none built)"]
+)
 def fmu(request, tmp_path_factory) -> win.Packaged:
     path = FMU_DIR / f"{request.param}.fmu"
     if not path.is_file():
@@ -106,24 +118,30 @@ def fmu(request, tmp_path_factory) -> win.Packaged:
     if not has:
         reason = arm_skip_reason()
         if reason is None:
-            pytest.fail(f"{path.name} has no binaries/{ARM} and build-fmu recorded no reason "
-                        f"in {ARM_SKIP.name}: rebuild the FMUs")
+            pytest.fail(
+                f"{path.name} has no binaries/{ARM} and build-fmu recorded no reason "
+                f"in {ARM_SKIP.name}: rebuild the FMUs"
+            )
         pytest.skip(f"no {ARM} binaries: {reason}")
     return win.parse(path, tmp_path_factory.mktemp(request.param))
 
 
 def _arm_objdump(so: Path, flag: str) -> str:
     if shutil.which(ARM_OBJDUMP) is None:
-        pytest.fail(f"{ARM_OBJDUMP} is missing though the FMUs have {ARM} binaries "
-                    "(Debian binutils-aarch64-linux-gnu, with gcc-aarch64-linux-gnu: `make deps`)")
-    return subprocess.run([ARM_OBJDUMP, flag, str(so)], check=True, capture_output=True,
-                          text=True).stdout
+        pytest.fail(
+            f"{ARM_OBJDUMP} is missing though the FMUs have {ARM} binaries "
+            "(Debian binutils-aarch64-linux-gnu, with gcc-aarch64-linux-gnu: `make deps`)"
+        )
+    return subprocess.run(
+        [ARM_OBJDUMP, flag, str(so)], check=True, capture_output=True, text=True
+    ).stdout
 
 
 def test_aarch64_exports_exactly_the_fmi_functions(fmu):
     dump = _arm_objdump(fmu.binary(ARM), "-T")
-    exported = {line.split()[-1] for line in dump.splitlines()
-                if " DF .text" in line and " g " in line}
+    exported = {
+        line.split()[-1] for line in dump.splitlines() if " DF .text" in line and " g " in line
+    }
     assert exported == FMI2_FUNCTIONS, (exported - FMI2_FUNCTIONS, FMI2_FUNCTIONS - exported)
     assert too_new(dump) == {}, too_new(dump)
 
@@ -144,9 +162,13 @@ def masters() -> win.Masters:
         pytest.skip(f"no {ARM} binaries: {arm_skip_reason()}")
     for tool, package in ((ARM_GCC, "gcc-aarch64-linux-gnu"), (QEMU, "qemu-user")):
         if shutil.which(tool) is None:
-            pytest.skip(f"{tool} is not installed (Debian package {package}; `make deps` installs it)")
+            pytest.skip(
+                f"{tool} is not installed (Debian package {package}; `make deps` installs it)"
+            )
     if not (ARM_SYSROOT / "lib" / "ld-linux-aarch64.so.1").exists():
-        pytest.skip(f"{ARM_SYSROOT}/lib has no aarch64 libc (Debian libc6-arm64-cross; `make deps`)")
+        pytest.skip(
+            f"{ARM_SYSROOT}/lib has no aarch64 libc (Debian libc6-arm64-cross; `make deps`)"
+        )
     BUILD.mkdir(parents=True, exist_ok=True)
     flags = ["-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", f"-I{win.fmi2_headers()}"]
     linux, arm = BUILD / "fmi2_master", BUILD / "fmi2_master.aarch64"
@@ -156,14 +178,22 @@ def masters() -> win.Masters:
 
 
 def run_master(masters: win.Masters, platform: str, args: list) -> dict[str, str]:
-    cmd = ([QEMU, "-L", str(ARM_SYSROOT), str(masters.windows)] if platform == ARM
-           else [str(masters.linux)]) + [str(a) for a in args]
+    cmd = (
+        [QEMU, "-L", str(ARM_SYSROOT), str(masters.windows)]
+        if platform == ARM
+        else [str(masters.linux)]
+    ) + [str(a) for a in args]
     out = subprocess.run(cmd, capture_output=True, text=True, timeout=900)
     if out.returncode != 0:
-        pytest.fail(f"{platform} master {args[0]} exited with {out.returncode}\n"
-                    f"stdout:\n{out.stdout}\nstderr:\n{out.stderr}")
-    return dict(line.split("=", 1) for line in out.stdout.splitlines()
-                if "=" in line and not line.startswith("log: "))
+        pytest.fail(
+            f"{platform} master {args[0]} exited with {out.returncode}\n"
+            f"stdout:\n{out.stdout}\nstderr:\n{out.stderr}"
+        )
+    return dict(
+        line.split("=", 1)
+        for line in out.stdout.splitlines()
+        if "=" in line and not line.startswith("log: ")
+    )
 
 
 def assert_agree(fmu: win.Packaged, results: dict, kinds: dict[str, str]) -> float:
@@ -189,16 +219,28 @@ def test_each_fmu_alone_under_qemu_agrees_with_linux64(fmu, masters):
         sets = []
         for name, value in values.items():
             v = fmu.variables[name]
-            sets += [{"Real": "set-real", "String": "set-string"}.get(v.kind, "set-int"), v.vr, value]
+            sets += [
+                {"Real": "set-real", "String": "set-string"}.get(v.kind, "set-int"),
+                v.vr,
+                value,
+            ]
         gets = []
         for v in outputs:
             gets += ["get-real" if v.kind == "Real" else "get-int", v.name, v.vr]
-        results = {p: run_master(masters, p, ["alone", fmu.binary(p), fmu.guid, fmu.start,
-                                              fmu.stop, fmu.step, *sets, *gets])
-                   for p in ("linux64", ARM)}
-        print(label, {k: results[ARM][k] for k in ("E_net", "switches", "dni") if k in results[ARM]})
-        assert_agree(fmu, results, {v.name: "Real" if v.kind == "Real" else "Integer"
-                                    for v in outputs})
+        results = {
+            p: run_master(
+                masters,
+                p,
+                ["alone", fmu.binary(p), fmu.guid, fmu.start, fmu.stop, fmu.step, *sets, *gets],
+            )
+            for p in ("linux64", ARM)
+        }
+        print(
+            label, {k: results[ARM][k] for k in ("E_net", "switches", "dni") if k in results[ARM]}
+        )
+        assert_agree(
+            fmu, results, {v.name: "Real" if v.kind == "Real" else "Integer" for v in outputs}
+        )
 
 
 def test_coupled_design_day_under_qemu_agrees_with_linux64(masters, tmp_path_factory):
@@ -210,14 +252,39 @@ def test_coupled_design_day_under_qemu_agrees_with_linux64(masters, tmp_path_fac
                 pytest.skip(f"no {ARM} binaries: {arm_skip_reason() or 'rebuild the FMUs'}")
         fmus[name] = win.parse(path, tmp_path_factory.mktemp(f"coupled-{name}"))
     plant, controller = fmus["BpvPlant"], fmus["BpvController"]
-    keys = [f"plant.{n}={plant.variables[n].vr}" for n in
-            ("I_av", "beta", "sun_zenith", "u_cmd", "E_net", "linkage.beta_min", "linkage.beta_max")]
-    keys += [f"controller.{n}={controller.variables[n].vr}" for n in
-             ("I_av", "beta", "sun_zenith", "u_cmd", "switches", "beta_min", "beta_max")]
-    results = {p: run_master(masters, p, ["coupled", plant.binary(p), plant.guid,
-                                          controller.binary(p), controller.guid,
-                                          plant.start, plant.stop, *keys])
-               for p in ("linux64", ARM)}
+    keys = [
+        f"plant.{n}={plant.variables[n].vr}"
+        for n in (
+            "I_av",
+            "beta",
+            "sun_zenith",
+            "u_cmd",
+            "E_net",
+            "linkage.beta_min",
+            "linkage.beta_max",
+        )
+    ]
+    keys += [
+        f"controller.{n}={controller.variables[n].vr}"
+        for n in ("I_av", "beta", "sun_zenith", "u_cmd", "switches", "beta_min", "beta_max")
+    ]
+    results = {
+        p: run_master(
+            masters,
+            p,
+            [
+                "coupled",
+                plant.binary(p),
+                plant.guid,
+                controller.binary(p),
+                controller.guid,
+                plant.start,
+                plant.stop,
+                *keys,
+            ],
+        )
+        for p in ("linux64", ARM)
+    }
     print("coupled design day:", {p: (r["E_net"], r["switches"]) for p, r in results.items()})
     assert_agree(plant, results, {"E_net": "Real", "switches": "Integer"})
     assert int(results[ARM]["switches"]) == 2

@@ -12,9 +12,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from lxml import etree
 from fmpy import read_model_description, simulate_fmu
 from fmpy.ssp.simulation import simulate_ssp
+from lxml import etree
 
 from experiments.common import CONTROLLER_FMU, FMU_DIR, PLANT_FMU, THERMAL_FMU, WEATHER_FMU
 
@@ -22,14 +22,20 @@ ROOT = Path(__file__).resolve().parents[1]
 SHARED_SCHEMAS = ROOT.parent / "shared" / "schemas"
 FMI2_SCHEMA = SHARED_SCHEMAS / "fmi2" / "fmi2ModelDescription.xsd"
 SSP1 = SHARED_SCHEMAS / "ssp1"
-FMUS = {"BpvPlant": PLANT_FMU, "BpvController": CONTROLLER_FMU, "BpvWeather": WEATHER_FMU,
-        "BpvThermal": THERMAL_FMU}
+FMUS = {
+    "BpvPlant": PLANT_FMU,
+    "BpvController": CONTROLLER_FMU,
+    "BpvWeather": WEATHER_FMU,
+    "BpvThermal": THERMAL_FMU,
+}
 SSPS = [FMU_DIR / f"{n}.ssp" for n in ("BpvSystem", "BpvSystemWeather", "BpvSystemThermal")]
-NS = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
-      "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon",
-      "ssv": "http://ssp-standard.org/SSP1/SystemStructureParameterValues",
-      "osp": "http://opensimulationplatform.com/SSP/OSPAnnotations",
-      "oms": "https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd"}
+NS = {
+    "ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
+    "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon",
+    "ssv": "http://ssp-standard.org/SSP1/SystemStructureParameterValues",
+    "osp": "http://opensimulationplatform.com/SSP/OSPAnnotations",
+    "oms": "https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd",
+}
 JUNE21 = 171 * 86400.0
 
 
@@ -40,8 +46,10 @@ def _file(path: Path) -> Path:
 
 def _schema(path: Path) -> etree.XMLSchema:
     if not path.is_file():
-        pytest.skip(f"{path} is absent (the standards' schemas live in ../shared/schemas, "
-                    "outside this repository)")
+        pytest.skip(
+            f"{path} is absent (the standards' schemas live in ../shared/schemas, "
+            "outside this repository)"
+        )
     return etree.XMLSchema(etree.parse(str(path)))
 
 
@@ -59,6 +67,7 @@ def _reference(fmu: Path, model: str) -> np.ndarray:
 
 
 # ---- item 34 / 38: defaults, DefaultExperiment, shipped reference results ----------------
+
 
 @pytest.mark.parametrize("model", list(FMUS))
 def test_runs_on_its_defaults_and_reproduces_its_reference(model):
@@ -95,14 +104,18 @@ def test_the_default_weather_year_is_the_shipped_tmy3_file():
     the reference equals pvlib's reading of that file, interpolated linearly and
     periodically between the hourly midpoints (MODEL.md section 11)."""
     import pvlib
-    data, _ = pvlib.iotools.read_tmy3(str(Path(pvlib.__file__).parent / "data" / "723170TYA.CSV"),
-                                      map_variables=True)
+
+    data, _ = pvlib.iotools.read_tmy3(
+        str(Path(pvlib.__file__).parent / "data" / "723170TYA.CSV"), map_variables=True
+    )
     ref = _reference(_file(WEATHER_FMU), "BpvWeather")
     mid = (np.arange(len(data)) + 0.5) * 3600.0
     for ours, theirs in (("dni", "dni"), ("ghi", "ghi"), ("t_amb", "temp_air")):
-        expected = np.interp(ref["time"], mid, data[theirs].to_numpy(float), period=len(data) * 3600.0)
+        expected = np.interp(
+            ref["time"], mid, data[theirs].to_numpy(float), period=len(data) * 3600.0
+        )
         np.testing.assert_allclose(ref[ours], expected, rtol=1e-9, atol=1e-9, err_msg=ours)
-    assert ref["dni"].max() > 500      # sunlit points among the 515, not a dark year
+    assert ref["dni"].max() > 500  # sunlit points among the 515, not a dark year
 
 
 def test_the_weather_fmu_defaults_to_the_file_it_ships():
@@ -115,6 +128,7 @@ def test_the_weather_fmu_defaults_to_the_file_it_ships():
 
 # ---- item 39: the standards' schemas ------------------------------------------------------
 
+
 @pytest.mark.parametrize("model", list(FMUS))
 def test_model_description_valid_against_the_fmi_2_0_5_schema(model):
     schema = _schema(FMI2_SCHEMA)
@@ -122,8 +136,12 @@ def test_model_description_valid_against_the_fmi_2_0_5_schema(model):
         tree = etree.parse(io.BytesIO(z.read("modelDescription.xml")))
     assert schema.validate(tree), schema.error_log
     # The golden copy in the repository is the same document.
-    crate = {"BpvPlant": "fmu-plant", "BpvController": "fmu-controller",
-             "BpvWeather": "fmu-weather", "BpvThermal": "fmu-thermal"}[model]
+    crate = {
+        "BpvPlant": "fmu-plant",
+        "BpvController": "fmu-controller",
+        "BpvWeather": "fmu-weather",
+        "BpvThermal": "fmu-thermal",
+    }[model]
     golden = ROOT / crate / "modelDescription.xml"
     assert golden.read_bytes() == zipfile.ZipFile(FMUS[model]).read("modelDescription.xml")
 
@@ -153,17 +171,24 @@ def test_ssd_valid_against_the_ssp_1_0_schemas(path):
 
 # ---- item 35: OMSimulator's annotation ----------------------------------------------------
 
+
 @pytest.mark.parametrize("path", SSPS, ids=lambda p: p.stem)
 def test_ssd_carries_omsimulators_annotation_with_the_osp_step(path):
     """OMSimulator reads the system type and step only from `org.openmodelica` on the
     root system: a fixed-step master at the step the OSP annotation gives libcosim."""
     ssd = _ssd(path)
-    masters = ssd.findall("ssd:System/ssd:Annotations/ssc:Annotation[@type='org.openmodelica']"
-                          "/oms:Annotations/oms:SimulationInformation/oms:FixedStepMaster", NS)
+    masters = ssd.findall(
+        "ssd:System/ssd:Annotations/ssc:Annotation[@type='org.openmodelica']"
+        "/oms:Annotations/oms:SimulationInformation/oms:FixedStepMaster",
+        NS,
+    )
     assert len(masters) == 1
     assert masters[0].get("description") == "oms-ma"
-    osp = ssd.find("ssd:DefaultExperiment/ssd:Annotations/ssc:Annotation"
-                   "[@type='com.opensimulationplatform']/osp:Algorithm/osp:FixedStepAlgorithm", NS)
+    osp = ssd.find(
+        "ssd:DefaultExperiment/ssd:Annotations/ssc:Annotation"
+        "[@type='com.opensimulationplatform']/osp:Algorithm/osp:FixedStepAlgorithm",
+        NS,
+    )
     assert float(masters[0].get("stepSize")) == float(osp.get("baseStepSize")) == 1.0
 
 
@@ -195,12 +220,14 @@ def test_oms_annotation_changes_nothing_in_fmpy_libcosim_and_ecos(tmp_path):
     def fmpy_run(p):
         r = simulate_ssp(str(p), start_time=43200.0, stop_time=43800.0, step_size=1.0)
         return tuple(float(r[f"plant.{k}"][-1]) for k in TOTALS)
+
     results["fmpy.ssp"] = [fmpy_run(p) for p in (shipped, plain)]
 
     try:
         from libcosimpy.CosimExecution import CosimExecution
         from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
         from libcosimpy.CosimObserver import CosimObserver
+
         log_output_level(CosimLogLevel.ERROR)
 
         def cosim_run(p):
@@ -211,19 +238,22 @@ def test_oms_annotation_changes_nothing_in_fmpy_libcosim_and_ecos(tmp_path):
             vrs = {v.name.decode(): v.reference for v in ex.slave_variables(index["plant"])}
             assert ex.simulate_until(int(round(32400.0 * 1e9)))
             return tuple(obs.last_real_values(index["plant"], [vrs[k] for k in TOTALS]))
+
         results["libcosim"] = [cosim_run(p) for p in (shipped, plain)]
     except (ImportError, OSError) as e:
         print(f"libcosim not compared: {e}")
 
     try:
         from ecospy import EcosLib, EcosSimulation
+
         EcosLib.set_log_level("err")
 
         def ecos_run(p):
             with EcosSimulation(ssp_path=str(p), step_size=1.0) as sim:
                 assert sim.init(parameter_set="linkage_limits")
-                sim.step(32400)         # Ecos runs from 0 only: to 09:00
+                sim.step(32400)  # Ecos runs from 0 only: to 09:00
                 return tuple(sim.get_real(f"plant::{k}") for k in TOTALS)
+
         results["Ecos"] = [ecos_run(p) for p in (shipped, plain)]
     except (ImportError, OSError) as e:
         print(f"Ecos not compared: {e}")
@@ -241,14 +271,16 @@ def test_oms_annotation_changes_nothing_in_fmpy_libcosim_and_ecos(tmp_path):
 
 # ---- item 34 / 35: the weather systems in fmpy.ssp, no String workaround ------------------
 
+
 @pytest.mark.parametrize("path", SSPS[1:], ids=lambda p: p.stem)
 def test_weather_systems_run_in_plain_fmpy_ssp(path):
     """fmpy.ssp as it is: it applies no ssv:String binding (nor, without a parameter_set
     argument, any binding), so the weather FMU starts on its default file, which is the
     one the SSD binds; the system runs and the file's sunlight reaches the plant."""
     ssd = _ssd(path)
-    bound = ssd.find(".//ssd:Component[@name='weather']//ssv:Parameter[@name='file']/ssv:String",
-                     NS).get("value")
+    bound = ssd.find(
+        ".//ssd:Component[@name='weather']//ssv:Parameter[@name='file']/ssv:String", NS
+    ).get("value")
     md = read_model_description(str(WEATHER_FMU))
     assert bound == next(v.start for v in md.modelVariables if v.name == "file")
     start = JUNE21 + 12 * 3600.0
@@ -261,6 +293,7 @@ def test_weather_systems_run_in_plain_fmpy_ssp(path):
 
 
 # ---- item 36: InitialUnknowns dependencies, no algebraic loop at initialisation ----------
+
 
 def _init_graph(path: Path, honour_dependencies: bool = True) -> dict[tuple, set[tuple]]:
     """The Initialization Mode dependency graph of an SSP: (element, output) -> (element,
@@ -278,14 +311,19 @@ def _init_graph(path: Path, honour_dependencies: bool = True) -> dict[tuple, set
             inputs = {i + 1 for i, v in enumerate(variables) if v.get("causality") == "input"}
             for u in md.iterfind("ModelStructure/InitialUnknowns/Unknown"):
                 deps = u.get("dependencies")
-                on = (inputs if deps is None or not honour_dependencies
-                      else {int(i) for i in deps.split()} & inputs)
+                on = (
+                    inputs
+                    if deps is None or not honour_dependencies
+                    else {int(i) for i in deps.split()} & inputs
+                )
                 for i in on:
                     graph.setdefault((name, variables[i - 1].get("name")), set()).add(
-                        (name, variables[int(u.get("index")) - 1].get("name")))
+                        (name, variables[int(u.get("index")) - 1].get("name"))
+                    )
     for c in ssd.iterfind(".//ssd:Connection", NS):
         graph.setdefault((c.get("startElement"), c.get("startConnector")), set()).add(
-            (c.get("endElement"), c.get("endConnector")))
+            (c.get("endElement"), c.get("endConnector"))
+        )
     return graph
 
 
@@ -298,12 +336,13 @@ def _cycle(graph: dict[tuple, set[tuple]]) -> list[tuple] | None:
         path.append(n)
         for m in graph.get(n, ()):
             if state.get(m) == 1:
-                return path[path.index(m):] + [m]
+                return path[path.index(m) :] + [m]
             if m not in state and (found := visit(m)):
                 return found
         state[n] = 2
         path.pop()
         return None
+
     for n in list(graph):
         if n not in state and (found := visit(n)):
             return found
@@ -320,7 +359,10 @@ def test_no_algebraic_loop_at_initialisation(path):
     assumed = _init_graph(path, honour_dependencies=False)
     assert _cycle(assumed) is not None
     # The loop OMSimulator reported is there among plant and controller alone.
-    pair = {n: {m for m in to if m[0] in ("plant", "controller")}
-            for n, to in assumed.items() if n[0] in ("plant", "controller")}
+    pair = {
+        n: {m for m in to if m[0] in ("plant", "controller")}
+        for n, to in assumed.items()
+        if n[0] in ("plant", "controller")
+    }
     loop = _cycle(pair)
     assert loop is not None and {e for e, _ in loop} == {"plant", "controller"}, loop

@@ -9,8 +9,8 @@ import math
 
 import pytest
 
-from experiments.reference import model as R
 from experiments.common import PAPER, gain_pct
+from experiments.reference import model as R
 
 
 @pytest.mark.parametrize("length, expected", [(300.0, 55.636), (250.0, 68.1), (200.0, 70.0)])
@@ -35,7 +35,7 @@ def test_steele_peak_and_shape():
 def test_canyon_factor():
     assert R.canyon_factor(90.0, 50.0, 69.0) == pytest.approx(1.0)
     assert R.canyon_factor(-1.0, 50.0, 69.0) == 0.0
-    assert R.canyon_factor(20.0, 50.0, 69.0) == 0.0      # deep in the canyon shadow
+    assert R.canyon_factor(20.0, 50.0, 69.0) == 0.0  # deep in the canyon shadow
     assert R.canyon_factor(45.0, 50.0, 69.0) == pytest.approx(1 - 50 / 69)
 
 
@@ -49,15 +49,15 @@ def test_dni_is_i_peak_at_solar_noon():
 def test_friction_signs():
     p = R.Plant({})
     assert p.friction(0.0) == 0.0
-    assert p.friction(1e-9) == pytest.approx(65.0, rel=1e-6)       # static at breakaway
+    assert p.friction(1e-9) == pytest.approx(65.0, rel=1e-6)  # static at breakaway
     assert p.friction(-1.0) == -(40.0 + 25.0 * math.exp(-10.0) + 5.0)
 
 
 def test_stuck_axis_does_not_move():
     p = R.Plant({"mech.start_aligned": False, "mech.beta_start": 10.0})
-    p.step(p.t, 5.0, u_cmd=0.6)        # K_v*u = 60 N.m < tau_s = 65 N.m
+    p.step(p.t, 5.0, u_cmd=0.6)  # K_v*u = 60 N.m < tau_s = 65 N.m
     assert p.beta == 10.0 and p.omega == 0.0 and p.t_moving == 0.0 and p.E_drive == 0.0
-    p.step(p.t, 5.0, u_cmd=0.7)        # 70 N.m breaks away
+    p.step(p.t, 5.0, u_cmd=0.7)  # 70 N.m breaks away
     assert p.beta > 10.0 and p.t_moving > 0 and p.E_drive > 0
 
 
@@ -66,7 +66,7 @@ def test_hard_stop_holds_the_limit():
     p.step(p.t, 10.0, u_cmd=1.4)
     assert p.beta == pytest.approx(p.beta_max) and p.omega == 0.0
     e_drive = p.E_drive
-    p.step(p.t, 10.0, u_cmd=1.4)       # pushing further out: no torque, no energy
+    p.step(p.t, 10.0, u_cmd=1.4)  # pushing further out: no torque, no energy
     assert p.beta == p.beta_max and p.E_drive == e_drive
 
 
@@ -76,7 +76,7 @@ def test_plant_step_invariance():
     for k in range(60):
         u = 1.0 if k < 30 else -0.8
         a.step(a.t, 1.0, u)
-        for j in range(10):
+        for _ in range(10):
             b.step(b.t, 0.1, u)
     assert a.beta == pytest.approx(b.beta, rel=1e-9)
     assert a.outputs()["E_net"] == pytest.approx(b.outputs()["E_net"], rel=1e-9)
@@ -91,13 +91,21 @@ def test_noise_is_pure_function_of_period():
 
 # --------------------------------------------------------------------------- section 10
 
-@pytest.mark.parametrize("key, config, attr, scale", [
-    ("E_net_A", "A", "E_net", 1e-3), ("t_over_A", "A", "t_over", 1 / 3600),
-    ("E_net_dual", "dual", "E_net", 1e-3), ("t_over_B", "B", "t_over", 1 / 3600),
-    ("t_over_dual", "dual", "t_over", 1 / 3600), ("mode2", "dual", "mode2_time", 1 / 3600),
-    ("I_eff_peak", "dual", "I_eff_peak", 1.0), ("E_standby", "dual", "E_standby", 1e-3),
-    ("switches", "dual", "switches", 1),
-])
+
+@pytest.mark.parametrize(
+    "key, config, attr, scale",
+    [
+        ("E_net_A", "A", "E_net", 1e-3),
+        ("t_over_A", "A", "t_over", 1 / 3600),
+        ("E_net_dual", "dual", "E_net", 1e-3),
+        ("t_over_B", "B", "t_over", 1 / 3600),
+        ("t_over_dual", "dual", "t_over", 1 / 3600),
+        ("mode2", "dual", "mode2_time", 1 / 3600),
+        ("I_eff_peak", "dual", "I_eff_peak", 1.0),
+        ("E_standby", "dual", "E_standby", 1e-3),
+        ("switches", "dual", "switches", 1),
+    ],
+)
 def test_reference_reproduces_paper(reference_day, key, config, attr, scale):
     value = getattr(reference_day[config], attr) * scale
     target, tol, _ = PAPER[key]

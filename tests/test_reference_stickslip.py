@@ -19,7 +19,7 @@ LINEAR = {"mech.tau_s": 40.0, "mech.tau_c": 40.0, "mech.start_aligned": False}
 
 def rk4_factor(z: float) -> float:
     """RK4's amplification factor R(z) for y' = lambda*y, z = lambda*h."""
-    return 1.0 + z + z * z / 2.0 + z ** 3 / 6.0 + z ** 4 / 24.0
+    return 1.0 + z + z * z / 2.0 + z**3 / 6.0 + z**4 / 24.0
 
 
 def plant_at(params: dict, beta: float, omega: float) -> R.Plant:
@@ -52,7 +52,7 @@ def test_stiction_parameter_is_checked():
 def test_branch_friction():
     p = R.Plant({})
     assert R.stribeck_g(0.0) == 1.0
-    for eps in (1e-6, 1e-8):          # slope -1 from both sides
+    for eps in (1e-6, 1e-8):  # slope -1 from both sides
         assert (R.stribeck_g(eps) - 1.0) / eps == pytest.approx(-1.0, abs=2 * eps)
         assert (1.0 - R.stribeck_g(-eps)) / eps == pytest.approx(-1.0, abs=2 * eps)
     assert R.stribeck_g(-40.0) <= 2.0
@@ -87,7 +87,7 @@ def test_stop_is_located_where_the_rk4_step_crosses_zero():
     q = -a / (omega_s - a)
     x = 0.0
     for _ in range(50):
-        x -= (rk4_factor(-x) - q) / -(1.0 - x + x * x / 2.0 - x ** 3 / 6.0)
+        x -= (rk4_factor(-x) - q) / -(1.0 - x + x * x / 2.0 - x**3 / 6.0)
     assert -1e-12 <= tau - x / lam <= 1e-9 + 1e-12
     # Closed form: |exp(-z) - R(-z)| <= z^5/120, so |omega_rk4 - omega| <= delta at the
     # RK4 stop, where |omega'| >= lam (-A - delta).
@@ -101,15 +101,23 @@ def test_stop_is_located_where_the_rk4_step_crosses_zero():
     assert (p.beta, p.omega) == (beta, 0.0)
 
 
-@pytest.mark.parametrize("u, tau_ext, d", [
-    (0.5, 20.0, 1), (0.5, -120.0, -1), (-0.5, -20.0, -1), (-0.5, 120.0, 1), (0.0, 70.0, 1),
-    (0.5, 10.0, 0), (-0.5, -15.0, 0),
-])
+@pytest.mark.parametrize(
+    "u, tau_ext, d",
+    [
+        (0.5, 20.0, 1),
+        (0.5, -120.0, -1),
+        (-0.5, -20.0, -1),
+        (-0.5, 120.0, 1),
+        (0.0, 70.0, 1),
+        (0.5, 10.0, 0),
+        (-0.5, -15.0, 0),
+    ],
+)
 def test_break_away_follows_the_torque_at_rest(u, tau_ext, d):
     p = plant_at({}, 10.0, 0.0)
     p.step(p.t, p.h, u, tau_ext)
     assert R.sgn(p.omega) == d and R.sgn(p.beta - 10.0) == d
-    substep = (p.start + p.h) - p.start           # the grid's substep length
+    substep = (p.start + p.h) - p.start  # the grid's substep length
     assert p.t_moving == (substep if d else 0.0)
     assert (p.E_drive > 0.0) == (u * d > 0.0)
 
@@ -170,8 +178,14 @@ def test_rules_agree_while_slipping_one_way():
     for _ in range(30):
         a.step(a.t, 1.0, 1.0)
         b.step(b.t, 1.0, 1.0)
-    assert (a.beta, a.omega, a.E_bio, a.E_drive, a.H_over, a.t_moving) == \
-        (b.beta, b.omega, b.E_bio, b.E_drive, b.H_over, b.t_moving)
+    assert (a.beta, a.omega, a.E_bio, a.E_drive, a.H_over, a.t_moving) == (
+        b.beta,
+        b.omega,
+        b.E_bio,
+        b.E_drive,
+        b.H_over,
+        b.t_moving,
+    )
 
 
 @pytest.mark.parametrize("stiction", [1, 2])

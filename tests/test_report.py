@@ -18,16 +18,19 @@ from pathlib import Path
 
 import pytest
 
-from experiments.studies import paper, practitioner
 from experiments.engine.master import Options, merge, run
 from experiments.engine.sweep import run_tasks, tasks_for_all
+from experiments.studies import paper, practitioner
 
 REPO = Path(__file__).resolve().parent.parent
 RESULTS = REPO / "results" / "paper"
 #: The specification lives beside the repository (override with BPV_SPEC_DIR).
 SPEC_DIR = Path(os.environ.get("BPV_SPEC_DIR", REPO.parent / "shared" / "spec"))
-REDUCED = practitioner.Practice(sensitivity=("I_sat_culture", "P_max", "P_standby"),
-                                miscal_isat=(405.0, 450.0, 495.0), noise_sigmas=(0.0, 50.0))
+REDUCED = practitioner.Practice(
+    sensitivity=("I_sat_culture", "P_max", "P_standby"),
+    miscal_isat=(405.0, 450.0, 495.0),
+    noise_sigmas=(0.0, 50.0),
+)
 #: The crossing check: a simulation at the reported P_max puts dual-mode and A this close,
 #: relative to the day's energy (A's gross biological output there).
 CROSSING_TOL_PCT = 0.5
@@ -38,9 +41,11 @@ def study(plant_fmu, controller_fmu) -> dict:
     """The reduced practitioner study, both phases, through the FMUs on two workers."""
     base, window = merge({}), Options()
     sweep = Options(window.start, window.stop, window.comm_step, record=False)
-    first = (tasks_for_all("nominal", base, Options(record=True))
-             + tasks_for_all("pmax", merge(base, {"plant": {"bio.P_max": paper.PMAX_LOW}}), sweep)
-             + practitioner.tasks(base, window, REDUCED))
+    first = (
+        tasks_for_all("nominal", base, Options(record=True))
+        + tasks_for_all("pmax", merge(base, {"plant": {"bio.P_max": paper.PMAX_LOW}}), sweep)
+        + practitioner.tasks(base, window, REDUCED)
+    )
     tasks, alias = practitioner.dedupe(first)
     res = practitioner.expand(run_tasks(tasks, "fmu", 2, label="report"), alias)
     second, alias2 = practitioner.dedupe(practitioner.verify_tasks(res, base, window, REDUCED))
@@ -75,8 +80,18 @@ def _check_keys(s: dict, params: tuple) -> None:
                 assert math.isfinite(r[side][k]), (r["param"], side, k)
     for k in ("miscalibration", "noise_switching", "calibration"):
         assert s[k], k
-    bad = _numbers_finite({k: s[k] for k in ("break_even", "sensitivity", "miscalibration",
-                                             "noise_switching", "calibration")})
+    bad = _numbers_finite(
+        {
+            k: s[k]
+            for k in (
+                "break_even",
+                "sensitivity",
+                "miscalibration",
+                "noise_switching",
+                "calibration",
+            )
+        }
+    )
     assert not bad, bad
 
 
@@ -102,7 +117,12 @@ def test_committed_break_even_crosses_where_summary_says(fmu_files, committed):
     p = committed["break_even"]["P_max_vs_A"]
     opt = Options(record=False)
     d, a = (run(fmu_files, c, {"plant": {"bio.P_max": p}}, opt) for c in ("dual", "A"))
-    assert abs(d.E_net - a.E_net) <= CROSSING_TOL_PCT / 100 * a.E_bio, (p, d.E_net, a.E_net, a.E_bio)
+    assert abs(d.E_net - a.E_net) <= CROSSING_TOL_PCT / 100 * a.E_bio, (
+        p,
+        d.E_net,
+        a.E_net,
+        a.E_bio,
+    )
     # And not on either side of it by accident: 10 % off P_max the difference is clearly signed.
     lo = {c: run(fmu_files, c, {"plant": {"bio.P_max": 0.9 * p}}, opt) for c in ("dual", "A")}
     assert lo["dual"].E_net < lo["A"].E_net - CROSSING_TOL_PCT / 100 * lo["A"].E_bio
@@ -116,11 +136,11 @@ def _signs(rows: list[dict]) -> None:
     assert m["d_gain_vs_B_pp"] > 0 > p["d_gain_vs_B_pp"]
     m, p = r["P_max"]["minus"], r["P_max"]["plus"]
     assert m["dE_net_dual_kJ"] < 0 < p["dE_net_dual_kJ"]
-    assert m["d_gain_vs_A_pp"] < 0 < p["d_gain_vs_A_pp"]     # parasitics weigh less
+    assert m["d_gain_vs_A_pp"] < 0 < p["d_gain_vs_A_pp"]  # parasitics weigh less
     m, p = r["P_standby"]["minus"], r["P_standby"]["plus"]
     assert m["dE_net_dual_kJ"] > 0 > p["dE_net_dual_kJ"]
-    assert m["d_gain_vs_A_pp"] > 0 > p["d_gain_vs_A_pp"]     # A has no standby
-    assert m["d_gain_vs_B_pp"] < 0 < p["d_gain_vs_B_pp"]     # the same loss on both trackers
+    assert m["d_gain_vs_A_pp"] > 0 > p["d_gain_vs_A_pp"]  # A has no standby
+    assert m["d_gain_vs_B_pp"] < 0 < p["d_gain_vs_B_pp"]  # the same loss on both trackers
 
 
 def test_sensitivity_signs(study):
@@ -189,15 +209,31 @@ def paper_values(report: str) -> list[tuple[float, str]]:
 def _check_provenance(report: str) -> None:
     printed = printed_numbers()
     values = paper_values(report)
-    assert len(values) >= 20, f"only {len(values)} paper values found: the parser lost the report's format"
+    assert len(values) >= 20, (
+        f"only {len(values)} paper values found: the parser lost the report's format"
+    )
     unlisted = [(x, where) for x, where in values if x not in printed]
     assert not unlisted, unlisted
 
 
 def test_printed_numbers_parse():
     printed = printed_numbers()
-    assert {1482.6, 6.3, 14.9, 126.0, 5.28, 3.08, 571.0, 1554.2, 0.54, 13.9, 27.1, 98.1,
-            0.21, 9.5} <= printed
+    assert {
+        1482.6,
+        6.3,
+        14.9,
+        126.0,
+        5.28,
+        3.08,
+        571.0,
+        1554.2,
+        0.54,
+        13.9,
+        27.1,
+        98.1,
+        0.21,
+        9.5,
+    } <= printed
     assert 1394.7 not in printed and 1393.7 not in printed and 4.24 not in printed
 
 
@@ -209,9 +245,14 @@ def test_rendered_report_labels_only_printed_values_as_the_papers(committed, tmp
     path = paper.write_report(committed, tmp_path, 0.0, 0, "fmu", "the nominal day.")
     text = path.read_text()
     _check_provenance(text)
-    for heading in ("## For a practitioner", "## Break-even power density and standby",
-                    "## One-at-a-time sensitivity", "## Miscalibrated controller", "## Noise where it matters",
-                    "## Calibration note (Fig. 6)"):
+    for heading in (
+        "## For a practitioner",
+        "## Break-even power density and standby",
+        "## One-at-a-time sensitivity",
+        "## Miscalibrated controller",
+        "## Noise where it matters",
+        "## Calibration note (Fig. 6)",
+    ):
         assert heading in text, heading
     # The report's own Baseline A figures stay out of the paper column.
     assert "| not printed | 1394.7 kJ (implied by the paper) |" in text

@@ -19,12 +19,18 @@ from pathlib import Path
 
 import pytest
 from fmpy import extract, read_model_description
-from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
-                       fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2StepFinishedTYPE)
+from fmpy.fmi2 import (
+    FMU2Slave,
+    fmi2CallbackAllocateMemoryTYPE,
+    fmi2CallbackFreeMemoryTYPE,
+    fmi2CallbackFunctions,
+    fmi2CallbackLoggerTYPE,
+    fmi2StepFinishedTYPE,
+)
 from fmpy.logging import addLoggerProxy
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))   # `experiments` importable in the fresh-process worker too
+sys.path.insert(0, str(ROOT))  # `experiments` importable in the fresh-process worker too
 
 from experiments.engine import interface  # noqa: E402
 
@@ -35,8 +41,10 @@ OK, WARNING, DISCARD, ERROR, FATAL = range(5)
 
 _SIGNATURES = {
     "fmi2SetDebugLogging": ([c_void_p, c_int, c_size_t, POINTER(c_char_p)], c_int),
-    "fmi2Instantiate": ([c_char_p, c_int, c_char_p, c_char_p, POINTER(fmi2CallbackFunctions),
-                         c_int, c_int], c_void_p),
+    "fmi2Instantiate": (
+        [c_char_p, c_int, c_char_p, c_char_p, POINTER(fmi2CallbackFunctions), c_int, c_int],
+        c_void_p,
+    ),
     "fmi2FreeInstance": ([c_void_p], None),
     "fmi2SetupExperiment": ([c_void_p, c_int, c_double, c_double, c_int, c_double], c_int),
     "fmi2EnterInitializationMode": ([c_void_p], c_int),
@@ -52,17 +60,23 @@ _CB: list = []
 
 def _callbacks() -> fmi2CallbackFunctions:
     if not _CB:
+
         def logger(env, instance, status, category, message):
-            _LOG.append((instance.decode() if instance is not None else "(NULL)", status,
-                         category.decode() if category is not None else "(NULL)",
-                         message.decode(errors="replace")))
+            _LOG.append(
+                (
+                    instance.decode() if instance is not None else "(NULL)",
+                    status,
+                    category.decode() if category is not None else "(NULL)",
+                    message.decode(errors="replace"),
+                )
+            )
 
         cb = fmi2CallbackFunctions()
         cb.logger = fmi2CallbackLoggerTYPE(logger)
         cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(0)
         cb.freeMemory = fmi2CallbackFreeMemoryTYPE(0)
         cb.stepFinished = fmi2StepFinishedTYPE(0)
-        _CB.extend([cb, cb.logger, logger])      # kept alive for the process
+        _CB.extend([cb, cb.logger, logger])  # kept alive for the process
         addLoggerProxy(byref(cb))
     return _CB[0]
 
@@ -86,8 +100,15 @@ class Lib:
 
     def instantiate(self, name: str, logging: bool = True):
         """An instance named `<model>:<name>` (unique in the shared log)."""
-        return self.fmi2Instantiate(f"{self.name}:{name}".encode(), 1, self.md.guid.encode(), None,
-                                    byref(self.cb), 0, int(logging))
+        return self.fmi2Instantiate(
+            f"{self.name}:{name}".encode(),
+            1,
+            self.md.guid.encode(),
+            None,
+            byref(self.cb),
+            0,
+            int(logging),
+        )
 
     def messages(self, instance: str, status: int | None = None) -> list[str]:
         full = f"{self.name}:{instance}"
@@ -124,8 +145,11 @@ def test_logging_through_fmpys_logger_proxy(controller_fmu, tmp_path):
     assert len(lib.messages("cats")) == n, "logEvents alone does not trace steps"
     assert lib.fmi2SetDebugLogging(c, 1, 1, (c_char_p * 1)(b"logAll")) == OK
     assert lib.fmi2DoStep(c, t0 + h, h, 1) == OK
-    assert any(cat == "logAll" and f"fmi2DoStep(t = {t0 + h:g}" in m
-               for (i, _, cat, m) in _LOG if i == f"{lib.name}:cats")
+    assert any(
+        cat == "logAll" and f"fmi2DoStep(t = {t0 + h:g}" in m
+        for (i, _, cat, m) in _LOG
+        if i == f"{lib.name}:cats"
+    )
     # An undeclared category: fmi2Warning naming it verbatim, the known ones applied.
     assert lib.fmi2SetDebugLogging(c, 1, 1, (c_char_p * 1)(b"%s%n%x%p")) == WARNING
     assert 'unknown log category "%s%n%x%p"' in lib.messages("cats", WARNING)[-1]
@@ -138,11 +162,16 @@ def test_logging_through_fmpys_logger_proxy(controller_fmu, tmp_path):
 
 # --------------------------------------------------------------------------- FMU state
 
+
 def _slave(file: Path, name: str, tmp: Path) -> FMU2Slave:
     md = read_model_description(str(file))
     d = extract(str(file), unzipdir=str(tmp))
-    fmu = FMU2Slave(guid=md.guid, unzipDirectory=d, modelIdentifier=md.coSimulation.modelIdentifier,
-                    instanceName=name)
+    fmu = FMU2Slave(
+        guid=md.guid,
+        unzipDirectory=d,
+        modelIdentifier=md.coSimulation.modelIdentifier,
+        instanceName=name,
+    )
     fmu.instantiate(loggingOn=False)
     fmu.md = md
     return fmu
@@ -163,6 +192,7 @@ def _continue(fmu: FMU2Slave, t: float, n: int, h: float) -> list[str]:
 def _worker(fmu_path: str, blob_path: str, t: float, n: int, h: float) -> None:
     """In a fresh process: restore the blob into a new instance and continue."""
     import tempfile
+
     with tempfile.TemporaryDirectory() as tmp:
         fmu = _slave(Path(fmu_path), "restored", Path(tmp))
         fmu.setupExperiment(startTime=0.0)
@@ -177,10 +207,12 @@ def _worker(fmu_path: str, blob_path: str, t: float, n: int, h: float) -> None:
 
 
 @pytest.mark.parametrize("fmu", ["plant", "controller"])
-def test_fmu_state_round_trip_and_restore_in_a_fresh_process(fmu, plant_fmu, controller_fmu, tmp_path):
+def test_fmu_state_round_trip_and_restore_in_a_fresh_process(
+    fmu, plant_fmu, controller_fmu, tmp_path
+):
     path = {"plant": plant_fmu, "controller": controller_fmu}[fmu]
     t0, _, natural = interface.experiment(fmu)
-    h = 5 * natural          # several plant substeps, or several controller samples, per step
+    h = 5 * natural  # several plant substeps, or several controller samples, per step
     original = _slave(path, "original", tmp_path / "x")
     original.setupExperiment(startTime=t0)
     original.enterInitializationMode()
@@ -201,9 +233,21 @@ def test_fmu_state_round_trip_and_restore_in_a_fresh_process(fmu, plant_fmu, con
     assert _continue(other, t, 300, h) == reference, "deserialized, continue"
     # In a fresh process.
     (tmp_path / "state.bin").write_bytes(blob)
-    out = subprocess.run([sys.executable, __file__, "restore", str(path),
-                          str(tmp_path / "state.bin"), repr(t), "300", repr(h)],
-                         capture_output=True, text=True, timeout=300)
+    out = subprocess.run(
+        [
+            sys.executable,
+            __file__,
+            "restore",
+            str(path),
+            str(tmp_path / "state.bin"),
+            repr(t),
+            "300",
+            repr(h),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert out.returncode == 0, out.stderr
     assert json.loads(out.stdout) == reference, "restored in another process, continue"
     original.freeFMUstate(state)

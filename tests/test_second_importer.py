@@ -23,9 +23,15 @@ CONFIGS = {"A": "A", "B": "B", "dual": "dual"}
 @pytest.fixture(scope="module")
 def cosim() -> Path:
     """Build (or reuse; `cargo test --workspace` has built it) the Rust master."""
-    cargo = os.environ.get("CARGO") or shutil.which("cargo") or str(Path.home() / ".cargo/bin/cargo")
-    subprocess.run([cargo, "build", "--quiet", "-p", "importer-tests", "--bin", "cosim"],
-                   cwd=ROOT, check=True, timeout=1800)
+    cargo = (
+        os.environ.get("CARGO") or shutil.which("cargo") or str(Path.home() / ".cargo/bin/cargo")
+    )
+    subprocess.run(
+        [cargo, "build", "--quiet", "-p", "importer-tests", "--bin", "cosim"],
+        cwd=ROOT,
+        check=True,
+        timeout=1800,
+    )
     exe = ROOT / "target" / "debug" / "cosim"
     assert exe.is_file(), exe
     return exe
@@ -41,14 +47,20 @@ def rel_diff(a, b) -> float:
 
 @pytest.mark.parametrize("config", list(CONFIGS))
 def test_fmi_crate_master_agrees_with_fmpy(cosim, fmu_day, config):
-    out = subprocess.run([str(cosim), "--config", config], capture_output=True, text=True,
-                         check=True, timeout=600)
+    out = subprocess.run(
+        [str(cosim), "--config", config], capture_output=True, text=True, check=True, timeout=600
+    )
     rust = json.loads(out.stdout)
     py = fmu_day[config]
     assert rust["steps"] == 36000 and rust["every"] == 1
     figures = {
-        "E_net": py.E_net, "E_bio": py.E_bio, "E_drive": py.E_drive, "E_standby": py.E_standby,
-        "t_over": py.t_over, "t_moving": py.t_moving, "mode2_time": py.mode2_time,
+        "E_net": py.E_net,
+        "E_bio": py.E_bio,
+        "E_drive": py.E_drive,
+        "E_standby": py.E_standby,
+        "t_over": py.t_over,
+        "t_moving": py.t_moving,
+        "mode2_time": py.mode2_time,
         "I_eff_peak": py.I_eff_peak,
     }
     worst = {}
@@ -64,7 +76,9 @@ def test_fmi_crate_master_agrees_with_fmpy(cosim, fmu_day, config):
     worst["E_net(t)"] = rel_diff(tr["E_net"], traj["E_net"][1:])
     if config != "A":
         worst["u_cmd(t)"] = rel_diff(tr["u_cmd"], traj["u_cmd"][:-1])
-    print(f"{config}: max relative difference fmi crate vs FMPy: "
-          + ", ".join(f"{k} {v:.1e}" for k, v in worst.items()))
+    print(
+        f"{config}: max relative difference fmi crate vs FMPy: "
+        + ", ".join(f"{k} {v:.1e}" for k, v in worst.items())
+    )
     bad = {k: v for k, v in worst.items() if not v <= RTOL}
     assert not bad, bad

@@ -7,13 +7,12 @@ from __future__ import annotations
 import zipfile
 from pathlib import Path
 
+import fmpy.ssp
 import numpy as np
 import pytest
-from lxml import etree
-
-import fmpy.ssp
 from fmpy.ssp.simulation import simulate_ssp
 from fmpy.ssp.ssd import read_ssd
+from lxml import etree
 
 from experiments.engine.master import Options, run
 
@@ -22,18 +21,23 @@ SSP = ROOT / "target" / "fmu" / "BpvSystem.ssp"
 # The SSP 1.0 schemas that FMPy ships (and validates with).
 SCHEMAS = Path(fmpy.ssp.__file__).parent / "schema"
 SCHEMA = SCHEMAS / "SystemStructureDescription.xsd"
-NS = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
-      "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon",
-      "ssv": "http://ssp-standard.org/SSP1/SystemStructureParameterValues",
-      "osp": "http://opensimulationplatform.com/SSP/OSPAnnotations"}
+NS = {
+    "ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
+    "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon",
+    "ssv": "http://ssp-standard.org/SSP1/SystemStructureParameterValues",
+    "osp": "http://opensimulationplatform.com/SSP/OSPAnnotations",
+}
 
 
 @pytest.fixture(scope="module")
 def ssd_tree():
     assert SSP.is_file(), f"{SSP} is missing: run `cargo run --release -p build-fmu`"
     with zipfile.ZipFile(SSP) as z:
-        assert {"SystemStructure.ssd", "resources/BpvPlant.fmu",
-                "resources/BpvController.fmu"} <= set(z.namelist())
+        assert {
+            "SystemStructure.ssd",
+            "resources/BpvPlant.fmu",
+            "resources/BpvController.fmu",
+        } <= set(z.namelist())
         return etree.fromstring(z.read("SystemStructure.ssd"))
 
 
@@ -57,7 +61,9 @@ def test_osp_step_size_for_libcosim(ssd_tree):
     element names as it parses them); without it, it crashes."""
     algorithms = ssd_tree.findall(
         "ssd:DefaultExperiment/ssd:Annotations/ssc:Annotation[@type='com.opensimulationplatform']"
-        "/osp:Algorithm/*", NS)
+        "/osp:Algorithm/*",
+        NS,
+    )
     assert [a.tag for a in algorithms] == [f"{{{NS['osp']}}}FixedStepAlgorithm"]
     assert float(algorithms[0].get("baseStepSize")) == 1.0
     # libcosim's parser iterates the children of osp:Algorithm and would take an
@@ -70,14 +76,20 @@ def test_osp_step_size_for_libcosim(ssd_tree):
 def test_controller_limits_bound_to_the_plants_linkage(ssd_tree, fmu_files):
     """README: copy the plant's calculated linkage.beta_min/beta_max into the controller.
     The SSD's binding holds exactly what the plant FMU computes at its defaults."""
-    bindings = {c.get("name"): c.findall("ssd:ParameterBindings/ssd:ParameterBinding", NS)
-                for c in ssd_tree.iterfind(".//ssd:Component", NS)}
+    bindings = {
+        c.get("name"): c.findall("ssd:ParameterBindings/ssd:ParameterBinding", NS)
+        for c in ssd_tree.iterfind(".//ssd:Component", NS)
+    }
     assert len(bindings["plant"]) == 0 and len(bindings["controller"]) == 1
     pset = bindings["controller"][0].find("ssd:ParameterValues/ssv:ParameterSet", NS)
-    assert pset.get("name") == "linkage_limits"      # the name Ecos's init() is given
-    values = {p.get("name"): (float(p.find("ssv:Real", NS).get("value")),
-                              p.find("ssv:Real", NS).get("unit"))
-              for p in pset.iterfind("ssv:Parameters/ssv:Parameter", NS)}
+    assert pset.get("name") == "linkage_limits"  # the name Ecos's init() is given
+    values = {
+        p.get("name"): (
+            float(p.find("ssv:Real", NS).get("value")),
+            p.find("ssv:Real", NS).get("unit"),
+        )
+        for p in pset.iterfind("ssv:Parameters/ssv:Parameter", NS)
+    }
     plant = fmu_files.plant
     fmu = plant.instantiate("limits")
     try:
@@ -97,18 +109,26 @@ def test_controller_limits_bound_to_the_plants_linkage(ssd_tree, fmu_files):
 
 
 def test_the_four_connections_and_step_hints(ssd_tree):
-    connections = {(c.get("startElement"), c.get("startConnector"), c.get("endElement"),
-                    c.get("endConnector")) for c in ssd_tree.iterfind(".//ssd:Connection", NS)}
-    assert connections == {("plant", "I_av", "controller", "I_av"),
-                           ("plant", "beta", "controller", "beta"),
-                           ("plant", "sun_zenith", "controller", "sun_zenith"),
-                           ("controller", "u_cmd", "plant", "u_cmd")}
-    steps = {c.get("name"): float(c.get("stepSize"))
-             for c in ssd_tree.iterfind(".//{urn:bpv-fmu:step-sizes}Component")}
+    connections = {
+        (c.get("startElement"), c.get("startConnector"), c.get("endElement"), c.get("endConnector"))
+        for c in ssd_tree.iterfind(".//ssd:Connection", NS)
+    }
+    assert connections == {
+        ("plant", "I_av", "controller", "I_av"),
+        ("plant", "beta", "controller", "beta"),
+        ("plant", "sun_zenith", "controller", "sun_zenith"),
+        ("controller", "u_cmd", "plant", "u_cmd"),
+    }
+    steps = {
+        c.get("name"): float(c.get("stepSize"))
+        for c in ssd_tree.iterfind(".//{urn:bpv-fmu:step-sizes}Component")
+    }
     assert steps == {"plant": 0.1, "controller": 1.0}
     sources = {c.get("name"): c.get("source") for c in ssd_tree.iterfind(".//ssd:Component", NS)}
-    assert sources == {"plant": "resources/BpvPlant.fmu",
-                       "controller": "resources/BpvController.fmu"}
+    assert sources == {
+        "plant": "resources/BpvPlant.fmu",
+        "controller": "resources/BpvController.fmu",
+    }
 
 
 def test_fmpy_ssp_starts_at_0_unless_told():
@@ -169,7 +189,9 @@ def bound_parameters(ssd) -> dict[str, object]:
     for c in ssd.iterfind(".//ssd:Component", NS):
         for p in c.iterfind("ssd:ParameterBindings//ssv:Parameter", NS):
             v = p[0]
-            out[f"{c.get('name')}.{p.get('name')}"] = kinds[etree.QName(v).localname](v.get("value"))
+            out[f"{c.get('name')}.{p.get('name')}"] = kinds[etree.QName(v).localname](
+                v.get("value")
+            )
     return out
 
 
@@ -192,9 +214,13 @@ def fmpy_ssp_with_bindings():
 
     def simulate(path: Path, extra: dict | None = None, **kw):
         ssd, _ = _ssd(path)
-        values = {k: v for k, v in {**bound_parameters(ssd), **(extra or {})}.items()
-                  if not isinstance(v, str)}
+        values = {
+            k: v
+            for k, v in {**bound_parameters(ssd), **(extra or {})}.items()
+            if not isinstance(v, str)
+        }
         return sim.simulate_ssp(str(path), parameter_set=_ParameterSet(values), **kw)
+
     return simulate
 
 
@@ -202,8 +228,14 @@ def fmpy_ssp_with_bindings():
 def weather_files(plant_fmu, controller_fmu, tmp_path_factory):
     from experiments.common import THERMAL_FMU, WEATHER_FMU
     from experiments.engine.master import FmuFiles
-    f = FmuFiles(plant_fmu, controller_fmu, root=tmp_path_factory.mktemp("ssp_sys"),
-                 weather=WEATHER_FMU, thermal=THERMAL_FMU)
+
+    f = FmuFiles(
+        plant_fmu,
+        controller_fmu,
+        root=tmp_path_factory.mktemp("ssp_sys"),
+        weather=WEATHER_FMU,
+        thermal=THERMAL_FMU,
+    )
     yield f
     f.cleanup()
 
@@ -211,8 +243,12 @@ def weather_files(plant_fmu, controller_fmu, tmp_path_factory):
 @pytest.mark.parametrize("path", [WEATHER_SSP, THERMAL_SSP], ids=["weather", "thermal"])
 def test_weather_systems_valid_and_complete(path):
     ssd, names = _ssd(path)
-    assert {"SystemStructure.ssd", "resources/BpvWeather.fmu", "resources/BpvPlant.fmu",
-            "resources/BpvController.fmu"} <= names
+    assert {
+        "SystemStructure.ssd",
+        "resources/BpvWeather.fmu",
+        "resources/BpvPlant.fmu",
+        "resources/BpvController.fmu",
+    } <= names
     assert ("resources/BpvThermal.fmu" in names) == (path == THERMAL_SSP)
     schema = etree.XMLSchema(etree.parse(str(SCHEMA)))
     assert schema.validate(ssd), schema.error_log
@@ -221,26 +257,44 @@ def test_weather_systems_valid_and_complete(path):
     for pset in ssd.findall(".//ssd:ParameterBinding/ssd:ParameterValues/ssv:ParameterSet", NS):
         assert pschema.validate(etree.ElementTree(pset)), pschema.error_log
     experiment = ssd.find("ssd:DefaultExperiment", NS)
-    assert (float(experiment.get("startTime")), float(experiment.get("stopTime"))) == (0.0, 31536000.0)
+    assert (float(experiment.get("startTime")), float(experiment.get("stopTime"))) == (
+        0.0,
+        31536000.0,
+    )
     algorithms = experiment.findall(
-        "ssd:Annotations/ssc:Annotation[@type='com.opensimulationplatform']/osp:Algorithm/*", NS)
-    assert [(a.tag, float(a.get("baseStepSize"))) for a in algorithms] == \
-        [(f"{{{NS['osp']}}}FixedStepAlgorithm", 1.0)]
-    steps = {c.get("name"): float(c.get("stepSize"))
-             for c in ssd.iterfind(".//{urn:bpv-fmu:step-sizes}Component")}
+        "ssd:Annotations/ssc:Annotation[@type='com.opensimulationplatform']/osp:Algorithm/*", NS
+    )
+    assert [(a.tag, float(a.get("baseStepSize"))) for a in algorithms] == [
+        (f"{{{NS['osp']}}}FixedStepAlgorithm", 1.0)
+    ]
+    steps = {
+        c.get("name"): float(c.get("stepSize"))
+        for c in ssd.iterfind(".//{urn:bpv-fmu:step-sizes}Component")
+    }
     expected = {"weather": 60.0, "plant": 0.1, "controller": 1.0}
     if path == THERMAL_SSP:
         expected["thermal"] = 1.0
     assert steps == expected
-    connections = {(c.get("startElement"), c.get("startConnector"), c.get("endElement"),
-                    c.get("endConnector")) for c in ssd.iterfind(".//ssd:Connection", NS)}
-    want = {("plant", "I_av", "controller", "I_av"), ("plant", "beta", "controller", "beta"),
-            ("plant", "sun_zenith", "controller", "sun_zenith"), ("controller", "u_cmd", "plant", "u_cmd"),
-            ("plant", "I_dif_av", "controller", "I_dif"), ("weather", "dni", "plant", "dni_in"),
-            ("weather", "dhi", "plant", "dhi_in")}
+    connections = {
+        (c.get("startElement"), c.get("startConnector"), c.get("endElement"), c.get("endConnector"))
+        for c in ssd.iterfind(".//ssd:Connection", NS)
+    }
+    want = {
+        ("plant", "I_av", "controller", "I_av"),
+        ("plant", "beta", "controller", "beta"),
+        ("plant", "sun_zenith", "controller", "sun_zenith"),
+        ("controller", "u_cmd", "plant", "u_cmd"),
+        ("plant", "I_dif_av", "controller", "I_dif"),
+        ("weather", "dni", "plant", "dni_in"),
+        ("weather", "dhi", "plant", "dhi_in"),
+    }
     if path == THERMAL_SSP:
-        want |= {("plant", "I_eff", "thermal", "I_eff"), ("weather", "t_amb", "thermal", "t_amb"),
-                 ("weather", "wind_speed", "thermal", "wind_speed"), ("thermal", "f_T", "plant", "bio_scale")}
+        want |= {
+            ("plant", "I_eff", "thermal", "I_eff"),
+            ("weather", "t_amb", "thermal", "t_amb"),
+            ("weather", "wind_speed", "thermal", "wind_speed"),
+            ("thermal", "f_T", "plant", "bio_scale"),
+        }
     assert connections == want
 
 
@@ -249,6 +303,7 @@ def test_bindings_are_what_the_weather_fmu_reports(path, weather_files):
     """The plant's site is the header of the weather file bound to `file`, which ships
     in the weather FMU's resources: read back through the FMU itself."""
     from experiments.engine.master import weather_site
+
     ssd, _ = _ssd(path)
     bound = bound_parameters(ssd)
     file = bound["weather.file"]
@@ -257,7 +312,7 @@ def test_bindings_are_what_the_weather_fmu_reports(path, weather_files):
     weather = weather_files.weather.instantiate("bindings")
     try:
         weather.setupExperiment(startTime=0.0)
-        weather.setString([weather_files.weather.vr("file")], [file])   # relative: resources/
+        weather.setString([weather_files.weather.vr("file")], [file])  # relative: resources/
         weather.enterInitializationMode()
         weather.exitInitializationMode()
         site = weather_site(weather_files, weather, "dual")
@@ -288,15 +343,24 @@ def test_weather_systems_run_in_fmpy_ssp(path, fmpy_ssp_with_bindings):
 
 def _master_week(files, config, path, opt_start, opt_stop, step, thermal=None):
     from experiments.engine.master import Options, run
+
     overrides = {"weather": {"file": "723170TYA.CSV"}, "thermal": thermal or {}}
     if path == WEATHER_SSP:
         files = type(files)(files.plant.path, files.controller.path, weather=files.weather.path)
     else:
-        files = type(files)(files.plant.path, files.controller.path, weather=files.weather.path,
-                            thermal=files.thermal.path)
+        files = type(files)(
+            files.plant.path,
+            files.controller.path,
+            weather=files.weather.path,
+            thermal=files.thermal.path,
+        )
     try:
-        return run(files, config, overrides, Options(start=opt_start, stop=opt_stop, comm_step=step,
-                                                     record=False))
+        return run(
+            files,
+            config,
+            overrides,
+            Options(start=opt_start, stop=opt_stop, comm_step=step, record=False),
+        )
     finally:
         files.cleanup()
 
@@ -310,14 +374,17 @@ def test_a_week_in_fmpy_ssp_agrees_with_the_master(path, weather_files, fmpy_ssp
     differences are the connectors' zero start (at midnight, in the dark) and, with the
     thermal FMU, the culture's start at the input's default 25 °C instead of t_amb.)"""
     from experiments.engine.master import baseline_a_mount
+
     ssd, _ = _ssd(path)
     lat = bound_parameters(ssd)["plant.site.latitude"]
     mount = {"plant.mount.type": 2, **{f"plant.{k}": v for k, v in baseline_a_mount(lat).items()}}
-    r = fmpy_ssp_with_bindings(path, mount, start_time=JUNE21, stop_time=JUNE21 + WEEK, step_size=60.0)
+    r = fmpy_ssp_with_bindings(
+        path, mount, start_time=JUNE21, stop_time=JUNE21 + WEEK, step_size=60.0
+    )
     assert len(r) == WEEK / 60
     gs = _master_week(weather_files, "A", path, JUNE21, JUNE21 + WEEK, 60.0)
     assert r["plant.E_net"][-1] == pytest.approx(gs.E_net, rel=5e-3)
-    assert gs.E_net > 5e6          # a week of summer sun at 36° N, not a dark one
+    assert gs.E_net > 5e6  # a week of summer sun at 36° N, not a dark one
     if path == THERMAL_SSP:
         assert r["thermal.T_peak"][-1] == pytest.approx(gs.T_peak, abs=0.5)
 
@@ -330,8 +397,13 @@ def test_dual_mode_in_fmpy_ssp_agrees_with_the_master(weather_files, fmpy_ssp_wi
     t_amb there and the weather's in the master."""
     start, stop = JUNE21 + 6 * 3600.0, JUNE21 + 20 * 3600.0
     t0 = {"start_at_ambient": False, "T_start": 22.0}
-    r = fmpy_ssp_with_bindings(THERMAL_SSP, {f"thermal.{k}": v for k, v in t0.items()},
-                               start_time=start, stop_time=stop, step_size=1.0)
+    r = fmpy_ssp_with_bindings(
+        THERMAL_SSP,
+        {f"thermal.{k}": v for k, v in t0.items()},
+        start_time=start,
+        stop_time=stop,
+        step_size=1.0,
+    )
     gs = _master_week(weather_files, "dual", THERMAL_SSP, start, stop, 1.0, t0)
     assert r["plant.E_net"][-1] == pytest.approx(gs.E_net, rel=5e-3)
     assert r["controller.switches"][-1] == gs.switches

@@ -30,12 +30,19 @@ TOTALS = ("E_bio", "E_drive", "E_standby", "E_net", "t_over", "t_over_band", "H_
 def test_plant_at_0_1_s_equals_plant_at_1_s(fmu_files, fmu_day, config, rule):
     """The default rule against the session's design day; the first version's rule
     (mech.stiction = capture) as well, both step sizes run here."""
-    overrides = None if rule is None else {"plant": {
-        "mech.stiction": interface.choice("plant", "mech.stiction", rule)}}
+    overrides = (
+        None
+        if rule is None
+        else {"plant": {"mech.stiction": interface.choice("plant", "mech.stiction", rule)}}
+    )
     fine = run(fmu_files, config, overrides, Options(plant_substeps=10, record=True))
-    coarse = fmu_day[config] if rule is None else run(fmu_files, config, overrides, Options(record=True))
+    coarse = (
+        fmu_day[config] if rule is None else run(fmu_files, config, overrides, Options(record=True))
+    )
     for attr in TOTALS:
-        assert getattr(fine, attr) == pytest.approx(getattr(coarse, attr), rel=RTOL, abs=1e-12), attr
+        assert getattr(fine, attr) == pytest.approx(getattr(coarse, attr), rel=RTOL, abs=1e-12), (
+            attr
+        )
     assert coarse.H_over > 0 and coarse.t_over_band > 0 and coarse.t_moving > 0
     assert fine.switches == coarse.switches
     assert fine.traj.keys() == coarse.traj.keys()
@@ -59,7 +66,7 @@ def test_fixed_mount_one_step_per_day(fmu_files, fmu_day):
 
 # --------------------------------------------------------------------------- controller alone
 
-BLOCK = 5.0                    # inputs change every 5 s: a multiple of 0.1, 1 and 2.5 s
+BLOCK = 5.0  # inputs change every 5 s: a multiple of 0.1, 1 and 2.5 s
 DURATION = 900.0
 
 
@@ -95,9 +102,9 @@ def run_controller(fmu_files, dt: float) -> dict[str, np.ndarray]:
             fmu.setReal(vr_in, list(controller_inputs(t)))
             fmu.doStep(t, dt)
             out["time"][i] = t + dt
-            for k, v in zip(names_r, fmu.getReal(vr_r)):
+            for k, v in zip(names_r, fmu.getReal(vr_r), strict=False):
                 out[k][i] = v
-            for k, v in zip(names_i, fmu.getInteger(vr_i)):
+            for k, v in zip(names_i, fmu.getInteger(vr_i), strict=False):
                 out[k][i] = v
     return out
 
@@ -114,7 +121,7 @@ def at_times(run: dict, times: np.ndarray) -> dict:
 
 
 def test_controller_samples_do_not_depend_on_communication_step(controller_runs):
-    common = t0() + np.arange(BLOCK, DURATION + 1e-9, BLOCK)      # multiples of 5 s
+    common = t0() + np.arange(BLOCK, DURATION + 1e-9, BLOCK)  # multiples of 5 s
     ref = at_times(controller_runs[1.0], common)
     assert ref["switches"][-1] == 2, "the input pattern should cross both thresholds"
     omega_max = interface.default("controller", "omega_max")
@@ -122,7 +129,9 @@ def test_controller_samples_do_not_depend_on_communication_step(controller_runs)
     for dt in (0.1, 2.5):
         got = at_times(controller_runs[dt], common)
         for k in ref:
-            np.testing.assert_allclose(got[k], ref[k], rtol=1e-12, atol=1e-12, err_msg=f"dt={dt} {k}")
+            np.testing.assert_allclose(
+                got[k], ref[k], rtol=1e-12, atol=1e-12, err_msg=f"dt={dt} {k}"
+            )
 
 
 def test_controller_holds_between_samples(controller_runs):
@@ -133,5 +142,5 @@ def test_controller_holds_between_samples(controller_runs):
     got = at_times(fine, every_second)
     for k in one:
         np.testing.assert_allclose(got[k], one[k], rtol=1e-12, atol=1e-12, err_msg=k)
-    u = fine["u_cmd"].reshape(-1, 10)               # ten 0.1 s steps per second
+    u = fine["u_cmd"].reshape(-1, 10)  # ten 0.1 s steps per second
     assert (u == u[:, :1]).all()

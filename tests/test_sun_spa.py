@@ -15,8 +15,8 @@ import pandas as pd
 import pvlib
 import pytest
 
-from experiments.reference import model as reference
 from experiments.engine.master import Options, plant_only
+from experiments.reference import model as reference
 
 LAT, LON, UTC, DOY = 23.5, 120.0, 8.0, 172
 START, STOP, EVERY = 28800.0, 64800.0, 600.0
@@ -40,24 +40,32 @@ def angular_error(z1, a1, z2, a2) -> np.ndarray:
     product).  Near noon the azimuth is ill-conditioned (sun close to the zenith), so
     comparing azimuths alone would be meaningless; the angle between directions is not.
     """
+
     def vec(z, a):
         z, a = np.radians(z), np.radians(a)
         return np.stack([np.sin(z) * np.sin(a), np.sin(z) * np.cos(a), np.cos(z)])
+
     chord = np.linalg.norm(vec(z1, a1) - vec(z2, a2), axis=0)
     return np.degrees(2 * np.arcsin(chord / 2))
 
 
 def test_angular_error_helper():
-    assert angular_error(np.array([10.0]), np.array([90.0]), np.array([10.0]), np.array([90.0]))[0] == 0
-    assert angular_error(np.array([0.0]), np.array([0.0]), np.array([1.0]), np.array([123.0]))[0] == \
-        pytest.approx(1.0, rel=1e-9)
+    assert (
+        angular_error(np.array([10.0]), np.array([90.0]), np.array([10.0]), np.array([90.0]))[0]
+        == 0
+    )
+    assert angular_error(np.array([0.0]), np.array([0.0]), np.array([1.0]), np.array([123.0]))[
+        0
+    ] == pytest.approx(1.0, rel=1e-9)
 
 
 def test_reference_sun_against_spa(spa):
     t, z_spa, a_spa = spa
     z, a, _ = reference.sun_position_array(t, LAT, LON, UTC, DOY)
     err = angular_error(z, a, z_spa, a_spa)
-    assert err.max() < MAX_ERROR_DEG, f"max angular error {err.max():.3f} deg at t = {t[err.argmax()]}"
+    assert err.max() < MAX_ERROR_DEG, (
+        f"max angular error {err.max():.3f} deg at t = {t[err.argmax()]}"
+    )
 
 
 def test_plant_fmu_sun_against_spa(fmu_files, spa):
@@ -66,6 +74,8 @@ def test_plant_fmu_sun_against_spa(fmu_files, spa):
     np.testing.assert_allclose(res.traj["time"], t)
     z, a = res.traj["sun_zenith"], res.traj["sun_azimuth"]
     err = angular_error(z, a, z_spa, a_spa)
-    assert err.max() < MAX_ERROR_DEG, f"max angular error {err.max():.3f} deg at t = {t[err.argmax()]}"
+    assert err.max() < MAX_ERROR_DEG, (
+        f"max angular error {err.max():.3f} deg at t = {t[err.argmax()]}"
+    )
     # Altitude is the complement of zenith.
     np.testing.assert_allclose(res.traj["sun_altitude"], 90.0 - z, atol=1e-9)

@@ -4,7 +4,8 @@ with BpvWeather (MODEL.md section 11) and BpvThermal (section 12).
 - a thermal FMU whose f_T is held at exactly 1 leaves the plant bit for bit as without it;
 - the order of the steps: weather at t reaches the plant's inputs held over [t, t+dt)
   and the thermal FMU's inputs at t, f_T at t is the plant's bio_scale over [t, t+dt),
-  the thermal FMU steps from the plant's I_eff at t, and the design day's constant ambient (30 °C, 2 m/s) is used
+  the thermal FMU steps from the plant's I_eff at t, and the design day's constant ambient
+  (30 °C, 2 m/s) is used
   without a weather FMU;
 - the weather file's site is copied into the plant, Baseline A faces the equator at
   tilt |latitude|, and the thermal totals come back in the Result.
@@ -19,10 +20,16 @@ import numpy as np
 import pvlib
 import pytest
 
-from experiments.engine import interface
 from experiments.common import THERMAL_FMU, WEATHER_FMU
-from experiments.engine.master import (DESIGN_DAY_AMBIENT, FmuFiles, Options, baseline_a_mount, run,
-                                weather_site)
+from experiments.engine import interface
+from experiments.engine.master import (
+    DESIGN_DAY_AMBIENT,
+    FmuFiles,
+    Options,
+    baseline_a_mount,
+    run,
+    weather_site,
+)
 
 TMY3 = Path(pvlib.__file__).parent / "data" / "723170TYA.CSV"
 #: 21 June 08:00-18:00 local standard time in the weather FMU's year (t = 0: 1 January).
@@ -32,8 +39,17 @@ DAY = Options(start=JUNE21 + 28800.0, stop=JUNE21 + 64800.0)
 #: against T = T_opt, so f_T is exactly f_T(T_opt) = 1 at every step. (The geometry at
 #: its physical floors; no sky exchange, and convection to the design day's 30 degC air
 #: vanishes at T = 30 degC.)
-F_T_ONE = {"T_start": 30.0, "T_opt": 30.0, "start_at_ambient": False, "C": 1e12,
-           "area": 0.01, "D": 1.0, "L_tube": 0.01, "absorptance": 1e-12, "F_sky": 0.0}
+F_T_ONE = {
+    "T_start": 30.0,
+    "T_opt": 30.0,
+    "start_at_ambient": False,
+    "C": 1e12,
+    "area": 0.01,
+    "D": 1.0,
+    "L_tube": 0.01,
+    "absorptance": 1e-12,
+    "F_sky": 0.0,
+}
 
 
 def _require(path: Path) -> Path:
@@ -44,16 +60,25 @@ def _require(path: Path) -> Path:
 
 @pytest.fixture(scope="module")
 def files(plant_fmu, controller_fmu, tmp_path_factory):
-    f = FmuFiles(plant_fmu, controller_fmu, root=tmp_path_factory.mktemp("sys"),
-                 weather=_require(WEATHER_FMU), thermal=_require(THERMAL_FMU))
+    f = FmuFiles(
+        plant_fmu,
+        controller_fmu,
+        root=tmp_path_factory.mktemp("sys"),
+        weather=_require(WEATHER_FMU),
+        thermal=_require(THERMAL_FMU),
+    )
     yield f
     f.cleanup()
 
 
 @pytest.fixture(scope="module")
 def thermal_only(plant_fmu, controller_fmu, tmp_path_factory):
-    f = FmuFiles(plant_fmu, controller_fmu, root=tmp_path_factory.mktemp("thermal"),
-                 thermal=_require(THERMAL_FMU))
+    f = FmuFiles(
+        plant_fmu,
+        controller_fmu,
+        root=tmp_path_factory.mktemp("thermal"),
+        thermal=_require(THERMAL_FMU),
+    )
     yield f
     f.cleanup()
 
@@ -69,8 +94,18 @@ def test_thermal_with_f_T_one_leaves_the_plant_bit_for_bit(fmu_day, thermal_only
     res = run(thermal_only, config, {"thermal": F_T_ONE})
     assert np.all(res.traj["thermal.f_T"] == 1.0) and np.all(res.traj["thermal.T"] == 30.0)
     base = fmu_day[config]
-    for k in ("E_bio", "E_drive", "E_standby", "E_net", "t_over", "t_moving", "t_over_band",
-              "H_over", "switches", "mode2_time"):
+    for k in (
+        "E_bio",
+        "E_drive",
+        "E_standby",
+        "E_net",
+        "t_over",
+        "t_moving",
+        "t_over_band",
+        "H_over",
+        "switches",
+        "mode2_time",
+    ):
         assert getattr(res, k) == getattr(base, k), k
     for k, v in base.traj.items():
         assert np.array_equal(res.traj[k], v), k
@@ -85,31 +120,40 @@ def test_f_T_at_t_is_the_plants_bio_scale_over_the_step(fmu_day, thermal_day):
         assert np.array_equal(tr["beta"], base["beta"]), c
         f_t = tr["thermal.f_T"]
         assert f_t.min() < 0.99, "the default culture leaves T_opt on the design day"
-        np.testing.assert_allclose(tr["P_bio"][1:], f_t[:-1] * base["P_bio"][1:], rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(
+            tr["P_bio"][1:], f_t[:-1] * base["P_bio"][1:], rtol=1e-12, atol=1e-12
+        )
 
 
 def test_thermal_steps_from_I_eff_at_t_and_the_design_day_ambient(thermal_day):
-    p = {k: interface.default("thermal", k) for k in ("absorptance", "area", "tubes", "D", "L_tube")}
+    p = {
+        k: interface.default("thermal", k) for k in ("absorptance", "area", "tubes", "D", "L_tube")
+    }
     a_s = p["tubes"] * math.pi * p["D"] / 1000.0 * p["L_tube"]
     t_amb, wind = DESIGN_DAY_AMBIENT["t_amb"], DESIGN_DAY_AMBIENT["wind_speed"]
     assert (t_amb, wind) == (30.0, 2.0)
     tr = thermal_day["dual"].traj
     # The thermal FMU's inputs at t (recorded with its outputs at t) are the plant's I_eff at t.
-    np.testing.assert_allclose(tr["thermal.Q_sun"], p["absorptance"] * p["area"] * tr["I_eff"],
-                               rtol=1e-12, atol=1e-9)
-    np.testing.assert_allclose(tr["thermal.Q_conv"], (5.7 + 3.8 * wind) * a_s * (tr["thermal.T"] - t_amb),
-                               rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(
+        tr["thermal.Q_sun"], p["absorptance"] * p["area"] * tr["I_eff"], rtol=1e-12, atol=1e-9
+    )
+    np.testing.assert_allclose(
+        tr["thermal.Q_conv"],
+        (5.7 + 3.8 * wind) * a_s * (tr["thermal.T"] - t_amb),
+        rtol=1e-9,
+        atol=1e-9,
+    )
     # start_at_ambient (default): the culture starts at the 30 °C ambient.
     assert tr["thermal.T"][0] == t_amb
 
 
 def test_thermal_totals_in_the_result(thermal_day):
-    for c, r in thermal_day.items():
+    for r in thermal_day.values():
         tr = r.traj
         assert r.thermal
         assert r.T_peak == pytest.approx(tr["thermal.T"].max(), abs=1e-9)
         assert r.T_peak == tr["thermal.T_peak"][-1]
-        assert r.E_cool == tr["thermal.E_cool"][-1] == 0.0        # cooling off by default
+        assert r.E_cool == tr["thermal.E_cool"][-1] == 0.0  # cooling off by default
         assert r.t_above_T_max == tr["thermal.t_above_T_max"][-1]
         assert r.f_T_mean == pytest.approx(tr["thermal.f_T"][:-1].mean(), rel=1e-12)
         s = r.summary()
@@ -173,7 +217,8 @@ def test_baseline_a_faces_the_equator():
     # The plant's defaults are Baseline A at its default site.
     assert baseline_a_mount(interface.default("plant", "site.latitude")) == {
         "mount.fixed_tilt": interface.default("plant", "mount.fixed_tilt"),
-        "mount.fixed_azimuth": interface.default("plant", "mount.fixed_azimuth")}
+        "mount.fixed_azimuth": interface.default("plant", "mount.fixed_azimuth"),
+    }
 
 
 def test_overrides_for_a_missing_fmu_are_refused(fmu_files):

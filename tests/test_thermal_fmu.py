@@ -18,14 +18,15 @@ from scipy.optimize import brentq
 
 ROOT = Path(__file__).resolve().parents[1]
 THERMAL_FMU = ROOT / "target" / "fmu" / "BpvThermal.fmu"
-SIGMA = 5.670374419e-8   # Stefan-Boltzmann, W/(m2 K4), CODATA 2018
+SIGMA = 5.670374419e-8  # Stefan-Boltzmann, W/(m2 K4), CODATA 2018
 
 
 @pytest.fixture(scope="module")
 def thermal_fmu() -> Path:
     if not THERMAL_FMU.is_file():
-        pytest.fail(f"{THERMAL_FMU} is missing: run `cargo run --release -p build-fmu`",
-                    pytrace=False)
+        pytest.fail(
+            f"{THERMAL_FMU} is missing: run `cargo run --release -p build-fmu`", pytrace=False
+        )
     return THERMAL_FMU
 
 
@@ -37,7 +38,9 @@ def defaults(thermal_fmu) -> dict:
     for v in md.modelVariables:
         if v.start is None:
             continue
-        out[v.name] = {"Real": float, "Integer": int}.get(v.type, lambda s: s in ("true", "1", True))(v.start)
+        out[v.name] = {"Real": float, "Integer": int}.get(
+            v.type, lambda s: s in ("true", "1", True)
+        )(v.start)
     return out
 
 
@@ -47,7 +50,7 @@ def net_heat(p: dict, T: float, i_eff: float, t_amb: float, wind: float) -> floa
     q_sun = p["absorptance"] * p["area"] * i_eff
     q_conv = (5.7 + 3.8 * wind) * a_s * (T - t_amb)
     t_sky = 0.0552 * (t_amb + 273.15) ** 1.5
-    q_rad = p["emissivity"] * SIGMA * p["F_sky"] * a_s * ((T + 273.15) ** 4 - t_sky ** 4)
+    q_rad = p["emissivity"] * SIGMA * p["F_sky"] * a_s * ((T + 273.15) ** 4 - t_sky**4)
     q_cool = 0.0
     if p["cool.enabled"]:
         q_cool = min(p["cool.Q_max"], max(0.0, p["cool.K"] * (T - p["cool.T_set"])))
@@ -58,13 +61,28 @@ def f_t(T: float, t_min: float, t_opt: float, t_max: float) -> float:
     """The cardinal temperature model with inflexion, from MODEL.md section 12."""
     if not t_min < T < t_max:
         return 0.0
-    return ((T - t_max) * (T - t_min) ** 2
-            / ((t_opt - t_min) * ((t_opt - t_min) * (T - t_opt)
-                                  - (t_opt - t_max) * (t_opt + t_min - 2 * T))))
+    return (
+        (T - t_max)
+        * (T - t_min) ** 2
+        / (
+            (t_opt - t_min)
+            * ((t_opt - t_min) * (T - t_opt) - (t_opt - t_max) * (t_opt + t_min - 2 * T))
+        )
+    )
 
 
-OUTPUTS = ["T", "T_peak", "f_T", "Q_sun", "Q_conv", "Q_rad", "Q_cool", "P_cool", "E_cool",
-           "t_above_T_max"]
+OUTPUTS = [
+    "T",
+    "T_peak",
+    "f_T",
+    "Q_sun",
+    "Q_conv",
+    "Q_rad",
+    "Q_cool",
+    "P_cool",
+    "E_cool",
+    "t_above_T_max",
+]
 
 
 def test_fmpy_validation_is_clean(thermal_fmu):
@@ -77,7 +95,9 @@ def test_deg_c_is_kelvin_with_an_offset(thermal_fmu):
     b = deg_c.baseUnit
     assert (b.K, b.kg, b.m, b.s, b.factor, b.offset) == (1, 0, 0, 0, 1.0, 273.15)
     units = {v.name: v.unit for v in md.modelVariables}
-    assert {units[n] for n in ("T", "T_peak", "t_amb", "T_start", "T_opt", "cool.T_set")} == {"degC"}
+    assert {units[n] for n in ("T", "T_peak", "t_amb", "T_start", "T_opt", "cool.T_set")} == {
+        "degC"
+    }
 
 
 def test_simulate_with_default_settings(thermal_fmu, defaults):
@@ -103,12 +123,21 @@ def test_steady_state_is_the_root_of_the_heat_balance(thermal_fmu, defaults, coo
     (RK4 maps a root onto itself), found here independently by Brent's method."""
     i_eff, t_amb, wind = 800.0, 30.0, 2.0
     p = {**defaults, "cool.enabled": cool}
-    root = brentq(lambda T: net_heat(p, T, i_eff, t_amb, wind), t_amb - 50, t_amb + 100,
-                  xtol=1e-13, rtol=1e-15)
-    res = simulate_fmu(str(thermal_fmu), start_time=0.0, stop_time=150_000.0,
-                       output_interval=600.0, output=OUTPUTS,
-                       start_values={"cool.enabled": cool, "I_eff": i_eff, "t_amb": t_amb,
-                                     "wind_speed": wind})
+    root = brentq(
+        lambda T: net_heat(p, T, i_eff, t_amb, wind),
+        t_amb - 50,
+        t_amb + 100,
+        xtol=1e-13,
+        rtol=1e-15,
+    )
+    res = simulate_fmu(
+        str(thermal_fmu),
+        start_time=0.0,
+        stop_time=150_000.0,
+        output_interval=600.0,
+        output=OUTPUTS,
+        start_values={"cool.enabled": cool, "I_eff": i_eff, "t_amb": t_amb, "wind_speed": wind},
+    )
     T = res["T"][-1]
     assert abs(T - root) < 1e-6, (T, root)
     if cool:
@@ -124,9 +153,19 @@ def test_steady_state_is_the_root_of_the_heat_balance(thermal_fmu, defaults, coo
 @pytest.mark.parametrize("cardinal", [(5.0, 30.0, 42.0), (10.0, 35.0, 45.0), (0.0, 21.0, 40.0)])
 def test_f_t_is_one_at_t_opt(thermal_fmu, cardinal):
     t_min, t_opt, t_max = cardinal
-    res = simulate_fmu(str(thermal_fmu), start_time=0.0, stop_time=1.0, output=["T", "f_T"],
-                       start_values={"T_min": t_min, "T_opt": t_opt, "T_max": t_max,
-                                     "start_at_ambient": False, "T_start": t_opt})
+    res = simulate_fmu(
+        str(thermal_fmu),
+        start_time=0.0,
+        stop_time=1.0,
+        output=["T", "f_T"],
+        start_values={
+            "T_min": t_min,
+            "T_opt": t_opt,
+            "T_max": t_max,
+            "start_at_ambient": False,
+            "T_start": t_opt,
+        },
+    )
     assert res["T"][0] == t_opt
     assert res["f_T"][0] == pytest.approx(1.0, abs=1e-15)
 
@@ -135,23 +174,42 @@ def test_simulate_with_inputs_from_a_table(thermal_fmu, defaults):
     """Piecewise-constant inputs changing every hour (FMPy applies the value after each
     step of the table): the trajectory equals an independent high-accuracy integration
     of the balance, to 1e-6 K."""
-    hours = [(0.0, 25.0, 1.0), (600.0, 28.0, 0.5), (850.0, 31.0, 3.0), (300.0, 33.0, 6.0),
-             (0.0, 27.0, 2.0), (0.0, 20.0, 0.0)]
+    hours = [
+        (0.0, 25.0, 1.0),
+        (600.0, 28.0, 0.5),
+        (850.0, 31.0, 3.0),
+        (300.0, 33.0, 6.0),
+        (0.0, 27.0, 2.0),
+        (0.0, 20.0, 0.0),
+    ]
     start = 28800.0
     rows = []
     for k, u in enumerate(hours):
         rows += [(start + 3600.0 * k, *u), (start + 3600.0 * (k + 1), *u)]
-    table = np.array(rows, dtype=[("time", float), ("I_eff", float), ("t_amb", float),
-                                  ("wind_speed", float)])
+    table = np.array(
+        rows, dtype=[("time", float), ("I_eff", float), ("t_amb", float), ("wind_speed", float)]
+    )
     stop = start + 3600.0 * len(hours)
-    res = simulate_fmu(str(thermal_fmu), start_time=start, stop_time=stop, output_interval=60.0,
-                       input=table, output=["T", "Q_sun", "T_peak", "t_above_T_max"],
-                       start_values={"start_at_ambient": False, "T_start": 22.0})
+    res = simulate_fmu(
+        str(thermal_fmu),
+        start_time=start,
+        stop_time=stop,
+        output_interval=60.0,
+        input=table,
+        output=["T", "Q_sun", "T_peak", "t_above_T_max"],
+        start_values={"start_at_ambient": False, "T_start": 22.0},
+    )
     p = defaults
     T, t = 22.0, res["time"]
     for k, u in enumerate(hours):
-        sol = solve_ivp(lambda _, y: [net_heat(p, y[0], *u) / p["C"]], (0.0, 3600.0), [T],
-                        method="DOP853", rtol=1e-12, atol=1e-12)
+        sol = solve_ivp(
+            lambda _, y, u=u: [net_heat(p, y[0], *u) / p["C"]],
+            (0.0, 3600.0),
+            [T],
+            method="DOP853",
+            rtol=1e-12,
+            atol=1e-12,
+        )
         T = sol.y[0, -1]
         (i,) = np.flatnonzero(np.isclose(t, start + 3600.0 * (k + 1)))[-1:]
         assert abs(res["T"][i] - T) < 1e-6, (k, res["T"][i], T)
@@ -162,6 +220,7 @@ def test_simulate_with_inputs_from_a_table(thermal_fmu, defaults):
 
 # ------------------------------------------------------------------ coupled with the plant
 
+
 class Slave:
     """An extracted FMU, instantiated, with value references by name."""
 
@@ -169,9 +228,12 @@ class Slave:
         self.md = read_model_description(str(path))
         self.dir = extract(str(path))
         self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
-        self.fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=self.dir,
-                             modelIdentifier=self.md.coSimulation.modelIdentifier,
-                             instanceName=name)
+        self.fmu = FMU2Slave(
+            guid=self.md.guid,
+            unzipDirectory=self.dir,
+            modelIdentifier=self.md.coSimulation.modelIdentifier,
+            instanceName=name,
+        )
         self.fmu.instantiate()
 
     def init(self, start: float, stop: float, reals=None, bools=None, inputs=None):
@@ -208,12 +270,20 @@ def design_day(plant_fmu, controller_fmu, thermal: dict | None):
     try:
         plant.init(start, stop)
         beta_min, beta_max = plant.get("linkage.beta_min", "linkage.beta_max")
-        ctrl.init(start, stop, reals={"beta_min": beta_min, "beta_max": beta_max},
-                  inputs=dict(zip(coupled, plant.get(*coupled))))
+        ctrl.init(
+            start,
+            stop,
+            reals={"beta_min": beta_min, "beta_max": beta_max},
+            inputs=dict(zip(coupled, plant.get(*coupled), strict=False)),
+        )
         if therm is not None:
-            therm.init(start, stop, reals={k: v for k, v in thermal.items() if not isinstance(v, bool)},
-                       bools={k: v for k, v in thermal.items() if isinstance(v, bool)},
-                       inputs={"I_eff": plant.get("I_eff")[0], "t_amb": 30.0, "wind_speed": 1.0})
+            therm.init(
+                start,
+                stop,
+                reals={k: v for k, v in thermal.items() if not isinstance(v, bool)},
+                bools={k: v for k, v in thermal.items() if isinstance(v, bool)},
+                inputs={"I_eff": plant.get("I_eff")[0], "t_amb": 30.0, "wind_speed": 1.0},
+            )
         n = int(round((stop - start) / dt))
         out = np.empty((n + 1, 4))
         for i in range(n + 1):
@@ -227,7 +297,7 @@ def design_day(plant_fmu, controller_fmu, thermal: dict | None):
             out[i] = (e_bio, e_net, beta, f)
             if i == n:
                 break
-            ctrl.set(dict(zip(coupled, plant.get(*coupled))))
+            ctrl.set(dict(zip(coupled, plant.get(*coupled), strict=False)))
             ctrl.fmu.doStep(t, dt)
             plant.set({"u_cmd": ctrl.get("u_cmd")[0]})
             if therm is not None:
@@ -246,12 +316,19 @@ def uncoupled_day(plant_fmu, controller_fmu):
 
 
 def test_coupling_with_f_t_one_leaves_the_plant_bit_identical(
-        plant_fmu, controller_fmu, thermal_fmu, uncoupled_day):
+    plant_fmu, controller_fmu, thermal_fmu, uncoupled_day
+):
     """The culture held at T_opt (air at T_opt, no sky exchange, a vanishing absorptance
     and a huge heat capacity: every substep's increment is below T's round-off), so
     f_T = 1 exactly: coupling the thermal FMU changes no bit of the plant."""
-    held = {"start_at_ambient": False, "T_start": 30.0, "T_opt": 30.0, "C": 1e12,
-            "absorptance": 1e-12, "F_sky": 0.0}
+    held = {
+        "start_at_ambient": False,
+        "T_start": 30.0,
+        "T_opt": 30.0,
+        "C": 1e12,
+        "absorptance": 1e-12,
+        "F_sky": 0.0,
+    }
     day = design_day(plant_fmu, controller_fmu, held)
     assert (day[:, 3] == 1.0).all()
     assert day[-1, 1] == uncoupled_day[-1, 1] and day[-1, 1] > 0
@@ -259,7 +336,8 @@ def test_coupling_with_f_t_one_leaves_the_plant_bit_identical(
 
 
 def test_coupling_scales_the_biological_energy_by_f_t(
-        plant_fmu, controller_fmu, thermal_fmu, uncoupled_day):
+    plant_fmu, controller_fmu, thermal_fmu, uncoupled_day
+):
     """A culture starting cool (20 degC) warms in the sun: f_T varies, the tilt (which does
     not depend on bio_scale) is unchanged, and each step's biological energy is the
     uncoupled one times the f_T held over that step."""

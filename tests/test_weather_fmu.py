@@ -11,6 +11,7 @@ naming the file, the line and the field."""
 from __future__ import annotations
 
 import shutil
+from ctypes import byref
 from pathlib import Path
 
 import numpy as np
@@ -18,10 +19,15 @@ import pvlib
 import pytest
 from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
-from ctypes import byref
-from fmpy.fmi2 import (FMU2Slave, fmi2CallbackFreeMemoryTYPE, fmi2CallbackFunctions,
-                       fmi2CallbackLoggerTYPE, fmi2CallbackAllocateMemoryTYPE)
-from fmpy.fmi2 import calloc, free
+from fmpy.fmi2 import (
+    FMU2Slave,
+    calloc,
+    fmi2CallbackAllocateMemoryTYPE,
+    fmi2CallbackFreeMemoryTYPE,
+    fmi2CallbackFunctions,
+    fmi2CallbackLoggerTYPE,
+    free,
+)
 from fmpy.logging import addLoggerProxy
 from fmpy.validation import validate_fmu
 
@@ -38,8 +44,9 @@ SITE = ["site.latitude", "site.longitude", "site.utc_offset", "site.elevation"]
 @pytest.fixture(scope="module")
 def weather_fmu() -> Path:
     if not WEATHER_FMU.is_file():
-        pytest.fail(f"{WEATHER_FMU} is missing: run `cargo run --release -p build-fmu`",
-                    pytrace=False)
+        pytest.fail(
+            f"{WEATHER_FMU} is missing: run `cargo run --release -p build-fmu`", pytrace=False
+        )
     return WEATHER_FMU
 
 
@@ -57,9 +64,12 @@ class Weather:
         self.md = read_model_description(str(fmu))
         self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
         self.dir = extract(str(fmu), unzipdir=str(unzipdir))
-        self.slave = FMU2Slave(guid=self.md.guid, unzipDirectory=self.dir,
-                               modelIdentifier=self.md.coSimulation.modelIdentifier,
-                               instanceName=name)
+        self.slave = FMU2Slave(
+            guid=self.md.guid,
+            unzipDirectory=self.dir,
+            modelIdentifier=self.md.coSimulation.modelIdentifier,
+            instanceName=name,
+        )
         # Own callbacks through FMPy's C logger proxy (which formats the variadic call):
         # the messages are collected here, whatever another test did to the default ones.
         self.messages: list[str] = []
@@ -107,7 +117,8 @@ def test_every_midpoint_equals_pvlib_and_annual_sums_agree(weather_fmu, pvlib_tm
     w = Weather(weather_fmu, tmp_path / "fmu", "midpoints")
     w.init(str(TMY3), fmt=1)
     assert w.get(SITE) == pytest.approx(
-        [meta["latitude"], meta["longitude"], meta["TZ"], meta["altitude"]], abs=1e-9)
+        [meta["latitude"], meta["longitude"], meta["TZ"], meta["altitude"]], abs=1e-9
+    )
     got = np.empty((HOURS, len(OUTPUTS)))
     t = 0.0
     for k in range(HOURS):
@@ -118,8 +129,9 @@ def test_every_midpoint_equals_pvlib_and_annual_sums_agree(weather_fmu, pvlib_tm
     w.close()
     # Equal to the file's printed precision (at most one decimal).
     worst = np.abs(got - expected).max(axis=0)
-    assert np.all(worst <= 1e-9 * np.maximum(np.abs(expected).max(axis=0), 1.0)), \
-        dict(zip(OUTPUTS, worst))
+    assert np.all(worst <= 1e-9 * np.maximum(np.abs(expected).max(axis=0), 1.0)), dict(
+        zip(OUTPUTS, worst, strict=False)
+    )
     for i, name in enumerate(["dni", "dhi", "ghi"]):
         ours, theirs = got[:, i].sum(), expected[:, i].sum()
         assert abs(ours - theirs) <= 1e-3 * theirs, (name, ours, theirs)
@@ -131,7 +143,7 @@ def test_relative_file_is_read_from_the_resources_folder(weather_fmu, pvlib_tmy3
     resources = Path(w.dir) / "resources"
     resources.mkdir(exist_ok=True)
     shutil.copy(TMY3, resources / "tmy3.csv")
-    w.init("tmy3.csv")      # format 0: detected from the content
+    w.init("tmy3.csv")  # format 0: detected from the content
     w.slave.doStep(currentCommunicationPoint=0.0, communicationStepSize=1800.0)
     assert w.get(OUTPUTS) == pytest.approx(list(expected[0]), abs=1e-9)
     w.close()
@@ -149,6 +161,7 @@ def test_missing_file_is_an_error_naming_it(weather_fmu, tmp_path):
 
 
 # --------------------------------------------------------------------------- sampling
+
 
 def sample(w: Weather, times) -> np.ndarray:
     """The outputs at increasing times (the first may be the start time itself)."""
@@ -178,7 +191,8 @@ def test_both_pvlib_tmy3_files_midpoints_linear_periodic_and_sums(weather_fmu, p
     w = Weather(weather_fmu, tmp_path / "fmu", path.stem)
     w.init(str(path))
     assert w.get(SITE) == pytest.approx(
-        [meta["latitude"], meta["longitude"], meta["TZ"], meta["altitude"]], abs=1e-9)
+        [meta["latitude"], meta["longitude"], meta["TZ"], meta["altitude"]], abs=1e-9
+    )
     year = HOURS * 3600.0
     # t = 0 lies halfway between the last row's midpoint (a year earlier) and the first's;
     # then every midpoint and every point a quarter hour after it; then the next year.
@@ -195,8 +209,8 @@ def test_both_pvlib_tmy3_files_midpoints_linear_periodic_and_sums(weather_fmu, p
     assert np.abs(quarters[:, LINEAR] - lin[:, LINEAR]).max() <= 1e-9 * scale[LINEAR].max()
     wrap = 0.5 * (expected[-1] + expected[0])
     assert got[0][LINEAR] == pytest.approx(wrap[LINEAR], abs=1e-9)
-    assert got[-3][LINEAR] == pytest.approx(wrap[LINEAR], abs=1e-9)       # t = one year
-    assert got[-2] == pytest.approx(expected[0], abs=1e-9)                 # the year repeats
+    assert got[-3][LINEAR] == pytest.approx(wrap[LINEAR], abs=1e-9)  # t = one year
+    assert got[-2] == pytest.approx(expected[0], abs=1e-9)  # the year repeats
     assert got[-1] == pytest.approx(expected[100], abs=1e-9)
     for i, name in enumerate(["dni", "dhi", "ghi"]):
         ours, theirs = mids[:, i].sum(), expected[:, i].sum()
@@ -205,14 +219,21 @@ def test_both_pvlib_tmy3_files_midpoints_linear_periodic_and_sums(weather_fmu, p
 
 # --------------------------------------------------------------------------- EPW
 
+
 def write_epw(path: Path, data, meta) -> None:
     """An EPW file of the TMY3 rows (hour-ending, as TMY3): the fields pvlib's read_epw
     and the FMU read, the rest filled with plausible values."""
-    lines = [f"LOCATION,{meta['Name']},{meta['State']},USA,TMY3,{meta['USAF']},"
-             f"{meta['latitude']},{meta['longitude']},{meta['TZ']},{meta['altitude']}",
-             "DESIGN CONDITIONS,0", "TYPICAL/EXTREME PERIODS,0", "GROUND TEMPERATURES,0",
-             "HOLIDAYS/DAYLIGHT SAVINGS,No,0,0,0", "COMMENTS 1,written by tests/test_weather_fmu.py",
-             "COMMENTS 2,", "DATA PERIODS,1,1,Data,Sunday, 1/ 1,12/31"]
+    lines = [
+        f"LOCATION,{meta['Name']},{meta['State']},USA,TMY3,{meta['USAF']},"
+        f"{meta['latitude']},{meta['longitude']},{meta['TZ']},{meta['altitude']}",
+        "DESIGN CONDITIONS,0",
+        "TYPICAL/EXTREME PERIODS,0",
+        "GROUND TEMPERATURES,0",
+        "HOLIDAYS/DAYLIGHT SAVINGS,No,0,0,0",
+        "COMMENTS 1,written by tests/test_weather_fmu.py",
+        "COMMENTS 2,",
+        "DATA PERIODS,1,1,Data,Sunday, 1/ 1,12/31",
+    ]
     days = np.cumsum([0, 31, 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31])
     for k, (dni, dhi, ghi, t, ws, wd) in enumerate(data[PVLIB_COLUMNS].to_numpy(dtype=float)):
         day = k // 24
@@ -221,9 +242,11 @@ def write_epw(path: Path, data, meta) -> None:
         # 1 year, month, day, hour, minute, flags, 7 dry bulb, 8 dew point, 9 RH,
         # 10 pressure, 11-13 ETR, ETRN, IR, 14 GHI, 15 DNI, 16 DHI, 17-20 illuminances,
         # 21 wind direction, 22 wind speed, 23-35 the rest.
-        lines.append(f"1999,{month},{dom},{k % 24 + 1},60,?9?9?9?9E0?9?9?9,{t:g},5.0,80,101300,"
-                     f"0,0,300,{ghi:g},{dni:g},{dhi:g},0,0,0,0,{wd:g},{ws:g},"
-                     "5,3,20.0,77777,9,999999999,1.5,0.1,0,88,0.2,0.0,1.0")
+        lines.append(
+            f"1999,{month},{dom},{k % 24 + 1},60,?9?9?9?9E0?9?9?9,{t:g},5.0,80,101300,"
+            f"0,0,300,{ghi:g},{dni:g},{dhi:g},0,0,0,0,{wd:g},{ws:g},"
+            "5,3,20.0,77777,9,999999999,1.5,0.1,0,88,0.2,0.0,1.0"
+        )
     path.write_text("\n".join(lines) + "\n")
 
 
@@ -234,9 +257,12 @@ def test_epw_of_the_tmy3_data_gives_the_same_outputs(weather_fmu, pvlib_tmy3, tm
     back, epw_meta = pvlib.iotools.read_epw(str(epw))
     columns = ["dni", "dhi", "ghi", "temp_air", "wind_speed", "wind_direction"]
     expected, _ = pvlib_tmy3
-    assert np.array_equal(back[columns].to_numpy(dtype=float), expected)   # the fixture is right
-    assert (epw_meta["latitude"], epw_meta["longitude"], epw_meta["TZ"]) == \
-        (meta["latitude"], meta["longitude"], meta["TZ"])
+    assert np.array_equal(back[columns].to_numpy(dtype=float), expected)  # the fixture is right
+    assert (epw_meta["latitude"], epw_meta["longitude"], epw_meta["TZ"]) == (
+        meta["latitude"],
+        meta["longitude"],
+        meta["TZ"],
+    )
     outs = {}
     for name, path, fmt in (("tmy3", TMY3, 1), ("epw", epw, 0)):
         w = Weather(weather_fmu, tmp_path / name, name)
@@ -250,18 +276,25 @@ def test_epw_of_the_tmy3_data_gives_the_same_outputs(weather_fmu, pvlib_tmy3, tm
 
 # --------------------------------------------------------------------------- plain CSV
 
+
 def test_plain_csv_is_linear_between_rows(weather_fmu, tmp_path):
     """A CSV has no header site: site.* (calculated parameters) echo the csv.* parameters,
     by default the plant's default site."""
     csv = tmp_path / "w.csv"
-    csv.write_text("time,dni,dhi,ghi,t_amb,wind_speed\n0,100,10,50,20,1\n3600,300,30,150,24,3\n"
-                   "10800,0,0,0,18,5\n")
+    csv.write_text(
+        "time,dni,dhi,ghi,t_amb,wind_speed\n0,100,10,50,20,1\n3600,300,30,150,24,3\n"
+        "10800,0,0,0,18,5\n"
+    )
     w = Weather(weather_fmu, tmp_path / "fmu", "csv")
     w.init(str(csv))
     assert w.get(SITE) == pytest.approx([23.5, 120.0, 8.0, 0.0])
     got = sample(w, [0.0, 900.0, 3600.0, 7200.0, 10800.0])
     w.close()
-    want = {"dni": [100, 150, 300, 150, 0], "t_amb": [20, 21, 24, 21, 18], "wind_speed": [1, 1.5, 3, 4, 5]}
+    want = {
+        "dni": [100, 150, 300, 150, 0],
+        "t_amb": [20, 21, 24, 21, 18],
+        "wind_speed": [1, 1.5, 3, 4, 5],
+    }
     for name, values in want.items():
         assert got[:, OUTPUTS.index(name)] == pytest.approx(values, abs=1e-12), name
 
@@ -304,6 +337,7 @@ def test_run_outside_the_csv_range_is_an_error_naming_file_and_range(weather_fmu
 
 # --------------------------------------------------------------------------- bad input
 
+
 def _tmy3_lines() -> list[str]:
     return TMY3.read_text().splitlines(keepends=True)
 
@@ -312,7 +346,7 @@ def _with_field(lines: list[str], line: int, field: int, value: str) -> str:
     """The file with field ``field`` (0-based) of line ``line`` (1-based) replaced."""
     f = lines[line - 1].split(",")
     f[field] = value
-    return "".join(lines[:line - 1] + [",".join(f)] + lines[line:])
+    return "".join(lines[: line - 1] + [",".join(f)] + lines[line:])
 
 
 def _read_with_gaps(weather_fmu, tmp_path: Path, lines: list[str], edits, name: str, *init):
@@ -340,18 +374,31 @@ def _epw_lines(tmp_path: Path) -> list[str]:
 
 BAD = {
     # name: (file content from (tmy3 lines, epw lines), format, what the message says)
-    "wrong field count": (lambda t, e: "".join(t[:5] + [t[5].replace(",", ";", 3)] + t[6:]), 1,
-                          ["line 6", "68 fields, expected 71"]),
-    "not a number": (lambda t, e: _with_field(t, 8, 7, "abc"), 1,
-                     ["line 8", "field 'DNI (W/m^2)'", "'abc' is not a finite number"]),
+    "wrong field count": (
+        lambda t, e: "".join(t[:5] + [t[5].replace(",", ";", 3)] + t[6:]),
+        1,
+        ["line 6", "68 fields, expected 71"],
+    ),
+    "not a number": (
+        lambda t, e: _with_field(t, 8, 7, "abc"),
+        1,
+        ["line 8", "field 'DNI (W/m^2)'", "'abc' is not a finite number"],
+    ),
     "TMY3 row count": (lambda t, e: "".join(t[:-1]), 1, ["line 8761", "8759 data rows", "8760"]),
     "EPW row count": (lambda t, e: "".join(e + e[-24:]), 2, ["8784 data rows", "8760"]),
     "EPW not a number": (lambda t, e: _with_field(e, 20, 14, "1.2.3"), 2, ["line 20", "1.2.3"]),
     "CSV time not increasing": (
-        lambda t, e: "time,dni,dhi,ghi,t_amb,wind_speed\n0,1,2,3,4,5\n3600,2,3,4,5,6\n1800,1,1,1,1,1\n",
-        3, ["line 4", "field 'time'", "times must increase"]),
-    "CSV wrong field count": (lambda t, e: "time,dni,dhi,ghi,t_amb,wind_speed\n0,1,2,3,4\n", 3,
-                              ["line 2"]),
+        lambda t, e: (
+            "time,dni,dhi,ghi,t_amb,wind_speed\n0,1,2,3,4,5\n3600,2,3,4,5,6\n1800,1,1,1,1,1\n"
+        ),
+        3,
+        ["line 4", "field 'time'", "times must increase"],
+    ),
+    "CSV wrong field count": (
+        lambda t, e: "time,dni,dhi,ghi,t_amb,wind_speed\n0,1,2,3,4\n",
+        3,
+        ["line 2"],
+    ),
 }
 
 
@@ -391,8 +438,13 @@ def test_missing_values_are_filled_with_one_warning_per_column(weather_fmu, pvli
     expected, _ = pvlib_tmy3
     # DNI missing on data rows 6 and 8 (lines 8 and 10), dry bulb on row 101 (line 103).
     got, warnings, messages = _read_with_gaps(
-        weather_fmu, tmp_path, _tmy3_lines(), [(8, 7, "-9900"), (10, 7, "-9900"), (103, 31, "-9900")],
-        "gaps.csv", 1)
+        weather_fmu,
+        tmp_path,
+        _tmy3_lines(),
+        [(8, 7, "-9900"), (10, 7, "-9900"), (103, 31, "-9900")],
+        "gaps.csv",
+        1,
+    )
     assert len(warnings) == 2, messages
     assert any("'DNI (W/m^2)'" in m and "2 missing values" in m for m in warnings), warnings
     assert any("'Dry-bulb (C)'" in m and "1 missing value " in m for m in warnings), warnings
@@ -415,12 +467,18 @@ def test_the_fmu_ships_a_weather_file_in_its_resources(weather_fmu, pvlib_tmy3, 
     w.close()
 
 
-def test_epw_missing_markers_are_filled_with_one_warning_per_column(weather_fmu, pvlib_tmy3, tmp_path):
+def test_epw_missing_markers_are_filled_with_one_warning_per_column(
+    weather_fmu, pvlib_tmy3, tmp_path
+):
     expected, _ = pvlib_tmy3
     # Data row k is on line 9 + k: DNI 9999 on row 12, dry bulb 99.9 on rows 40 and 41.
     got, warnings, messages = _read_with_gaps(
-        weather_fmu, tmp_path, _epw_lines(tmp_path), [(21, 14, "9999"), (49, 6, "99.9"), (50, 6, "99.9")],
-        "gaps.epw")
+        weather_fmu,
+        tmp_path,
+        _epw_lines(tmp_path),
+        [(21, 14, "9999"), (49, 6, "99.9"), (50, 6, "99.9")],
+        "gaps.epw",
+    )
     assert len(warnings) == 2, messages
     assert any("1 missing value " in m and "9999" in m for m in warnings), warnings
     assert any("2 missing values" in m and "99.9" in m for m in warnings), warnings

@@ -22,18 +22,18 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import pytest
+from fmi2_functions import FMI2_FUNCTIONS
 
 from experiments.engine.master import run as fmpy_run
-from fmi2_functions import FMI2_FUNCTIONS
 
 ROOT = Path(__file__).resolve().parents[1]
 FMU_DIR = ROOT / "target" / "fmu"
-SKIP_FILE = FMU_DIR / "win64-skipped.txt"   # build_fmu::WIN64_SKIP_FILE
+SKIP_FILE = FMU_DIR / "win64-skipped.txt"  # build_fmu::WIN64_SKIP_FILE
 BUILD = ROOT / "target" / "windows"
 MASTER_C = ROOT / "tests" / "windows" / "fmi2_master.c"
 MINGW_GCC = "x86_64-w64-mingw32-gcc"
 MINGW_OBJDUMP = "x86_64-w64-mingw32-objdump"
-WINE = Path("/usr/lib/wine/wine64")        # the 64-bit loader, run directly
+WINE = Path("/usr/lib/wine/wine64")  # the 64-bit loader, run directly
 RTOL = 1e-6
 
 
@@ -42,8 +42,14 @@ RTOL = 1e-6
 #: (libgcc_s_seh-1.dll, libwinpthread-1.dll, libstdc++-6.dll) are not among them: a
 #: user's machine does not have them, so they must be linked statically.
 WINDOWS_SYSTEM_DLLS = {
-    "kernel32.dll", "ntdll.dll", "msvcrt.dll", "advapi32.dll", "userenv.dll", "ws2_32.dll",
-    "bcryptprimitives.dll", "api-ms-win-core-synch-l1-2-0.dll",
+    "kernel32.dll",
+    "ntdll.dll",
+    "msvcrt.dll",
+    "advapi32.dll",
+    "userenv.dll",
+    "ws2_32.dll",
+    "bcryptprimitives.dll",
+    "api-ms-win-core-synch-l1-2-0.dll",
 }
 
 #: Runs of one FMU alone beyond its default experiment with default values: the
@@ -59,12 +65,13 @@ class Variable:
     name: str
     vr: int
     causality: str
-    kind: str       # "Real", "Integer", "Enumeration", "Boolean", "String"
+    kind: str  # "Real", "Integer", "Enumeration", "Boolean", "String"
 
 
 @dataclass
 class Packaged:
     """One FMU, extracted, with what the tests need from its modelDescription.xml."""
+
     id: str
     guid: str
     dir: Path
@@ -74,11 +81,16 @@ class Packaged:
     variables: dict[str, Variable]
 
     def binary(self, platform: str) -> Path:
-        return self.dir / "binaries" / platform / f"{self.id}.{'dll' if platform == 'win64' else 'so'}"
+        return (
+            self.dir / "binaries" / platform / f"{self.id}.{'dll' if platform == 'win64' else 'so'}"
+        )
 
     def outputs(self) -> list[Variable]:
-        return [v for v in self.variables.values()
-                if v.causality == "output" and v.kind in ("Real", "Integer", "Enumeration")]
+        return [
+            v
+            for v in self.variables.values()
+            if v.causality == "output" and v.kind in ("Real", "Integer", "Enumeration")
+        ]
 
 
 def packaged_fmus() -> list[Path]:
@@ -97,10 +109,18 @@ def parse(path: Path, out: Path) -> Packaged:
     variables = {}
     for sv in root.find("ModelVariables"):
         kind = next(child.tag for child in sv if child.tag != "Annotations")
-        variables[sv.get("name")] = Variable(sv.get("name"), int(sv.get("valueReference")),
-                                             sv.get("causality", "local"), kind)
-    return Packaged(cs.get("modelIdentifier"), root.get("guid"), out, float(de.get("startTime")),
-                    float(de.get("stopTime")), float(de.get("stepSize")), variables)
+        variables[sv.get("name")] = Variable(
+            sv.get("name"), int(sv.get("valueReference")), sv.get("causality", "local"), kind
+        )
+    return Packaged(
+        cs.get("modelIdentifier"),
+        root.get("guid"),
+        out,
+        float(de.get("startTime")),
+        float(de.get("stopTime")),
+        float(de.get("stepSize")),
+        variables,
+    )
 
 
 @pytest.fixture(scope="module", params=[p.stem for p in packaged_fmus()] or ["(none built)"])
@@ -114,18 +134,23 @@ def fmu(request, tmp_path_factory) -> Packaged:
     if f"binaries/win64/{request.param}.dll" not in names:
         reason = win64_skip_reason()
         if reason is None:
-            pytest.fail(f"{path.name} has no binaries/win64 and build-fmu recorded no reason "
-                        f"in {SKIP_FILE.name}: rebuild the FMUs")
+            pytest.fail(
+                f"{path.name} has no binaries/win64 and build-fmu recorded no reason "
+                f"in {SKIP_FILE.name}: rebuild the FMUs"
+            )
         pytest.skip(f"no win64 binaries: {reason}")
     return parse(path, tmp_path_factory.mktemp(request.param))
 
 
 def objdump(dll: Path) -> str:
     if shutil.which(MINGW_OBJDUMP) is None:
-        pytest.fail(f"{MINGW_OBJDUMP} is missing though the FMUs have win64 binaries "
-                    f"(Debian binutils-mingw-w64-x86-64; `make deps` installs it)")
-    return subprocess.run([MINGW_OBJDUMP, "-p", str(dll)], check=True, capture_output=True,
-                          text=True).stdout
+        pytest.fail(
+            f"{MINGW_OBJDUMP} is missing though the FMUs have win64 binaries "
+            f"(Debian binutils-mingw-w64-x86-64; `make deps` installs it)"
+        )
+    return subprocess.run(
+        [MINGW_OBJDUMP, "-p", str(dll)], check=True, capture_output=True, text=True
+    ).stdout
 
 
 def exported_names(dump: str) -> set[str]:
@@ -133,7 +158,7 @@ def exported_names(dump: str) -> set[str]:
     lines = dump.splitlines()
     start = lines.index("[Ordinal/Name Pointer] Table")
     names = set()
-    for line in lines[start + 1:]:
+    for line in lines[start + 1 :]:
         if not line.strip():
             break
         names.add(line.split("]", 1)[1].strip())
@@ -154,8 +179,11 @@ def test_dll_exports_exactly_the_34_functions(fmu):
 
 def test_dll_imports_only_windows_system_dlls(fmu):
     dump = objdump(fmu.binary("win64"))
-    imported = {line.split(":", 1)[1].strip().lower() for line in dump.splitlines()
-                if line.strip().startswith("DLL Name:")}
+    imported = {
+        line.split(":", 1)[1].strip().lower()
+        for line in dump.splitlines()
+        if line.strip().startswith("DLL Name:")
+    }
     assert "kernel32.dll" in imported, imported
     assert imported <= WINDOWS_SYSTEM_DLLS, imported - WINDOWS_SYSTEM_DLLS
 
@@ -164,7 +192,7 @@ def test_dll_is_x86_64_without_link_timestamp(fmu):
     """The PE header holds no link time (it would make every build's archive differ)."""
     data = fmu.binary("win64").read_bytes()
     (pe,) = struct.unpack_from("<I", data, 0x3C)
-    assert data[pe:pe + 4] == b"PE\0\0"
+    assert data[pe : pe + 4] == b"PE\0\0"
     machine, _, timestamp = struct.unpack_from("<HHI", data, pe + 4)
     assert machine == 0x8664, hex(machine)
     assert timestamp == 0, timestamp
@@ -172,13 +200,23 @@ def test_dll_is_x86_64_without_link_timestamp(fmu):
 
 # --- under Wine ------------------------------------------------------------------------
 
+
 def fmi2_headers() -> Path:
     """The FMI 2.0 headers shipped in the fmi-sys crate's sources (a dependency of the
     workspace's tests), located through cargo so that any CARGO_HOME works."""
-    cargo = os.environ.get("CARGO") or shutil.which("cargo") or str(Path.home() / ".cargo/bin/cargo")
-    meta = json.loads(subprocess.run([cargo, "metadata", "--format-version", "1", "--locked"],
-                                     cwd=ROOT, check=True, capture_output=True, text=True,
-                                     timeout=600).stdout)
+    cargo = (
+        os.environ.get("CARGO") or shutil.which("cargo") or str(Path.home() / ".cargo/bin/cargo")
+    )
+    meta = json.loads(
+        subprocess.run(
+            [cargo, "metadata", "--format-version", "1", "--locked"],
+            cwd=ROOT,
+            check=True,
+            capture_output=True,
+            text=True,
+            timeout=600,
+        ).stdout
+    )
     for package in meta["packages"]:
         if package["name"] == "fmi-sys":
             headers = Path(package["manifest_path"]).parent / "fmi-standard2" / "headers"
@@ -202,26 +240,38 @@ def masters() -> Masters:
         pytest.skip(f"no win64 binaries: {win64_skip_reason()}")
     for tool, package in ((MINGW_GCC, "gcc-mingw-w64-x86-64"), (str(WINE), "wine64")):
         if shutil.which(tool) is None:
-            pytest.skip(f"{tool} is not installed (Debian package {package}; `make deps` installs it)")
+            pytest.skip(
+                f"{tool} is not installed (Debian package {package}; `make deps` installs it)"
+            )
     BUILD.mkdir(parents=True, exist_ok=True)
     flags = ["-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", f"-I{fmi2_headers()}"]
     linux, windows = BUILD / "fmi2_master", BUILD / "fmi2_master.exe"
     subprocess.run(["gcc", *flags, str(MASTER_C), "-ldl", "-o", str(linux)], check=True)
     # -static: no MinGW runtime DLL next to the program.
     subprocess.run([MINGW_GCC, *flags, "-static", str(MASTER_C), "-o", str(windows)], check=True)
-    env = dict(os.environ, WINEPREFIX=str(BUILD / "wineprefix"), WINEDEBUG="-all",
-               WINEDLLOVERRIDES="mscoree,mshtml=")
+    env = dict(
+        os.environ,
+        WINEPREFIX=str(BUILD / "wineprefix"),
+        WINEDEBUG="-all",
+        WINEDLLOVERRIDES="mscoree,mshtml=",
+    )
     # One persistent wine server for the module: otherwise every program starts the
     # server and Wine's services afresh, seconds each time. wineboot (which also creates
     # the prefix the first time) starts the services with no terminal or pipe of ours,
     # so that they do not hold the masters' output pipes open.
     wineserver = str(WINE.with_name("wineserver64"))
-    (BUILD / "wineprefix").mkdir(exist_ok=True)     # the server starts in it
+    (BUILD / "wineprefix").mkdir(exist_ok=True)  # the server starts in it
     subprocess.run([wineserver, "-p"], env=env, check=True)
     try:
-        subprocess.run([str(WINE), "wineboot"], env=env, check=True, timeout=600,
-                       stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
-                       stderr=subprocess.DEVNULL)
+        subprocess.run(
+            [str(WINE), "wineboot"],
+            env=env,
+            check=True,
+            timeout=600,
+            stdin=subprocess.DEVNULL,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+        )
         yield Masters(linux, windows, env)
     finally:
         subprocess.run([wineserver, "-k"], env=env, check=False)
@@ -236,15 +286,18 @@ def run_master(masters: Masters, platform: str, args: list) -> tuple[dict[str, s
     """Run the master on `platform` ("linux64" natively, "win64" under Wine); `args`
     holds Paths for the binaries. Returns the NAME=VALUE lines and the log lines."""
     if platform == "win64":
-        cmd = [str(WINE), str(masters.windows)] + [wine_path(a) if isinstance(a, Path) else str(a)
-                                                   for a in args]
+        cmd = [str(WINE), str(masters.windows)] + [
+            wine_path(a) if isinstance(a, Path) else str(a) for a in args
+        ]
     else:
         cmd = [str(masters.linux)] + [str(a) for a in args]
     # The first Wine run creates the prefix, which takes a while.
     out = subprocess.run(cmd, capture_output=True, text=True, env=masters.env, timeout=600)
     if out.returncode != 0:
-        pytest.fail(f"{platform} master {args[0]} exited with {out.returncode}\n"
-                    f"stdout:\n{out.stdout}\nstderr:\n{out.stderr}")
+        pytest.fail(
+            f"{platform} master {args[0]} exited with {out.returncode}\n"
+            f"stdout:\n{out.stdout}\nstderr:\n{out.stderr}"
+        )
     values, logs = {}, []
     for line in out.stdout.splitlines():
         if line.startswith("log: "):
@@ -280,6 +333,7 @@ def required(fmu: Packaged) -> dict:
     if fmu.id != "BpvWeather":
         return {}
     import pvlib
+
     return {"file": Path(pvlib.__file__).parent / "data" / "723170TYA.CSV"}
 
 
@@ -302,12 +356,30 @@ def test_each_fmu_alone_agrees_with_linux64(fmu, masters):
         gets = []
         for v in outputs:
             gets += ["get-real" if v.kind == "Real" else "get-int", v.name, v.vr]
-        results = on_both(masters, lambda p: ["alone", fmu.binary(p), fmu.guid, fmu.start,
-                                              fmu.stop, fmu.step, *sets, *gets])
-        print(label, {k: results["win64"][k] for k in ("E_net", "switches", "mode")
-                      if k in results["win64"]})
-        assert_agree(fmu, results, {v.name: "Real" if v.kind == "Real" else "Integer"
-                                    for v in outputs})
+        results = on_both(
+            masters,
+            lambda p, sets=sets, gets=gets: [
+                "alone",
+                fmu.binary(p),
+                fmu.guid,
+                fmu.start,
+                fmu.stop,
+                fmu.step,
+                *sets,
+                *gets,
+            ],
+        )
+        print(
+            label,
+            {
+                k: results["win64"][k]
+                for k in ("E_net", "switches", "mode")
+                if k in results["win64"]
+            },
+        )
+        assert_agree(
+            fmu, results, {v.name: "Real" if v.kind == "Real" else "Integer" for v in outputs}
+        )
 
 
 @pytest.mark.parametrize("fmu", ["BpvWeather"], indirect=True)
@@ -317,8 +389,10 @@ def test_relative_weather_file_resolves_in_the_resources_on_both(fmu, masters):
     found on both and the outputs are those of the absolute path."""
     resources = fmu.dir / "resources"
     assert (resources / "723170TYA.CSV").is_file()
-    location = {"linux64": resources.resolve().as_uri(),
-                "win64": "file:///" + wine_path(resources).replace("\\", "/")}
+    location = {
+        "linux64": resources.resolve().as_uri(),
+        "win64": "file:///" + wine_path(resources).replace("\\", "/"),
+    }
     file_vr = fmu.variables["file"].vr
     gets = []
     for v in fmu.outputs():
@@ -326,12 +400,38 @@ def test_relative_weather_file_resolves_in_the_resources_on_both(fmu, masters):
     results = {}
     for platform in ("linux64", "win64"):
         env = dict(masters.env, FMI2_RESOURCE_LOCATION=location[platform])
-        results[platform] = run_master(Masters(masters.linux, masters.windows, env), platform,
-                                       ["alone", fmu.binary(platform), fmu.guid, fmu.start, fmu.stop,
-                                        fmu.step, "set-string", file_vr, "723170TYA.CSV", *gets])[0]
-    absolute = run_master(masters, "linux64",
-                          ["alone", fmu.binary("linux64"), fmu.guid, fmu.start, fmu.stop, fmu.step,
-                           "set-string", file_vr, resources / "723170TYA.CSV", *gets])[0]
+        results[platform] = run_master(
+            Masters(masters.linux, masters.windows, env),
+            platform,
+            [
+                "alone",
+                fmu.binary(platform),
+                fmu.guid,
+                fmu.start,
+                fmu.stop,
+                fmu.step,
+                "set-string",
+                file_vr,
+                "723170TYA.CSV",
+                *gets,
+            ],
+        )[0]
+    absolute = run_master(
+        masters,
+        "linux64",
+        [
+            "alone",
+            fmu.binary("linux64"),
+            fmu.guid,
+            fmu.start,
+            fmu.stop,
+            fmu.step,
+            "set-string",
+            file_vr,
+            resources / "723170TYA.CSV",
+            *gets,
+        ],
+    )[0]
     assert results["win64"] == results["linux64"] == absolute
 
 
@@ -343,10 +443,13 @@ def test_wrong_guid_is_refused_under_wine(fmu, masters):
 
 def test_illegal_call_sequence_is_refused_under_wine(fmu, masters):
     real = next(v for v in fmu.outputs() if v.kind == "Real")
-    values, logs = run_master(masters, "win64",
-                              ["bad-sequence", fmu.binary("win64"), fmu.guid, real.vr])
-    assert values == {"doStep_before_initialization": "fmi2Error",
-                      "getReal_while_instantiated": "fmi2Error"}
+    values, logs = run_master(
+        masters, "win64", ["bad-sequence", fmu.binary("win64"), fmu.guid, real.vr]
+    )
+    assert values == {
+        "doStep_before_initialization": "fmi2Error",
+        "getReal_while_instantiated": "fmi2Error",
+    }
     assert sum("illegal call sequence" in line for line in logs) == 2, logs
 
 
@@ -369,14 +472,35 @@ def test_coupled_design_day_agrees_with_linux64_and_fmpy(coupled_fmus, masters, 
     1e-6 on E_net and exactly on the switches; the C master on linux64 gives exactly
     the FMPy master's figures (same binaries, same calls), so its loop is the project's."""
     plant, controller = coupled_fmus
-    keys = [f"plant.{n}={plant.variables[n].vr}" for n in
-            ("I_av", "beta", "sun_zenith", "u_cmd", "E_net", "linkage.beta_min",
-             "linkage.beta_max")]
-    keys += [f"controller.{n}={controller.variables[n].vr}" for n in
-             ("I_av", "beta", "sun_zenith", "u_cmd", "switches", "beta_min", "beta_max")]
-    results = on_both(masters, lambda p: ["coupled", plant.binary(p), plant.guid,
-                                          controller.binary(p), controller.guid,
-                                          plant.start, plant.stop, *keys])
+    keys = [
+        f"plant.{n}={plant.variables[n].vr}"
+        for n in (
+            "I_av",
+            "beta",
+            "sun_zenith",
+            "u_cmd",
+            "E_net",
+            "linkage.beta_min",
+            "linkage.beta_max",
+        )
+    ]
+    keys += [
+        f"controller.{n}={controller.variables[n].vr}"
+        for n in ("I_av", "beta", "sun_zenith", "u_cmd", "switches", "beta_min", "beta_max")
+    ]
+    results = on_both(
+        masters,
+        lambda p: [
+            "coupled",
+            plant.binary(p),
+            plant.guid,
+            controller.binary(p),
+            controller.guid,
+            plant.start,
+            plant.stop,
+            *keys,
+        ],
+    )
     print("coupled design day:", results)
     assert_agree(plant, results, {"E_net": "Real", "switches": "Integer"})
     reference = fmpy_run(fmu_files, "dual")

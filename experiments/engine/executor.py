@@ -40,16 +40,18 @@ import time
 import uuid
 import zipfile
 from collections import deque
+from collections.abc import Callable, Iterable
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
-from typing import Any, Callable, Iterable
+from typing import Any
 
 #: How often a task is run again after its worker died (and, on Dask, after it raised).
 RETRIES = 2
 
 
 # --------------------------------------------------------------------------- progress bar
+
 
 class Progress:
     """One text progress bar on stderr: ``label [#####.....] 12/63 4.1 s ETA 9 s``.
@@ -58,8 +60,9 @@ class Progress:
     the rate the ETA is estimated from.
     """
 
-    def __init__(self, total: int, label: str = "", width: int = 30, stream=sys.stderr,
-                 skipped: int = 0):
+    def __init__(
+        self, total: int, label: str = "", width: int = 30, stream=sys.stderr, skipped: int = 0
+    ):
         self.total, self.label, self.width, self.stream = total, label, width, stream
         self.skipped = skipped
         self.done, self.t0 = skipped, time.perf_counter()
@@ -74,17 +77,25 @@ class Progress:
         bar = "#" * filled + "." * (self.width - filled)
         elapsed = time.perf_counter() - self.t0
         ran = self.done - self.skipped
-        eta = f" ETA {elapsed / ran * (self.total - self.done):5.0f} s" if 0 < ran < self.total - self.skipped else ""
+        eta = (
+            f" ETA {elapsed / ran * (self.total - self.done):5.0f} s"
+            if 0 < ran < self.total - self.skipped
+            else ""
+        )
         end = "\n" if self.done >= self.total else ""
-        self.stream.write(f"\r{self.label} [{bar}] {self.done}/{self.total} {elapsed:5.1f} s{eta}{end}")
+        self.stream.write(
+            f"\r{self.label} [{bar}] {self.done}/{self.total} {elapsed:5.1f} s{eta}{end}"
+        )
         self.stream.flush()
 
 
 # --------------------------------------------------------------------------- failures
 
+
 @dataclasses.dataclass
 class Failure:
     """A task that did not produce a result: its position, item and what went wrong."""
+
     index: int
     item: Any
     message: str
@@ -111,13 +122,14 @@ def _message(exc: BaseException) -> str:
 
 # --------------------------------------------------------------------------- keys, resume
 
+
 def _jsonable(obj):
     """JSON for the things items are made of (dataclasses, paths, NumPy scalars)."""
     if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
         return {"__" + type(obj).__name__: dataclasses.asdict(obj)}
     if isinstance(obj, Path):
         return str(obj)
-    if hasattr(obj, "item"):          # NumPy scalar
+    if hasattr(obj, "item"):  # NumPy scalar
         return obj.item()
     raise TypeError(f"cannot make a key from {obj!r} ({type(obj).__name__}); pass key=")
 
@@ -142,8 +154,10 @@ def _read_resume(path: Path, files: str, report=None) -> dict[str, Any]:
     null result) is skipped, and its task runs again; ``report(message)`` hears about
     each but a torn last line (default: stderr)."""
     if report is None:
+
         def report(message):
             print(message, file=sys.stderr)
+
     done = {}
     if not path.is_file():
         return done
@@ -157,10 +171,15 @@ def _read_resume(path: Path, files: str, report=None) -> dict[str, Any]:
             if n < len(lines):
                 report(f"resume file {path}, line {n}: not JSON; skipped (its task runs again)")
             continue
-        if not (isinstance(rec, dict) and {"key", "files", "result"} <= rec.keys()
-                and rec["result"] is not None):
-            report(f"resume file {path}, line {n}: not a record with key, files and a result "
-                   f"({line[:60]!r}); skipped (its task runs again)")
+        if not (
+            isinstance(rec, dict)
+            and {"key", "files", "result"} <= rec.keys()
+            and rec["result"] is not None
+        ):
+            report(
+                f"resume file {path}, line {n}: not a record with key, files and a result "
+                f"({line[:60]!r}); skipped (its task runs again)"
+            )
             continue
         if rec["files"] == files:
             done[json.dumps(rec["key"])] = rec["result"]
@@ -178,10 +197,19 @@ def _open_log(path: Path):
 
 # --------------------------------------------------------------------------- execute
 
-def execute(fn: Callable, items: Iterable, *, files: dict[str, Path] | None = None,
-            workers: int = 2, scheduler: str | None = None, label: str = "",
-            resume: Path | None = None, key: Callable | None = None,
-            retries: int = RETRIES) -> list:
+
+def execute(
+    fn: Callable,
+    items: Iterable,
+    *,
+    files: dict[str, Path] | None = None,
+    workers: int = 2,
+    scheduler: str | None = None,
+    label: str = "",
+    resume: Path | None = None,
+    key: Callable | None = None,
+    retries: int = RETRIES,
+) -> list:
     """Run ``fn(item, paths)`` for every item; the results in item order.
 
     ``paths`` maps each name of ``files`` to a path readable by the worker.  ``fn`` must
@@ -214,8 +242,12 @@ def execute(fn: Callable, items: Iterable, *, files: dict[str, Path] | None = No
     def on_result(i: int, res) -> None:
         results[i], ok[i] = res, True
         if log is not None:
-            log.write(json.dumps({"key": json.loads(keys[i]), "files": files_id, "result": res},
-                                 allow_nan=True) + "\n")
+            log.write(
+                json.dumps(
+                    {"key": json.loads(keys[i]), "files": files_id, "result": res}, allow_nan=True
+                )
+                + "\n"
+            )
             log.flush()
         progress.advance()
 
@@ -240,6 +272,7 @@ def execute(fn: Callable, items: Iterable, *, files: dict[str, Path] | None = No
 
 
 # --------------------------------------------------------------------------- local pool
+
 
 def _run_local(fn, todo, files, workers, retries, on_result, on_failure) -> None:
     paths = dict(files)
@@ -271,8 +304,8 @@ def _run_local(fn, todo, files, workers, retries, on_result, on_failure) -> None
     while pending:
         pool = ProcessPoolExecutor(min(workers, len(pending)), mp_context=ctx)
         inflight: dict = {}
-        solo = None       # whether the task that broke this pool was running alone
-        broken = False    # the pool refused a task: a worker died (maybe an idle one)
+        solo = None  # whether the task that broke this pool was running alone
+        broken = False  # the pool refused a task: a worker died (maybe an idle one)
         try:
             while (pending and solo is None and not broken) or inflight:
                 while pending and solo is None and not broken and may_submit(inflight):
@@ -327,6 +360,7 @@ def _terminate(pool: ProcessPoolExecutor) -> None:
 
 # --------------------------------------------------------------------------- Dask
 
+
 def cache_dir() -> Path:
     """Where a worker keeps the uploaded files, one subdirectory per content hash."""
     return Path(tempfile.gettempdir()) / "bpv-executor-files"
@@ -340,7 +374,7 @@ class _StudyPlugin:
     partial one."""
 
     def __init__(self, blobs: dict[str, tuple[str, str, bytes]], package: str | None):
-        self.blobs = blobs        # name -> (sha256, file name, bytes); "" is the code zip
+        self.blobs = blobs  # name -> (sha256, file name, bytes); "" is the code zip
         self.package = package
 
     def setup(self, worker=None) -> None:
@@ -357,8 +391,9 @@ class _StudyPlugin:
             code = str(cache_dir() / sha / fname)
             if code not in sys.path:
                 # A long-lived worker may hold another version of the package: drop it.
-                for name in [m for m in sys.modules
-                             if m == self.package or m.startswith(self.package + ".")]:
+                for name in [
+                    m for m in sys.modules if m == self.package or m.startswith(self.package + ".")
+                ]:
                     del sys.modules[name]
                 sys.path.insert(0, code)
                 importlib.invalidate_caches()
@@ -401,7 +436,9 @@ def _package_zip(fn) -> tuple[str, bytes] | None:
     with zipfile.ZipFile(buf, "w", zipfile.ZIP_DEFLATED) as z:
         for f in sorted(root.rglob("*.py")):
             if "__pycache__" not in f.parts:
-                info = zipfile.ZipInfo(f"{top}/{f.relative_to(root).as_posix()}", (1980, 1, 1, 0, 0, 0))
+                info = zipfile.ZipInfo(
+                    f"{top}/{f.relative_to(root).as_posix()}", (1980, 1, 1, 0, 0, 0)
+                )
                 z.writestr(info, f.read_bytes(), zipfile.ZIP_DEFLATED)
     return top, buf.getvalue()
 
@@ -422,8 +459,10 @@ def _local_workers(scheduler: str) -> int:
     if not n.isdigit() or int(n) < 1:
         raise ValueError(f"scheduler: local:N needs a number of workers N >= 1, got {scheduler!r}")
     if int(n) > max_workers():
-        raise ValueError(f"scheduler {scheduler!r}: at most {max_workers()} local workers on this "
-                         f"machine ({max_workers() // 2} CPUs, 2 processes each)")
+        raise ValueError(
+            f"scheduler {scheduler!r}: at most {max_workers()} local workers on this "
+            f"machine ({max_workers() // 2} CPUs, 2 processes each)"
+        )
     return int(n)
 
 
@@ -447,20 +486,24 @@ def connect(address: str, timeout: float = CONNECT_TIMEOUT):
     import threading
 
     from distributed import Client
+
     box: dict = {}
 
     def attempt():
         try:
             box["client"] = Client(address, timeout=timeout)
-        except BaseException as exc:   # handed to the caller
+        except BaseException as exc:  # handed to the caller
             box["error"] = exc
+
     t = threading.Thread(target=attempt, name=f"connect {address}", daemon=True)
     t.start()
     t.join(timeout + 5.0)
     if t.is_alive():
-        raise TimeoutError(f"scheduler {address}: no answer within {timeout:g} s (the port accepts "
-                           f"connections but nothing there speaks Dask's protocol?); check the "
-                           f"address")
+        raise TimeoutError(
+            f"scheduler {address}: no answer within {timeout:g} s (the port accepts "
+            f"connections but nothing there speaks Dask's protocol?); check the "
+            f"address"
+        )
     if "error" in box:
         raise ConnectionError(f"scheduler {address}: {_message(box['error'])}") from box["error"]
     return box["client"]
@@ -475,9 +518,15 @@ def local_cluster(n: int):
 
     import dask
     from distributed import LocalCluster
+
     with dask.config.set({"distributed.scheduler.worker-saturation": 1.0}):
-        return LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                            dashboard_address=None, silence_logs=logging.ERROR)
+        return LocalCluster(
+            n_workers=n,
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=None,
+            silence_logs=logging.ERROR,
+        )
 
 
 def _run_dask(fn, todo, files, digests, scheduler, label, retries, on_result, on_failure) -> None:
@@ -508,13 +557,20 @@ def _run_dask(fn, todo, files, digests, scheduler, label, retries, on_result, on
             blobs[""] = (hashlib.sha256(code[1]).hexdigest(), f"{code[0]}.zip", code[1])
         if blobs:
             plugin_id = _files_digest({k: v[0] for k, v in blobs.items()})
-            client.register_plugin(StudyPlugin(blobs, code and code[0]), name=f"bpv-study-{plugin_id}")
+            client.register_plugin(
+                StudyPlugin(blobs, code and code[0]), name=f"bpv-study-{plugin_id}"
+            )
         run_id = uuid.uuid4().hex[:8]
         slot = {}
         for i, item in todo:
             payload = pickle.dumps(_Call(_dask_task, fn, manifest, item))
-            fut = client.submit(pickle.loads, payload, key=f"{label or 'task'}-{run_id}-{i}",
-                                pure=False, retries=retries)
+            fut = client.submit(
+                pickle.loads,
+                payload,
+                key=f"{label or 'task'}-{run_id}-{i}",
+                pure=False,
+                retries=retries,
+            )
             slot[fut.key] = (i, item)
             futures.append(fut)
         # A result held by a worker that dies before it is gathered is lost; the scheduler

@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import math
 import re
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
 
 from fmpy import read_model_description
@@ -31,8 +31,12 @@ from fmpy import read_model_description
 from ..common import CONTROLLER_FMU, PLANT_FMU, THERMAL_FMU, WEATHER_FMU
 
 #: The FMUs by key.
-PATHS = {"plant": PLANT_FMU, "controller": CONTROLLER_FMU, "weather": WEATHER_FMU,
-         "thermal": THERMAL_FMU}
+PATHS = {
+    "plant": PLANT_FMU,
+    "controller": CONTROLLER_FMU,
+    "weather": WEATHER_FMU,
+    "thermal": THERMAL_FMU,
+}
 
 #: "<value> <name>", optionally "<value> = <name>" or "<value>: <name>", in a description.
 _CHOICE = re.compile(r"(?<![\w.])(-?\d+)\s*[=:]?\s*[`'\"]?([A-Za-z_][\w-]*)")
@@ -70,7 +74,7 @@ class Interface:
         return self.var(name).valueReference
 
     def type(self, name: str) -> str:
-        """"Real", "Integer", "Enumeration", "Boolean" or "String"."""
+        """ "Real", "Integer", "Enumeration", "Boolean" or "String"."""
         return self.var(name).type
 
     def default(self, name: str):
@@ -82,8 +86,11 @@ class Interface:
 
     def defaults(self, causality: str = "parameter") -> dict:
         """Every variable of ``causality`` that has a start value -> its default."""
-        return {v.name: _typed(v, v.start) for v in self.md.modelVariables
-                if v.causality == causality and v.start is not None}
+        return {
+            v.name: _typed(v, v.start)
+            for v in self.md.modelVariables
+            if v.causality == causality and v.start is not None
+        }
 
     def unit(self, name: str) -> str | None:
         return self.var(name).unit
@@ -101,8 +108,11 @@ class Interface:
         return self.var(name).description or ""
 
     def _names(self, causality: str, type_: str | None) -> tuple[str, ...]:
-        return tuple(v.name for v in self.md.modelVariables
-                     if v.causality == causality and (type_ is None or v.type == type_))
+        return tuple(
+            v.name
+            for v in self.md.modelVariables
+            if v.causality == causality and (type_ is None or v.type == type_)
+        )
 
     def outputs(self, type_: str | None = None) -> tuple[str, ...]:
         """Output names in description order, optionally of one type."""
@@ -137,12 +147,16 @@ class Interface:
         if v.type == "Enumeration":
             items = v.declaredType.items
             # FMI 2.0 items carry their value; fall back to the 1-based position.
-            return {it.name: int(it.value) if getattr(it, "value", None) is not None else k
-                    for k, it in enumerate(items, start=1)}
+            return {
+                it.name: int(it.value) if getattr(it, "value", None) is not None else k
+                for k, it in enumerate(items, start=1)
+            }
         listed = self._listed(v) if v.type == "Integer" else {}
         if not listed:
-            raise ValueError(f"{self.identifier}.{name} is not a choice parameter "
-                             f"(type {v.type}, description {v.description!r})")
+            raise ValueError(
+                f"{self.identifier}.{name} is not a choice parameter "
+                f"(type {v.type}, description {v.description!r})"
+            )
         return listed
 
     def choice(self, name: str, item: str) -> int:
@@ -151,17 +165,21 @@ class Interface:
         try:
             return allowed[item]
         except KeyError:
-            raise ValueError(f"{self.identifier}.{name}: {item!r} is not one of "
-                             f"{', '.join(f'{v} ({n})' for n, v in allowed.items())}") from None
+            raise ValueError(
+                f"{self.identifier}.{name}: {item!r} is not one of "
+                f"{', '.join(f'{v} ({n})' for n, v in allowed.items())}"
+            ) from None
 
     def experiment(self) -> tuple[float, float, float]:
         """(startTime, stopTime, stepSize) of the DefaultExperiment."""
         de = self.md.defaultExperiment
-        return tuple(float(x) if x is not None else math.nan
-                     for x in (de.startTime, de.stopTime, de.stepSize))
+        return tuple(
+            float(x) if x is not None else math.nan
+            for x in (de.startTime, de.stopTime, de.stepSize)
+        )
 
 
-@lru_cache(maxsize=None)
+@cache
 def of(fmu: str) -> Interface:
     """The interface of the built FMU ``"plant"`` or ``"controller"`` (read once)."""
     try:
@@ -169,7 +187,9 @@ def of(fmu: str) -> Interface:
     except KeyError:
         raise KeyError(f"unknown FMU {fmu!r}; one of {sorted(PATHS)}") from None
     if not path.is_file():
-        raise FileNotFoundError(f"FMU not found: {path} (build it: cargo run --release -p build-fmu)")
+        raise FileNotFoundError(
+            f"FMU not found: {path} (build it: cargo run --release -p build-fmu)"
+        )
     return Interface(read_model_description(str(path)))
 
 

@@ -55,8 +55,8 @@ import numpy as np
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
-from . import interface
 from ..common import CONFIGURATIONS, CONTROLLER_FMU, PAPER_CONFIGS, PLANT_FMU, Result
+from . import interface
 from .interface import Interface
 
 #: Plant outputs wired to the controller's inputs of the same name, in this order.
@@ -84,13 +84,16 @@ class FmuError(RuntimeError):
 
 # --------------------------------------------------------------------------- FMU files
 
+
 class FmuFile:
     """One FMU archive, extracted once, with its interface (model description)."""
 
     def __init__(self, path: Path | str, unzipdir: Path | str | None = None):
         self.path = Path(path)
         if not self.path.is_file():
-            raise FileNotFoundError(f"FMU not found: {self.path} (build it with the packager first)")
+            raise FileNotFoundError(
+                f"FMU not found: {self.path} (build it with the packager first)"
+            )
         self.md = read_model_description(str(self.path))
         self.iface = Interface(self.md)
         self.dir = extract(str(self.path), unzipdir=unzipdir)
@@ -103,8 +106,12 @@ class FmuFile:
 
     def instantiate(self, name: str) -> FMU2Slave:
         """A new, instantiated co-simulation slave (library loaded from the extracted dir)."""
-        fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=str(self.dir),
-                        modelIdentifier=self.identifier, instanceName=name)
+        fmu = FMU2Slave(
+            guid=self.md.guid,
+            unzipDirectory=str(self.dir),
+            modelIdentifier=self.identifier,
+            instanceName=name,
+        )
         fmu.instantiate(loggingOn=False)
         return fmu
 
@@ -116,9 +123,14 @@ class FmuFiles:
     """The plant and controller FMUs (and optionally a weather and a thermal FMU),
     extracted once and reused for every run of a sweep."""
 
-    def __init__(self, plant: Path | str = PLANT_FMU, controller: Path | str = CONTROLLER_FMU,
-                 root: Path | str | None = None, weather: Path | str | None = None,
-                 thermal: Path | str | None = None):
+    def __init__(
+        self,
+        plant: Path | str = PLANT_FMU,
+        controller: Path | str = CONTROLLER_FMU,
+        root: Path | str | None = None,
+        weather: Path | str | None = None,
+        thermal: Path | str | None = None,
+    ):
         """Extract into temporary directories, or into ``root/<fmu>``."""
         sub = (lambda n: Path(root) / n) if root is not None else (lambda n: None)
         self.plant = FmuFile(plant, sub("plant"))
@@ -133,6 +145,7 @@ class FmuFiles:
 
 
 # --------------------------------------------------------------------------- parameters
+
 
 def coerce(var, value, choices: dict[str, int] | None = None):
     """Convert a value (possibly a string from the command line) to the variable's type;
@@ -152,23 +165,28 @@ def coerce(var, value, choices: dict[str, int] | None = None):
             return choices[value]
         try:
             # int() of the text keeps every digit (float() would round 4294967468).
-            i = int(value) if isinstance(value, str) and value.strip().lstrip("-+").isdigit() \
+            i = (
+                int(value)
+                if isinstance(value, str) and value.strip().lstrip("-+").isdigit()
                 else _whole(float(value))
+            )
         except (ValueError, OverflowError):
             raise ValueError(f"{var.name}: {value!r} is not an integer") from None
         # fmi2Integer is 32 bits: a larger value would reach the FMU modulo 2**32.
         lo = int(var.min) if var.min is not None else INT32[0]
         hi = int(var.max) if var.max is not None else INT32[1]
         if not (max(lo, INT32[0]) <= i <= min(hi, INT32[1])):
-            raise ValueError(f"{var.name} = {value}: must lie in [{max(lo, INT32[0])}, "
-                             f"{min(hi, INT32[1])}] (the variable's declared range, within "
-                             f"the 32 bits of an FMI Integer)")
+            raise ValueError(
+                f"{var.name} = {value}: must lie in [{max(lo, INT32[0])}, "
+                f"{min(hi, INT32[1])}] (the variable's declared range, within "
+                f"the 32 bits of an FMI Integer)"
+            )
         return i
     return float(value)
 
 
 #: The range of an fmi2Integer.
-INT32 = (-2**31, 2**31 - 1)
+INT32 = (-(2**31), 2**31 - 1)
 
 
 def _whole(f: float) -> int:
@@ -209,14 +227,15 @@ def check_overrides(overrides: dict[str, dict]) -> None:
 def refuse_configured(overrides: dict[str, dict]) -> None:
     """Refuse an override of a parameter that each configuration sets itself (the
     mount, the controller's strategy): the configuration would win without a word."""
-    for config, (plant, ctrl) in CONFIGURATIONS.items():
+    for plant, ctrl in CONFIGURATIONS.values():
         for fmu, fixed in (("plant", plant), ("controller", ctrl or {})):
             clash = sorted(set(overrides.get(fmu) or {}) & set(fixed))
             if clash:
                 raise ValueError(
                     f"{', '.join(f'{fmu}.{n}' for n in clash)} cannot be overridden: each "
                     f"configuration sets it (A, B and dual differ in "
-                    f"{', '.join(f'{f}.{n}' for f, n in _configured())}); leave it out")
+                    f"{', '.join(f'{f}.{n}' for f, n in _configured())}); leave it out"
+                )
 
 
 def _configured() -> list[tuple[str, str]]:
@@ -237,8 +256,9 @@ def parse_set(items: list[str]) -> dict[str, dict]:
         key, sep, value = item.partition("=")
         fmu, dot, name = key.partition(".")
         if not sep or not dot or fmu not in out:
-            raise ValueError(f"--set expects FMU.NAME=VALUE with FMU one of {', '.join(GROUPS)}, "
-                             f"got {item!r}")
+            raise ValueError(
+                f"--set expects FMU.NAME=VALUE with FMU one of {', '.join(GROUPS)}, got {item!r}"
+            )
         out[fmu][name] = value.strip()
     return out
 
@@ -263,8 +283,10 @@ def _qualify(fmu: str, prefixes: tuple[str, ...], key: str) -> str:
     names = interface.of(fmu).vars
     full = [key] if "." in key else [p + key for p in prefixes if p + key in names]
     if len(full) != 1 or full[0] not in names:
-        raise ValueError(f"{interface.of(fmu).identifier} has no variable for scenario key "
-                         f"{key!r} (tried {[p + key for p in prefixes]})")
+        raise ValueError(
+            f"{interface.of(fmu).identifier} has no variable for scenario key "
+            f"{key!r} (tried {[p + key for p in prefixes]})"
+        )
     return full[0]
 
 
@@ -310,24 +332,30 @@ def merge(*overrides: dict | None) -> dict[str, dict]:
 def baseline_a_mount(latitude: float) -> dict[str, float]:
     """Baseline A's fixed mount at a site (MODEL.md section 9): tilt = |latitude|, facing
     the equator (azimuth 180° north of it, 0° south of it)."""
-    return {"mount.fixed_tilt": abs(float(latitude)),
-            "mount.fixed_azimuth": 180.0 if latitude >= 0 else 0.0}
+    return {
+        "mount.fixed_tilt": abs(float(latitude)),
+        "mount.fixed_azimuth": 180.0 if latitude >= 0 else 0.0,
+    }
 
 
 # --------------------------------------------------------------------------- one run
+
 
 @dataclass
 class Options:
     """How to run: window (default: the plant's DefaultExperiment), communication step
     (default: the controller's, its sample period), plant doSteps per step, recording."""
+
     start: float = field(default_factory=lambda: interface.experiment("plant")[0])
     stop: float = field(default_factory=lambda: interface.experiment("plant")[1])
     comm_step: float = field(default_factory=lambda: interface.experiment("controller")[2])
-    plant_substeps: int = 1     # plant doSteps inside one communication step (10 -> 0.1 s)
+    plant_substeps: int = 1  # plant doSteps inside one communication step (10 -> 0.1 s)
     record: bool = True
 
 
-def _initialise(fmu: FMU2Slave, file: FmuFile, values: dict, opt: Options, inputs: dict | None = None) -> None:
+def _initialise(
+    fmu: FMU2Slave, file: FmuFile, values: dict, opt: Options, inputs: dict | None = None
+) -> None:
     """setupExperiment, parameters, initialization mode, optional inputs, exit."""
     fmu.setupExperiment(startTime=opt.start, stopTime=opt.stop)
     set_values(fmu, file, values)
@@ -344,6 +372,7 @@ def config_values(files: FmuFiles, config: str) -> tuple[dict, dict | None]:
 
     def resolve(file: FmuFile, names: dict[str, str]) -> dict[str, int]:
         return {k: file.iface.choice(k, item) for k, item in names.items()}
+
     return resolve(files.plant, plant), None if ctrl is None else resolve(files.controller, ctrl)
 
 
@@ -364,7 +393,8 @@ def coupled_pairs(files: FmuFiles) -> tuple[tuple[str, str], ...]:
     """(plant output, controller input) pairs the master couples: COUPLED, and each of
     COUPLED_OPTIONAL that both FMUs have."""
     return tuple((n, n) for n in COUPLED) + tuple(
-        (p, c) for p, c in COUPLED_OPTIONAL if p in files.plant.vars and c in files.controller.vars)
+        (p, c) for p, c in COUPLED_OPTIONAL if p in files.plant.vars and c in files.controller.vars
+    )
 
 
 def weather_site(files: FmuFiles, weather: FMU2Slave, config: str) -> dict:
@@ -373,7 +403,7 @@ def weather_site(files: FmuFiles, weather: FMU2Slave, config: str) -> dict:
     Baseline A the fixed mount of that site (MODEL.md sections 9 and 11)."""
     wf, pf = files.weather, files.plant
     names = [n for n in SITE if n in wf.vars and n in pf.vars]
-    values = dict(zip(names, weather.getReal([wf.vr(n) for n in names])))
+    values = dict(zip(names, weather.getReal([wf.vr(n) for n in names]), strict=False))
     values["site.day_of_year"] = 1
     values["sky.source"] = pf.iface.choice("sky.source", "input")
     if config == "A":
@@ -381,8 +411,13 @@ def weather_site(files: FmuFiles, weather: FMU2Slave, config: str) -> dict:
     return values
 
 
-def run(files: FmuFiles, config: str = "dual", overrides: dict | None = None,
-        opt: Options | None = None, name: str = "") -> Result:
+def run(
+    files: FmuFiles,
+    config: str = "dual",
+    overrides: dict | None = None,
+    opt: Options | None = None,
+    name: str = "",
+) -> Result:
     """Co-simulate one configuration ("A", "B", "dual", "diffopt") and return its
     :class:`Result`.
 
@@ -393,8 +428,9 @@ def run(files: FmuFiles, config: str = "dual", overrides: dict | None = None,
     refuse_configured(overrides)
     for g in ("weather", "thermal"):
         if overrides.get(g) and getattr(files, g) is None:
-            raise ValueError(f"{g} overrides {sorted(overrides[g])} given, but no {g} FMU "
-                             f"(FmuFiles({g}=...))")
+            raise ValueError(
+                f"{g} overrides {sorted(overrides[g])} given, but no {g} FMU (FmuFiles({g}=...))"
+            )
     if files.weather is not None or files.thermal is not None:
         return _run_coupled(files, config, overrides, opt, name)
     plant_cfg, ctrl_cfg = config_values(files, config)
@@ -406,8 +442,9 @@ def run(files: FmuFiles, config: str = "dual", overrides: dict | None = None,
         _initialise(plant, files.plant, plant_values, opt)
         ctrl = _controller(files, plant, ctrl_cfg, overrides, opt, name)
         res = _loop(files, plant, ctrl, config, opt)
-        res.limits = tuple(plant.getReal([files.plant.vr("linkage.beta_min"),
-                                          files.plant.vr("linkage.beta_max")]))
+        res.limits = tuple(
+            plant.getReal([files.plant.vr("linkage.beta_min"), files.plant.vr("linkage.beta_max")])
+        )
         ok = True
         return res
     finally:
@@ -415,18 +452,30 @@ def run(files: FmuFiles, config: str = "dual", overrides: dict | None = None,
         _free(plant, terminate=ok)
 
 
-def _controller(files: FmuFiles, plant: FMU2Slave, ctrl_cfg: dict | None, overrides: dict,
-                opt: Options, name: str) -> FMU2Slave | None:
+def _controller(
+    files: FmuFiles,
+    plant: FMU2Slave,
+    ctrl_cfg: dict | None,
+    overrides: dict,
+    opt: Options,
+    name: str,
+) -> FMU2Slave | None:
     """The initialised controller (tilt clamps from the plant's linkage, inputs from the
     plant's outputs at the start), or None for a configuration without one."""
     if ctrl_cfg is None:
         return None
     pf = files.plant
     beta_min, beta_max = plant.getReal([pf.vr("linkage.beta_min"), pf.vr("linkage.beta_max")])
-    ctrl_values = {"beta_min": beta_min, "beta_max": beta_max,
-                   **overrides.get("controller", {}), **ctrl_cfg}
+    ctrl_values = {
+        "beta_min": beta_min,
+        "beta_max": beta_max,
+        **overrides.get("controller", {}),
+        **ctrl_cfg,
+    }
     pairs = coupled_pairs(files)
-    coupled = dict(zip([c for _, c in pairs], plant.getReal([pf.vr(p) for p, _ in pairs])))
+    coupled = dict(
+        zip([c for _, c in pairs], plant.getReal([pf.vr(p) for p, _ in pairs]), strict=False)
+    )
     ctrl = files.controller.instantiate(f"controller{name}")
     try:
         _initialise(ctrl, files.controller, ctrl_values, opt, inputs=coupled)
@@ -445,8 +494,10 @@ def _run_coupled(files: FmuFiles, config: str, overrides: dict, opt: Options, na
     if tf is not None:
         given = {k: thermal_values.pop(k) for k in DESIGN_DAY_AMBIENT if k in thermal_values}
         if given and wf is not None:
-            raise ValueError(f"thermal inputs {sorted(given)} come from the weather FMU; "
-                             "give them only without one")
+            raise ValueError(
+                f"thermal inputs {sorted(given)} come from the weather FMU; "
+                "give them only without one"
+            )
         ambient = {**DESIGN_DAY_AMBIENT, **given}
     plant = ctrl = weather = thermal = None
     ok = False
@@ -456,10 +507,20 @@ def _run_coupled(files: FmuFiles, config: str, overrides: dict, opt: Options, na
             weather = wf.instantiate(f"weather{name}")
             _initialise(weather, wf, overrides.get("weather", {}), opt)
             site = weather_site(files, weather, config)
-            plant_inputs = dict(zip([b for _, b in WEATHER_TO_PLANT],
-                                    weather.getReal([wf.vr(a) for a, _ in WEATHER_TO_PLANT])))
-            ambient = dict(zip([b for _, b in WEATHER_TO_THERMAL],
-                               weather.getReal([wf.vr(a) for a, _ in WEATHER_TO_THERMAL])))
+            plant_inputs = dict(
+                zip(
+                    [b for _, b in WEATHER_TO_PLANT],
+                    weather.getReal([wf.vr(a) for a, _ in WEATHER_TO_PLANT]),
+                    strict=False,
+                )
+            )
+            ambient = dict(
+                zip(
+                    [b for _, b in WEATHER_TO_THERMAL],
+                    weather.getReal([wf.vr(a) for a, _ in WEATHER_TO_THERMAL]),
+                    strict=False,
+                )
+            )
         plant = pf.instantiate(f"plant{name}")
         plant.setupExperiment(startTime=opt.start, stopTime=opt.stop)
         set_values(plant, pf, {**site, **overrides.get("plant", {}), **plant_cfg})
@@ -487,7 +548,9 @@ def _arr(ctype, values):
     return (ctype * len(values))(*values)
 
 
-def _loop(files: FmuFiles, plant: FMU2Slave, ctrl: FMU2Slave | None, config: str, opt: Options) -> Result:
+def _loop(
+    files: FmuFiles, plant: FMU2Slave, ctrl: FMU2Slave | None, config: str, opt: Options
+) -> Result:
     """The Gauss-Seidel stepping loop and the bookkeeping of the result."""
     pf, cf = files.plant, files.controller
     n_steps = int(round((opt.stop - opt.start) / opt.comm_step))
@@ -498,8 +561,12 @@ def _loop(files: FmuFiles, plant: FMU2Slave, ctrl: FMU2Slave | None, config: str
 
     # Raw ctypes entry points (argtypes already declared by FMPy) and their arguments,
     # built once: the loop below then makes only foreign calls.
-    p_c, p_step, p_get, p_set = (plant.component, plant._functions["fmi2DoStep"],
-                                 plant._functions["fmi2GetReal"], plant._functions["fmi2SetReal"])
+    p_c, p_step, p_get, p_set = (
+        plant.component,
+        plant._functions["fmi2DoStep"],
+        plant._functions["fmi2GetReal"],
+        plant._functions["fmi2SetReal"],
+    )
     pairs = coupled_pairs(files)
     n_coupled = len(pairs)
     vr_coupled_p = _arr(ctypes.c_uint, [pf.vr(p) for p, _ in pairs])
@@ -508,24 +575,30 @@ def _loop(files: FmuFiles, plant: FMU2Slave, ctrl: FMU2Slave | None, config: str
     val_u = (ctypes.c_double * 1)()
     recorder = _Recorder(files, plant, ctrl, n_steps + 1) if record else None
     if ctrl is not None:
-        c_c, c_step, c_get, c_set = (ctrl.component, ctrl._functions["fmi2DoStep"],
-                                     ctrl._functions["fmi2GetReal"], ctrl._functions["fmi2SetReal"])
+        c_c, c_step, c_get, c_set = (
+            ctrl.component,
+            ctrl._functions["fmi2DoStep"],
+            ctrl._functions["fmi2GetReal"],
+            ctrl._functions["fmi2SetReal"],
+        )
         vr_coupled_c = _arr(ctypes.c_uint, [cf.vr(c) for _, c in pairs])
         vr_u_c = _arr(ctypes.c_uint, [cf.vr("u_cmd")])
 
     for i in range(n_steps):
-        t = start + i * dt            # no accumulated round-off in the communication points
+        t = start + i * dt  # no accumulated round-off in the communication points
         status = 0
         if ctrl is not None:
             # fmi2Status values OR together: the result is > 1 iff some call returned
             # discard/error/fatal, so one test per step suffices.
-            status = (p_get(p_c, vr_coupled_p, n_coupled, val_coupled)    # plant outputs at t
-                      | c_set(c_c, vr_coupled_c, n_coupled, val_coupled)  # -> controller inputs
-                      | c_step(c_c, t, dt, 1)                      # controller samples at t
-                      | c_get(c_c, vr_u_c, 1, val_u)
-                      | p_set(p_c, vr_u_p, 1, val_u))              # -> plant u_cmd, held
+            status = (
+                p_get(p_c, vr_coupled_p, n_coupled, val_coupled)  # plant outputs at t
+                | c_set(c_c, vr_coupled_c, n_coupled, val_coupled)  # -> controller inputs
+                | c_step(c_c, t, dt, 1)  # controller samples at t
+                | c_get(c_c, vr_u_c, 1, val_u)
+                | p_set(p_c, vr_u_p, 1, val_u)
+            )  # -> plant u_cmd, held
         if record:
-            recorder.row(i)           # plant outputs at t, controller outputs after its sample
+            recorder.row(i)  # plant outputs at t, controller outputs after its sample
         if n_sub == 1:
             status |= p_step(p_c, t, dt, 1)
         else:
@@ -538,9 +611,15 @@ def _loop(files: FmuFiles, plant: FMU2Slave, ctrl: FMU2Slave | None, config: str
     return _result(files, plant, ctrl, config, opt, recorder)
 
 
-def _loop_coupled(files: FmuFiles, plant: FMU2Slave, ctrl: FMU2Slave | None,
-                  weather: FMU2Slave | None, thermal: FMU2Slave | None, config: str,
-                  opt: Options) -> Result:
+def _loop_coupled(
+    files: FmuFiles,
+    plant: FMU2Slave,
+    ctrl: FMU2Slave | None,
+    weather: FMU2Slave | None,
+    thermal: FMU2Slave | None,
+    config: str,
+    opt: Options,
+) -> Result:
     """:func:`_loop` with a weather and/or thermal FMU, in the order the module gives."""
     pf, cf, wf, tf = files.plant, files.controller, files.weather, files.thermal
     n_steps = int(round((opt.stop - opt.start) / opt.comm_step))
@@ -550,27 +629,41 @@ def _loop_coupled(files: FmuFiles, plant: FMU2Slave, ctrl: FMU2Slave | None,
     h = dt / n_sub
     d = ctypes.c_double
 
-    p_c, p_step, p_get, p_set = (plant.component, plant._functions["fmi2DoStep"],
-                                 plant._functions["fmi2GetReal"], plant._functions["fmi2SetReal"])
+    p_c, p_step, p_get, p_set = (
+        plant.component,
+        plant._functions["fmi2DoStep"],
+        plant._functions["fmi2GetReal"],
+        plant._functions["fmi2SetReal"],
+    )
     pairs = coupled_pairs(files)
     n_coupled = len(pairs)
     vr_coupled_p = _arr(ctypes.c_uint, [pf.vr(p) for p, _ in pairs])
     val_coupled = (d * n_coupled)()
     vr_u_p = _arr(ctypes.c_uint, [pf.vr("u_cmd")])
     val_u = (d * 1)()
-    extra = [(k, f, fmu) for k, f, fmu in (("weather", wf, weather), ("thermal", tf, thermal))
-             if fmu is not None]
+    extra = [
+        (k, f, fmu)
+        for k, f, fmu in (("weather", wf, weather), ("thermal", tf, thermal))
+        if fmu is not None
+    ]
     recorder = _Recorder(files, plant, ctrl, n_steps + 1, extra) if record else None
     if ctrl is not None:
-        c_c, c_step, c_get, c_set = (ctrl.component, ctrl._functions["fmi2DoStep"],
-                                     ctrl._functions["fmi2GetReal"], ctrl._functions["fmi2SetReal"])
+        c_c, c_step, c_get, c_set = (
+            ctrl.component,
+            ctrl._functions["fmi2DoStep"],
+            ctrl._functions["fmi2GetReal"],
+            ctrl._functions["fmi2SetReal"],
+        )
         vr_coupled_c = _arr(ctypes.c_uint, [cf.vr(c) for _, c in pairs])
         vr_u_c = _arr(ctypes.c_uint, [cf.vr("u_cmd")])
     if weather is not None:
         # One buffer (dni, dhi, t_amb, wind_speed): the plant takes its first two
         # values, the thermal FMU the last two (a view at an offset, no copy).
-        w_c, w_step, w_get = (weather.component, weather._functions["fmi2DoStep"],
-                              weather._functions["fmi2GetReal"])
+        w_c, w_step, w_get = (
+            weather.component,
+            weather._functions["fmi2DoStep"],
+            weather._functions["fmi2GetReal"],
+        )
         w_out = WEATHER_TO_PLANT + WEATHER_TO_THERMAL
         vr_w = _arr(ctypes.c_uint, [wf.vr(a) for a, _ in w_out])
         val_w = (d * len(w_out))()
@@ -581,10 +674,20 @@ def _loop_coupled(files: FmuFiles, plant: FMU2Slave, ctrl: FMU2Slave | None,
         n_wt = len(WEATHER_TO_THERMAL)
     f_sum = 0.0
     if thermal is not None:
-        t_c, t_step, t_get, t_set = (thermal.component, thermal._functions["fmi2DoStep"],
-                                     thermal._functions["fmi2GetReal"], thermal._functions["fmi2SetReal"])
-        vr_f_t, vr_bio_p = _arr(ctypes.c_uint, [tf.vr("f_T")]), _arr(ctypes.c_uint, [pf.vr("bio_scale")])
-        vr_i_p, vr_i_t = _arr(ctypes.c_uint, [pf.vr("I_eff")]), _arr(ctypes.c_uint, [tf.vr("I_eff")])
+        t_c, t_step, t_get, t_set = (
+            thermal.component,
+            thermal._functions["fmi2DoStep"],
+            thermal._functions["fmi2GetReal"],
+            thermal._functions["fmi2SetReal"],
+        )
+        vr_f_t, vr_bio_p = (
+            _arr(ctypes.c_uint, [tf.vr("f_T")]),
+            _arr(ctypes.c_uint, [pf.vr("bio_scale")]),
+        )
+        vr_i_p, vr_i_t = (
+            _arr(ctypes.c_uint, [pf.vr("I_eff")]),
+            _arr(ctypes.c_uint, [tf.vr("I_eff")]),
+        )
         val_f, val_i = (d * 1)(), (d * 1)()
 
     def inputs_at_t() -> int:
@@ -597,26 +700,32 @@ def _loop_coupled(files: FmuFiles, plant: FMU2Slave, ctrl: FMU2Slave | None,
             if thermal is not None:
                 status |= t_set(t_c, vr_w_t, n_wt, val_w_t)
         if thermal is not None:
-            status |= (t_get(t_c, vr_f_t, 1, val_f) | p_set(p_c, vr_bio_p, 1, val_f)
-                       | p_get(p_c, vr_i_p, 1, val_i) | t_set(t_c, vr_i_t, 1, val_i))
+            status |= (
+                t_get(t_c, vr_f_t, 1, val_f)
+                | p_set(p_c, vr_bio_p, 1, val_f)
+                | p_get(p_c, vr_i_p, 1, val_i)
+                | t_set(t_c, vr_i_t, 1, val_i)
+            )
         return status
 
     for i in range(n_steps):
         t = start + i * dt
-        status = inputs_at_t()        # 1. weather at t -> plant, thermal; 2. f_T -> bio_scale
+        status = inputs_at_t()  # 1. weather at t -> plant, thermal; 2. f_T -> bio_scale
         if thermal is not None:
             f_sum += val_f[0]
-        if ctrl is not None:                                      # 3. controller
-            status |= (p_get(p_c, vr_coupled_p, n_coupled, val_coupled)
-                       | c_set(c_c, vr_coupled_c, n_coupled, val_coupled)
-                       | c_step(c_c, t, dt, 1)
-                       | c_get(c_c, vr_u_c, 1, val_u)
-                       | p_set(p_c, vr_u_p, 1, val_u))
+        if ctrl is not None:  # 3. controller
+            status |= (
+                p_get(p_c, vr_coupled_p, n_coupled, val_coupled)
+                | c_set(c_c, vr_coupled_c, n_coupled, val_coupled)
+                | c_step(c_c, t, dt, 1)
+                | c_get(c_c, vr_u_c, 1, val_u)
+                | p_set(p_c, vr_u_p, 1, val_u)
+            )
         if record:
-            recorder.row(i)           # every FMU's outputs at t (controller after its sample)
-        if thermal is not None:                                   # 4. thermal
+            recorder.row(i)  # every FMU's outputs at t (controller after its sample)
+        if thermal is not None:  # 4. thermal
             status |= t_step(t_c, t, dt, 1)
-        if n_sub == 1:                                            # 5. plant, then weather
+        if n_sub == 1:  # 5. plant, then weather
             status |= p_step(p_c, t, dt, 1)
         else:
             for j in range(n_sub):
@@ -631,9 +740,14 @@ def _loop_coupled(files: FmuFiles, plant: FMU2Slave, ctrl: FMU2Slave | None,
         recorder.row(n_steps)
     res = _result(files, plant, ctrl, config, opt, recorder)
     if thermal is not None:
-        totals = dict(zip(THERMAL_TOTALS, thermal.getReal([tf.vr(n) for n in THERMAL_TOTALS])))
-        res.T_peak, res.t_above_T_max, res.E_cool = (totals["T_peak"], totals["t_above_T_max"],
-                                                     totals["E_cool"])
+        totals = dict(
+            zip(THERMAL_TOTALS, thermal.getReal([tf.vr(n) for n in THERMAL_TOTALS]), strict=False)
+        )
+        res.T_peak, res.t_above_T_max, res.E_cool = (
+            totals["T_peak"],
+            totals["t_above_T_max"],
+            totals["E_cool"],
+        )
         res.f_T_mean = f_sum / n_steps if n_steps else math.nan
     return res
 
@@ -641,8 +755,14 @@ def _loop_coupled(files: FmuFiles, plant: FMU2Slave, ctrl: FMU2Slave | None,
 class _Recorder:
     """Trajectory buffers: one row per communication point, filled from ctypes buffers."""
 
-    def __init__(self, files: FmuFiles, plant: FMU2Slave, ctrl: FMU2Slave | None, rows: int,
-                 extra: list | None = None):
+    def __init__(
+        self,
+        files: FmuFiles,
+        plant: FMU2Slave,
+        ctrl: FMU2Slave | None,
+        rows: int,
+        extra: list | None = None,
+    ):
         """``extra``: (prefix, FmuFile, slave) of further FMUs whose Real outputs are
         recorded as ``<prefix>.<name>`` (e.g. ``thermal.T``)."""
         pf, cf = files.plant, files.controller
@@ -650,9 +770,18 @@ class _Recorder:
         for prefix, file, fmu in extra or ():
             names = file.iface.outputs("Real")
             buf = (ctypes.c_double * len(names))()
-            self.extra.append((prefix, names, fmu._functions["fmi2GetReal"], fmu.component,
-                               _arr(ctypes.c_uint, [file.vr(n) for n in names]), buf,
-                               np.ctypeslib.as_array(buf), np.empty((rows, len(names)))))
+            self.extra.append(
+                (
+                    prefix,
+                    names,
+                    fmu._functions["fmi2GetReal"],
+                    fmu.component,
+                    _arr(ctypes.c_uint, [file.vr(n) for n in names]),
+                    buf,
+                    np.ctypeslib.as_array(buf),
+                    np.empty((rows, len(names))),
+                )
+            )
         self.plant, self.ctrl = plant, ctrl
         self.p_get, self.p_c = plant._functions["fmi2GetReal"], plant.component
         # Every Real output of the plant; the controller's Real and Integer outputs.
@@ -663,8 +792,11 @@ class _Recorder:
         self.view_p = np.ctypeslib.as_array(self.buf_p)
         self.plant_rows = np.empty((rows, len(self.plant_names)))
         if ctrl is not None:
-            self.c_get, self.c_geti, self.c_c = (ctrl._functions["fmi2GetReal"],
-                                                 ctrl._functions["fmi2GetInteger"], ctrl.component)
+            self.c_get, self.c_geti, self.c_c = (
+                ctrl._functions["fmi2GetReal"],
+                ctrl._functions["fmi2GetInteger"],
+                ctrl.component,
+            )
             self.vr_cr = _arr(ctypes.c_uint, [cf.vr(n) for n in self.ctrl_real])
             self.buf_cr = (ctypes.c_double * len(self.ctrl_real))()
             self.vr_ci = _arr(ctypes.c_uint, [cf.vr(n) for n in self.ctrl_int])
@@ -678,9 +810,9 @@ class _Recorder:
         if self.ctrl is not None:
             status |= self.c_get(self.c_c, self.vr_cr, self.n_cr, self.buf_cr)
             status |= self.c_geti(self.c_c, self.vr_ci, len(self.buf_ci), self.buf_ci)
-            self.ctrl_rows[i, :self.n_cr] = self.buf_cr
-            self.ctrl_rows[i, self.n_cr:] = self.buf_ci
-        for _, names, get, c, vr, buf, view, rows in self.extra:
+            self.ctrl_rows[i, : self.n_cr] = self.buf_cr
+            self.ctrl_rows[i, self.n_cr :] = self.buf_ci
+        for _, _names, get, c, vr, buf, view, rows in self.extra:
             status |= get(c, vr, len(buf), buf)
             rows[i] = view
         if status > 1:
@@ -697,12 +829,18 @@ class _Recorder:
         return traj
 
 
-def _result(files: FmuFiles, plant: FMU2Slave, ctrl: FMU2Slave | None, config: str, opt: Options,
-            recorder: _Recorder | None) -> Result:
+def _result(
+    files: FmuFiles,
+    plant: FMU2Slave,
+    ctrl: FMU2Slave | None,
+    config: str,
+    opt: Options,
+    recorder: _Recorder | None,
+) -> Result:
     """Totals read from the plant at the end, switches from the controller, and the
     recorded figures (Mode II time, peaks) when there is a trajectory."""
     pf, cf = files.plant, files.controller
-    totals = dict(zip(TOTALS, plant.getReal([pf.vr(n) for n in TOTALS])))
+    totals = dict(zip(TOTALS, plant.getReal([pf.vr(n) for n in TOTALS]), strict=False))
     switches = ctrl.getInteger([cf.vr("switches")])[0] if ctrl is not None else 0
     traj = recorder.trajectories(opt.start, opt.comm_step) if recorder is not None else {}
     if "mode" in traj:
@@ -712,16 +850,27 @@ def _result(files: FmuFiles, plant: FMU2Slave, ctrl: FMU2Slave | None, config: s
     else:
         mode2_time = 0.0 if ctrl is None else math.nan
     return Result(
-        config=config, E_bio=totals["E_bio"], E_drive=totals["E_drive"],
-        E_standby=totals["E_standby"], E_net=totals["E_net"], t_over=totals["t_over"],
-        t_moving=totals["t_moving"], t_over_band=totals["t_over_band"], H_over=totals["H_over"],
-        switches=int(switches), mode2_time=mode2_time,
+        config=config,
+        E_bio=totals["E_bio"],
+        E_drive=totals["E_drive"],
+        E_standby=totals["E_standby"],
+        E_net=totals["E_net"],
+        t_over=totals["t_over"],
+        t_moving=totals["t_moving"],
+        t_over_band=totals["t_over_band"],
+        H_over=totals["H_over"],
+        switches=int(switches),
+        mode2_time=mode2_time,
         I_eff_peak=float(traj["I_eff"].max()) if traj else math.nan,
         P_drive_peak=float(traj["P_drive"].max()) if traj else math.nan,
-        run_length=opt.stop - opt.start, traj=traj)
+        run_length=opt.stop - opt.start,
+        traj=traj,
+    )
 
 
-def run_all(files: FmuFiles, overrides: dict | None = None, opt: Options | None = None) -> dict[str, Result]:
+def run_all(
+    files: FmuFiles, overrides: dict | None = None, opt: Options | None = None
+) -> dict[str, Result]:
     """The three configurations with the same overrides."""
     return {c: run(files, c, overrides, opt) for c in PAPER_CONFIGS}
 

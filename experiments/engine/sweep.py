@@ -19,14 +19,14 @@ import shutil
 import sys
 import tempfile
 import threading
+from collections.abc import Iterable
 from dataclasses import replace
 from pathlib import Path
-from typing import Iterable
 
 import numpy as np
 
-from ..reference import model as reference
 from ..common import CONTROLLER_FMU, PLANT_FMU, Result
+from ..reference import model as reference
 from .executor import Progress, StudyFailed, execute, stable_key  # noqa: F401 (Progress: for the studies)
 from .master import FmuFiles, Options, run
 
@@ -38,8 +38,12 @@ class FmuSimulator:
 
     name = "fmu"
 
-    def __init__(self, root: str | None = None, plant: Path | str = PLANT_FMU,
-                 controller: Path | str = CONTROLLER_FMU):
+    def __init__(
+        self,
+        root: str | None = None,
+        plant: Path | str = PLANT_FMU,
+        controller: Path | str = CONTROLLER_FMU,
+    ):
         self.files = FmuFiles(plant, controller, root=root)
 
     def run(self, config: str, overrides: dict | None, opt: Options) -> Result:
@@ -64,11 +68,19 @@ class ReferenceSimulator:
         # The reference model has neither weather nor thermal: refuse, do not ignore.
         extra = sorted(g for g in ("weather", "thermal") if overrides.get(g))
         if extra:
-            raise ValueError(f"the reference backend has no {' or '.join(extra)} model: "
-                             f"{ {g: overrides[g] for g in extra} } cannot be honoured (use the FMU backend)")
-        return reference.simulate(config, overrides.get("plant"), overrides.get("controller"),
-                                  start=opt.start, stop=opt.stop, comm_step=opt.comm_step,
-                                  record=opt.record)
+            raise ValueError(
+                f"the reference backend has no {' or '.join(extra)} model: "
+                f"{ {g: overrides[g] for g in extra} } cannot be honoured (use the FMU backend)"
+            )
+        return reference.simulate(
+            config,
+            overrides.get("plant"),
+            overrides.get("controller"),
+            start=opt.start,
+            stop=opt.stop,
+            comm_step=opt.comm_step,
+            record=opt.record,
+        )
 
     def close(self) -> None:
         pass
@@ -86,26 +98,40 @@ def make_simulator(backend: str, root: str | None = None, paths: dict | None = N
 
 # --------------------------------------------------------------------------- results as data
 
-_SCALARS = [f.name for f in dataclasses.fields(Result) if f.name not in ("config", "limits", "traj")]
+_SCALARS = [
+    f.name for f in dataclasses.fields(Result) if f.name not in ("config", "limits", "traj")
+]
 
 
 def encode_result(res: Result) -> dict:
     """A Result as JSON-serialisable data that decodes to the same bits: floats as JSON
     numbers (repr round-trips), trajectories as base64 of their float64 bytes."""
-    return {"config": res.config, **{k: getattr(res, k) for k in _SCALARS},
-            "limits": [float(x) for x in res.limits],
-            "traj": {k: base64.b64encode(np.ascontiguousarray(v, dtype="<f8").tobytes()).decode()
-                     for k, v in res.traj.items()}}
+    return {
+        "config": res.config,
+        **{k: getattr(res, k) for k in _SCALARS},
+        "limits": [float(x) for x in res.limits],
+        "traj": {
+            k: base64.b64encode(np.ascontiguousarray(v, dtype="<f8").tobytes()).decode()
+            for k, v in res.traj.items()
+        },
+    }
 
 
 def decode_result(data: dict) -> Result:
-    traj = {k: np.frombuffer(base64.b64decode(v), dtype="<f8").astype(np.float64)
-            for k, v in data["traj"].items()}
-    return Result(config=data["config"], **{k: data[k] for k in _SCALARS},
-                  limits=tuple(data["limits"]), traj=traj)
+    traj = {
+        k: np.frombuffer(base64.b64decode(v), dtype="<f8").astype(np.float64)
+        for k, v in data["traj"].items()
+    }
+    return Result(
+        config=data["config"],
+        **{k: data[k] for k in _SCALARS},
+        limits=tuple(data["limits"]),
+        traj=traj,
+    )
 
 
 # --------------------------------------------------------------------------- worker side
+
 
 class SimulationError(RuntimeError):
     """A simulation failed; the message has the FMU's own log lines."""
@@ -130,7 +156,7 @@ class _Router(io.TextIOBase):
 
 
 _ROUTER_LOCK = threading.Lock()
-_ROUTER: list = [None, 0]      # the router installed, the simulations using it
+_ROUTER: list = [None, 0]  # the router installed, the simulations using it
 
 
 def _simulate_capturing(sim, config: str, overrides, opt: Options) -> Result:
@@ -147,7 +173,9 @@ def _simulate_capturing(sim, config: str, overrides, opt: Options) -> Result:
         res = sim.run(config, overrides, opt)
     except Exception as exc:
         log = "".join(router.local.buf).strip().replace("\n", " | ")
-        raise SimulationError(f"{type(exc).__name__}: {exc}" + (f"; FMU log: {log}" if log else "")) from None
+        raise SimulationError(
+            f"{type(exc).__name__}: {exc}" + (f"; FMU log: {log}" if log else "")
+        ) from None
     finally:
         text = "".join(router.local.buf)
         router.local.buf = None
@@ -160,21 +188,26 @@ def _simulate_capturing(sim, config: str, overrides, opt: Options) -> Result:
     return res
 
 
-_SIMS: dict = {}   # this process's simulators, by back end and FMU files
+_SIMS: dict = {}  # this process's simulators, by back end and FMU files
 
 
 def _simulator(backend: str, paths: dict):
     """This worker's simulator for these files, made (FMUs extracted) on first use and
     removed when the process exits."""
-    files = tuple(sorted((n, str(p), Path(p).stat().st_mtime_ns, Path(p).stat().st_size)
-                         for n, p in paths.items()))
+    files = tuple(
+        sorted(
+            (n, str(p), Path(p).stat().st_mtime_ns, Path(p).stat().st_size)
+            for n, p in paths.items()
+        )
+    )
     sim = _SIMS.get((backend, files))
     if sim is None:
         root = tempfile.mkdtemp(prefix="bpv-fmus-") if backend == "fmu" else None
         if root is not None:
             # Runs at exit of this process only (also for pool and Dask worker processes).
-            multiprocessing.util.Finalize(None, shutil.rmtree, args=(root,),
-                                          kwargs={"ignore_errors": True}, exitpriority=0)
+            multiprocessing.util.Finalize(
+                None, shutil.rmtree, args=(root,), kwargs={"ignore_errors": True}, exitpriority=0
+            )
         sim = make_simulator(backend, root, {k: Path(v) for k, v in paths.items()})
         _SIMS[(backend, files)] = sim
     return sim
@@ -191,8 +224,14 @@ def _run_task(backend: str, task, paths: dict) -> dict:
 DEFAULTS: dict = {"scheduler": None, "resume": None}
 
 
-def run_tasks(tasks: list, backend: str = "fmu", workers: int = 2, label: str = "",
-              scheduler: str | None = None, resume: Path | str | None = None) -> dict:
+def run_tasks(
+    tasks: list,
+    backend: str = "fmu",
+    workers: int = 2,
+    label: str = "",
+    scheduler: str | None = None,
+    resume: Path | str | None = None,
+) -> dict:
     """Run tasks ``(key, config, overrides, Options)`` and return ``{key: Result}``.
 
     ``workers`` local processes, or the Dask ``scheduler`` (``"local:N"`` or an address);
@@ -204,16 +243,28 @@ def run_tasks(tasks: list, backend: str = "fmu", workers: int = 2, label: str = 
     resume = resume if resume is not None else DEFAULTS["resume"]
     files = {"plant": PLANT_FMU, "controller": CONTROLLER_FMU} if backend == "fmu" else {}
     try:
-        out = execute(functools.partial(_run_task, backend), tasks, files=files, workers=workers,
-                      scheduler=scheduler, label=label, resume=Path(resume) if resume else None,
-                      key=lambda task: stable_key((backend, task)))
+        out = execute(
+            functools.partial(_run_task, backend),
+            tasks,
+            files=files,
+            workers=workers,
+            scheduler=scheduler,
+            label=label,
+            resume=Path(resume) if resume else None,
+            key=lambda task: stable_key((backend, task)),
+        )
     except StudyFailed as failed:
-        partial = {t[0]: decode_result(r) for t, r in zip(tasks, failed.results) if r is not None}
+        partial = {
+            t[0]: decode_result(r)
+            for t, r in zip(tasks, failed.results, strict=False)
+            if r is not None
+        }
         raise StudyFailed(failed.failed, partial, len(tasks)) from None
-    return {t[0]: decode_result(r) for t, r in zip(tasks, out)}
+    return {t[0]: decode_result(r) for t, r in zip(tasks, out, strict=False)}
 
 
-def tasks_for_all(key, overrides: dict | None, opt: Options,
-                  configs: Iterable[str] = ("A", "B", "dual")) -> list:
+def tasks_for_all(
+    key, overrides: dict | None, opt: Options, configs: Iterable[str] = ("A", "B", "dual")
+) -> list:
     """Tasks for several configurations with the same overrides; keys ``(key, config)``."""
     return [((key, c), c, overrides, opt) for c in configs]

@@ -25,8 +25,17 @@ import math
 
 import numpy as np
 
-from ..common import (CONFIGS, CONTROLLER_OUTPUTS, DUAL_MODE, EXTERNAL, PLANT_OUTPUTS, START, STOP,
-                     TRACKER, Result)
+from ..common import (
+    CONFIGS,
+    CONTROLLER_OUTPUTS,
+    DUAL_MODE,
+    EXTERNAL,
+    PLANT_OUTPUTS,
+    START,
+    STOP,
+    TRACKER,
+    Result,
+)
 
 DEG = math.pi / 180.0
 RAD = 180.0 / math.pi
@@ -113,6 +122,7 @@ def sgn(x: float) -> float:
 
 # --------------------------------------------------------------------------- sun (section 1, 2)
 
+
 def day_and_clock(t: float, day_of_year: int) -> tuple[int, float]:
     """Day of year and clock seconds for simulation time t (section 1): the day number
     wraps every 365 days, n = ((day_of_year - 1 + floor(t/86400)) mod 365) + 1."""
@@ -131,8 +141,9 @@ def equation_of_time(n: float) -> float:
     return 9.87 * math.sin(2.0 * b) - 7.53 * math.cos(b) - 1.5 * math.sin(b)
 
 
-def sun_position(t: float, lat: float, lon: float, utc_offset: float,
-                 day_of_year: int) -> tuple[float, float, float]:
+def sun_position(
+    t: float, lat: float, lon: float, utc_offset: float, day_of_year: int
+) -> tuple[float, float, float]:
     """(zenith, azimuth, altitude) in degrees at simulation time t.
 
     Azimuth clockwise from north, as pvlib.
@@ -154,8 +165,9 @@ def sun_position(t: float, lat: float, lon: float, utc_offset: float,
     return 90.0 - alt * RAD, 180.0 + gamma_s * RAD, alt * RAD
 
 
-def sun_position_array(t: np.ndarray, lat: float, lon: float, utc_offset: float,
-                       day_of_year: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def sun_position_array(
+    t: np.ndarray, lat: float, lon: float, utc_offset: float, day_of_year: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Vectorised :func:`sun_position` for plotting and tests."""
     out = np.array([sun_position(float(ti), lat, lon, utc_offset, day_of_year) for ti in t])
     return out[:, 0], out[:, 1], out[:, 2]
@@ -163,12 +175,13 @@ def sun_position_array(t: np.ndarray, lat: float, lon: float, utc_offset: float,
 
 # --------------------------------------------------------------------------- irradiance (section 3)
 
+
 def meinel(zenith: float) -> float:
     """Meinel clear-sky transmittance with Kasten-Young air mass; 0 below the horizon."""
     if zenith >= 90.0:
         return 0.0
     am = 1.0 / (math.cos(zenith * DEG) + 0.50572 * (96.07995 - zenith) ** -1.6364)
-    return 0.7 ** (am ** 0.678)
+    return 0.7 ** (am**0.678)
 
 
 def noon_transmittance(lat: float, n: float) -> float:
@@ -197,6 +210,7 @@ def stribeck_g(x: float) -> float:
 
 # --------------------------------------------------------------------------- linkage (section 5)
 
+
 def linkage_tilt(s: float, length: float, e: float, beta_offset: float) -> float:
     """Tilt beta (deg) for actuator displacement s (mm)."""
     return beta_offset + 2.0 * math.asin((s - e) / (2.0 * length)) * RAD
@@ -209,14 +223,20 @@ def linkage_displacement(beta: float, length: float, e: float, beta_offset: floa
 
 def linkage_limits(p: dict) -> tuple[float, float]:
     """(beta_min, beta_max): tilt at -stroke/+stroke, clamped to +-beta_hw."""
-    length, stroke, e, off, hw = (p["linkage.L"], p["linkage.stroke"], p["linkage.e"],
-                                  p["linkage.beta_offset"], p["linkage.beta_hw"])
+    length, stroke, e, off, hw = (
+        p["linkage.L"],
+        p["linkage.stroke"],
+        p["linkage.e"],
+        p["linkage.beta_offset"],
+        p["linkage.beta_hw"],
+    )
     lo = linkage_tilt(-stroke, length, e, off)
     hi = linkage_tilt(+stroke, length, e, off)
     return max(lo, -hw), min(hi, hw)
 
 
 # --------------------------------------------------------------------------- noise (section 7)
+
 
 def noise_value(p: dict, t: float) -> float:
     """Sensor noise added to I_av at time t: N(0, sigma) drawn per hold period.
@@ -235,6 +255,7 @@ def noise_value(p: dict, t: float) -> float:
 
 
 # --------------------------------------------------------------------------- plant (sections 3-7)
+
 
 class Plant:
     """The BPV plant: sun, irradiance, biology, linkage, tilt dynamics, energy accounting.
@@ -265,8 +286,10 @@ class Plant:
         self.band = p["bio.exposure_band"]
         self.bio_gain = p["bio.P_max"] * p["array.area"]
         if p["mech.stiction"] not in (CAPTURE, EVENT_LOCATED):
-            raise ValueError(f"mech.stiction = {p['mech.stiction']!r}: must be {CAPTURE} "
-                             f"(end-of-substep capture) or {EVENT_LOCATED} (event-located)")
+            raise ValueError(
+                f"mech.stiction = {p['mech.stiction']!r}: must be {CAPTURE} "
+                f"(end-of-substep capture) or {EVENT_LOCATED} (event-located)"
+            )
         self.stiction = int(p["mech.stiction"])
         self._noon_cache: dict[int, float] = {}
         # State.
@@ -280,7 +303,7 @@ class Plant:
             self.beta = p["mount.fixed_tilt"]
         self.omega = 0.0
         self.E_bio = self.E_drive = self.E_standby = 0.0
-        self.H_over = 0.0                     # J/m2, integrated with the RK4 state
+        self.H_over = 0.0  # J/m2, integrated with the RK4 state
         self.t_over = self.t_over_band = self.t_moving = 0.0
         # Inputs (held between steps; set by step()).
         self.u_cmd, self.tau_ext, self.bio_scale, self.dni_in = 0.0, 0.0, 1.0, 0.0
@@ -302,7 +325,9 @@ class Plant:
             m_noon = self._noon_cache[n] = noon_transmittance(self.lat, n)
         return p["sky.I_peak"] * meinel(zenith) / m_noon if m_noon > 0.0 else 0.0
 
-    def irradiance(self, t: float, beta: float) -> tuple[float, float, float, float, float, float, float]:
+    def irradiance(
+        self, t: float, beta: float
+    ) -> tuple[float, float, float, float, float, float, float]:
         """(zenith, azimuth, altitude, dni, xi, beam = xi*dni, I_eff) at time t and tilt beta."""
         zen, az, alt = self.sun(t)
         dni = self.dni(t, zen)
@@ -312,8 +337,9 @@ class Plant:
             cos_inc = math.cos((zen - beta) * DEG)
         else:
             bf, gf = self.p["mount.fixed_tilt"] * DEG, self.p["mount.fixed_azimuth"] * DEG
-            cos_inc = (math.cos(zen * DEG) * math.cos(bf)
-                       + math.sin(zen * DEG) * math.sin(bf) * math.cos(az * DEG - gf))
+            cos_inc = math.cos(zen * DEG) * math.cos(bf) + math.sin(zen * DEG) * math.sin(
+                bf
+            ) * math.cos(az * DEG - gf)
         return zen, az, alt, dni, xi, beam, beam * max(0.0, cos_inc)
 
     def p_bio(self, t: float, beta: float) -> float:
@@ -322,18 +348,25 @@ class Plant:
     def rates(self, t: float, beta: float) -> tuple[float, float]:
         """(P_bio, dose rate max(0, I_eff - I_sat)) at time t and tilt beta."""
         i_eff = self.irradiance(t, beta)[6]
-        return (self.bio_scale * self.bio_gain * steele(i_eff, self.i_sat),
-                max(0.0, i_eff - self.i_sat))
+        return (
+            self.bio_scale * self.bio_gain * steele(i_eff, self.i_sat),
+            max(0.0, i_eff - self.i_sat),
+        )
 
     def friction(self, omega: float) -> float:
         """Stribeck friction torque (eq. 10)."""
-        return (sgn(omega) * (self.tau_c + (self.tau_s - self.tau_c) * math.exp(-abs(omega / self.omega_s)))
-                + self.b * omega)
+        return (
+            sgn(omega)
+            * (self.tau_c + (self.tau_s - self.tau_c) * math.exp(-abs(omega / self.omega_s)))
+            + self.b * omega
+        )
 
     def branch_friction(self, d: float, omega: float) -> float:
         """Friction on the slip branch d = +-1 (section 6, event-located rule)."""
-        return (d * (self.tau_c + (self.tau_s - self.tau_c) * stribeck_g(d * omega / self.omega_s))
-                + self.b * omega)
+        return (
+            d * (self.tau_c + (self.tau_s - self.tau_c) * stribeck_g(d * omega / self.omega_s))
+            + self.b * omega
+        )
 
     def drive_enabled(self, u: float, beta: float | None = None) -> bool:
         """False while the axis (at self.beta, or beta) sits on a linkage limit and the
@@ -341,8 +374,9 @@ class Plant:
         beta = self.beta if beta is None else beta
         return not ((beta >= self.beta_max and u > 0.0) or (beta <= self.beta_min and u < 0.0))
 
-    def derivatives(self, t: float, beta: float, omega: float,
-                    drive: bool) -> tuple[float, float, float, float, float]:
+    def derivatives(
+        self, t: float, beta: float, omega: float, drive: bool
+    ) -> tuple[float, float, float, float, float]:
         """d/dt of the augmented state [beta, omega, E_bio, E_drive, H_over]."""
         tau_drive = self.k_v * (self.u_cmd - omega) if drive else 0.0
         domega = (tau_drive - self.friction(omega) + self.tau_ext) / self.J * RAD
@@ -350,8 +384,9 @@ class Plant:
         p_bio, dose = self.rates(t, beta)
         return omega, domega, p_bio, p_drive, dose
 
-    def branch_derivatives(self, t: float, beta: float, omega: float, d: float,
-                           drive: bool) -> tuple[float, float, float, float, float]:
+    def branch_derivatives(
+        self, t: float, beta: float, omega: float, d: float, drive: bool
+    ) -> tuple[float, float, float, float, float]:
         """:meth:`derivatives` with the friction of slip branch d."""
         tau_drive = self.k_v * (self.u_cmd - omega) if drive else 0.0
         domega = (tau_drive - self.branch_friction(d, omega) + self.tau_ext) / self.J * RAD
@@ -410,8 +445,8 @@ class Plant:
             self.E_drive += w * (a[3] + 2 * b[3] + 2 * c[3] + d[3])
             self.H_over += w * (a[4] + 2 * b[4] + 2 * c[4] + d[4])
             if omega0 != 0.0 and sgn(omega) != sgn(omega0):
-                omega = 0.0                      # stiction capture
-            if beta >= self.beta_max:            # hard stop (section 5)
+                omega = 0.0  # stiction capture
+            if beta >= self.beta_max:  # hard stop (section 5)
                 beta, omega = self.beta_max, 0.0
             elif beta <= self.beta_min:
                 beta, omega = self.beta_min, 0.0
@@ -424,11 +459,15 @@ class Plant:
     # ---- event-located stick-slip (section 6, mech.stiction = 2)
     def rests(self, beta: float, tau_a: float) -> bool:
         """The rest rule: an axis at rest at beta with torque tau_a stays stuck."""
-        return (abs(tau_a) <= self.tau_s or (beta >= self.beta_max and tau_a > 0.0)
-                or (beta <= self.beta_min and tau_a < 0.0))
+        return (
+            abs(tau_a) <= self.tau_s
+            or (beta >= self.beta_max and tau_a > 0.0)
+            or (beta <= self.beta_min and tau_a < 0.0)
+        )
 
-    def axis_step(self, beta: float, omega: float, h: float, d: float,
-                  drive: bool) -> tuple[float, float]:
+    def axis_step(
+        self, beta: float, omega: float, h: float, d: float, drive: bool
+    ) -> tuple[float, float]:
         """One RK4 step of length h of [beta, omega] alone on slip branch d (the same
         sums as :meth:`_slip_piece`, whose beta and omega it reproduces)."""
         acc = self.branch_accel
@@ -440,11 +479,9 @@ class Plant:
         w4 = omega + h * c
         e = acc(w4, d, drive)
         w = h / 6.0
-        return (beta + w * (omega + 2 * w2 + 2 * w3 + w4),
-                omega + w * (a + 2 * b + 2 * c + e))
+        return (beta + w * (omega + 2 * w2 + 2 * w3 + w4), omega + w * (a + 2 * b + 2 * c + e))
 
-    def stop_length(self, beta: float, omega: float, length: float, d: float,
-                    drive: bool) -> float:
+    def stop_length(self, beta: float, omega: float, length: float, d: float, drive: bool) -> float:
         """Bisection on the length of the single RK4 step from (beta, omega) that ends
         with d*omega <= 0 at `length`: the upper end once the bracket is <= 1e-9 s or
         after 60 halvings."""
@@ -459,8 +496,9 @@ class Plant:
                 hi = mid
         return hi
 
-    def _slip_piece(self, t: float, sa: float, sb: float, beta0: float, omega0: float, d: float,
-                    drive: bool) -> tuple[float, float]:
+    def _slip_piece(
+        self, t: float, sa: float, sb: float, beta0: float, omega0: float, d: float, drive: bool
+    ) -> tuple[float, float]:
         """RK4 over the piece [t + sa, t + sb] on slip branch d; adds the energies and the
         dose, returns (beta, omega) at its end."""
         h = sb - sa
@@ -474,8 +512,10 @@ class Plant:
         self.E_bio += w * (a[2] + 2 * b[2] + 2 * c[2] + e[2])
         self.E_drive += w * (a[3] + 2 * b[3] + 2 * c[3] + e[3])
         self.H_over += w * (a[4] + 2 * b[4] + 2 * c[4] + e[4])
-        return (beta0 + w * (a[0] + 2 * b[0] + 2 * c[0] + e[0]),
-                omega0 + w * (a[1] + 2 * b[1] + 2 * c[1] + e[1]))
+        return (
+            beta0 + w * (a[0] + 2 * b[0] + 2 * c[0] + e[0]),
+            omega0 + w * (a[1] + 2 * b[1] + 2 * c[1] + e[1]),
+        )
 
     def _rest_piece(self, t: float, sa: float, sb: float, beta: float) -> None:
         """RK4 over the piece [t + sa, t + sb] of an axis at rest: only the biological
@@ -524,7 +564,7 @@ class Plant:
             beta, omega = self._slip_piece(t, sa, sb, beta, omega, d, drive)
             if stopped:
                 omega = 0.0
-            if beta >= self.beta_max:            # hard stop (section 5)
+            if beta >= self.beta_max:  # hard stop (section 5)
                 beta, omega = self.beta_max, 0.0
             elif beta <= self.beta_min:
                 beta, omega = self.beta_min, 0.0
@@ -555,8 +595,15 @@ class Plant:
         k = round(x)
         return self.start + k * self.h if abs(x - k) < GRID_SNAP else t
 
-    def step(self, t: float, dt: float, u_cmd: float, tau_ext: float = 0.0,
-             bio_scale: float = 1.0, dni_in: float = 0.0) -> None:
+    def step(
+        self,
+        t: float,
+        dt: float,
+        u_cmd: float,
+        tau_ext: float = 0.0,
+        bio_scale: float = 1.0,
+        dni_in: float = 0.0,
+    ) -> None:
         """Advance from t to t + dt with held inputs; substeps on the grid start + k*h,
         a communication point between grid points ending (and starting) a shorter one."""
         if abs(t - self.t) > GRID_EPS * max(1.0, abs(t)):
@@ -583,24 +630,39 @@ class Plant:
             p_drive = max(0.0, tau_drive * self.omega * DEG) / self.eta
         else:
             p_drive = 0.0
-        s = linkage_displacement(self.beta, self.p["linkage.L"], self.p["linkage.e"],
-                                 self.p["linkage.beta_offset"])
+        s = linkage_displacement(
+            self.beta, self.p["linkage.L"], self.p["linkage.e"], self.p["linkage.beta_offset"]
+        )
         return {
-            "beta": self.beta, "omega": self.omega, "s_actuator": s,
+            "beta": self.beta,
+            "omega": self.omega,
+            "s_actuator": s,
             "at_limit": self.tracker and (self.beta >= self.beta_max or self.beta <= self.beta_min),
-            "sun_zenith": zen, "sun_azimuth": az, "sun_altitude": alt,
-            "dni": dni, "xi": xi, "I_av": beam + noise_value(self.p, t), "I_eff": i_eff,
+            "sun_zenith": zen,
+            "sun_azimuth": az,
+            "sun_altitude": alt,
+            "dni": dni,
+            "xi": xi,
+            "I_av": beam + noise_value(self.p, t),
+            "I_eff": i_eff,
             "f_bio": steele(i_eff, self.i_sat),
-            "P_bio": p_bio, "P_drive": p_drive, "P_standby": self.p_standby,
+            "P_bio": p_bio,
+            "P_drive": p_drive,
+            "P_standby": self.p_standby,
             "P_net": p_bio - p_drive - self.p_standby,
-            "E_bio": self.E_bio, "E_drive": self.E_drive, "E_standby": self.E_standby,
+            "E_bio": self.E_bio,
+            "E_drive": self.E_drive,
+            "E_standby": self.E_standby,
             "E_net": self.E_bio - self.E_drive - self.E_standby,
-            "t_over": self.t_over, "t_moving": self.t_moving,
-            "H_over": self.H_over, "t_over_band": self.t_over_band,
+            "t_over": self.t_over,
+            "t_moving": self.t_moving,
+            "H_over": self.H_over,
+            "t_over_band": self.t_over_band,
         }
 
 
 # --------------------------------------------------------------------------- controller (section 8)
+
 
 class Controller:
     """Dual-mode controller sampled at start + k*Ts (MODEL.md section 8)."""
@@ -609,7 +671,7 @@ class Controller:
         self.p = {**CONTROLLER_DEFAULTS, **(params or {})}
         self.start = start
         self.t = start
-        self.k_next = 0                       # index of the next sample
+        self.k_next = 0  # index of the next sample
         self.I_f = 0.0
         self.mode = 1
         self.switches = 0
@@ -672,8 +734,14 @@ class Controller:
         self.t = t_end
 
     def outputs(self) -> dict[str, float]:
-        return {"u_cmd": self.u, "mode": self.mode, "beta_ref": self.beta_ref,
-                "I_filt": self.I_f, "switches": self.switches, "error": self.error}
+        return {
+            "u_cmd": self.u,
+            "mode": self.mode,
+            "beta_ref": self.beta_ref,
+            "I_filt": self.I_f,
+            "switches": self.switches,
+            "error": self.error,
+        }
 
 
 # --------------------------------------------------------------------------- co-simulation
@@ -682,9 +750,16 @@ PLANT_RECORD = PLANT_OUTPUTS
 CONTROLLER_RECORD = CONTROLLER_OUTPUTS
 
 
-def simulate(config: str = "dual", plant: dict | None = None, controller: dict | None = None,
-             start: float = START, stop: float = STOP, comm_step: float = 1.0,
-             plant_step: float | None = None, record: bool = True) -> Result:
+def simulate(
+    config: str = "dual",
+    plant: dict | None = None,
+    controller: dict | None = None,
+    start: float = START,
+    stop: float = STOP,
+    comm_step: float = 1.0,
+    plant_step: float | None = None,
+    record: bool = True,
+) -> Result:
     """Co-simulate one configuration ("A", "B" or "dual") from start to stop.
 
     Gauss-Seidel at every communication point: controller inputs from the plant's
@@ -737,16 +812,29 @@ def simulate(config: str = "dual", plant: dict | None = None, controller: dict |
         rec(n_steps, stop, po, co)
     else:
         traj = {}
-    return Result(config=config, E_bio=pl.E_bio, E_drive=pl.E_drive,
-                  E_standby=pl.E_standby, E_net=po["E_net"], t_over=pl.t_over,
-                  t_moving=pl.t_moving, t_over_band=pl.t_over_band, H_over=pl.H_over,
-                  switches=ctrl.switches if ctrl else 0,
-                  mode2_time=mode2, I_eff_peak=i_eff_peak, P_drive_peak=p_drive_peak,
-                  run_length=stop - start, limits=(pl.beta_min, pl.beta_max), traj=traj)
+    return Result(
+        config=config,
+        E_bio=pl.E_bio,
+        E_drive=pl.E_drive,
+        E_standby=pl.E_standby,
+        E_net=po["E_net"],
+        t_over=pl.t_over,
+        t_moving=pl.t_moving,
+        t_over_band=pl.t_over_band,
+        H_over=pl.H_over,
+        switches=ctrl.switches if ctrl else 0,
+        mode2_time=mode2,
+        I_eff_peak=i_eff_peak,
+        P_drive_peak=p_drive_peak,
+        run_length=stop - start,
+        limits=(pl.beta_min, pl.beta_max),
+        traj=traj,
+    )
 
 
-def design_day(plant: dict | None = None, controller: dict | None = None,
-               **kw) -> dict[str, Result]:
+def design_day(
+    plant: dict | None = None, controller: dict | None = None, **kw
+) -> dict[str, Result]:
     """All three configurations on the design day."""
     return {c: simulate(c, plant, controller, **kw) for c in CONFIGS}
 
@@ -754,17 +842,29 @@ def design_day(plant: dict | None = None, controller: dict | None = None,
 if __name__ == "__main__":  # quick look: python -m experiments.reference.model [--stiction 1|2]
     import argparse
     import time as _time
+
     ap = argparse.ArgumentParser(description="The reference model's nominal design day.")
-    ap.add_argument("--stiction", type=int, default=PLANT_DEFAULTS["mech.stiction"],
-                    choices=(CAPTURE, EVENT_LOCATED), help="mech.stiction (MODEL.md section 6)")
+    ap.add_argument(
+        "--stiction",
+        type=int,
+        default=PLANT_DEFAULTS["mech.stiction"],
+        choices=(CAPTURE, EVENT_LOCATED),
+        help="mech.stiction (MODEL.md section 6)",
+    )
     args = ap.parse_args()
     t0 = _time.perf_counter()
     res = design_day({"mech.stiction": args.stiction}, record=False)
     for name, r in res.items():
-        print(f"{name:5s} E_net={r.E_net/1e3:9.2f} kJ  E_bio={r.E_bio/1e3:8.2f}  E_drive={r.E_drive/1e3:7.3f}"
-              f"  E_sb={r.E_standby/1e3:6.2f}  t_over={r.t_over/3600:5.3f} h"
-              f"  t_over_band={r.t_over_band/3600:5.3f} h  H_over={r.H_over/1e3:7.1f} kJ/m2"
-              f"  sw={r.switches}  mode2={r.mode2_time/3600:5.3f} h  peak={r.I_eff_peak:6.1f}"
-              f"  t_mov={r.t_moving:7.1f} s  Pdrive_pk={r.P_drive_peak:5.2f} W")
+        print(
+            f"{name:5s} E_net={r.E_net / 1e3:9.2f} kJ  E_bio={r.E_bio / 1e3:8.2f}  "
+            f"E_drive={r.E_drive / 1e3:7.3f}"
+            f"  E_sb={r.E_standby / 1e3:6.2f}  t_over={r.t_over / 3600:5.3f} h"
+            f"  t_over_band={r.t_over_band / 3600:5.3f} h  H_over={r.H_over / 1e3:7.1f} kJ/m2"
+            f"  sw={r.switches}  mode2={r.mode2_time / 3600:5.3f} h  peak={r.I_eff_peak:6.1f}"
+            f"  t_mov={r.t_moving:7.1f} s  Pdrive_pk={r.P_drive_peak:5.2f} W"
+        )
     a, b, d = res["A"].E_net, res["B"].E_net, res["dual"].E_net
-    print(f"gain vs A {100*(d/a-1):+.2f} %  vs B {100*(d/b-1):+.2f} %  ({_time.perf_counter()-t0:.1f} s)")
+    print(
+        f"gain vs A {100 * (d / a - 1):+.2f} %  vs B {100 * (d / b - 1):+.2f} %  "
+        f"({_time.perf_counter() - t0:.1f} s)"
+    )

@@ -33,9 +33,21 @@ DAY = 86400.0
 YEAR_DAYS = 365
 HOURS = 8760
 #: The plant parameters the quasi-static integral reads.
-PARAMS = ("site.latitude", "site.longitude", "site.utc_offset", "array.D", "array.P",
-          "array.area", "array.glass_transmittance", "sky.diffuse_factor", "bio.I_sat",
-          "bio.P_max", "bio.eta_ext", "mech.P_standby", "mech.P_sleep")
+PARAMS = (
+    "site.latitude",
+    "site.longitude",
+    "site.utc_offset",
+    "array.D",
+    "array.P",
+    "array.area",
+    "array.glass_transmittance",
+    "sky.diffuse_factor",
+    "bio.I_sat",
+    "bio.P_max",
+    "bio.eta_ext",
+    "mech.P_standby",
+    "mech.P_sleep",
+)
 #: Golden-section tolerance on the fixed tilt, deg (section 13).
 TILT_TOL = 0.1
 _GOLD = (math.sqrt(5.0) - 1.0) / 2.0
@@ -45,6 +57,7 @@ _GOLD = (math.sqrt(5.0) - 1.0) / 2.0
 class Sky:
     """The weather on the evaluation grid: instants ``t`` (s from 1 January 00:00 local
     standard time, the midpoints of intervals of length ``dt``), DNI and DHI (W/m2)."""
+
     t: np.ndarray
     dt: float
     dni: np.ndarray
@@ -71,8 +84,9 @@ def sky(weather: dict, step: float = 60.0, days: tuple[int, int] = (0, YEAR_DAYS
         raise ValueError(f"step = {step} s: must divide a day")
     n = int(round((days[1] - days[0]) * n_per_day))
     t = days[0] * DAY + (np.arange(n) + 0.5) * step
-    return Sky(t=t, dt=step, dni=periodic_interp(t, weather["dni"]),
-               dhi=periodic_interp(t, weather["dhi"]))
+    return Sky(
+        t=t, dt=step, dni=periodic_interp(t, weather["dni"]), dhi=periodic_interp(t, weather["dhi"])
+    )
 
 
 def plant_params(overrides: dict | None = None) -> dict[str, float]:
@@ -87,6 +101,7 @@ def plant_params(overrides: dict | None = None) -> dict[str, float]:
 def linkage_limits(overrides: dict | None = None) -> tuple[float, float]:
     """The plant FMU's linkage limits (its calculated parameters) for these overrides."""
     from ..engine.master import FmuFiles, Options, instance
+
     files = FmuFiles()
     try:
         pf = files.plant
@@ -100,6 +115,7 @@ def linkage_limits(overrides: dict | None = None) -> tuple[float, float]:
 class Sun:
     """Sun position (section 2) on a grid: cosine and sine of the zenith, azimuth (deg,
     clockwise from north)."""
+
     cos_z: np.ndarray
     sin_z: np.ndarray
     azimuth: np.ndarray
@@ -120,8 +136,9 @@ def sun(t: np.ndarray, lat: float, lon: float, utc_offset: float, day_of_year: i
     t_s = clock / 3600.0 + (4.0 * (lon - 15.0 * utc_offset) + eot) / 60.0
     omega = np.radians(15.0 * (t_s - 12.0))
     phi = math.radians(lat)
-    sin_a = np.clip(math.sin(phi) * np.sin(delta)
-                    + math.cos(phi) * np.cos(delta) * np.cos(omega), -1.0, 1.0)
+    sin_a = np.clip(
+        math.sin(phi) * np.sin(delta) + math.cos(phi) * np.cos(delta) * np.cos(omega), -1.0, 1.0
+    )
     cos_a = np.sqrt(1.0 - sin_a * sin_a)
     denom = cos_a * math.cos(phi)
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -140,6 +157,7 @@ def steele(i: np.ndarray, i_sat: float) -> np.ndarray:
 class Light:
     """What the array can use at each instant: the beam B = xi * DNI and the sky
     D_h = diffuse_factor * DHI (W/m2), both after the glass, and where there is a beam."""
+
     beam: np.ndarray
     sky: np.ndarray
     has_beam: np.ndarray
@@ -154,8 +172,9 @@ def light(s: Sky, p: dict, sn: Sun) -> Light:
         xi = np.where(sin_a > 0.0, np.clip(1.0 - d_over_p * cos_a / sin_a, 0.0, 1.0), 0.0)
     beam = xi * np.maximum(s.dni, 0.0)
     g = p["array.glass_transmittance"]
-    return Light(beam=g * beam, sky=g * p["sky.diffuse_factor"] * np.maximum(s.dhi, 0.0),
-                 has_beam=beam > 0.0)
+    return Light(
+        beam=g * beam, sky=g * p["sky.diffuse_factor"] * np.maximum(s.dhi, 0.0), has_beam=beam > 0.0
+    )
 
 
 def tracker_i_eff(li: Light, sn: Sun, beta: np.ndarray) -> np.ndarray:
@@ -193,8 +212,9 @@ def best_tracker_tilt(li: Light, sn: Sun, i_sat: float, limits: tuple[float, flo
 def fixed_i_eff(li: Light, sn: Sun, tilt: float, azimuth: float) -> np.ndarray:
     """I_eff on a fixed plane (section 3's incidence)."""
     bt, ga = math.radians(tilt), math.radians(azimuth)
-    cos_inc = (sn.cos_z * math.cos(bt)
-               + sn.sin_z * math.sin(bt) * np.cos(np.radians(sn.azimuth) - ga))
+    cos_inc = sn.cos_z * math.cos(bt) + sn.sin_z * math.sin(bt) * np.cos(
+        np.radians(sn.azimuth) - ga
+    )
     return li.beam * np.maximum(0.0, cos_inc) + li.sky * (1.0 + math.cos(bt)) / 2.0
 
 
@@ -207,13 +227,21 @@ class Site:
     """One weather file and one plant parameter set on one evaluation grid: the sun and
     light computed once, then any number of mounts evaluated on them."""
 
-    def __init__(self, weather: dict, overrides: dict | None = None, step: float = 60.0,
-                 days: tuple[int, int] = (0, YEAR_DAYS), limits: tuple[float, float] | None = None):
-        self.p = plant_params({**{f"site.{k}": v for k, v in weather["site"].items()},
-                               **(overrides or {})})
+    def __init__(
+        self,
+        weather: dict,
+        overrides: dict | None = None,
+        step: float = 60.0,
+        days: tuple[int, int] = (0, YEAR_DAYS),
+        limits: tuple[float, float] | None = None,
+    ):
+        self.p = plant_params(
+            {**{f"site.{k}": v for k, v in weather["site"].items()}, **(overrides or {})}
+        )
         self.sky = sky(weather, step, days)
-        self.sun = sun(self.sky.t, self.p["site.latitude"], self.p["site.longitude"],
-                       self.p["site.utc_offset"])
+        self.sun = sun(
+            self.sky.t, self.p["site.latitude"], self.p["site.longitude"], self.p["site.utc_offset"]
+        )
         self.light = light(self.sky, self.p, self.sun)
         self.limits = limits if limits is not None else linkage_limits(overrides)
         self.power = self.p["bio.P_max"] * self.p["array.area"] * self.p["bio.eta_ext"]
@@ -231,8 +259,12 @@ class Site:
         """Time with a beam (xi * DNI > 0), s: when pointing can matter."""
         return float(self.light.has_beam.sum() * self.sky.dt)
 
-    def net_ceiling(self, e_bio_star: float | None = None, p_standby: float | None = None,
-                    p_sleep: float | None = None) -> float:
+    def net_ceiling(
+        self,
+        e_bio_star: float | None = None,
+        p_standby: float | None = None,
+        p_sleep: float | None = None,
+    ) -> float:
         """E_bio* minus the least standby a tracker pays: P_standby while there is a beam,
         P_sleep for the rest (section 13)."""
         e = self.ceiling() if e_bio_star is None else e_bio_star
@@ -246,7 +278,9 @@ class Site:
         az = equator_azimuth(self.p["site.latitude"]) if azimuth is None else azimuth
         return self._energy(fixed_i_eff(self.light, self.sun, tilt, az))
 
-    def best_fixed(self, lo: float = 0.0, hi: float = 90.0, tol: float = TILT_TOL) -> tuple[float, float]:
+    def best_fixed(
+        self, lo: float = 0.0, hi: float = 90.0, tol: float = TILT_TOL
+    ) -> tuple[float, float]:
         """(A*'s tilt in deg, its E_bio in J): golden section on [lo, hi] to ``tol``."""
         a, b = lo, hi
         c, d = b - _GOLD * (b - a), a + _GOLD * (b - a)
@@ -262,5 +296,5 @@ class Site:
                 fd = self.fixed(d)
         tilt = 0.5 * (a + b)
         # The ends are candidates too: the optimum may sit on one (horizontal).
-        best = max(((self.fixed(x), x) for x in (lo, tilt, hi)))
+        best = max((self.fixed(x), x) for x in (lo, tilt, hi))
         return best[1], best[0]

@@ -37,11 +37,19 @@ from pathlib import Path
 
 import numpy as np
 
-from . import ceiling
-from ..engine import interface
 from ..common import REPO
-from .year import (_clean, _execute, build_master, check_site, default_paths, pvlib_tmy3_files,
-                   read_weather, year_task)
+from ..engine import interface
+from . import ceiling
+from .year import (
+    _clean,
+    _execute,
+    build_master,
+    check_site,
+    default_paths,
+    pvlib_tmy3_files,
+    read_weather,
+    year_task,
+)
 
 OUT = REPO / "results" / "design"
 OURS = "ours: this project's design study (MODEL.md section 13; not in the paper)"
@@ -55,9 +63,13 @@ TRACKERS = {
     "diffopt": ("diffopt", [], 2),
     "diffopt_db_sleep": ("diffopt", ["controller.deadband=2"], 3),
 }
-LABELS = {"Astar": "A* (best fixed tilt)", "B": "Baseline B (tracking)", "dual": "dual-mode",
-          "diffopt": "strategy 3 (diffuse-optimal)",
-          "diffopt_db_sleep": "strategy 3 + 2° deadband + sleep"}
+LABELS = {
+    "Astar": "A* (best fixed tilt)",
+    "B": "Baseline B (tracking)",
+    "dual": "dual-mode",
+    "diffopt": "strategy 3 (diffuse-optimal)",
+    "diffopt_db_sleep": "strategy 3 + 2° deadband + sleep",
+}
 #: A low-power tracker controller's standby draw, W (section 7's P_sleep default: a few
 #: tenths of a watt, against the paper's 3.5 W).
 LOW_POWER_W = 0.35
@@ -74,7 +86,9 @@ def _split_sets(sets: list[str]) -> dict[str, dict[str, str]]:
         key, sep, value = item.partition("=")
         fmu, _, name = key.partition(".")
         if not sep or not name or fmu not in ("plant", "controller", "weather"):
-            raise ValueError(f"--set expects plant., controller. or weather.NAME=VALUE, got {item!r}")
+            raise ValueError(
+                f"--set expects plant., controller. or weather.NAME=VALUE, got {item!r}"
+            )
         out[fmu][name] = value
     if "array.P" in out["plant"]:
         raise ValueError("--set plant.array.P: the study sets the pitch from --spacing D/P")
@@ -82,14 +96,18 @@ def _split_sets(sets: list[str]) -> dict[str, dict[str, str]]:
         if name in out["plant"]:
             raise ValueError(f"--set plant.{name}: the study sets it for each strategy")
     if "strategy" in out["controller"] or "deadband" in out["controller"]:
-        raise ValueError("--set controller.strategy/deadband: the study sets them for each strategy")
+        raise ValueError(
+            "--set controller.strategy/deadband: the study sets them for each strategy"
+        )
     return out
 
 
 # --------------------------------------------------------------------------- quasi-static
 
-def quasi_static(weather: dict, spacing: float, plant_over: dict, days: int,
-                 step: float = 60.0) -> dict:
+
+def quasi_static(
+    weather: dict, spacing: float, plant_over: dict, days: int, step: float = 60.0
+) -> dict:
     """Section 13's figures for one site and spacing (energies in J)."""
     d = float(plant_over.get("array.D", interface.default("plant", "array.D")))
     over = {**plant_over, "array.P": d / spacing}
@@ -97,17 +115,29 @@ def quasi_static(weather: dict, spacing: float, plant_over: dict, days: int,
     e_star = site.ceiling()
     tilt, e_astar = site.best_fixed()
     lat = abs(site.p["site.latitude"])
-    return {"pitch_mm": d / spacing, "D_mm": d, "spacing": spacing, "limits": list(site.limits),
-            "run_s": site.run, "beam_time_s": site.beam_time(),
-            "ceiling_J": e_star, "net_ceiling_J": site.net_ceiling(e_star),
-            "net_ceiling_low_power_J": site.net_ceiling(e_star, p_standby=LOW_POWER_W),
-            "astar_tilt_deg": tilt, "astar_J": e_astar, "horizontal_J": site.fixed(0.0),
-            "latitude_tilt_deg": lat, "latitude_J": site.fixed(lat),
-            "area_m2": site.p["array.area"], "P_standby_W": site.p["mech.P_standby"],
-            "P_sleep_W": site.p["mech.P_sleep"]}
+    return {
+        "pitch_mm": d / spacing,
+        "D_mm": d,
+        "spacing": spacing,
+        "limits": list(site.limits),
+        "run_s": site.run,
+        "beam_time_s": site.beam_time(),
+        "ceiling_J": e_star,
+        "net_ceiling_J": site.net_ceiling(e_star),
+        "net_ceiling_low_power_J": site.net_ceiling(e_star, p_standby=LOW_POWER_W),
+        "astar_tilt_deg": tilt,
+        "astar_J": e_astar,
+        "horizontal_J": site.fixed(0.0),
+        "latitude_tilt_deg": lat,
+        "latitude_J": site.fixed(lat),
+        "area_m2": site.p["array.area"],
+        "P_standby_W": site.p["mech.P_standby"],
+        "P_sleep_W": site.p["mech.P_sleep"],
+    }
 
 
 # --------------------------------------------------------------------------- tasks
+
 
 def tasks(cases: list[dict], sets: list[str], days: int) -> list[dict]:
     """The FMU year runs: per case (site and spacing), A* and every tracker strategy."""
@@ -116,10 +146,24 @@ def tasks(cases: list[dict], sets: list[str], days: int) -> list[dict]:
         base = {"days": days, "start_day": 0, "case": c["key"], "weather_file": c["weather_file"]}
         pitch = [f"plant.array.P={c['qs']['pitch_mm']!r}"]
         for name, (config, extra, mode) in TRACKERS.items():
-            items.append({**base, "config": config, "strategy": name, "standby_mode": mode,
-                          "set": sets + pitch + extra})
-        items.append({**base, "config": "A", "strategy": "Astar", "standby_mode": 2,
-                      "set": sets + pitch + [f"plant.mount.fixed_tilt={c['qs']['astar_tilt_deg']!r}"]})
+            items.append(
+                {
+                    **base,
+                    "config": config,
+                    "strategy": name,
+                    "standby_mode": mode,
+                    "set": sets + pitch + extra,
+                }
+            )
+        items.append(
+            {
+                **base,
+                "config": "A",
+                "strategy": "Astar",
+                "standby_mode": 2,
+                "set": sets + pitch + [f"plant.mount.fixed_tilt={c['qs']['astar_tilt_deg']!r}"],
+            }
+        )
     return items
 
 
@@ -127,12 +171,14 @@ def design_task(item: dict, paths: dict[str, Path]) -> dict:
     """One FMU run of the study: :func:`experiments.studies.year.year_task` on the item's weather
     file, reduced to its totals."""
     res = year_task(item, {**paths, "weather_file": Path(item["weather_file"])})
-    totals = {k: float(np.nansum([np.nan if x is None else x for x in res["daily"][k]]))
-              for k in TOTALS}
+    totals = {
+        k: float(np.nansum([np.nan if x is None else x for x in res["daily"][k]])) for k in TOTALS
+    }
     return {"item": item, "totals": totals, "P_standby": res["P_standby"], "wall_s": res["wall_s"]}
 
 
 # --------------------------------------------------------------------------- summary
+
 
 def _gain(a: float, b: float) -> float:
     return 100.0 * (a / b - 1.0) if b > 0 else math.nan
@@ -143,9 +189,14 @@ def strategy_figures(name: str, tot: dict, qs: dict, sun_up_s: float, p_standby:
     that applies, the share of the ceiling, the gains over A*, the break-even standby."""
     run, p_sleep, e_astar = qs["run_s"], qs["P_sleep_W"], qs["astar_fmu_J"]
     e_bio, e_drive = tot["E_bio"], tot["E_drive"]
-    out = {"E_bio_MJ": e_bio / 1e6, "E_drive_MJ": e_drive / 1e6, "H_over_kJ_m2": tot["H_over"] / 1e3,
-           "t_moving_h": tot["t_moving"] / 3600.0, "switches": tot["switches"],
-           "pct_of_ceiling": 100.0 * e_bio / qs["ceiling_J"]}
+    out = {
+        "E_bio_MJ": e_bio / 1e6,
+        "E_drive_MJ": e_drive / 1e6,
+        "H_over_kJ_m2": tot["H_over"] / 1e3,
+        "t_moving_h": tot["t_moving"] / 3600.0,
+        "switches": tot["switches"],
+        "pct_of_ceiling": 100.0 * e_bio / qs["ceiling_J"],
+    }
     net: dict[str, float] = {}
     standby: dict[str, float] = {}
     breakeven: dict[str, float] = {}
@@ -176,8 +227,13 @@ def strategy_figures(name: str, tot: dict, qs: dict, sun_up_s: float, p_standby:
         # The standby mode each strategy is meant for: asleep at night, or asleep when idle.
         mode = "sleep_when_idle" if name == "diffopt_db_sleep" else "sun_up"
         g = out["gain_over_Astar_pct"]
-        out["headline"] = {"mode": mode, "gain_pct": g[mode], "gain_low_power_pct": g[f"{mode}_low_power"]
-                           if f"{mode}_low_power" in g else g["sun_up_low_power"]}
+        out["headline"] = {
+            "mode": mode,
+            "gain_pct": g[mode],
+            "gain_low_power_pct": g[f"{mode}_low_power"]
+            if f"{mode}_low_power" in g
+            else g["sun_up_low_power"],
+        }
     return out
 
 
@@ -193,8 +249,10 @@ def summarise(cases: list[dict], results: list[dict], check: dict | None) -> dic
         qs["astar_fmu_J"] = runs["Astar"]["totals"]["E_bio"]
         qs["astar_fmu_vs_quasi_static_pct"] = 100.0 * (qs["astar_fmu_J"] / qs["astar_J"] - 1.0)
         sun_up = runs["dual"]["totals"]["t_awake"]
-        strategies = {name: strategy_figures(name, r["totals"], qs, sun_up, r["P_standby"])
-                      for name, r in runs.items()}
+        strategies = {
+            name: strategy_figures(name, r["totals"], qs, sun_up, r["P_standby"])
+            for name, r in runs.items()
+        }
         area, land = qs["area_m2"], qs["area_m2"] / qs["spacing"]
         for s in strategies.values():
             key = "fixed" if "fixed" in s["E_net_MJ"] else "sun_up"
@@ -204,29 +262,55 @@ def summarise(cases: list[dict], results: list[dict], check: dict | None) -> dic
         trackers = [n for n in TRACKERS if n in strategies]
         best = max(trackers, key=lambda n: strategies[n]["headline"]["gain_pct"])
         best_low = max(trackers, key=lambda n: strategies[n]["headline"]["gain_low_power_pct"])
-        out_cases.append({
-            "weather_file": Path(c["weather_file"]).name, "site": c["site"], "spacing": qs["spacing"],
-            "pitch_mm": qs["pitch_mm"], "land_m2": land, "area_m2": area,
-            "quasi_static_MJ": {k: qs[k] / 1e6 for k in ("ceiling_J", "net_ceiling_J",
-                                                          "net_ceiling_low_power_J", "astar_J",
-                                                          "horizontal_J", "latitude_J")},
-            "astar_tilt_deg": qs["astar_tilt_deg"], "latitude_tilt_deg": qs["latitude_tilt_deg"],
-            "astar_fmu_vs_quasi_static_pct": qs["astar_fmu_vs_quasi_static_pct"],
-            "beam_time_h": qs["beam_time_s"] / 3600.0, "sun_up_h": sun_up / 3600.0,
-            "run_days": qs["run_s"] / 86400.0,
-            "net_ceiling_gain_over_Astar_pct": _gain(qs["net_ceiling_J"], qs["astar_fmu_J"]),
-            "net_ceiling_low_power_gain_over_Astar_pct": _gain(qs["net_ceiling_low_power_J"],
-                                                               qs["astar_fmu_J"]),
-            "strategies": strategies, "exceeding_the_ceiling": exceeds,
-            "best_tracker": best, "best_tracker_low_power": best_low, "tracking_pays": {
-                "paper_standby": strategies[best]["headline"]["gain_pct"] > 0,
-                "low_power": strategies[best_low]["headline"]["gain_low_power_pct"] > 0},
-        })
-    return {"provenance": OURS, "cases": out_cases, "low_power_W": LOW_POWER_W,
-            "breakeven_check": check or {}}
+        out_cases.append(
+            {
+                "weather_file": Path(c["weather_file"]).name,
+                "site": c["site"],
+                "spacing": qs["spacing"],
+                "pitch_mm": qs["pitch_mm"],
+                "land_m2": land,
+                "area_m2": area,
+                "quasi_static_MJ": {
+                    k: qs[k] / 1e6
+                    for k in (
+                        "ceiling_J",
+                        "net_ceiling_J",
+                        "net_ceiling_low_power_J",
+                        "astar_J",
+                        "horizontal_J",
+                        "latitude_J",
+                    )
+                },
+                "astar_tilt_deg": qs["astar_tilt_deg"],
+                "latitude_tilt_deg": qs["latitude_tilt_deg"],
+                "astar_fmu_vs_quasi_static_pct": qs["astar_fmu_vs_quasi_static_pct"],
+                "beam_time_h": qs["beam_time_s"] / 3600.0,
+                "sun_up_h": sun_up / 3600.0,
+                "run_days": qs["run_s"] / 86400.0,
+                "net_ceiling_gain_over_Astar_pct": _gain(qs["net_ceiling_J"], qs["astar_fmu_J"]),
+                "net_ceiling_low_power_gain_over_Astar_pct": _gain(
+                    qs["net_ceiling_low_power_J"], qs["astar_fmu_J"]
+                ),
+                "strategies": strategies,
+                "exceeding_the_ceiling": exceeds,
+                "best_tracker": best,
+                "best_tracker_low_power": best_low,
+                "tracking_pays": {
+                    "paper_standby": strategies[best]["headline"]["gain_pct"] > 0,
+                    "low_power": strategies[best_low]["headline"]["gain_low_power_pct"] > 0,
+                },
+            }
+        )
+    return {
+        "provenance": OURS,
+        "cases": out_cases,
+        "low_power_W": LOW_POWER_W,
+        "breakeven_check": check or {},
+    }
 
 
 # --------------------------------------------------------------------------- report
+
 
 def _f(x, fmt="{:.1f}") -> str:
     return "n/a" if x is None or (isinstance(x, float) and not math.isfinite(x)) else fmt.format(x)
@@ -237,43 +321,55 @@ def _breakeven_text(w: float) -> str:
 
 
 def report(s: dict, figures: list[str], wall_s: float | None = None) -> str:
-    lines = ["# Should a BPV array track? The design study", "",
-             f"Every figure here is {OURS}. Generated by `make design` "
-             "(`python -m experiments design`).", "",
-             "Definitions (MODEL.md section 13). **Ceiling** E_bio*: the tracker at the feasible "
-             "tilt with the highest Steele response at every instant, quasi-static with perfect "
-             "knowledge, no drive energy (60 s midpoints). **Net ceiling**: E_bio* minus the least "
-             "standby a tracker pays (P_standby while there is a beam, P_sleep otherwise). "
-             "**A\\***: the fixed mount facing the equator at the tilt that maximises the annual "
-             "E_bio (golden section to 0.1°). Strategy rows are FMU year runs (weather + plant "
-             "[+ controller], the year master at 1 s). Standby: *sun up* is "
-             "`mech.standby_mode = 2`, *whole run* mode 1, *sleep* mode 3; *low power* is the "
-             f"sun-up mode with a {LOW_POWER_W} W controller instead of the paper's 3.5 W. "
-             "Gains are E_net over A*'s E_net (the fixed mount has no losses). E_bio* bounds "
-             "every strategy's E_bio strictly; the net ceiling charges P_standby whenever there "
-             "is a beam and P_sleep otherwise, so a sun-up run (0 W at night) or a deadband "
-             "tracker asleep in sunshine can sit above it in E_net.", ""]
+    lines = [
+        "# Should a BPV array track? The design study",
+        "",
+        f"Every figure here is {OURS}. Generated by `make design` "
+        "(`python -m experiments design`).",
+        "",
+        "Definitions (MODEL.md section 13). **Ceiling** E_bio*: the tracker at the feasible "
+        "tilt with the highest Steele response at every instant, quasi-static with perfect "
+        "knowledge, no drive energy (60 s midpoints). **Net ceiling**: E_bio* minus the least "
+        "standby a tracker pays (P_standby while there is a beam, P_sleep otherwise). "
+        "**A\\***: the fixed mount facing the equator at the tilt that maximises the annual "
+        "E_bio (golden section to 0.1°). Strategy rows are FMU year runs (weather + plant "
+        "[+ controller], the year master at 1 s). Standby: *sun up* is "
+        "`mech.standby_mode = 2`, *whole run* mode 1, *sleep* mode 3; *low power* is the "
+        f"sun-up mode with a {LOW_POWER_W} W controller instead of the paper's 3.5 W. "
+        "Gains are E_net over A*'s E_net (the fixed mount has no losses). E_bio* bounds "
+        "every strategy's E_bio strictly; the net ceiling charges P_standby whenever there "
+        "is a beam and P_sleep otherwise, so a sun-up run (0 W at night) or a deadband "
+        "tracker asleep in sunshine can sit above it in E_net.",
+        "",
+    ]
     for c in s["cases"]:
         qs, st = c["quasi_static_MJ"], c["strategies"]
-        lines += [f"## {c['weather_file']} ({c['site']['latitude']:.2f}°, "
-                  f"{c['site']['longitude']:.2f}°), D/P = {c['spacing']:.3f} "
-                  f"(pitch {c['pitch_mm']:.1f} mm)", "",
-                  "| figure | E_bio (MJ) | share of the ceiling |", "|---|---|---|",
-                  f"| ceiling E_bio* | {qs['ceiling_J']:.1f} | 100 % |",
-                  f"| net ceiling (3.5 W / {LOW_POWER_W} W) | {qs['net_ceiling_J']:.1f} / "
-                  f"{qs['net_ceiling_low_power_J']:.1f} | |",
-                  f"| A* at {c['astar_tilt_deg']:.1f}° (quasi-static) | {qs['astar_J']:.1f} | "
-                  f"{100 * qs['astar_J'] / qs['ceiling_J']:.1f} % |",
-                  f"| horizontal (quasi-static) | {qs['horizontal_J']:.1f} | "
-                  f"{100 * qs['horizontal_J'] / qs['ceiling_J']:.1f} % |",
-                  f"| latitude tilt {c['latitude_tilt_deg']:.1f}° = Baseline A (quasi-static) | "
-                  f"{qs['latitude_J']:.1f} | {100 * qs['latitude_J'] / qs['ceiling_J']:.1f} % |", "",
-                  f"The FMU run at A* gives {st['Astar']['E_bio_MJ']:.2f} MJ, "
-                  f"{c['astar_fmu_vs_quasi_static_pct']:+.3f} % from the quasi-static figure.", "",
-                  "| strategy | E_bio (MJ) | % of ceiling | E_drive (MJ) | E_net sun up / whole run "
-                  "/ sleep / low power (MJ) | gain over A* sun up / whole / sleep / low power | "
-                  "break-even P_standby sun up / whole / sleep | H_over (kJ/m²) | t_moving (h) | "
-                  "switches |", "|---|---|---|---|---|---|---|---|---|---|"]
+        lines += [
+            f"## {c['weather_file']} ({c['site']['latitude']:.2f}°, "
+            f"{c['site']['longitude']:.2f}°), D/P = {c['spacing']:.3f} "
+            f"(pitch {c['pitch_mm']:.1f} mm)",
+            "",
+            "| figure | E_bio (MJ) | share of the ceiling |",
+            "|---|---|---|",
+            f"| ceiling E_bio* | {qs['ceiling_J']:.1f} | 100 % |",
+            f"| net ceiling (3.5 W / {LOW_POWER_W} W) | {qs['net_ceiling_J']:.1f} / "
+            f"{qs['net_ceiling_low_power_J']:.1f} | |",
+            f"| A* at {c['astar_tilt_deg']:.1f}° (quasi-static) | {qs['astar_J']:.1f} | "
+            f"{100 * qs['astar_J'] / qs['ceiling_J']:.1f} % |",
+            f"| horizontal (quasi-static) | {qs['horizontal_J']:.1f} | "
+            f"{100 * qs['horizontal_J'] / qs['ceiling_J']:.1f} % |",
+            f"| latitude tilt {c['latitude_tilt_deg']:.1f}° = Baseline A (quasi-static) | "
+            f"{qs['latitude_J']:.1f} | {100 * qs['latitude_J'] / qs['ceiling_J']:.1f} % |",
+            "",
+            f"The FMU run at A* gives {st['Astar']['E_bio_MJ']:.2f} MJ, "
+            f"{c['astar_fmu_vs_quasi_static_pct']:+.3f} % from the quasi-static figure.",
+            "",
+            "| strategy | E_bio (MJ) | % of ceiling | E_drive (MJ) | E_net sun up / whole run "
+            "/ sleep / low power (MJ) | gain over A* sun up / whole / sleep / low power | "
+            "break-even P_standby sun up / whole / sleep | H_over (kJ/m²) | t_moving (h) | "
+            "switches |",
+            "|---|---|---|---|---|---|---|---|---|---|",
+        ]
         for name in ("Astar", *TRACKERS):
             if name not in st:
                 continue
@@ -283,23 +379,42 @@ def report(s: dict, figures: list[str], wall_s: float | None = None) -> str:
                 nets = f"{net['fixed']:.1f} (no standby)"
                 gains, bes = "—", "—"
             else:
-                nets = " / ".join(_f(net.get(m)) for m in ("sun_up", "whole_run", "sleep_when_idle",
-                                                           "sun_up_low_power"))
-                gains = " / ".join(_f(gain.get(m), "{:+.1f} %") for m in
-                                   ("sun_up", "whole_run", "sleep_when_idle", "sun_up_low_power"))
-                bes = " / ".join(_breakeven_text(be[m]) if m in be else "n/a"
-                                 for m in ("sun_up", "whole_run", "sleep_when_idle"))
-            lines.append(f"| {LABELS[name]} | {x['E_bio_MJ']:.2f} | {x['pct_of_ceiling']:.2f} % | "
-                         f"{x['E_drive_MJ']:.2f} | {nets} | {gains} | {bes} | "
-                         f"{x['H_over_kJ_m2']:.0f} | {x['t_moving_h']:.1f} | {x['switches']:.0f} |")
+                nets = " / ".join(
+                    _f(net.get(m))
+                    for m in ("sun_up", "whole_run", "sleep_when_idle", "sun_up_low_power")
+                )
+                gains = " / ".join(
+                    _f(gain.get(m), "{:+.1f} %")
+                    for m in ("sun_up", "whole_run", "sleep_when_idle", "sun_up_low_power")
+                )
+                bes = " / ".join(
+                    _breakeven_text(be[m]) if m in be else "n/a"
+                    for m in ("sun_up", "whole_run", "sleep_when_idle")
+                )
+            lines.append(
+                f"| {LABELS[name]} | {x['E_bio_MJ']:.2f} | {x['pct_of_ceiling']:.2f} % | "
+                f"{x['E_drive_MJ']:.2f} | {nets} | {gains} | {bes} | "
+                f"{x['H_over_kJ_m2']:.0f} | {x['t_moving_h']:.1f} | {x['switches']:.0f} |"
+            )
         best = c["best_tracker"]
         pays = c["tracking_pays"]
-        lines += ["", f"Per m² of culture (A = {c['area_m2']:g} m²) and of land (A·P/D = {c['land_m2']:.1f} m²): "
-                  + "; ".join(f"{LABELS[n]} {x['E_net_per_m2_culture_MJ']:.1f} / "
-                              f"{x['E_net_per_m2_land_MJ']:.1f} MJ/m²" for n, x in st.items()) + ".", ""]
-        verdict = ("**Tracking pays here** with the paper's 3.5 W standby"
-                   if pays["paper_standby"] else
-                   "**No tracker strategy beats A\\* here** with the paper's 3.5 W standby")
+        lines += [
+            "",
+            f"Per m² of culture (A = {c['area_m2']:g} m²) and of land (A·P/D = {c['land_m2']:.1f} "
+            "m²): "
+            + "; ".join(
+                f"{LABELS[n]} {x['E_net_per_m2_culture_MJ']:.1f} / "
+                f"{x['E_net_per_m2_land_MJ']:.1f} MJ/m²"
+                for n, x in st.items()
+            )
+            + ".",
+            "",
+        ]
+        verdict = (
+            "**Tracking pays here** with the paper's 3.5 W standby"
+            if pays["paper_standby"]
+            else "**No tracker strategy beats A\\* here** with the paper's 3.5 W standby"
+        )
         low = c["best_tracker_low_power"]
         mode_text = {"sun_up": "electronics asleep at night", "sleep_when_idle": "asleep when idle"}
         lines.append(
@@ -310,27 +425,36 @@ def report(s: dict, figures: list[str], wall_s: float | None = None) -> str:
             f"Even the ceiling, net of the least standby, is "
             f"{c['net_ceiling_gain_over_Astar_pct']:+.1f} % (3.5 W) and "
             f"{c['net_ceiling_low_power_gain_over_Astar_pct']:+.1f} % ({LOW_POWER_W} W) over A*: "
-            "no controller of any kind can do better.")
+            "no controller of any kind can do better."
+        )
         canyon = 100.0 * (1.0 - c["beam_time_h"] / c["sun_up_h"]) if c["sun_up_h"] else math.nan
-        lines += ["", f"Why: the canyon factor (section 3, the paper's, a function of the sun's "
-                  f"altitude applied alike to every mount) blocks all beam below "
-                  f"{math.degrees(math.atan(c['spacing'])):.1f}° altitude at this spacing, so of "
-                  f"the {c['sun_up_h']:.0f} h with the sun up only {c['beam_time_h']:.0f} h have "
-                  f"any beam ({_f(canyon, '{:.0f}')} % have none): there a sun-facing tracker gains "
-                  "nothing over a flat array, which sees more of the sky, and the culture saturates "
-                  "at 450 W/m², so concentrating the beam buys little. A tracker pays only where "
-                  "the beam is unblocked often and the standby is small.", ""]
+        lines += [
+            "",
+            f"Why: the canyon factor (section 3, the paper's, a function of the sun's "
+            f"altitude applied alike to every mount) blocks all beam below "
+            f"{math.degrees(math.atan(c['spacing'])):.1f}° altitude at this spacing, so of "
+            f"the {c['sun_up_h']:.0f} h with the sun up only {c['beam_time_h']:.0f} h have "
+            f"any beam ({_f(canyon, '{:.0f}')} % have none): there a sun-facing tracker gains "
+            "nothing over a flat array, which sees more of the sky, and the culture saturates "
+            "at 450 W/m², so concentrating the beam buys little. A tracker pays only where "
+            "the beam is unblocked often and the standby is small.",
+            "",
+        ]
         if c["exceeding_the_ceiling"]:
             lines.append(f"**Check failed:** {c['exceeding_the_ceiling']} exceed the ceiling.")
     chk = s.get("breakeven_check") or {}
     if "note" in chk:
         lines += ["## Break-even check", "", f"Not run: {chk['note']}.", ""]
     elif chk:
-        lines += ["## Break-even check", "",
-                  f"{LABELS[chk['strategy']]} at {chk['case']} run with P_standby = "
-                  f"{chk['P_standby_W']:.4f} W (the derived break-even, sun-up standby): E_net "
-                  f"{chk['E_net_MJ']:.4f} MJ against A*'s {chk['E_net_Astar_MJ']:.4f} MJ "
-                  f"({chk['rel_diff']:.1e} relative).", ""]
+        lines += [
+            "## Break-even check",
+            "",
+            f"{LABELS[chk['strategy']]} at {chk['case']} run with P_standby = "
+            f"{chk['P_standby_W']:.4f} W (the derived break-even, sun-up standby): E_net "
+            f"{chk['E_net_MJ']:.4f} MJ against A*'s {chk['E_net_Astar_MJ']:.4f} MJ "
+            f"({chk['rel_diff']:.1e} relative).",
+            "",
+        ]
     lines += ["## Figures", ""] + [f"![{f}]({f})" for f in figures] + [""]
     if wall_s is not None:
         lines += [f"Run time: {wall_s:.0f} s on this machine ({os.cpu_count()} cores).", ""]
@@ -339,13 +463,21 @@ def report(s: dict, figures: list[str], wall_s: float | None = None) -> str:
 
 def figures(s: dict, out: Path) -> list[str]:
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     files = sorted({c["weather_file"] for c in s["cases"]})
-    fig, axes = plt.subplots(1, len(files), figsize=(6 * len(files), 5.6), squeeze=False, sharey=True)
-    colors = {"B": "tab:blue", "dual": "tab:orange", "diffopt": "tab:green",
-              "diffopt_db_sleep": "tab:red"}
-    for ax, f in zip(axes[0], files):
+    fig, axes = plt.subplots(
+        1, len(files), figsize=(6 * len(files), 5.6), squeeze=False, sharey=True
+    )
+    colors = {
+        "B": "tab:blue",
+        "dual": "tab:orange",
+        "diffopt": "tab:green",
+        "diffopt_db_sleep": "tab:red",
+    }
+    for ax, f in zip(axes[0], files, strict=False):
         cs = sorted((c for c in s["cases"] if c["weather_file"] == f), key=lambda c: c["spacing"])
         x = [c["spacing"] for c in cs]
         for name, col in colors.items():
@@ -353,12 +485,28 @@ def figures(s: dict, out: Path) -> list[str]:
                 continue
             g = [c["strategies"][name]["headline"] for c in cs]
             ax.plot(x, [v["gain_pct"] for v in g], "-o", color=col, label=f"{LABELS[name]}, 3.5 W")
-            ax.plot(x, [v["gain_low_power_pct"] for v in g], "--o", color=col, alpha=0.7,
-                    label=f"{LABELS[name]}, {LOW_POWER_W} W")
-        ax.plot(x, [c["net_ceiling_gain_over_Astar_pct"] for c in cs], ":", color="k",
-                label="net ceiling (§13: standby whenever there is a beam), 3.5 W")
-        ax.plot(x, [c["net_ceiling_low_power_gain_over_Astar_pct"] for c in cs], "-.", color="k",
-                label=f"net ceiling (§13), {LOW_POWER_W} W")
+            ax.plot(
+                x,
+                [v["gain_low_power_pct"] for v in g],
+                "--o",
+                color=col,
+                alpha=0.7,
+                label=f"{LABELS[name]}, {LOW_POWER_W} W",
+            )
+        ax.plot(
+            x,
+            [c["net_ceiling_gain_over_Astar_pct"] for c in cs],
+            ":",
+            color="k",
+            label="net ceiling (§13: standby whenever there is a beam), 3.5 W",
+        )
+        ax.plot(
+            x,
+            [c["net_ceiling_low_power_gain_over_Astar_pct"] for c in cs],
+            "-.",
+            color="k",
+            label=f"net ceiling (§13), {LOW_POWER_W} W",
+        )
         ax.axhline(0.0, color="k", lw=0.8)
         lo, hi = ax.get_ylim()
         ax.axhspan(0.0, max(hi, 1.0), color="tab:green", alpha=0.08)
@@ -381,17 +529,28 @@ def figures(s: dict, out: Path) -> list[str]:
 
 # --------------------------------------------------------------------------- study
 
-def run_study(weather_files: list[Path] | None = None, spacings=SPACINGS, sets: list[str] | None = None,
-              days: int = 365, out: Path = OUT, workers: int = 2, write: bool = True,
-              check_breakeven: bool = True, scheduler: str | None = None,
-              resume: Path | None = None) -> dict:
+
+def run_study(
+    weather_files: list[Path] | None = None,
+    spacings=SPACINGS,
+    sets: list[str] | None = None,
+    days: int = 365,
+    out: Path = OUT,
+    workers: int = 2,
+    write: bool = True,
+    check_breakeven: bool = True,
+    scheduler: str | None = None,
+    resume: Path | None = None,
+) -> dict:
     """Run the study; write REPORT.md, summary.json and the figure into ``out``."""
     t0 = time.perf_counter()
     if not 1 <= days <= 365:
         raise ValueError(f"--days = {days}: 1 to 365")
     for dp in spacings:
         if not 0.0 < dp < 1.0:
-            raise ValueError(f"--spacing {dp}: D/P must be in (0, 1) (tubes narrower than their pitch)")
+            raise ValueError(
+                f"--spacing {dp}: D/P must be in (0, 1) (tubes narrower than their pitch)"
+            )
     sets = list(sets or [])
     groups = _split_sets(sets)
     files = [Path(f).resolve() for f in (weather_files or pvlib_tmy3_files())]
@@ -407,14 +566,23 @@ def run_study(weather_files: list[Path] | None = None, spacings=SPACINGS, sets: 
         check_site(groups["plant"], weather["site"], f)
         for dp in spacings:
             qs = quasi_static(weather, dp, groups["plant"], days)
-            cases.append({"key": _key(f, dp), "weather_file": str(f), "site": weather["site"], "qs": qs})
+            cases.append(
+                {"key": _key(f, dp), "weather_file": str(f), "site": weather["site"], "qs": qs}
+            )
     items = tasks(cases, sets, days)
     # Longest first: the trackers, then the fixed mounts.
     order = sorted(range(len(items)), key=lambda i: items[i]["config"] == "A")
-    done = _execute(design_task, [items[i] for i in order], paths, workers, "design",
-                    scheduler=scheduler, resume=resume)
+    done = _execute(
+        design_task,
+        [items[i] for i in order],
+        paths,
+        workers,
+        "design",
+        scheduler=scheduler,
+        resume=resume,
+    )
     results = [None] * len(items)
-    for i, r in zip(order, done):
+    for i, r in zip(order, done, strict=False):
         results[i] = r
     s = summarise(cases, results, None)
     check = _check_breakeven(s, cases, sets, days, paths) if check_breakeven else {}
@@ -423,9 +591,23 @@ def run_study(weather_files: list[Path] | None = None, spacings=SPACINGS, sets: 
     if write:
         # The runs' totals as well, so the summary and report can be made again from
         # them (``report_from``) without running the year again.
-        _write(Path(out) / "runs.json", json.dumps(_clean(_portable(
-            {"cases": cases, "results": results, "breakeven_check": check, "wall_s": wall})),
-            indent=1) + "\n")
+        _write(
+            Path(out) / "runs.json",
+            json.dumps(
+                _clean(
+                    _portable(
+                        {
+                            "cases": cases,
+                            "results": results,
+                            "breakeven_check": check,
+                            "wall_s": wall,
+                        }
+                    )
+                ),
+                indent=1,
+            )
+            + "\n",
+        )
         write_outputs(s, Path(out), wall)
     s["wall_s"] = wall
     return s
@@ -467,7 +649,7 @@ def _check_breakeven(s: dict, cases: list[dict], sets: list[str], days: int, pat
     """Run the tracker case with the highest positive sun-up break-even at that P_standby:
     its E_net must equal A*'s (E_net is linear in P_standby along a fixed trajectory)."""
     best = None
-    for c, case in zip(s["cases"], cases):
+    for c, case in zip(s["cases"], cases, strict=False):
         for name in ("B", "dual", "diffopt"):
             w = c["strategies"][name]["breakeven_P_standby_W"]["sun_up"]
             if w > 0 and (best is None or w > best[0]):
@@ -476,13 +658,28 @@ def _check_breakeven(s: dict, cases: list[dict], sets: list[str], days: int, pat
         return {"note": "no tracker strategy breaks even at any positive standby power"}
     w, name, c, case = best
     config, extra, mode = TRACKERS[name]
-    item = {"days": days, "start_day": 0, "case": case["key"], "weather_file": case["weather_file"],
-            "config": config, "strategy": name, "standby_mode": mode,
-            "set": sets + [f"plant.array.P={case['qs']['pitch_mm']!r}", f"plant.mech.P_standby={w!r}"] + extra}
+    item = {
+        "days": days,
+        "start_day": 0,
+        "case": case["key"],
+        "weather_file": case["weather_file"],
+        "config": config,
+        "strategy": name,
+        "standby_mode": mode,
+        "set": sets
+        + [f"plant.array.P={case['qs']['pitch_mm']!r}", f"plant.mech.P_standby={w!r}"]
+        + extra,
+    }
     r = design_task(item, paths)
     e_net, e_astar = r["totals"]["E_net"], c["strategies"]["Astar"]["E_net_MJ"]["fixed"] * 1e6
-    return {"strategy": name, "case": case["key"], "P_standby_W": w, "E_net_MJ": e_net / 1e6,
-            "E_net_Astar_MJ": e_astar / 1e6, "rel_diff": abs(e_net - e_astar) / e_astar}
+    return {
+        "strategy": name,
+        "case": case["key"],
+        "P_standby_W": w,
+        "E_net_MJ": e_net / 1e6,
+        "E_net_Astar_MJ": e_astar / 1e6,
+        "rel_diff": abs(e_net - e_astar) / e_astar,
+    }
 
 
 def main(args) -> int:
@@ -491,17 +688,26 @@ def main(args) -> int:
         print(f"summary and report made again from {Path(args.out or OUT) / 'runs.json'}")
         return 0
     try:
-        s = run_study(args.weather, tuple(args.spacing or SPACINGS), args.set, args.days,
-                      Path(args.out or OUT), args.workers, scheduler=args.scheduler,
-                      resume=args.resume)
+        s = run_study(
+            args.weather,
+            tuple(args.spacing or SPACINGS),
+            args.set,
+            args.days,
+            Path(args.out or OUT),
+            args.workers,
+            scheduler=args.scheduler,
+            resume=args.resume,
+        )
     except (ValueError, FileNotFoundError) as err:
         print(f"design: {err}", file=sys.stderr)
         return 2
     for c in s["cases"]:
         st = c["strategies"]
-        print(f"{c['weather_file']} D/P {c['spacing']:.3f}: ceiling "
-              f"{c['quasi_static_MJ']['ceiling_J']:.1f} MJ, A* {c['astar_tilt_deg']:.1f} deg "
-              f"{st['Astar']['E_net_MJ']['fixed']:.1f} MJ; "
-              + ", ".join(f"{n} {st[n]['headline']['gain_pct']:+.1f} %" for n in TRACKERS))
+        print(
+            f"{c['weather_file']} D/P {c['spacing']:.3f}: ceiling "
+            f"{c['quasi_static_MJ']['ceiling_J']:.1f} MJ, A* {c['astar_tilt_deg']:.1f} deg "
+            f"{st['Astar']['E_net_MJ']['fixed']:.1f} MJ; "
+            + ", ".join(f"{n} {st[n]['headline']['gain_pct']:+.1f} %" for n in TRACKERS)
+        )
     print(f"wall time {s['wall_s']:.1f} s -> {args.out or OUT}")
     return 0

@@ -19,17 +19,31 @@ from pathlib import Path
 
 import numpy as np
 
-from . import figures
+from ..common import (
+    LABELS,
+    PAPER,
+    REPO,
+    THERMAL_FMU,
+    WEATHER_FMU,
+    Result,
+    fmt_or_na,
+    gain_pct,
+    write_atomic,
+)
 from ..engine import interface
-from ..common import LABELS, PAPER, REPO, THERMAL_FMU, WEATHER_FMU, Result, fmt_or_na, gain_pct, write_atomic
 from ..engine.master import FmuFiles, Options, run
 from ..engine.sweep import run_tasks, tasks_for_all
+from . import figures
 
 OUT = REPO / "results" / "design_day"
 
 
-def simulate_design_day(overrides: dict | None = None, opt: Options | None = None,
-                        backend: str = "fmu", workers: int = 2) -> dict[str, Result]:
+def simulate_design_day(
+    overrides: dict | None = None,
+    opt: Options | None = None,
+    backend: str = "fmu",
+    workers: int = 2,
+) -> dict[str, Result]:
     """The three configurations, recorded at every communication point."""
     opt = opt or Options(record=True)
     res = run_tasks(tasks_for_all("day", overrides, opt), backend, workers, label="design day")
@@ -66,42 +80,76 @@ def dose_reduction_pct(dual: Result, b: Result) -> float:
     return 100.0 * (1.0 - dual.H_over / b.H_over)
 
 
-def budget_rows(res: dict[str, Result], eta: float, band: float | None = None) -> list[tuple[str, str, str]]:
+def budget_rows(
+    res: dict[str, Result], eta: float, band: float | None = None
+) -> list[tuple[str, str, str]]:
     """(quantity, ours, paper) rows of the daily budget table.  The paper column says where
     each figure comes from: printed in the paper, implied by it, or none (only ours)."""
     a, b, d = res["A"], res["B"], res["dual"]
     band = value(None, "plant", "bio.exposure_band") if band is None else band
     a_implied = PAPER["E_net_A_implied"][0]
     rows = []
-    for q, attr in (("gross biological output", "E_bio"), ("standby loss", "E_standby"),
-                    ("driving loss", "E_drive"), ("net yield", "E_net")):
-        paper = {"E_standby": "126.0 kJ (trackers; paper)",
-                 "E_net": f"1482.6 kJ (dual; paper), {a_implied:.1f} kJ (A; implied by +6.3 %)"
-                 }.get(attr, "- (not printed)")
+    for q, attr in (
+        ("gross biological output", "E_bio"),
+        ("standby loss", "E_standby"),
+        ("driving loss", "E_drive"),
+        ("net yield", "E_net"),
+    ):
+        paper = {
+            "E_standby": "126.0 kJ (trackers; paper)",
+            "E_net": f"1482.6 kJ (dual; paper), {a_implied:.1f} kJ (A; implied by +6.3 %)",
+        }.get(attr, "- (not printed)")
         ours = " / ".join(f"{getattr(r, attr) / 1e3:.1f}" for r in (a, b, d)) + " kJ"
         rows.append((q + " (A / B / dual)", ours, paper))
     rows += [
-        ("dual-mode gain over A", fmt_or_na(gain_pct(d.E_net, a.E_net), "{:+.2f} %"),
-         f"{PAPER['gain_vs_A'][0]:+.1f} % (paper)"),
-        ("dual-mode gain over B", fmt_or_na(gain_pct(d.E_net, b.E_net), "{:+.2f} %"),
-         f"{PAPER['gain_vs_B'][0]:+.1f} % (paper)"),
-        (DOSE_LABEL + " (A / B / dual)",
-         " / ".join(f"{r.H_over / 1e3:.1f}" for r in (a, b, d)) + " kJ/m²", "- (not printed)"),
-        ("dose reduction, dual vs B", fmt_or_na(dose_reduction_pct(d, b), "{:.1f} %"), "- (not printed)"),
-        (T_BAND_LABEL.format(band=band) + " (A / B / dual)",
-         " / ".join(f"{r.t_over_band / 3600:.2f}" for r in (a, b, d)) + " h", "- (not printed)"),
-        (T_OVER_LABEL + " (A / B / dual)",
-         " / ".join(f"{r.t_over / 3600:.2f}" for r in (a, b, d)) + " h",
-         "- / 5.28 / 3.08 h (paper; A not printed)"),
+        (
+            "dual-mode gain over A",
+            fmt_or_na(gain_pct(d.E_net, a.E_net), "{:+.2f} %"),
+            f"{PAPER['gain_vs_A'][0]:+.1f} % (paper)",
+        ),
+        (
+            "dual-mode gain over B",
+            fmt_or_na(gain_pct(d.E_net, b.E_net), "{:+.2f} %"),
+            f"{PAPER['gain_vs_B'][0]:+.1f} % (paper)",
+        ),
+        (
+            DOSE_LABEL + " (A / B / dual)",
+            " / ".join(f"{r.H_over / 1e3:.1f}" for r in (a, b, d)) + " kJ/m²",
+            "- (not printed)",
+        ),
+        (
+            "dose reduction, dual vs B",
+            fmt_or_na(dose_reduction_pct(d, b), "{:.1f} %"),
+            "- (not printed)",
+        ),
+        (
+            T_BAND_LABEL.format(band=band) + " (A / B / dual)",
+            " / ".join(f"{r.t_over_band / 3600:.2f}" for r in (a, b, d)) + " h",
+            "- (not printed)",
+        ),
+        (
+            T_OVER_LABEL + " (A / B / dual)",
+            " / ".join(f"{r.t_over / 3600:.2f}" for r in (a, b, d)) + " h",
+            "- / 5.28 / 3.08 h (paper; A not printed)",
+        ),
         ("mode switches (dual)", f"{d.switches}", "2 (paper)"),
         ("Mode II duration", f"{d.mode2_time / 3600:.2f} h", "5.28 h (paper)"),
         ("noon peak of I_eff (dual)", f"{d.I_eff_peak:.1f} W/m²", "571 W/m² (paper)"),
-        ("duty cycle t_moving/run (B / dual)",
-         f"{100 * b.duty_cycle:.2f} / {100 * d.duty_cycle:.2f} %", "0.21 % (paper)"),
-        ("peak driving power, electrical (B / dual)",
-         f"{b.P_drive_peak:.2f} / {d.P_drive_peak:.2f} W", "- (not printed)"),
-        ("peak driving power, mechanical (B / dual)",
-         f"{eta * b.P_drive_peak:.2f} / {eta * d.P_drive_peak:.2f} W", "9.5 W (paper)"),
+        (
+            "duty cycle t_moving/run (B / dual)",
+            f"{100 * b.duty_cycle:.2f} / {100 * d.duty_cycle:.2f} %",
+            "0.21 % (paper)",
+        ),
+        (
+            "peak driving power, electrical (B / dual)",
+            f"{b.P_drive_peak:.2f} / {d.P_drive_peak:.2f} W",
+            "- (not printed)",
+        ),
+        (
+            "peak driving power, mechanical (B / dual)",
+            f"{eta * b.P_drive_peak:.2f} / {eta * d.P_drive_peak:.2f} W",
+            "9.5 W (paper)",
+        ),
     ]
     return rows
 
@@ -116,23 +164,53 @@ def thermal_rows(res: dict[str, Result], t_max: float) -> list[tuple[str, str, s
 
     def each(f, unit):
         return " / ".join(f(r) for r in runs) + unit
-    rows = [("culture peak temperature T_peak (A / B / dual)", each(lambda r: f"{r.T_peak:.2f}", " °C"), beyond),
-            (f"time at or above T_max = {t_max:g} °C (A / B / dual)",
-             each(lambda r: f"{r.t_above_T_max / 3600:.2f}", " h"), beyond),
-            ("mean temperature factor f_T (A / B / dual)", each(lambda r: f"{r.f_T_mean:.4f}", ""), beyond)]
+
+    rows = [
+        (
+            "culture peak temperature T_peak (A / B / dual)",
+            each(lambda r: f"{r.T_peak:.2f}", " °C"),
+            beyond,
+        ),
+        (
+            f"time at or above T_max = {t_max:g} °C (A / B / dual)",
+            each(lambda r: f"{r.t_above_T_max / 3600:.2f}", " h"),
+            beyond,
+        ),
+        (
+            "mean temperature factor f_T (A / B / dual)",
+            each(lambda r: f"{r.f_T_mean:.4f}", ""),
+            beyond,
+        ),
+    ]
     if any(r.E_cool > 0 for r in runs):
-        rows += [("cooling electricity E_cool (A / B / dual)", each(lambda r: f"{r.E_cool / 1e3:.1f}", " kJ"), beyond),
-                 ("system net E_net - E_cool (A / B / dual)", each(lambda r: f"{r.E_system / 1e3:.1f}", " kJ"),
-                  beyond)]
+        rows += [
+            (
+                "cooling electricity E_cool (A / B / dual)",
+                each(lambda r: f"{r.E_cool / 1e3:.1f}", " kJ"),
+                beyond,
+            ),
+            (
+                "system net E_net - E_cool (A / B / dual)",
+                each(lambda r: f"{r.E_system / 1e3:.1f}", " kJ"),
+                beyond,
+            ),
+        ]
     return rows
 
 
-def print_budget(res: dict[str, Result], eta: float, band: float | None = None,
-                 extra: list[tuple[str, str, str]] | None = None) -> None:
+def print_budget(
+    res: dict[str, Result],
+    eta: float,
+    band: float | None = None,
+    extra: list[tuple[str, str, str]] | None = None,
+) -> None:
     rows = budget_rows(res, eta, band) + (extra or [])
     w = max(len(r[0]) for r in rows)
     wo = max(len(r[1]) for r in rows)
-    print(f"\nDaily energy budget, design day (cf. paper Fig. 11)\n{'quantity':<{w}}  {'ours':>{wo}}  paper")
+    print(
+        f"\nDaily energy budget, design day (cf. paper Fig. 11)\n{'quantity':<{w}}  "
+        f"{'ours':>{wo}}  paper"
+    )
     print("-" * (w + wo + 44))
     for q, ours, paper in rows:
         print(f"{q:<{w}}  {ours:>{wo}}  {paper}")
@@ -151,18 +229,23 @@ def write_trajectories(res: dict[str, Result], path: Path) -> Path:
                 cols.append(signal)
                 names.append(f"{c}.{k}")
     buf = io.StringIO()
-    np.savetxt(buf, np.column_stack(cols), delimiter=",", header=",".join(names), comments="", fmt="%.10g")
+    np.savetxt(
+        buf, np.column_stack(cols), delimiter=",", header=",".join(names), comments="", fmt="%.10g"
+    )
     return write_atomic(path, buf.getvalue())
 
 
 def write_figures(res: dict[str, Result], out: Path, overrides: dict | None) -> list[Path]:
-    return [figures.fig7_tracking(res["dual"], out / "fig7_tracking.png"),
-            figures.fig8_irradiance(res, i_sat(overrides), out / "fig8_irradiance.png"),
-            figures.fig11_budget(res, out / "fig11_energy_budget.png")]
+    return [
+        figures.fig7_tracking(res["dual"], out / "fig7_tracking.png"),
+        figures.fig8_irradiance(res, i_sat(overrides), out / "fig8_irradiance.png"),
+        figures.fig11_budget(res, out / "fig11_energy_budget.png"),
+    ]
 
 
-def simulate_coupled(overrides: dict | None, opt: Options, thermal: bool,
-                     weather: Path | str | None) -> dict[str, Result]:
+def simulate_coupled(
+    overrides: dict | None, opt: Options, thermal: bool, weather: Path | str | None
+) -> dict[str, Result]:
     """The three configurations with the thermal and/or weather FMU, one after the other
     through the master.  With weather the window moves to the design day's date
     (``site.day_of_year``) in the weather file's year (t = 0: 1 January 00:00)."""
@@ -170,11 +253,17 @@ def simulate_coupled(overrides: dict | None, opt: Options, thermal: bool,
     if weather is not None:
         day = int(value(overrides, "plant", "site.day_of_year"))
         shift = (day - 1) * 86400.0
-        opt = Options(opt.start + shift, opt.stop + shift, opt.comm_step, opt.plant_substeps, opt.record)
+        opt = Options(
+            opt.start + shift, opt.stop + shift, opt.comm_step, opt.plant_substeps, opt.record
+        )
         overrides.setdefault("weather", {})["file"] = str(Path(weather).resolve())
-        overrides["plant"] = {k: v for k, v in overrides.get("plant", {}).items() if k != "site.day_of_year"}
-    files = FmuFiles(weather=WEATHER_FMU if weather is not None else None,
-                     thermal=THERMAL_FMU if thermal else None)
+        overrides["plant"] = {
+            k: v for k, v in overrides.get("plant", {}).items() if k != "site.day_of_year"
+        }
+    files = FmuFiles(
+        weather=WEATHER_FMU if weather is not None else None,
+        thermal=THERMAL_FMU if thermal else None,
+    )
     try:
         return {c: run(files, c, overrides, opt) for c in ("A", "B", "dual")}
     finally:
@@ -184,6 +273,7 @@ def simulate_coupled(overrides: dict | None, opt: Options, thermal: bool,
 def fig_thermal(res: dict[str, Result], t_max: float, path: Path) -> Path:
     """Culture temperature T(t) and temperature factor f_T(t) of the three strategies."""
     import matplotlib.pyplot as plt
+
     fig, (ax_t, ax_f) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
     for c in ("A", "B", "dual"):
         tr = res[c].traj
@@ -202,9 +292,15 @@ def fig_thermal(res: dict[str, Result], t_max: float, path: Path) -> Path:
     return figures._save(fig, path)
 
 
-def main(overrides: dict | None = None, opt: Options | None = None, backend: str = "fmu",
-         out: Path = OUT, workers: int = 2, thermal: bool = False,
-         weather: Path | str | None = None) -> dict[str, Result]:
+def main(
+    overrides: dict | None = None,
+    opt: Options | None = None,
+    backend: str = "fmu",
+    out: Path = OUT,
+    workers: int = 2,
+    thermal: bool = False,
+    weather: Path | str | None = None,
+) -> dict[str, Result]:
     coupled = thermal or weather is not None
     if coupled and backend != "fmu":
         raise ValueError("--thermal and --weather need the FMU backend")
@@ -213,8 +309,12 @@ def main(overrides: dict | None = None, opt: Options | None = None, backend: str
     else:
         res = simulate_design_day(overrides, opt, backend, workers)
     t_max = value(overrides, "thermal", "T_max") if thermal else math.nan
-    print_budget(res, eta_drive(overrides), value(overrides, "plant", "bio.exposure_band"),
-                 thermal_rows(res, t_max) if thermal else None)
+    print_budget(
+        res,
+        eta_drive(overrides),
+        value(overrides, "plant", "bio.exposure_band"),
+        thermal_rows(res, t_max) if thermal else None,
+    )
     csv = write_trajectories(res, out / "trajectories.csv")
     figs = write_figures(res, out, overrides)
     if thermal:
