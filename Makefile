@@ -13,6 +13,8 @@ APT_PKGS := libclang-dev valgrind libtbb12 gcc-mingw-w64-x86-64 wine64 gcc-aarch
 FMUS    := target/fmu/BpvPlant.fmu target/fmu/BpvController.fmu
 WIN_TARGET := x86_64-pc-windows-gnu
 ARM_TARGET := aarch64-unknown-linux-gnu
+# The cargo package of the Rust year master (as YEAR_PACKAGE in experiments/studies/year/tasks.py).
+YEAR_PACKAGE := importer-tests
 SUDO    := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
 .PHONY: all run paper year year-thermal sites design test bench fuzz windows fmus deps venv lint rust-test py-test clean
@@ -31,25 +33,25 @@ paper: deps venv fmus
 ## The year-round study at Greensboro (pvlib's TMY3 file): A, B and dual-mode for 365
 ## days through the Rust year master, results/year/.
 year: deps venv fmus
-	$(CARGO) build --release -q -p importer-tests --bin year
+	$(CARGO) build --release -q -p $(YEAR_PACKAGE) --bin year
 	$(PY) -m experiments year
 
 ## The year with BpvThermal coupled (f_T -> bio_scale), without and with cooling:
 ## results/year/thermal/ and results/year/thermal_cooling/.
 year-thermal: deps venv fmus
-	$(CARGO) build --release -q -p importer-tests --bin year
+	$(CARGO) build --release -q -p $(YEAR_PACKAGE) --bin year
 	$(PY) -m experiments year --thermal --no-diffuse-runs --out results/year/thermal
 	$(PY) -m experiments year --thermal --cooling --no-diffuse-runs --out results/year/thermal_cooling
 
 ## The year at each of pvlib's TMY3 sites: results/sites/.
 sites: deps venv fmus
-	$(CARGO) build --release -q -p importer-tests --bin year
+	$(CARGO) build --release -q -p $(YEAR_PACKAGE) --bin year
 	$(PY) -m experiments sites
 
 ## Should the array track? The ceiling, the best fixed tilt and every strategy per site
 ## and tube spacing (MODEL.md section 13): results/design/.
 design: deps venv fmus
-	$(CARGO) build --release -q -p importer-tests --bin year
+	$(CARGO) build --release -q -p $(YEAR_PACKAGE) --bin year
 	$(PY) -m experiments design
 
 ## Every test: formatting and lints (Rust and Python), Rust unit and black-box tests, FMPy tests.
@@ -61,7 +63,7 @@ test: deps venv lint fmus rust-test py-test
 ## workers, local and Dask). Prints figures, asserts nothing.
 bench: deps venv fmus
 	$(CARGO) run --release -q -p importer-tests --bin bench -- --json target/bench/rust.json
-	$(CARGO) build --release -q -p importer-tests --bin year
+	$(CARGO) build --release -q -p $(YEAR_PACKAGE) --bin year
 	$(PY) -m experiments bench --rust-json target/bench/rust.json --paper --scaling --year --design
 
 ## Longer property-based fuzzing than the bounded run in `make test`.

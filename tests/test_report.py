@@ -19,7 +19,7 @@ from pathlib import Path
 import pytest
 
 from experiments.engine.master import Options, merge, run
-from experiments.engine.sweep import run_tasks, tasks_for_all
+from experiments.engine.sweep import run_unique, tasks_for_all
 from experiments.studies import paper, practitioner
 
 REPO = Path(__file__).resolve().parent.parent
@@ -46,10 +46,9 @@ def study(plant_fmu, controller_fmu) -> dict:
         + tasks_for_all("pmax", merge(base, {"plant": {"bio.P_max": paper.PMAX_LOW}}), sweep)
         + practitioner.tasks(base, window, REDUCED)
     )
-    tasks, alias = practitioner.dedupe(first)
-    res = practitioner.expand(run_tasks(tasks, "fmu", 2, label="report"), alias)
-    second, alias2 = practitioner.dedupe(practitioner.verify_tasks(res, base, window, REDUCED))
-    res.update(practitioner.expand(run_tasks(second, "fmu", 2, label="verify"), alias2))
+    res, _ = run_unique(first, "fmu", 2, label="report")
+    second = practitioner.verify_tasks(res, base, window, REDUCED)
+    res.update(run_unique(second, "fmu", 2, label="verify")[0])
     return practitioner.summarise(res, base, REDUCED)
 
 

@@ -15,6 +15,7 @@ from pathlib import Path
 
 import pytest
 
+from experiments.engine.executor import execute
 from experiments.engine.master import FmuFiles, Options, run
 from experiments.studies import year
 
@@ -336,10 +337,10 @@ def test_year_tasks_on_a_dask_cluster_give_the_same_results(paths, tmp_path):
         {"config": c, "days": 2, "start_day": 170, "standby_mode": 2, "set": []}
         for c in ("A", "dual")
     ]
-    local = year._execute(year.year_task, items, paths, 2, "local")
+    local = execute(year.year_task, items, files=paths, label="local", threads=True)
     resume = tmp_path / "year.jsonl"
-    dask = year._execute(
-        year.year_task, items, paths, 2, "dask", scheduler="local:2", resume=resume
+    dask = execute(
+        year.year_task, items, files=paths, label="dask", scheduler="local:2", resume=resume
     )
     for r in local + dask:
         assert r.pop("wall_s") > 0  # the only field that may differ

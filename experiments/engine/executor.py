@@ -28,6 +28,7 @@ the same files) are not run again.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import hashlib
 import importlib
 import io
@@ -36,12 +37,19 @@ import multiprocessing as mp
 import os
 import sys
 import tempfile
+import threading
 import time
 import uuid
 import zipfile
 from collections import deque
 from collections.abc import Callable, Iterable
-from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures import (
+    FIRST_COMPLETED,
+    ProcessPoolExecutor,
+    ThreadPoolExecutor,
+    as_completed,
+    wait,
+)
 from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
 from typing import Any
@@ -56,8 +64,10 @@ RETRIES = 2
 class Progress:
     """One text progress bar on stderr: ``label [#####.....] 12/63 4.1 s ETA 9 s``.
 
-    ``skipped`` tasks (already done, from a resume file) count as done but not towards
-    the rate the ETA is estimated from.
+    It counts units: one per task, or what ``execute(units=...)`` gives each (a year run
+    counts its days).  ``skipped`` units (tasks already done, from a resume file) count as
+    done but not towards the rate the ETA is estimated from.  Safe to advance from several
+    threads; redrawn when the percentage changes, so thousands of units cost nothing.
     """
 
     def __init__(
@@ -66,13 +76,19 @@ class Progress:
         self.total, self.label, self.width, self.stream = total, label, width, stream
         self.skipped = skipped
         self.done, self.t0 = skipped, time.perf_counter()
+        self._lock = threading.Lock()
+        self._shown = -1
         self._draw()
 
     def advance(self, n: int = 1) -> None:
-        self.done += n
-        self._draw()
+        with self._lock:
+            self.done += n
+            pct = 100 * self.done // max(1, self.total)
+            if pct != self._shown or self.done >= self.total:
+                self._draw()
 
     def _draw(self) -> None:
+        self._shown = 100 * self.done // max(1, self.total)
         filled = self.width * self.done // max(1, self.total)
         bar = "#" * filled + "." * (self.width - filled)
         elapsed = time.perf_counter() - self.t0
@@ -87,6 +103,33 @@ class Progress:
             f"\r{self.label} [{bar}] {self.done}/{self.total} {elapsed:5.1f} s{eta}{end}"
         )
         self.stream.flush()
+
+
+# --------------------------------------------------------------------------- sub-task progress
+
+#: (process, thread) -> the reporter of the task running there, while one runs in this
+#: process (on threads, or ``workers <= 1``).
+_reporters: dict[tuple[int, int], Callable[[int], None]] = {}
+
+
+def report_progress(n: int = 1) -> None:
+    """``n`` units of the running task done (a year run's days, as its master reports
+    them).  Where the task runs in the study's process the bar moves now; in a worker
+    process or on Dask this does nothing, and the bar moves by the task's units when its
+    result arrives."""
+    hook = _reporters.get((os.getpid(), threading.get_ident()))
+    if hook is not None:
+        hook(n)
+
+
+def _reporting(fn, i: int, item, paths, report: Callable[[int, int], None]):
+    """``fn(item, paths)`` with its progress reports going to ``report(i, n)``."""
+    me = (os.getpid(), threading.get_ident())
+    _reporters[me] = functools.partial(report, i)
+    try:
+        return fn(item, paths)
+    finally:
+        del _reporters[me]
 
 
 # --------------------------------------------------------------------------- failures
@@ -209,6 +252,8 @@ def execute(
     resume: Path | None = None,
     key: Callable | None = None,
     retries: int = RETRIES,
+    threads: bool = False,
+    units: Callable | None = None,
 ) -> list:
     """Run ``fn(item, paths)`` for every item; the results in item order.
 
@@ -216,6 +261,12 @@ def execute(
     be picklable (a module-level function or a ``functools.partial`` of one).  With
     ``resume`` the results must be JSON-serialisable (tuples come back as lists).
     Raises :class:`StudyFailed` if any task failed, after all the others have finished.
+
+    ``threads``: without a scheduler, run the tasks on ``workers`` threads of this process
+    instead of worker processes; for tasks that are a subprocess each (the Rust year
+    master), where a thread costs nothing and their progress reaches the bar live.
+    ``units(item)``: how many units the bar counts for a task (default 1), which the task
+    reports as it goes with :func:`report_progress`.
     """
     items = list(items)
     if scheduler is not None and scheduler.startswith("local:"):
@@ -235,9 +286,21 @@ def execute(
         if k in done:
             results[i], ok[i] = done[k], True
     todo = [(i, items[i]) for i in range(len(items)) if not ok[i]]
-    progress = Progress(len(items), label, skipped=len(items) - len(todo))
+    size = [int(units(it)) if units else 1 for it in items]
+    progress = Progress(sum(size), label, skipped=sum(size[i] for i in range(len(items)) if ok[i]))
+    reported = [0] * len(items)
     failed: list[Failure] = []
     log = _open_log(Path(resume)) if resume else None
+
+    def report(i: int, n: int) -> None:
+        n = min(n, size[i] - reported[i])  # never past the task's share
+        if n > 0:
+            reported[i] += n
+            progress.advance(n)
+
+    def finish(i: int) -> None:
+        progress.advance(size[i] - reported[i])
+        reported[i] = size[i]
 
     def on_result(i: int, res) -> None:
         results[i], ok[i] = res, True
@@ -249,15 +312,17 @@ def execute(
                 + "\n"
             )
             log.flush()
-        progress.advance()
+        finish(i)
 
     def on_failure(i: int, message: str) -> None:
         failed.append(Failure(i, items[i], message))
-        progress.advance()
+        finish(i)
 
     try:
         if not todo:
             pass
+        elif scheduler is None and (threads or workers <= 1 or len(todo) <= 1):
+            _run_here(fn, todo, files, workers, report, on_result, on_failure)
         elif scheduler is None:
             _run_local(fn, todo, files, workers, retries, on_result, on_failure)
         else:
@@ -274,17 +339,30 @@ def execute(
 # --------------------------------------------------------------------------- local pool
 
 
+def _run_here(fn, todo, files, workers, report, on_result, on_failure) -> None:
+    """The tasks in this process: one after the other, or on ``workers`` threads."""
+    paths = dict(files)
+
+    def one(i, item):
+        try:
+            res = _reporting(fn, i, item, paths, report)
+        except Exception as exc:
+            return i, False, _message(exc)
+        return i, True, res
+
+    if workers <= 1 or len(todo) <= 1:
+        outcomes = (one(i, item) for i, item in todo)
+        for i, good, res in outcomes:
+            (on_result if good else on_failure)(i, res)
+        return
+    with ThreadPoolExecutor(max_workers=workers) as pool:
+        for fut in as_completed([pool.submit(one, i, item) for i, item in todo]):
+            i, good, res = fut.result()
+            (on_result if good else on_failure)(i, res)
+
+
 def _run_local(fn, todo, files, workers, retries, on_result, on_failure) -> None:
     paths = dict(files)
-    if workers <= 1 or len(todo) <= 1:
-        for i, item in todo:
-            try:
-                res = fn(item, paths)
-            except Exception as exc:
-                on_failure(i, _message(exc))
-            else:
-                on_result(i, res)
-        return
     # fork keeps start-up cheap (no re-import).  When a worker dies, every future still
     # pending fails with BrokenProcessPool, and the pool cannot say whose task killed it:
     # the tasks that were in flight together become suspects and run again one at a

@@ -14,6 +14,7 @@ import base64
 import dataclasses
 import functools
 import io
+import json
 import multiprocessing.util
 import shutil
 import sys
@@ -261,6 +262,34 @@ def run_tasks(
         }
         raise StudyFailed(failed.failed, partial, len(tasks)) from None
     return {t[0]: decode_result(r) for t, r in zip(tasks, out, strict=False)}
+
+
+def _canonical(config: str, overrides: dict, opt: Options) -> tuple:
+    return config, json.dumps(overrides, sort_keys=True), repr(opt)
+
+
+def dedupe(tasks: list) -> tuple[list, dict]:
+    """(unique tasks, {key: key of the unique task that gives its result})."""
+    first, alias, unique = {}, {}, []
+    for key, config, overrides, opt in tasks:
+        c = _canonical(config, overrides, opt)
+        if c not in first:
+            first[c] = key
+            unique.append((key, config, overrides, opt))
+        alias[key] = first[c]
+    return unique, alias
+
+
+def expand(res: dict, alias: dict) -> dict:
+    """Results under every key, also the aliased ones."""
+    return {k: res[v] for k, v in alias.items()}
+
+
+def run_unique(tasks: list, backend: str = "fmu", workers: int = 2, label: str = "") -> tuple:
+    """``run_tasks`` of the tasks with the runs asked for twice made once: ``({key: Result}``
+    under every key, the number of simulations run)."""
+    unique, alias = dedupe(tasks)
+    return expand(run_tasks(unique, backend, workers, label=label), alias), len(unique)
 
 
 def tasks_for_all(

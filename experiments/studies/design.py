@@ -39,15 +39,16 @@ import numpy as np
 
 from ..common import REPO
 from ..engine import interface
+from ..engine.executor import execute
 from . import ceiling
 from .year import (
     _clean,
-    _execute,
     build_master,
     check_site,
     default_paths,
     pvlib_tmy3_files,
     read_weather,
+    task_days,
     year_task,
 )
 
@@ -174,7 +175,7 @@ def design_task(item: dict, paths: dict[str, Path]) -> dict:
     totals = {
         k: float(np.nansum([np.nan if x is None else x for x in res["daily"][k]])) for k in TOTALS
     }
-    return {"item": item, "totals": totals, "P_standby": res["P_standby"], "wall_s": res["wall_s"]}
+    return {"item": item, "totals": totals, "P_standby": res["P_standby"]}
 
 
 # --------------------------------------------------------------------------- summary
@@ -320,7 +321,7 @@ def _breakeven_text(w: float) -> str:
     return "never (below A* even at 0 W)" if w < 0 else f"{w:.2f} W"
 
 
-def report(s: dict, figures: list[str], wall_s: float | None = None) -> str:
+def report(s: dict, figures: list[str]) -> str:
     lines = [
         "# Should a BPV array track? The design study",
         "",
@@ -456,8 +457,6 @@ def report(s: dict, figures: list[str], wall_s: float | None = None) -> str:
             "",
         ]
     lines += ["## Figures", ""] + [f"![{f}]({f})" for f in figures] + [""]
-    if wall_s is not None:
-        lines += [f"Run time: {wall_s:.0f} s on this machine ({os.cpu_count()} cores).", ""]
     return "\n".join(lines)
 
 
@@ -572,14 +571,16 @@ def run_study(
     items = tasks(cases, sets, days)
     # Longest first: the trackers, then the fixed mounts.
     order = sorted(range(len(items)), key=lambda i: items[i]["config"] == "A")
-    done = _execute(
+    done = execute(
         design_task,
         [items[i] for i in order],
-        paths,
-        workers,
-        "design",
+        files=paths,
+        workers=workers,
         scheduler=scheduler,
+        label="design",
         resume=resume,
+        threads=True,  # each task is a year master subprocess
+        units=task_days,
     )
     results = [None] * len(items)
     for i, r in zip(order, done, strict=False):
@@ -600,7 +601,6 @@ def run_study(
                             "cases": cases,
                             "results": results,
                             "breakeven_check": check,
-                            "wall_s": wall,
                         }
                     )
                 ),
@@ -608,7 +608,9 @@ def run_study(
             )
             + "\n",
         )
-        write_outputs(s, Path(out), wall)
+        write_outputs(s, Path(out))
+        # The wall time changes with every run: beside the results, not in them.
+        _write(Path(out) / "run.log", f"design: wall time {wall:.0f} s on {os.cpu_count()} cores\n")
     s["wall_s"] = wall
     return s
 
@@ -622,18 +624,18 @@ def _portable(x):
     return x
 
 
-def write_outputs(s: dict, out: Path, wall: float | None) -> None:
+def write_outputs(s: dict, out: Path) -> None:
     out.mkdir(parents=True, exist_ok=True)
     figs = figures(s, out)
     _write(out / "summary.json", json.dumps(_clean(s), indent=1) + "\n")
-    _write(out / "REPORT.md", report(s, figs, wall))
+    _write(out / "REPORT.md", report(s, figs))
 
 
 def report_from(out: Path = OUT) -> dict:
     """Summary, report and figure again from ``out/runs.json`` (no simulation)."""
     runs = json.loads((Path(out) / "runs.json").read_text())
     s = summarise(runs["cases"], runs["results"], runs["breakeven_check"])
-    write_outputs(s, Path(out), runs.get("wall_s"))
+    write_outputs(s, Path(out))
     return s
 
 

@@ -11,7 +11,6 @@ same configuration and overrides are made once (``dedupe``).
 
 from __future__ import annotations
 
-import json
 import math
 from dataclasses import dataclass
 
@@ -90,27 +89,6 @@ def param_overrides(base: dict, fmu: str, name: str, x: float) -> dict:
     """Overrides that set one parameter. The master gives the controller the plant's
     linkage limits as its clamp (MODEL.md section 8), so an L row moves both."""
     return merge(base, {fmu: {name: x}})
-
-
-def _canonical(config: str, overrides: dict, opt: Options) -> tuple:
-    return config, json.dumps(overrides, sort_keys=True), repr(opt)
-
-
-def dedupe(tasks: list) -> tuple[list, dict]:
-    """(unique tasks, {key: key of the unique task that gives its result})."""
-    first, alias, unique = {}, {}, []
-    for key, config, overrides, opt in tasks:
-        c = _canonical(config, overrides, opt)
-        if c not in first:
-            first[c] = key
-            unique.append((key, config, overrides, opt))
-        alias[key] = first[c]
-    return unique, alias
-
-
-def expand(res: dict, alias: dict) -> dict:
-    """Results under every key, also the aliased ones."""
-    return {k: res[v] for k, v in alias.items()}
 
 
 # --------------------------------------------------------------------------- tasks
@@ -245,8 +223,11 @@ def _gains(a, b, d) -> dict:
     }
 
 
-def summarise(res: dict, base: dict, practice: Practice | None = None) -> dict:
-    """summary.json's break_even, sensitivity, miscalibration, noise_switching, calibration."""
+def summarise(
+    res: dict, base: dict, practice: Practice | None = None, grid: list[dict] | None = None
+) -> dict:
+    """summary.json's break_even, sensitivity, miscalibration, noise_switching, calibration,
+    and with the paper's ``grid`` the figures of the provenance notes (``notes``)."""
     practice = practice or Practice()
     nominal = {c: res[("nominal", c)] for c in CONFIGS}
     g0 = _gains(*(nominal[c] for c in CONFIGS))
@@ -390,13 +371,16 @@ def summarise(res: dict, base: dict, practice: Practice | None = None) -> dict:
         },
         "dose_mol_PAR": {c: dose_mol_par(nominal[c].H_over / 1e3) for c in CONFIGS},
     }
-    return {
+    out = {
         "break_even": x,
         "sensitivity": sens,
         "miscalibration": mis,
         "noise_switching": noise,
         "calibration": cal,
     }
+    if grid is not None:
+        out["notes"] = extras(res, base, grid)
+    return out
 
 
 def travel_deg(r) -> float:
@@ -862,3 +846,21 @@ def findings_lines(s: dict) -> list[str]:
         "more beyond.",
         "",
     ]
+
+
+# --------------------------------------------------------------------------- report
+
+
+def report(s: dict) -> dict[str, list[str]]:
+    """The practitioner's parts of the paper's REPORT.md, by where they go: the findings
+    at the top, the practice sections after the paper's table, the provenance notes
+    among the differences."""
+    return {
+        "findings": findings_lines(s),
+        "practice": break_even_lines(s)
+        + sensitivity_lines(s)
+        + miscalibration_lines(s)
+        + noise_lines(s)
+        + calibration_lines(s),
+        "notes": provenance_notes(s),
+    }

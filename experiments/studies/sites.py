@@ -57,11 +57,13 @@ def run_sites(
                 "days_without_direct_light": s["canyon"]["days_without_direct_light"],
             }
         )
-    summary = {"provenance": year.OURS, "sites": sites, "wall_s": time.perf_counter() - t0}
+    summary = {"provenance": year.OURS, "sites": sites}
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     write_atomic(out / "summary.json", json.dumps(year._clean(summary), indent=1) + "\n")
     write_atomic(out / "REPORT.md", report(summary))
+    # The wall time changes with every run: beside the results, not in them.
+    write_atomic(out / "run.log", f"sites: wall time {time.perf_counter() - t0:.0f} s\n")
     return summary
 
 
@@ -106,7 +108,7 @@ def report(summary: dict) -> str:
             f"{s['days_without_direct_light']} | {sw.get('median', 'n/a')}, "
             f"{sw.get('max', 'n/a')} |"
         )
-    L += ["", f"Wall time {summary['wall_s']:.0f} s.", ""]
+    L += ["", "The wall time of the run is in `run.log` beside this report (not committed).", ""]
     return "\n".join(L)
 
 
