@@ -17,8 +17,7 @@ from fmpy.util import read_csv, read_ref_opt_file
 
 from experiments.common import REPO
 from experiments.engine import interface
-from experiments.reference import make_reference
-from experiments.reference import model as reference
+from experiments.reference import make_reference, model as reference
 
 REF_DIR = REPO / "tests" / "reference" / "BpvPlant"
 RTOL = 1e-3

@@ -14,7 +14,7 @@ from experiments.common import PAPER
 from experiments.engine import interface
 from experiments.engine.master import Options
 from experiments.engine.sweep import run_tasks
-from experiments.studies import paper
+from experiments.studies import paper, paper_report
 
 REDUCED = paper.Study(
     grid_p=(63.0, 75.0),
@@ -160,8 +160,8 @@ def test_versions_conditioning_and_convergence_are_reported(summary):
     assert cv["v2"]["E_net_kJ"][1] == pytest.approx(cv["v2"]["E_net_kJ"][0], rel=1e-5)
     assert cv["v2"]["H_over_kJm2"][1] == pytest.approx(cv["v2"]["H_over_kJm2"][0], rel=1e-3)
     rows = (
-        paper.conditioning_lines(summary)
-        + paper.version_lines(summary)
-        + paper.exposure_lines(summary)
+        paper_report.conditioning_lines(summary)
+        + paper_report.version_lines(summary)
+        + paper_report.exposure_lines(summary)
     )
     assert any("knife-edge count" in line for line in rows)

@@ -17,8 +17,7 @@ import pytest
 from experiments import common
 from experiments.engine import interface
 from experiments.engine.master import Options, instance
-from experiments.reference import make_reference
-from experiments.reference import model as reference
+from experiments.reference import make_reference, model as reference
 
 #: Reference parameter -> plant variable.
 PLANT_MAP = {

@@ -191,8 +191,7 @@ def test_weather_systems_from_ssp(name, fmu_files):
     `file` too: the weather FMU reads the TMY3 file in its resources) and starts at the
     SSD's DefaultExperiment (1 January 00:00); the first hour agrees with the FMPy master."""
     from experiments.common import THERMAL_FMU, WEATHER_FMU
-    from experiments.engine.master import FmuFiles, Options
-    from experiments.engine.master import run as master_run
+    from experiments.engine.master import FmuFiles, Options, run as master_run
 
     path = SSP.parent / f"{name}.ssp"
     assert path.is_file(), f"{path} is missing: run `cargo run --release -p build-fmu`"

@@ -20,7 +20,7 @@ import pytest
 
 from experiments.engine.master import Options, merge, run
 from experiments.engine.sweep import run_unique, tasks_for_all
-from experiments.studies import paper, practitioner
+from experiments.studies import paper, paper_report, practitioner
 
 REPO = Path(__file__).resolve().parent.parent
 RESULTS = REPO / "results" / "paper"
@@ -241,7 +241,7 @@ def test_committed_report_labels_only_printed_values_as_the_papers():
 
 
 def test_rendered_report_labels_only_printed_values_as_the_papers(committed, tmp_path):
-    path = paper.write_report(committed, tmp_path, 0.0, 0, "fmu", "the nominal day.")
+    path = paper_report.write_report(committed, tmp_path, 0, "fmu", "the nominal day.")
     text = path.read_text()
     _check_provenance(text)
     for heading in (

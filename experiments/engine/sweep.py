@@ -28,7 +28,7 @@ import numpy as np
 
 from ..common import CONTROLLER_FMU, PLANT_FMU, Result
 from ..reference import model as reference
-from .executor import Progress, StudyFailed, execute, stable_key  # noqa: F401 (Progress: for the studies)
+from .executor import StudyFailed, execute, stable_key
 from .master import FmuFiles, Options, run
 
 # --------------------------------------------------------------------------- back ends
