@@ -11,6 +11,7 @@ from __future__ import annotations
 import functools
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -386,3 +387,37 @@ def test_resume_runs_only_the_missing_tasks(tmp_path, files, local):
         key=key,
     )
     assert not calls.exists()
+
+
+def reporting_task(item, paths):
+    """Reports its units one at a time (one more than it has: the bar must not overrun)."""
+    for _ in range(item["units"] + 1):
+        executor.report_progress(1)
+        time.sleep(0.01)
+    return [threading.current_thread().name, os.getpid(), item["units"]]
+
+
+@pytest.mark.parametrize("threads", [True, False])
+def test_units_reported_as_tasks_go_fill_one_bar(threads, capfd):
+    """Threads (tasks that are subprocesses, as the year master) and worker processes
+    alike: results in item order, the bar counts the tasks' units and ends full."""
+    items = [{"units": n} for n in (3, 5, 2, 4)]
+    out = execute(
+        reporting_task,
+        items,
+        workers=2,
+        threads=threads,
+        units=lambda it: it["units"],
+        label="units",
+    )
+    assert [r[2] for r in out] == [3, 5, 2, 4]
+    here = [r[1] == os.getpid() for r in out]
+    assert all(here) if threads else not any(here)
+    if threads:
+        assert all(r[0] != threading.main_thread().name for r in out)
+    err = capfd.readouterr().err
+    assert "14/14" in err and "15/14" not in err, err
+    # Live on threads: the bar moves by single units. In worker processes a report reaches
+    # no bar, and it moves by a whole task (no task has 1 unit).
+    shown = {int(m) for m in re.findall(r"units \[[#.]*\] (\d+)/14", err)}
+    assert (1 in shown) == threads, (threads, sorted(shown))

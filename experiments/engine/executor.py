@@ -70,9 +70,9 @@ class Progress:
     threads; redrawn when the percentage changes, so thousands of units cost nothing.
     """
 
-    def __init__(
-        self, total: int, label: str = "", width: int = 30, stream=sys.stderr, skipped: int = 0
-    ):
+    def __init__(self, total: int, label: str = "", width: int = 30, stream=None, skipped: int = 0):
+        # stderr as it is now, not as it was at import (pytest, for one, swaps it).
+        stream = sys.stderr if stream is None else stream
         self.total, self.label, self.width, self.stream = total, label, width, stream
         self.skipped = skipped
         self.done, self.t0 = skipped, time.perf_counter()

@@ -28,7 +28,6 @@ import time
 from pathlib import Path
 
 from ...common import write_atomic
-from ...engine.executor import execute
 from .figures import _figures
 from .report import report
 from .summary import _clean, _with_whole_day_standby, monthly, summarise
@@ -53,8 +52,10 @@ from .tasks import (
     pvlib_data,
     pvlib_tmy3_files,
     read_weather,
+    run_tasks,
     split_fixed_mount,
     task_days,
+    tasks,
     year_master,
     year_task,
 )
@@ -90,8 +91,10 @@ __all__ = [
     "report",
     "run_log",
     "run_study",
+    "run_tasks",
     "split_fixed_mount",
     "summarise",
+    "tasks",
     "year_master",
     "year_task",
 ]
@@ -138,53 +141,27 @@ def run_study(
     if not Path(paths["year_master"]).is_file():
         build_master()
     weeks = pick_weeks(weather, days)
-    base = {"days": days, "start_day": 0, "standby_mode": 2, "set": sets}
-    main_items = [{**base, "config": c, "weeks": sorted(set(weeks.values()))} for c in strategies]
     astar = None
     if "A" in strategies:
         # MODEL.md section 9: the year's fair fixed baseline is the best fixed tilt A*
         # (section 13's quasi-static optimum), run through the FMUs beside A.
         from .. import ceiling
 
-        site_q = ceiling.Site(weather, plant_over, days=(0, days))
-        tilt, e_quasi = site_q.best_fixed()
+        tilt, e_quasi = ceiling.Site(weather, plant_over, days=(0, days)).best_fixed()
         astar = {"tilt_deg": tilt, "E_bio_MJ_quasi_static": e_quasi / 1e6}
-        main_items.append(
-            {
-                **base,
-                "config": "A",
-                "name": "Astar",
-                "set": sets + [f"plant.mount.fixed_tilt={tilt!r}"],
-            }
-        )
-    extra = []
-    if diffuse_runs:
-        extra += [{**base, "config": c, "diffuse": False} for c in strategies]
-    if thermal:
-        cool = ["thermal.cool.enabled=true"] if cooling else []
-        extra += [
-            {**base, "config": c, "thermal": True, "cooling": cooling, "set": sets + cool}
-            for c in strategies
-        ]
-    items = main_items + extra
-    chunks = [split_fixed_mount(it, workers) for it in items]
-    t1 = time.perf_counter()
-    flat = execute(
-        year_task,
-        [c for cs in chunks for c in cs],
-        files=paths,
-        workers=workers,
-        scheduler=scheduler,
-        label=label,
-        resume=resume,
-        threads=True,  # each task is a subprocess: a thread apiece runs them side by side
-        units=task_days,
+    main_items, extra = tasks(
+        strategies,
+        days,
+        sets,
+        weeks,
+        None if astar is None else astar["tilt_deg"],
+        diffuse_runs,
+        thermal,
+        cooling,
     )
+    t1 = time.perf_counter()
+    results = run_tasks(main_items + extra, paths, workers, label, scheduler, resume)
     wall_runs = time.perf_counter() - t1
-    results, i = [], 0
-    for item, cs in zip(items, chunks, strict=False):
-        results.append(merge_chunks(item, flat[i : i + len(cs)]))
-        i += len(cs)
     n = len(main_items)
     main = {r["item"].get("name", r["config"]): r for r in results[:n]}
     no_diffuse = {r["config"]: r for r in results[n:] if not r["item"].get("diffuse", True)}

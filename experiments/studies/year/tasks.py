@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from ...common import CONTROLLER_FMU, FMU_DIR, PLANT_FMU, REPO
-from ...engine.executor import report_progress
+from ...engine.executor import execute, report_progress
 
 OUT = REPO / "results" / "year"
 WEATHER_FMU = FMU_DIR / "BpvWeather.fmu"
@@ -234,6 +234,65 @@ def year_task(item: dict, paths: dict[str, Path]) -> dict:
     res = json.loads(out_chunks[0])
     res["item"] = item
     return res
+
+
+def tasks(
+    strategies,
+    days: int,
+    sets: list[str],
+    weeks: dict[str, int],
+    astar_tilt: float | None,
+    diffuse_runs: bool,
+    thermal: bool,
+    cooling: bool,
+) -> tuple[list[dict], list[dict]]:
+    """The study's items: the main runs (each strategy with the recorded weeks, and A* at
+    ``astar_tilt`` when given), and the extra runs (without diffuse light, with BpvThermal)."""
+    base = {"days": days, "start_day": 0, "standby_mode": 2, "set": sets}
+    main = [{**base, "config": c, "weeks": sorted(set(weeks.values()))} for c in strategies]
+    if astar_tilt is not None:
+        astar_set = sets + [f"plant.mount.fixed_tilt={astar_tilt!r}"]
+        main.append({**base, "config": "A", "name": "Astar", "set": astar_set})
+    extra = []
+    if diffuse_runs:
+        extra += [{**base, "config": c, "diffuse": False} for c in strategies]
+    if thermal:
+        cool = ["thermal.cool.enabled=true"] if cooling else []
+        extra += [
+            {**base, "config": c, "thermal": True, "cooling": cooling, "set": sets + cool}
+            for c in strategies
+        ]
+    return main, extra
+
+
+def run_tasks(
+    items: list[dict],
+    paths: dict[str, Path],
+    workers: int,
+    label: str,
+    scheduler: str | None = None,
+    resume: Path | None = None,
+) -> list[dict]:
+    """Every item through the studies' executor, one result per item in order: Baseline A
+    in halves side by side (:func:`split_fixed_mount`), each task a thread around its
+    master's subprocess, one bar of the days done."""
+    chunks = [split_fixed_mount(it, workers) for it in items]
+    flat = execute(
+        year_task,
+        [c for cs in chunks for c in cs],
+        files=paths,
+        workers=workers,
+        scheduler=scheduler,
+        label=label,
+        resume=resume,
+        threads=True,  # each task is a subprocess: a thread apiece runs them side by side
+        units=task_days,
+    )
+    results, i = [], 0
+    for item, cs in zip(items, chunks, strict=False):
+        results.append(merge_chunks(item, flat[i : i + len(cs)]))
+        i += len(cs)
+    return results
 
 
 def task_days(item: dict) -> int:
