@@ -4,7 +4,8 @@
 results in item order, whichever executor ran them:
 
 * ``scheduler=None``: a pool of ``workers`` local processes (fork), or this process
-  alone for ``workers <= 1``;
+  alone for ``workers <= 1``, or with ``threads=True`` ``workers`` threads of this
+  process (for tasks that are a subprocess each, as the Rust year master's runs);
 * ``scheduler="local:N"``: a ``dask.distributed.LocalCluster`` of N single-threaded
   worker processes, started for the study and closed after it;
 * any other string: the address of a running Dask scheduler (``Client(ADDRESS)``).
@@ -23,6 +24,11 @@ message, the other tasks carry on, and at the end :class:`StudyFailed` is raised
 the failures and the partial results.  ``resume``: a JSON-lines file of finished tasks
 ``{"key", "files", "result"}``, appended as results arrive; tasks whose key is in it (for
 the same files) are not run again.
+
+Progress: one bar per study.  It counts one unit per task, or ``units(item)`` for each;
+a task that runs in this process (threads, ``workers <= 1``) reports units as it goes
+with :func:`report_progress` (a year run its days), elsewhere the bar moves when a
+task's result arrives.
 """
 
 from __future__ import annotations
