@@ -76,11 +76,19 @@ class Progress:
     threads; redrawn when the percentage changes, so thousands of units cost nothing.
     """
 
-    def __init__(self, total: int, label: str = "", width: int = 30, stream=None, skipped: int = 0):
+    def __init__(
+        self,
+        total: int,
+        label: str = "",
+        width: int = 30,
+        stream=None,
+        skipped: int = 0,
+        unit: str = "",
+    ):
         # stderr as it is now, not as it was at import (pytest, for one, swaps it).
         stream = sys.stderr if stream is None else stream
         self.total, self.label, self.width, self.stream = total, label, width, stream
-        self.skipped = skipped
+        self.skipped, self.unit = skipped, f" {unit}" if unit else ""
         self.done, self.t0 = skipped, time.perf_counter()
         self._lock = threading.Lock()
         self._shown = -1
@@ -106,7 +114,7 @@ class Progress:
         )
         end = "\n" if self.done >= self.total else ""
         self.stream.write(
-            f"\r{self.label} [{bar}] {self.done}/{self.total} {elapsed:5.1f} s{eta}{end}"
+            f"\r{self.label} [{bar}] {self.done}/{self.total}{self.unit} {elapsed:5.1f} s{eta}{end}"
         )
         self.stream.flush()
 
@@ -260,6 +268,7 @@ def execute(
     retries: int = RETRIES,
     threads: bool = False,
     units: Callable | None = None,
+    unit: str = "",
 ) -> list:
     """Run ``fn(item, paths)`` for every item; the results in item order.
 
@@ -272,7 +281,7 @@ def execute(
     instead of worker processes; for tasks that are a subprocess each (the Rust year
     master), where a thread costs nothing and their progress reaches the bar live.
     ``units(item)``: how many units the bar counts for a task (default 1), which the task
-    reports as it goes with :func:`report_progress`.
+    reports as it goes with :func:`report_progress`; ``unit`` names them on the bar ("days").
     """
     items = list(items)
     if scheduler is not None and scheduler.startswith("local:"):
@@ -293,7 +302,8 @@ def execute(
             results[i], ok[i] = done[k], True
     todo = [(i, items[i]) for i in range(len(items)) if not ok[i]]
     size = [int(units(it)) if units else 1 for it in items]
-    progress = Progress(sum(size), label, skipped=sum(size[i] for i in range(len(items)) if ok[i]))
+    skipped = sum(size[i] for i in range(len(items)) if ok[i])
+    progress = Progress(sum(size), label, skipped=skipped, unit=unit)
     reported = [0] * len(items)
     failed: list[Failure] = []
     log = _open_log(Path(resume)) if resume else None

@@ -581,6 +581,7 @@ def run_study(
         resume=resume,
         threads=True,  # each task is a year master subprocess
         units=task_days,
+        unit="days",
     )
     results = [None] * len(items)
     for i, r in zip(order, done, strict=False):

@@ -287,6 +287,7 @@ def run_tasks(
         resume=resume,
         threads=True,  # each task is a subprocess: a thread apiece runs them side by side
         units=task_days,
+        unit="days",
     )
     results, i = [], 0
     for item, cs in zip(items, chunks, strict=False):
