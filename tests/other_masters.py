@@ -1,21 +1,21 @@
 """What tests/test_libcosim.py and tests/test_ecos.py share: the FMPy reference (the
-Gauss-Seidel master of experiments/master.py), the tolerance, and the check that a
+Gauss-Seidel master of experiments/engine/master.py), the tolerance, and the check that a
 choice parameter is an FMI Integer, which is all libcosim and Ecos can set."""
 
 from __future__ import annotations
 
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
 
 import pytest
 from fmpy import read_model_description
 
 from experiments.common import CONTROLLER_FMU, FMU_DIR, PLANT_FMU, START, STOP
-from experiments.master import FmuFiles, Options, run
+from experiments.engine.master import FmuFiles, Options, run
 
 SSP = FMU_DIR / "BpvSystem.ssp"
 #: libcosim and Ecos are Jacobi masters (both FMUs step from the same communication
-#: point), experiments/master.py is Gauss-Seidel: close, not bit-identical.
+#: point), experiments/engine/master.py is Gauss-Seidel: close, not bit-identical.
 REL = 5e-4
 #: The four totals of the plant read at the end of a run.
 TOTALS = ("E_bio", "E_drive", "E_standby", "E_net")
@@ -24,11 +24,14 @@ PARAMETER_SET = "linkage_limits"
 DESIGN_DAY = (START, STOP)
 COUPLED = ("I_av", "beta", "sun_zenith")
 #: The choice parameters: (instance name, FMU, variable).
-CHOICES = (("plant", PLANT_FMU, "mount.type"), ("plant", PLANT_FMU, "sky.source"),
-           ("controller", CONTROLLER_FMU, "strategy"))
+CHOICES = (
+    ("plant", PLANT_FMU, "mount.type"),
+    ("plant", PLANT_FMU, "sky.source"),
+    ("controller", CONTROLLER_FMU, "strategy"),
+)
 
 
-@lru_cache(maxsize=None)
+@cache
 def fmpy_reference(config: str):
     """The design day of one configuration ("A", "B", "dual") through the FMPy master."""
     files = FmuFiles(PLANT_FMU, CONTROLLER_FMU)
@@ -38,7 +41,7 @@ def fmpy_reference(config: str):
         files.cleanup()
 
 
-@lru_cache(maxsize=None)
+@cache
 def _variables(fmu: Path) -> dict:
     return {v.name: v for v in read_model_description(str(fmu)).modelVariables}
 
@@ -58,8 +61,10 @@ def require_integer(fmu: Path, name: str, master: str, case: str) -> None:
     an Integer the test runs."""
     ty = variable_type(fmu, name)
     if ty == "Enumeration":
-        pytest.skip(f"{case} needs {fmu.stem}.{name} = Integer, but it is an FMI Enumeration, "
-                    f"which {master} ignores")
+        pytest.skip(
+            f"{case} needs {fmu.stem}.{name} = Integer, but it is an FMI Enumeration, "
+            f"which {master} ignores"
+        )
     assert ty == "Integer", f"{fmu.stem}.{name} is {ty}"
 
 

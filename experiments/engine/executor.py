@@ -4,7 +4,8 @@
 results in item order, whichever executor ran them:
 
 * ``scheduler=None``: a pool of ``workers`` local processes (fork), or this process
-  alone for ``workers <= 1``;
+  alone for ``workers <= 1``, or with ``threads=True`` ``workers`` threads of this
+  process (for tasks that are a subprocess each, as the Rust year master's runs);
 * ``scheduler="local:N"``: a ``dask.distributed.LocalCluster`` of N single-threaded
   worker processes, started for the study and closed after it;
 * any other string: the address of a running Dask scheduler (``Client(ADDRESS)``).
@@ -23,11 +24,17 @@ message, the other tasks carry on, and at the end :class:`StudyFailed` is raised
 the failures and the partial results.  ``resume``: a JSON-lines file of finished tasks
 ``{"key", "files", "result"}``, appended as results arrive; tasks whose key is in it (for
 the same files) are not run again.
+
+Progress: one bar per study.  It counts one unit per task, or ``units(item)`` for each;
+a task that runs in this process (threads, ``workers <= 1``) reports units as it goes
+with :func:`report_progress` (a year run its days), elsewhere the bar moves when a
+task's result arrives.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import functools
 import hashlib
 import importlib
 import io
@@ -36,14 +43,22 @@ import multiprocessing as mp
 import os
 import sys
 import tempfile
+import threading
 import time
 import uuid
 import zipfile
 from collections import deque
-from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from collections.abc import Callable, Iterable
+from concurrent.futures import (
+    FIRST_COMPLETED,
+    ProcessPoolExecutor,
+    ThreadPoolExecutor,
+    as_completed,
+    wait,
+)
 from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
-from typing import Any, Callable, Iterable
+from typing import Any
 
 #: How often a task is run again after its worker died (and, on Dask, after it raised).
 RETRIES = 2
@@ -51,40 +66,93 @@ RETRIES = 2
 
 # --------------------------------------------------------------------------- progress bar
 
+
 class Progress:
     """One text progress bar on stderr: ``label [#####.....] 12/63 4.1 s ETA 9 s``.
 
-    ``skipped`` tasks (already done, from a resume file) count as done but not towards
-    the rate the ETA is estimated from.
+    It counts units: one per task, or what ``execute(units=...)`` gives each (a year run
+    counts its days).  ``skipped`` units (tasks already done, from a resume file) count as
+    done but not towards the rate the ETA is estimated from.  Safe to advance from several
+    threads; redrawn when the percentage changes, so thousands of units cost nothing.
     """
 
-    def __init__(self, total: int, label: str = "", width: int = 30, stream=sys.stderr,
-                 skipped: int = 0):
+    def __init__(
+        self,
+        total: int,
+        label: str = "",
+        width: int = 30,
+        stream=None,
+        skipped: int = 0,
+        unit: str = "",
+    ):
+        # stderr as it is now, not as it was at import (pytest, for one, swaps it).
+        stream = sys.stderr if stream is None else stream
         self.total, self.label, self.width, self.stream = total, label, width, stream
-        self.skipped = skipped
+        self.skipped, self.unit = skipped, f" {unit}" if unit else ""
         self.done, self.t0 = skipped, time.perf_counter()
+        self._lock = threading.Lock()
+        self._shown = -1
         self._draw()
 
     def advance(self, n: int = 1) -> None:
-        self.done += n
-        self._draw()
+        with self._lock:
+            self.done += n
+            pct = 100 * self.done // max(1, self.total)
+            if pct != self._shown or self.done >= self.total:
+                self._draw()
 
     def _draw(self) -> None:
+        self._shown = 100 * self.done // max(1, self.total)
         filled = self.width * self.done // max(1, self.total)
         bar = "#" * filled + "." * (self.width - filled)
         elapsed = time.perf_counter() - self.t0
         ran = self.done - self.skipped
-        eta = f" ETA {elapsed / ran * (self.total - self.done):5.0f} s" if 0 < ran < self.total - self.skipped else ""
+        eta = (
+            f" ETA {elapsed / ran * (self.total - self.done):5.0f} s"
+            if 0 < ran < self.total - self.skipped
+            else ""
+        )
         end = "\n" if self.done >= self.total else ""
-        self.stream.write(f"\r{self.label} [{bar}] {self.done}/{self.total} {elapsed:5.1f} s{eta}{end}")
+        self.stream.write(
+            f"\r{self.label} [{bar}] {self.done}/{self.total}{self.unit} {elapsed:5.1f} s{eta}{end}"
+        )
         self.stream.flush()
+
+
+# --------------------------------------------------------------------------- sub-task progress
+
+#: (process, thread) -> the reporter of the task running there, while one runs in this
+#: process (on threads, or ``workers <= 1``).
+_reporters: dict[tuple[int, int], Callable[[int], None]] = {}
+
+
+def report_progress(n: int = 1) -> None:
+    """``n`` units of the running task done (a year run's days, as its master reports
+    them).  Where the task runs in the study's process the bar moves now; in a worker
+    process or on Dask this does nothing, and the bar moves by the task's units when its
+    result arrives."""
+    hook = _reporters.get((os.getpid(), threading.get_ident()))
+    if hook is not None:
+        hook(n)
+
+
+def _reporting(fn, i: int, item, paths, report: Callable[[int, int], None]):
+    """``fn(item, paths)`` with its progress reports going to ``report(i, n)``."""
+    me = (os.getpid(), threading.get_ident())
+    _reporters[me] = functools.partial(report, i)
+    try:
+        return fn(item, paths)
+    finally:
+        del _reporters[me]
 
 
 # --------------------------------------------------------------------------- failures
 
+
 @dataclasses.dataclass
 class Failure:
     """A task that did not produce a result: its position, item and what went wrong."""
+
     index: int
     item: Any
     message: str
@@ -111,13 +179,14 @@ def _message(exc: BaseException) -> str:
 
 # --------------------------------------------------------------------------- keys, resume
 
+
 def _jsonable(obj):
     """JSON for the things items are made of (dataclasses, paths, NumPy scalars)."""
     if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
         return {"__" + type(obj).__name__: dataclasses.asdict(obj)}
     if isinstance(obj, Path):
         return str(obj)
-    if hasattr(obj, "item"):          # NumPy scalar
+    if hasattr(obj, "item"):  # NumPy scalar
         return obj.item()
     raise TypeError(f"cannot make a key from {obj!r} ({type(obj).__name__}); pass key=")
 
@@ -142,8 +211,10 @@ def _read_resume(path: Path, files: str, report=None) -> dict[str, Any]:
     null result) is skipped, and its task runs again; ``report(message)`` hears about
     each but a torn last line (default: stderr)."""
     if report is None:
+
         def report(message):
             print(message, file=sys.stderr)
+
     done = {}
     if not path.is_file():
         return done
@@ -157,10 +228,15 @@ def _read_resume(path: Path, files: str, report=None) -> dict[str, Any]:
             if n < len(lines):
                 report(f"resume file {path}, line {n}: not JSON; skipped (its task runs again)")
             continue
-        if not (isinstance(rec, dict) and {"key", "files", "result"} <= rec.keys()
-                and rec["result"] is not None):
-            report(f"resume file {path}, line {n}: not a record with key, files and a result "
-                   f"({line[:60]!r}); skipped (its task runs again)")
+        if not (
+            isinstance(rec, dict)
+            and {"key", "files", "result"} <= rec.keys()
+            and rec["result"] is not None
+        ):
+            report(
+                f"resume file {path}, line {n}: not a record with key, files and a result "
+                f"({line[:60]!r}); skipped (its task runs again)"
+            )
             continue
         if rec["files"] == files:
             done[json.dumps(rec["key"])] = rec["result"]
@@ -178,16 +254,34 @@ def _open_log(path: Path):
 
 # --------------------------------------------------------------------------- execute
 
-def execute(fn: Callable, items: Iterable, *, files: dict[str, Path] | None = None,
-            workers: int = 2, scheduler: str | None = None, label: str = "",
-            resume: Path | None = None, key: Callable | None = None,
-            retries: int = RETRIES) -> list:
+
+def execute(
+    fn: Callable,
+    items: Iterable,
+    *,
+    files: dict[str, Path] | None = None,
+    workers: int = 2,
+    scheduler: str | None = None,
+    label: str = "",
+    resume: Path | None = None,
+    key: Callable | None = None,
+    retries: int = RETRIES,
+    threads: bool = False,
+    units: Callable | None = None,
+    unit: str = "",
+) -> list:
     """Run ``fn(item, paths)`` for every item; the results in item order.
 
     ``paths`` maps each name of ``files`` to a path readable by the worker.  ``fn`` must
     be picklable (a module-level function or a ``functools.partial`` of one).  With
     ``resume`` the results must be JSON-serialisable (tuples come back as lists).
     Raises :class:`StudyFailed` if any task failed, after all the others have finished.
+
+    ``threads``: without a scheduler, run the tasks on ``workers`` threads of this process
+    instead of worker processes; for tasks that are a subprocess each (the Rust year
+    master), where a thread costs nothing and their progress reaches the bar live.
+    ``units(item)``: how many units the bar counts for a task (default 1), which the task
+    reports as it goes with :func:`report_progress`; ``unit`` names them on the bar ("days").
     """
     items = list(items)
     if scheduler is not None and scheduler.startswith("local:"):
@@ -207,25 +301,44 @@ def execute(fn: Callable, items: Iterable, *, files: dict[str, Path] | None = No
         if k in done:
             results[i], ok[i] = done[k], True
     todo = [(i, items[i]) for i in range(len(items)) if not ok[i]]
-    progress = Progress(len(items), label, skipped=len(items) - len(todo))
+    size = [int(units(it)) if units else 1 for it in items]
+    skipped = sum(size[i] for i in range(len(items)) if ok[i])
+    progress = Progress(sum(size), label, skipped=skipped, unit=unit)
+    reported = [0] * len(items)
     failed: list[Failure] = []
     log = _open_log(Path(resume)) if resume else None
+
+    def report(i: int, n: int) -> None:
+        n = min(n, size[i] - reported[i])  # never past the task's share
+        if n > 0:
+            reported[i] += n
+            progress.advance(n)
+
+    def finish(i: int) -> None:
+        progress.advance(size[i] - reported[i])
+        reported[i] = size[i]
 
     def on_result(i: int, res) -> None:
         results[i], ok[i] = res, True
         if log is not None:
-            log.write(json.dumps({"key": json.loads(keys[i]), "files": files_id, "result": res},
-                                 allow_nan=True) + "\n")
+            log.write(
+                json.dumps(
+                    {"key": json.loads(keys[i]), "files": files_id, "result": res}, allow_nan=True
+                )
+                + "\n"
+            )
             log.flush()
-        progress.advance()
+        finish(i)
 
     def on_failure(i: int, message: str) -> None:
         failed.append(Failure(i, items[i], message))
-        progress.advance()
+        finish(i)
 
     try:
         if not todo:
             pass
+        elif scheduler is None and (threads or workers <= 1 or len(todo) <= 1):
+            _run_here(fn, todo, files, workers, report, on_result, on_failure)
         elif scheduler is None:
             _run_local(fn, todo, files, workers, retries, on_result, on_failure)
         else:
@@ -241,17 +354,31 @@ def execute(fn: Callable, items: Iterable, *, files: dict[str, Path] | None = No
 
 # --------------------------------------------------------------------------- local pool
 
+
+def _run_here(fn, todo, files, workers, report, on_result, on_failure) -> None:
+    """The tasks in this process: one after the other, or on ``workers`` threads."""
+    paths = dict(files)
+
+    def one(i, item):
+        try:
+            res = _reporting(fn, i, item, paths, report)
+        except Exception as exc:
+            return i, False, _message(exc)
+        return i, True, res
+
+    if workers <= 1 or len(todo) <= 1:
+        outcomes = (one(i, item) for i, item in todo)
+        for i, good, res in outcomes:
+            (on_result if good else on_failure)(i, res)
+        return
+    with ThreadPoolExecutor(max_workers=workers) as pool:
+        for fut in as_completed([pool.submit(one, i, item) for i, item in todo]):
+            i, good, res = fut.result()
+            (on_result if good else on_failure)(i, res)
+
+
 def _run_local(fn, todo, files, workers, retries, on_result, on_failure) -> None:
     paths = dict(files)
-    if workers <= 1 or len(todo) <= 1:
-        for i, item in todo:
-            try:
-                res = fn(item, paths)
-            except Exception as exc:
-                on_failure(i, _message(exc))
-            else:
-                on_result(i, res)
-        return
     # fork keeps start-up cheap (no re-import).  When a worker dies, every future still
     # pending fails with BrokenProcessPool, and the pool cannot say whose task killed it:
     # the tasks that were in flight together become suspects and run again one at a
@@ -271,8 +398,8 @@ def _run_local(fn, todo, files, workers, retries, on_result, on_failure) -> None
     while pending:
         pool = ProcessPoolExecutor(min(workers, len(pending)), mp_context=ctx)
         inflight: dict = {}
-        solo = None       # whether the task that broke this pool was running alone
-        broken = False    # the pool refused a task: a worker died (maybe an idle one)
+        solo = None  # whether the task that broke this pool was running alone
+        broken = False  # the pool refused a task: a worker died (maybe an idle one)
         try:
             while (pending and solo is None and not broken) or inflight:
                 while pending and solo is None and not broken and may_submit(inflight):
@@ -327,6 +454,7 @@ def _terminate(pool: ProcessPoolExecutor) -> None:
 
 # --------------------------------------------------------------------------- Dask
 
+
 def cache_dir() -> Path:
     """Where a worker keeps the uploaded files, one subdirectory per content hash."""
     return Path(tempfile.gettempdir()) / "bpv-executor-files"
@@ -340,7 +468,7 @@ class _StudyPlugin:
     partial one."""
 
     def __init__(self, blobs: dict[str, tuple[str, str, bytes]], package: str | None):
-        self.blobs = blobs        # name -> (sha256, file name, bytes); "" is the code zip
+        self.blobs = blobs  # name -> (sha256, file name, bytes); "" is the code zip
         self.package = package
 
     def setup(self, worker=None) -> None:
@@ -357,8 +485,9 @@ class _StudyPlugin:
             code = str(cache_dir() / sha / fname)
             if code not in sys.path:
                 # A long-lived worker may hold another version of the package: drop it.
-                for name in [m for m in sys.modules
-                             if m == self.package or m.startswith(self.package + ".")]:
+                for name in [
+                    m for m in sys.modules if m == self.package or m.startswith(self.package + ".")
+                ]:
                     del sys.modules[name]
                 sys.path.insert(0, code)
                 importlib.invalidate_caches()
@@ -401,7 +530,9 @@ def _package_zip(fn) -> tuple[str, bytes] | None:
     with zipfile.ZipFile(buf, "w", zipfile.ZIP_DEFLATED) as z:
         for f in sorted(root.rglob("*.py")):
             if "__pycache__" not in f.parts:
-                info = zipfile.ZipInfo(f"{top}/{f.relative_to(root).as_posix()}", (1980, 1, 1, 0, 0, 0))
+                info = zipfile.ZipInfo(
+                    f"{top}/{f.relative_to(root).as_posix()}", (1980, 1, 1, 0, 0, 0)
+                )
                 z.writestr(info, f.read_bytes(), zipfile.ZIP_DEFLATED)
     return top, buf.getvalue()
 
@@ -422,8 +553,10 @@ def _local_workers(scheduler: str) -> int:
     if not n.isdigit() or int(n) < 1:
         raise ValueError(f"scheduler: local:N needs a number of workers N >= 1, got {scheduler!r}")
     if int(n) > max_workers():
-        raise ValueError(f"scheduler {scheduler!r}: at most {max_workers()} local workers on this "
-                         f"machine ({max_workers() // 2} CPUs, 2 processes each)")
+        raise ValueError(
+            f"scheduler {scheduler!r}: at most {max_workers()} local workers on this "
+            f"machine ({max_workers() // 2} CPUs, 2 processes each)"
+        )
     return int(n)
 
 
@@ -447,20 +580,24 @@ def connect(address: str, timeout: float = CONNECT_TIMEOUT):
     import threading
 
     from distributed import Client
+
     box: dict = {}
 
     def attempt():
         try:
             box["client"] = Client(address, timeout=timeout)
-        except BaseException as exc:   # handed to the caller
+        except BaseException as exc:  # handed to the caller
             box["error"] = exc
+
     t = threading.Thread(target=attempt, name=f"connect {address}", daemon=True)
     t.start()
     t.join(timeout + 5.0)
     if t.is_alive():
-        raise TimeoutError(f"scheduler {address}: no answer within {timeout:g} s (the port accepts "
-                           f"connections but nothing there speaks Dask's protocol?); check the "
-                           f"address")
+        raise TimeoutError(
+            f"scheduler {address}: no answer within {timeout:g} s (the port accepts "
+            f"connections but nothing there speaks Dask's protocol?); check the "
+            f"address"
+        )
     if "error" in box:
         raise ConnectionError(f"scheduler {address}: {_message(box['error'])}") from box["error"]
     return box["client"]
@@ -475,9 +612,15 @@ def local_cluster(n: int):
 
     import dask
     from distributed import LocalCluster
+
     with dask.config.set({"distributed.scheduler.worker-saturation": 1.0}):
-        return LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                            dashboard_address=None, silence_logs=logging.ERROR)
+        return LocalCluster(
+            n_workers=n,
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=None,
+            silence_logs=logging.ERROR,
+        )
 
 
 def _run_dask(fn, todo, files, digests, scheduler, label, retries, on_result, on_failure) -> None:
@@ -508,13 +651,20 @@ def _run_dask(fn, todo, files, digests, scheduler, label, retries, on_result, on
             blobs[""] = (hashlib.sha256(code[1]).hexdigest(), f"{code[0]}.zip", code[1])
         if blobs:
             plugin_id = _files_digest({k: v[0] for k, v in blobs.items()})
-            client.register_plugin(StudyPlugin(blobs, code and code[0]), name=f"bpv-study-{plugin_id}")
+            client.register_plugin(
+                StudyPlugin(blobs, code and code[0]), name=f"bpv-study-{plugin_id}"
+            )
         run_id = uuid.uuid4().hex[:8]
         slot = {}
         for i, item in todo:
             payload = pickle.dumps(_Call(_dask_task, fn, manifest, item))
-            fut = client.submit(pickle.loads, payload, key=f"{label or 'task'}-{run_id}-{i}",
-                                pure=False, retries=retries)
+            fut = client.submit(
+                pickle.loads,
+                payload,
+                key=f"{label or 'task'}-{run_id}-{i}",
+                pure=False,
+                retries=retries,
+            )
             slot[fut.key] = (i, item)
             futures.append(fut)
         # A result held by a worker that dies before it is gathered is lost; the scheduler

@@ -1,7 +1,7 @@
 """Running many day simulations: simulator back ends and ``run_tasks`` on the executor.
 
 A *task* is ``(key, config, overrides, options)``; ``run_tasks`` runs a list of them
-through :func:`experiments.executor.execute` (local worker processes or a Dask cluster)
+through :func:`experiments.engine.executor.execute` (local worker processes or a Dask cluster)
 and returns ``{key: Result}``.  The FMUs are the study's files: each worker process
 extracts them once and creates and frees its own FMU instances per run.  A worker sends
 its Result back as plain data (:func:`encode_result`), which is also what a resume file
@@ -14,20 +14,21 @@ import base64
 import dataclasses
 import functools
 import io
+import json
 import multiprocessing.util
 import shutil
 import sys
 import tempfile
 import threading
+from collections.abc import Iterable
 from dataclasses import replace
 from pathlib import Path
-from typing import Iterable
 
 import numpy as np
 
-from . import reference
-from .common import CONTROLLER_FMU, PLANT_FMU, Result
-from .executor import Progress, StudyFailed, execute, stable_key  # noqa: F401 (Progress: for the studies)
+from ..common import CONTROLLER_FMU, PLANT_FMU, Result
+from ..reference import model as reference
+from .executor import StudyFailed, execute, stable_key
 from .master import FmuFiles, Options, run
 
 # --------------------------------------------------------------------------- back ends
@@ -38,8 +39,12 @@ class FmuSimulator:
 
     name = "fmu"
 
-    def __init__(self, root: str | None = None, plant: Path | str = PLANT_FMU,
-                 controller: Path | str = CONTROLLER_FMU):
+    def __init__(
+        self,
+        root: str | None = None,
+        plant: Path | str = PLANT_FMU,
+        controller: Path | str = CONTROLLER_FMU,
+    ):
         self.files = FmuFiles(plant, controller, root=root)
 
     def run(self, config: str, overrides: dict | None, opt: Options) -> Result:
@@ -64,11 +69,19 @@ class ReferenceSimulator:
         # The reference model has neither weather nor thermal: refuse, do not ignore.
         extra = sorted(g for g in ("weather", "thermal") if overrides.get(g))
         if extra:
-            raise ValueError(f"the reference backend has no {' or '.join(extra)} model: "
-                             f"{ {g: overrides[g] for g in extra} } cannot be honoured (use the FMU backend)")
-        return reference.simulate(config, overrides.get("plant"), overrides.get("controller"),
-                                  start=opt.start, stop=opt.stop, comm_step=opt.comm_step,
-                                  record=opt.record)
+            raise ValueError(
+                f"the reference backend has no {' or '.join(extra)} model: "
+                f"{ {g: overrides[g] for g in extra} } cannot be honoured (use the FMU backend)"
+            )
+        return reference.simulate(
+            config,
+            overrides.get("plant"),
+            overrides.get("controller"),
+            start=opt.start,
+            stop=opt.stop,
+            comm_step=opt.comm_step,
+            record=opt.record,
+        )
 
     def close(self) -> None:
         pass
@@ -86,26 +99,40 @@ def make_simulator(backend: str, root: str | None = None, paths: dict | None = N
 
 # --------------------------------------------------------------------------- results as data
 
-_SCALARS = [f.name for f in dataclasses.fields(Result) if f.name not in ("config", "limits", "traj")]
+_SCALARS = [
+    f.name for f in dataclasses.fields(Result) if f.name not in ("config", "limits", "traj")
+]
 
 
 def encode_result(res: Result) -> dict:
     """A Result as JSON-serialisable data that decodes to the same bits: floats as JSON
     numbers (repr round-trips), trajectories as base64 of their float64 bytes."""
-    return {"config": res.config, **{k: getattr(res, k) for k in _SCALARS},
-            "limits": [float(x) for x in res.limits],
-            "traj": {k: base64.b64encode(np.ascontiguousarray(v, dtype="<f8").tobytes()).decode()
-                     for k, v in res.traj.items()}}
+    return {
+        "config": res.config,
+        **{k: getattr(res, k) for k in _SCALARS},
+        "limits": [float(x) for x in res.limits],
+        "traj": {
+            k: base64.b64encode(np.ascontiguousarray(v, dtype="<f8").tobytes()).decode()
+            for k, v in res.traj.items()
+        },
+    }
 
 
 def decode_result(data: dict) -> Result:
-    traj = {k: np.frombuffer(base64.b64decode(v), dtype="<f8").astype(np.float64)
-            for k, v in data["traj"].items()}
-    return Result(config=data["config"], **{k: data[k] for k in _SCALARS},
-                  limits=tuple(data["limits"]), traj=traj)
+    traj = {
+        k: np.frombuffer(base64.b64decode(v), dtype="<f8").astype(np.float64)
+        for k, v in data["traj"].items()
+    }
+    return Result(
+        config=data["config"],
+        **{k: data[k] for k in _SCALARS},
+        limits=tuple(data["limits"]),
+        traj=traj,
+    )
 
 
 # --------------------------------------------------------------------------- worker side
+
 
 class SimulationError(RuntimeError):
     """A simulation failed; the message has the FMU's own log lines."""
@@ -130,7 +157,7 @@ class _Router(io.TextIOBase):
 
 
 _ROUTER_LOCK = threading.Lock()
-_ROUTER: list = [None, 0]      # the router installed, the simulations using it
+_ROUTER: list = [None, 0]  # the router installed, the simulations using it
 
 
 def _simulate_capturing(sim, config: str, overrides, opt: Options) -> Result:
@@ -147,7 +174,9 @@ def _simulate_capturing(sim, config: str, overrides, opt: Options) -> Result:
         res = sim.run(config, overrides, opt)
     except Exception as exc:
         log = "".join(router.local.buf).strip().replace("\n", " | ")
-        raise SimulationError(f"{type(exc).__name__}: {exc}" + (f"; FMU log: {log}" if log else "")) from None
+        raise SimulationError(
+            f"{type(exc).__name__}: {exc}" + (f"; FMU log: {log}" if log else "")
+        ) from None
     finally:
         text = "".join(router.local.buf)
         router.local.buf = None
@@ -160,21 +189,26 @@ def _simulate_capturing(sim, config: str, overrides, opt: Options) -> Result:
     return res
 
 
-_SIMS: dict = {}   # this process's simulators, by back end and FMU files
+_SIMS: dict = {}  # this process's simulators, by back end and FMU files
 
 
 def _simulator(backend: str, paths: dict):
     """This worker's simulator for these files, made (FMUs extracted) on first use and
     removed when the process exits."""
-    files = tuple(sorted((n, str(p), Path(p).stat().st_mtime_ns, Path(p).stat().st_size)
-                         for n, p in paths.items()))
+    files = tuple(
+        sorted(
+            (n, str(p), Path(p).stat().st_mtime_ns, Path(p).stat().st_size)
+            for n, p in paths.items()
+        )
+    )
     sim = _SIMS.get((backend, files))
     if sim is None:
         root = tempfile.mkdtemp(prefix="bpv-fmus-") if backend == "fmu" else None
         if root is not None:
             # Runs at exit of this process only (also for pool and Dask worker processes).
-            multiprocessing.util.Finalize(None, shutil.rmtree, args=(root,),
-                                          kwargs={"ignore_errors": True}, exitpriority=0)
+            multiprocessing.util.Finalize(
+                None, shutil.rmtree, args=(root,), kwargs={"ignore_errors": True}, exitpriority=0
+            )
         sim = make_simulator(backend, root, {k: Path(v) for k, v in paths.items()})
         _SIMS[(backend, files)] = sim
     return sim
@@ -191,29 +225,75 @@ def _run_task(backend: str, task, paths: dict) -> dict:
 DEFAULTS: dict = {"scheduler": None, "resume": None}
 
 
-def run_tasks(tasks: list, backend: str = "fmu", workers: int = 2, label: str = "",
-              scheduler: str | None = None, resume: Path | str | None = None) -> dict:
+def run_tasks(
+    tasks: list,
+    backend: str = "fmu",
+    workers: int = 2,
+    label: str = "",
+    scheduler: str | None = None,
+    resume: Path | str | None = None,
+) -> dict:
     """Run tasks ``(key, config, overrides, Options)`` and return ``{key: Result}``.
 
     ``workers`` local processes, or the Dask ``scheduler`` (``"local:N"`` or an address);
     ``resume``: a JSON-lines file of finished tasks to skip and to append to (see
-    :mod:`experiments.executor`).  Raises ``StudyFailed`` (results: ``{key: Result}`` of
+    :mod:`experiments.engine.executor`).  Raises ``StudyFailed`` (results: ``{key: Result}`` of
     the tasks that succeeded) if some failed.
     """
     scheduler = scheduler if scheduler is not None else DEFAULTS["scheduler"]
     resume = resume if resume is not None else DEFAULTS["resume"]
     files = {"plant": PLANT_FMU, "controller": CONTROLLER_FMU} if backend == "fmu" else {}
     try:
-        out = execute(functools.partial(_run_task, backend), tasks, files=files, workers=workers,
-                      scheduler=scheduler, label=label, resume=Path(resume) if resume else None,
-                      key=lambda task: stable_key((backend, task)))
+        out = execute(
+            functools.partial(_run_task, backend),
+            tasks,
+            files=files,
+            workers=workers,
+            scheduler=scheduler,
+            label=label,
+            resume=Path(resume) if resume else None,
+            key=lambda task: stable_key((backend, task)),
+        )
     except StudyFailed as failed:
-        partial = {t[0]: decode_result(r) for t, r in zip(tasks, failed.results) if r is not None}
+        partial = {
+            t[0]: decode_result(r)
+            for t, r in zip(tasks, failed.results, strict=False)
+            if r is not None
+        }
         raise StudyFailed(failed.failed, partial, len(tasks)) from None
-    return {t[0]: decode_result(r) for t, r in zip(tasks, out)}
+    return {t[0]: decode_result(r) for t, r in zip(tasks, out, strict=False)}
 
 
-def tasks_for_all(key, overrides: dict | None, opt: Options,
-                  configs: Iterable[str] = ("A", "B", "dual")) -> list:
+def _canonical(config: str, overrides: dict, opt: Options) -> tuple:
+    return config, json.dumps(overrides, sort_keys=True), repr(opt)
+
+
+def dedupe(tasks: list) -> tuple[list, dict]:
+    """(unique tasks, {key: key of the unique task that gives its result})."""
+    first, alias, unique = {}, {}, []
+    for key, config, overrides, opt in tasks:
+        c = _canonical(config, overrides, opt)
+        if c not in first:
+            first[c] = key
+            unique.append((key, config, overrides, opt))
+        alias[key] = first[c]
+    return unique, alias
+
+
+def expand(res: dict, alias: dict) -> dict:
+    """Results under every key, also the aliased ones."""
+    return {k: res[v] for k, v in alias.items()}
+
+
+def run_unique(tasks: list, backend: str = "fmu", workers: int = 2, label: str = "") -> tuple:
+    """``run_tasks`` of the tasks with the runs asked for twice made once: ``({key: Result}``
+    under every key, the number of simulations run)."""
+    unique, alias = dedupe(tasks)
+    return expand(run_tasks(unique, backend, workers, label=label), alias), len(unique)
+
+
+def tasks_for_all(
+    key, overrides: dict | None, opt: Options, configs: Iterable[str] = ("A", "B", "dual")
+) -> list:
     """Tasks for several configurations with the same overrides; keys ``(key, config)``."""
     return [((key, c), c, overrides, opt) for c in configs]
