@@ -31,25 +31,25 @@ paper: deps venv fmus
 ## The year-round study at Greensboro (pvlib's TMY3 file): A, B and dual-mode for 365
 ## days through the Rust year master, results/year/.
 year: deps venv fmus
-	$(CARGO) build --release -q -p importer-tests --bin year
+	$(CARGO) build --release -q -p cosim --bin year
 	$(PY) -m experiments year
 
 ## The year with BpvThermal coupled (f_T -> bio_scale), without and with cooling:
 ## results/year/thermal/ and results/year/thermal_cooling/.
 year-thermal: deps venv fmus
-	$(CARGO) build --release -q -p importer-tests --bin year
+	$(CARGO) build --release -q -p cosim --bin year
 	$(PY) -m experiments year --thermal --no-diffuse-runs --out results/year/thermal
 	$(PY) -m experiments year --thermal --cooling --no-diffuse-runs --out results/year/thermal_cooling
 
 ## The year at each of pvlib's TMY3 sites: results/sites/.
 sites: deps venv fmus
-	$(CARGO) build --release -q -p importer-tests --bin year
+	$(CARGO) build --release -q -p cosim --bin year
 	$(PY) -m experiments sites
 
 ## Should the array track? The ceiling, the best fixed tilt and every strategy per site
 ## and tube spacing (MODEL.md section 13): results/design/.
 design: deps venv fmus
-	$(CARGO) build --release -q -p importer-tests --bin year
+	$(CARGO) build --release -q -p cosim --bin year
 	$(PY) -m experiments design
 
 ## Every test: formatting, lints, Rust unit and black-box tests, FMPy tests.
@@ -60,8 +60,8 @@ test: deps venv lint fmus rust-test py-test
 ## speed-up measured side by side, make paper's wall time, the executor's scaling on 1 and 2
 ## workers, local and Dask). Prints figures, asserts nothing.
 bench: deps venv fmus
-	$(CARGO) run --release -q -p importer-tests --bin bench -- --json target/bench/rust.json
-	$(CARGO) build --release -q -p importer-tests --bin year
+	$(CARGO) run --release -q -p cosim --bin bench -- --json target/bench/rust.json
+	$(CARGO) build --release -q -p cosim --bin year
 	$(PY) -m experiments bench --rust-json target/bench/rust.json --paper --scaling --year --design
 
 ## Longer property-based fuzzing than the bounded run in `make test`.

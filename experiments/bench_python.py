@@ -9,7 +9,7 @@ of mech.h) several ways in one run, checks that they agree, and prints the ratio
   into FMPy's own per-call cost (the same loop with every FMI call replaced by a call
   that returns at once in the FMU) and the rest, the time inside the FMUs;
 * the same coupled day through the Rust master on the ``fmi`` crate, read from the JSON
-  that ``cargo run --release -p importer-tests --bin bench -- --json FILE`` writes
+  that ``cargo run --release -p cosim --bin bench -- --json FILE`` writes
   (``make bench`` runs it first), so the speed-up over the reference is also reported
   without the Python master's overhead;
 * the plant FMU alone over the whole day in one ``fmi2DoStep`` (Baseline A, the same

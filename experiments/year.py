@@ -42,7 +42,7 @@ from .executor import execute
 OUT = REPO / "results" / "year"
 WEATHER_FMU = FMU_DIR / "BpvWeather.fmu"
 THERMAL_FMU = FMU_DIR / "BpvThermal.fmu"
-YEAR_MASTER = REPO / "target" / "release" / "year"
+YEAR_MASTER = REPO / (os.environ.get("CARGO_TARGET_DIR") or "target") / "release" / "year"
 STRATEGIES = ("A", "B", "dual")
 DAY = 86400.0
 #: Day-of-year index (0-based) at which each month of the 365-day year starts.
@@ -80,7 +80,7 @@ def default_paths(weather_file: Path | str | None = None) -> dict[str, Path]:
 def build_master() -> Path:
     """Build the Rust year master (release) if cargo is there; return its path."""
     cargo = os.environ.get("CARGO", "cargo")
-    subprocess.run([cargo, "build", "--release", "-q", "-p", "importer-tests", "--bin", "year"],
+    subprocess.run([cargo, "build", "--release", "-q", "-p", "cosim", "--bin", "year"],
                    cwd=REPO, check=True)
     return YEAR_MASTER
 

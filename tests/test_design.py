@@ -30,7 +30,7 @@ def weather():
 @pytest.fixture(scope="module")
 def paths() -> dict[str, Path]:
     cargo = os.environ.get("CARGO") or shutil.which("cargo") or str(Path.home() / ".cargo/bin/cargo")
-    subprocess.run([cargo, "build", "--release", "--quiet", "-p", "importer-tests", "--bin", "year"],
+    subprocess.run([cargo, "build", "--release", "--quiet", "-p", "cosim", "--bin", "year"],
                    cwd=ROOT, check=True)
     return year.default_paths()
 

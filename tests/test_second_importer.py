@@ -24,7 +24,7 @@ CONFIGS = {"A": "A", "B": "B", "dual": "dual"}
 def cosim() -> Path:
     """Build (or reuse; `cargo test --workspace` has built it) the Rust master."""
     cargo = os.environ.get("CARGO") or shutil.which("cargo") or str(Path.home() / ".cargo/bin/cargo")
-    subprocess.run([cargo, "build", "--quiet", "-p", "importer-tests", "--bin", "cosim"],
+    subprocess.run([cargo, "build", "--quiet", "-p", "cosim", "--bin", "cosim"],
                    cwd=ROOT, check=True, timeout=1800)
     exe = ROOT / "target" / "debug" / "cosim"
     assert exe.is_file(), exe

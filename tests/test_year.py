@@ -26,7 +26,7 @@ WEATHER = year.default_weather()
 def master() -> Path:
     """Build (or reuse) the Rust year master, release: a year in debug would take long."""
     cargo = os.environ.get("CARGO") or shutil.which("cargo") or str(Path.home() / ".cargo/bin/cargo")
-    subprocess.run([cargo, "build", "--release", "--quiet", "-p", "importer-tests", "--bin", "year"],
+    subprocess.run([cargo, "build", "--release", "--quiet", "-p", "cosim", "--bin", "year"],
                    cwd=ROOT, check=True)
     exe = ROOT / "target" / "release" / "year"
     assert exe.is_file()

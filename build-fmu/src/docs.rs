@@ -4,15 +4,7 @@
 
 use model_description::{ScalarVariable, TypeElement};
 
-use crate::Fmu;
-
-/// Escape text for HTML.
-pub fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
+use crate::{Fmu, escape};
 
 fn num(x: Option<f64>) -> String {
     x.map(|v| v.to_string()).unwrap_or_default()

@@ -13,6 +13,14 @@ use std::process::Command;
 
 use model_description::ModelDescription;
 
+/// Escape text for XML and HTML (attribute values and content).
+pub fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
 /// One FMU of the project.
 pub struct Fmu {
     /// The Cargo package that builds the shared library.

@@ -59,7 +59,17 @@ fn run() -> Result<(), String> {
         }
     }
     let zig = zigbuild(&root);
-    let linux64 = match &zig {
+    let platforms = platforms(&out, &zig)?;
+    for fmu in &fmus {
+        package_fmu(fmu, &platforms, (&root, &target, &out), &zig)?;
+    }
+    package_systems(&fmus, &out)
+}
+
+/// The platforms to build for; each one left out says why, in one line and in its
+/// skip file.
+fn platforms(out: &Path, zig: &Result<PathBuf, String>) -> Result<Vec<Platform>, String> {
+    let linux64 = match zig {
         Ok(_) => LINUX64,
         Err(reason) => {
             println!(
@@ -78,53 +88,69 @@ fn run() -> Result<(), String> {
         println!("build-fmu: no win64 binaries: {reason}");
     }
     record(&out.join(WIN64_SKIP_FILE), win64)?;
-    let aarch64 = aarch64_unavailable(&zig);
+    let aarch64 = aarch64_unavailable(zig);
     if aarch64.is_none() {
         platforms.push(AARCH64);
     } else if let Some(reason) = &aarch64 {
         println!("build-fmu: no aarch64-linux binaries: {reason}");
     }
     record(&out.join(AARCH64_SKIP_FILE), aarch64)?;
-    for fmu in &fmus {
-        let id = fmu.model_identifier();
-        let mut files = vec![(
-            "modelDescription.xml".to_owned(),
-            fmu.description.to_xml().into_bytes(),
-        )];
-        for platform in &platforms {
-            let lib = build_shared_library(&root, &target, fmu.crate_name, platform, &zig)?;
-            let binary = std::fs::read(&lib).map_err(|e| format!("{}: {e}", lib.display()))?;
-            files.push((platform.archive_path(id), binary));
-        }
-        files.push((
-            "documentation/index.html".to_owned(),
-            docs::index_html(fmu).into_bytes(),
-        ));
-        // The default run reads the weather FMU's file from the folder the packager
-        // ships as its resources/, so the reference is what the shipped FMU gives.
-        let resources = format!("file://{}/", ssp::weather_resources().display());
-        let resources = (fmu.crate_name == "fmu-weather").then_some(resources.as_str());
-        let csv = reference::reference_csv(fmu, resources)
-            .map_err(|e| format!("{id}: reference results: {e}"))?;
-        files.push((format!("documentation/{id}_ref.csv"), csv.into_bytes()));
-        if fmu.crate_name == "fmu-weather" {
-            let name = ssp::DEFAULT_WEATHER_FILE;
-            let src = ssp::weather_resources().join(name);
-            let data = std::fs::read(&src).map_err(|e| format!("{}: {e}", src.display()))?;
-            files.push((format!("resources/{name}"), data));
-        }
-        let path = out.join(format!("{id}.fmu"));
-        write_zip(&path, &files)?;
-        let names: Vec<_> = platforms.iter().map(|p| p.fmi_name).collect();
-        println!(
-            "wrote {} ({}; GUID {})",
-            path.display(),
-            names.join(", "),
-            fmu.description.guid
-        );
+    Ok(platforms)
+}
+
+/// `out/<modelIdentifier>.fmu`: description, binaries, documentation, reference
+/// results, and the weather FMU's weather file.
+fn package_fmu(
+    fmu: &Fmu,
+    platforms: &[Platform],
+    (root, target, out): (&Path, &Path, &Path),
+    zig: &Result<PathBuf, String>,
+) -> Result<(), String> {
+    let id = fmu.model_identifier();
+    let mut files = vec![(
+        "modelDescription.xml".to_owned(),
+        fmu.description.to_xml().into_bytes(),
+    )];
+    for platform in platforms {
+        let lib = build_shared_library(root, target, fmu.crate_name, platform, zig)?;
+        let binary = std::fs::read(&lib).map_err(|e| format!("{}: {e}", lib.display()))?;
+        files.push((platform.archive_path(id), binary));
     }
-    let plant = std::fs::read(out.join("BpvPlant.fmu")).map_err(|e| e.to_string())?;
-    let controller = std::fs::read(out.join("BpvController.fmu")).map_err(|e| e.to_string())?;
+    files.push((
+        "documentation/index.html".to_owned(),
+        docs::index_html(fmu).into_bytes(),
+    ));
+    // The default run reads the weather FMU's file from the folder the packager
+    // ships as its resources/, so the reference is what the shipped FMU gives.
+    let resources = format!("file://{}/", ssp::weather_resources().display());
+    let resources = (fmu.crate_name == "fmu-weather").then_some(resources.as_str());
+    let csv = reference::reference_csv(fmu, resources)
+        .map_err(|e| format!("{id}: reference results: {e}"))?;
+    files.push((format!("documentation/{id}_ref.csv"), csv.into_bytes()));
+    if fmu.crate_name == "fmu-weather" {
+        let name = ssp::DEFAULT_WEATHER_FILE;
+        let src = ssp::weather_resources().join(name);
+        let data = std::fs::read(&src).map_err(|e| format!("{}: {e}", src.display()))?;
+        files.push((format!("resources/{name}"), data));
+    }
+    let path = out.join(format!("{id}.fmu"));
+    write_zip(&path, &files)?;
+    let names: Vec<_> = platforms.iter().map(|p| p.fmi_name).collect();
+    println!(
+        "wrote {} ({}; GUID {})",
+        path.display(),
+        names.join(", "),
+        fmu.description.guid
+    );
+    Ok(())
+}
+
+/// The SSP systems, from the packaged FMUs (`fmus`: plant, controller, thermal,
+/// weather).
+fn package_systems(fmus: &[Fmu; 4], out: &Path) -> Result<(), String> {
+    let read = |name: &str| std::fs::read(out.join(name)).map_err(|e| format!("{name}: {e}"));
+    let plant = read("BpvPlant.fmu")?;
+    let controller = read("BpvController.fmu")?;
     let ssp_path = out.join("BpvSystem.ssp");
     let files = vec![
         (
@@ -137,8 +163,8 @@ fn run() -> Result<(), String> {
     write_zip(&ssp_path, &files)?;
     println!("wrote {}", ssp_path.display());
     let site = ssp::default_weather_site()?;
-    let weather = std::fs::read(out.join("BpvWeather.fmu")).map_err(|e| e.to_string())?;
-    let thermal = std::fs::read(out.join("BpvThermal.fmu")).map_err(|e| e.to_string())?;
+    let weather = read("BpvWeather.fmu")?;
+    let thermal = read("BpvThermal.fmu")?;
     for with_thermal in [false, true] {
         let system = ssp::weather_system(
             &fmus[3],

@@ -20,36 +20,10 @@
 
 use std::path::PathBuf;
 
+use cosim::coupling::{self, Connection};
 use model_description::{ModelDescription, TypeElement};
 
-use crate::Fmu;
-use crate::docs::escape;
-
-/// A connection: (from element, connector) → (to element, connector).
-pub type Connection = (&'static str, &'static str, &'static str, &'static str);
-
-/// The connections of the pair (MODEL.md section 8).
-pub const CONNECTIONS: [Connection; 4] = [
-    ("plant", "I_av", "controller", "I_av"),
-    ("plant", "beta", "controller", "beta"),
-    ("plant", "sun_zenith", "controller", "sun_zenith"),
-    ("controller", "u_cmd", "plant", "u_cmd"),
-];
-
-/// The further connections with a weather FMU (MODEL.md sections 8 and 11).
-pub const WEATHER_CONNECTIONS: [Connection; 3] = [
-    ("plant", "I_dif_av", "controller", "I_dif"),
-    ("weather", "dni", "plant", "dni_in"),
-    ("weather", "dhi", "plant", "dhi_in"),
-];
-
-/// The further connections with a thermal FMU (MODEL.md section 12).
-pub const THERMAL_CONNECTIONS: [Connection; 4] = [
-    ("plant", "I_eff", "thermal", "I_eff"),
-    ("weather", "t_amb", "thermal", "t_amb"),
-    ("weather", "wind_speed", "thermal", "wind_speed"),
-    ("thermal", "f_T", "plant", "bio_scale"),
-];
+use crate::{Fmu, escape};
 
 /// The weather file that ships in BpvWeather's `resources/` (pvlib's copy of the NREL
 /// TMY3 file of Greensboro, NC), to which the systems with weather bind `file`.
@@ -59,6 +33,15 @@ pub const DEFAULT_WEATHER_FILE: &str = fmu_weather::DEFAULT_FILE;
 
 /// Annotation type for the step-size hints.
 pub const STEP_ANNOTATION: &str = "org.bpv-fmu.StepSizes";
+
+/// Annotation type for the stepping order: per communication step the stages run in
+/// order; at the start of a stage every connected input of the stage's elements is set
+/// from the outputs as they are at that moment, then the stage's elements step in the
+/// listed order (`cosim::coupling`).
+pub const STEPPING_ANNOTATION: &str = "org.bpv-fmu.Stepping";
+
+/// Namespace of the stepping annotation's `Stepping` element.
+pub const STEPPING_NS: &str = "urn:bpv-fmu:stepping";
 
 /// Annotation type libcosim reads (it ignores every other type).
 pub const OSP_ANNOTATION: &str = "com.opensimulationplatform";
@@ -141,16 +124,17 @@ pub struct Component<'a> {
     pub parameters: Option<ParameterSet>,
 }
 
-/// A system: its elements, connections and DefaultExperiment.
+/// A system: its elements, coupling and DefaultExperiment.
 pub struct System<'a> {
     /// Name of the SSD and of its system.
     pub name: &'static str,
     /// The system's description.
     pub description: &'static str,
-    /// The elements, in the order masters instantiate (and, Gauss-Seidel, step) them.
+    /// The elements, in the order of the coupling table (the order masters
+    /// instantiate them).
     pub components: Vec<Component<'a>>,
-    /// The connections.
-    pub connections: Vec<Connection>,
+    /// The connections and stages.
+    pub coupling: &'static coupling::System,
     /// DefaultExperiment (startTime, stopTime).
     pub experiment: (f64, f64),
     /// The communication step (OSP's base step).
@@ -249,8 +233,8 @@ fn bindings(set: &ParameterSet, fmus: &[&Fmu]) -> String {
 /// (so that masters can record them). Unconnected inputs are left out on purpose:
 /// some masters (fmpy.ssp) set every input connector each step, starting from 0,
 /// which would override start values such as `bio_scale = 1`.
-fn connectors(element: &str, md: &ModelDescription, connections: &[Connection]) -> String {
-    let connected = |name: &str| connections.iter().any(|c| c.2 == element && c.3 == name);
+fn connectors(element: &str, md: &ModelDescription, coupling: &coupling::System) -> String {
+    let connected = |name: &str| coupling.inputs_of(element).any(|c| c.input == name);
     let mut s = String::new();
     for v in &md.model_variables.variables {
         let listed = match v.causality {
@@ -322,25 +306,37 @@ fn units(fmus: &[&Fmu], only: Option<&[&str]>, indent: &str) -> String {
     s
 }
 
+/// The elements of `coupling` as components: each element's FMU and parameter set.
+fn components<'a>(
+    coupling: &coupling::System,
+    mut element: impl FnMut(&str) -> (&'a Fmu, Option<ParameterSet>),
+) -> Vec<Component<'a>> {
+    coupling
+        .elements
+        .iter()
+        .map(|&name| {
+            let (fmu, parameters) = element(name);
+            Component {
+                name,
+                fmu,
+                parameters,
+            }
+        })
+        .collect()
+}
+
 /// The SSD document of the pair (`BpvSystem.ssp`).
 pub fn system_structure(plant: &Fmu, controller: &Fmu) -> String {
     let de = &plant.description.default_experiment;
+    let coupling = &coupling::PAIR;
     ssd(&System {
-        name: "BpvSystem",
+        name: coupling.name,
         description: "BPV array (0.1 s plant) coupled with the dual-mode controller (1 s), Gauss-Seidel: controller before plant",
-        components: vec![
-            Component {
-                name: "plant",
-                fmu: plant,
-                parameters: None,
-            },
-            Component {
-                name: "controller",
-                fmu: controller,
-                parameters: Some(linkage_limits_set()),
-            },
-        ],
-        connections: CONNECTIONS.to_vec(),
+        components: components(coupling, |name| match name {
+            "controller" => (controller, Some(linkage_limits_set())),
+            _ => (plant, None),
+        }),
+        coupling,
         experiment: (de.start_time.0, de.stop_time.0),
         communication_step: controller.description.default_experiment.step_size.0,
     })
@@ -357,50 +353,60 @@ pub fn weather_system<'a>(
     site: &fmu_weather::Site,
 ) -> System<'a> {
     let de = &weather.description.default_experiment;
-    let mut components = vec![
-        Component {
-            name: "weather",
-            fmu: weather,
-            parameters: Some(weather_file_set()),
-        },
-        Component {
-            name: "plant",
-            fmu: plant,
-            parameters: Some(weather_site_set(site)),
-        },
-        Component {
-            name: "controller",
-            fmu: controller,
-            parameters: Some(linkage_limits_set()),
-        },
-    ];
-    let mut connections = [&CONNECTIONS[..], &WEATHER_CONNECTIONS[..]].concat();
-    let (name, description) = match thermal {
+    let (coupling, description) = match thermal {
         None => (
-            "BpvSystemWeather",
+            &coupling::WEATHER,
             "BPV array with the dual-mode controller, fed by a TMY3/EPW weather file (t = 0: 1 January 00:00 local standard time)",
         ),
-        Some(fmu) => {
-            components.push(Component {
-                name: "thermal",
-                fmu,
-                parameters: None,
-            });
-            connections.extend_from_slice(&THERMAL_CONNECTIONS);
-            (
-                "BpvSystemThermal",
-                "BPV array with the dual-mode controller and the culture's heat balance (thermal f_T -> plant bio_scale), fed by a TMY3/EPW weather file (t = 0: 1 January 00:00 local standard time)",
-            )
-        }
+        Some(_) => (
+            &coupling::THERMAL,
+            "BPV array with the dual-mode controller and the culture's heat balance (thermal f_T -> plant bio_scale), fed by a TMY3/EPW weather file (t = 0: 1 January 00:00 local standard time)",
+        ),
     };
+    let components = components(coupling, |name| match (name, thermal) {
+        ("weather", _) => (weather, Some(weather_file_set())),
+        ("plant", _) => (plant, Some(weather_site_set(site))),
+        ("thermal", Some(fmu)) => (fmu, None),
+        _ => (controller, Some(linkage_limits_set())),
+    });
     System {
-        name,
+        name: coupling.name,
         description,
         components,
-        connections,
+        coupling,
         experiment: (de.start_time.0, de.stop_time.0),
         communication_step: controller.description.default_experiment.step_size.0,
     }
+}
+
+/// The `ssd:Connection` elements of a coupling.
+fn connections(coupling: &coupling::System) -> String {
+    coupling
+        .connections()
+        .map(|Connection { from, output, to, input }| {
+            format!(
+                "      <ssd:Connection startElement=\"{from}\" startConnector=\"{output}\" endElement=\"{to}\" endConnector=\"{input}\"/>\n"
+            )
+        })
+        .collect()
+}
+
+/// The stepping annotation of a coupling (see [`STEPPING_ANNOTATION`]).
+fn stepping(coupling: &coupling::System) -> String {
+    let stages: String = coupling
+        .stages()
+        .iter()
+        .map(|stage| {
+            let elements: String = stage
+                .iter()
+                .map(|e| format!("<Element name=\"{e}\"/>"))
+                .collect();
+            format!("          <Stage>{elements}</Stage>\n")
+        })
+        .collect();
+    format!(
+        "      <ssc:Annotation type=\"{STEPPING_ANNOTATION}\">\n        <Stepping xmlns=\"{STEPPING_NS}\">\n{stages}        </Stepping>\n      </ssc:Annotation>\n"
+    )
 }
 
 /// The SSD document of a system.
@@ -414,21 +420,12 @@ pub fn ssd(system: &System) -> String {
                 "      <ssd:Component name=\"{name}\" type=\"application/x-fmu-sharedlibrary\" source=\"resources/{id}.fmu\">\n        <ssd:Connectors>\n{connectors}        </ssd:Connectors>\n{bindings}      </ssd:Component>\n",
                 name = c.name,
                 id = c.fmu.model_identifier(),
-                connectors = connectors(c.name, &c.fmu.description, &system.connections),
+                connectors = connectors(c.name, &c.fmu.description, system.coupling),
                 bindings = c
                     .parameters
                     .as_ref()
                     .map(|p| bindings(p, &fmus))
                     .unwrap_or_default(),
-            )
-        })
-        .collect();
-    let connections: String = system
-        .connections
-        .iter()
-        .map(|(a, ac, b, bc)| {
-            format!(
-                "      <ssd:Connection startElement=\"{a}\" startConnector=\"{ac}\" endElement=\"{b}\" endConnector=\"{bc}\"/>\n"
             )
         })
         .collect();
@@ -473,13 +470,15 @@ pub fn ssd(system: &System) -> String {
         <StepSizes xmlns="urn:bpv-fmu:step-sizes" communicationStepSize="{comm}">
 {steps}        </StepSizes>
       </ssc:Annotation>
-    </ssd:Annotations>
+{stepping}    </ssd:Annotations>
   </ssd:DefaultExperiment>
 </ssd:SystemStructureDescription>
 "#,
         name = system.name,
         description = escape(system.description),
         units = units(&fmus, None, "    "),
+        connections = connections(system.coupling),
+        stepping = stepping(system.coupling),
         start = system.experiment.0,
         stop = system.experiment.1,
         comm = system.communication_step,
@@ -561,8 +560,7 @@ mod tests {
             }
             // One set per component that has one (libcosim applies a component's first).
             assert_eq!(ssd.matches("<ssd:ParameterBinding>").count(), 3);
-            let n =
-                4 + WEATHER_CONNECTIONS.len() + thermal.map_or(0, |_| THERMAL_CONNECTIONS.len());
+            let n = 4 + 3 + thermal.map_or(0, |_| 4);
             assert_eq!(ssd.matches("<ssd:Connection ").count(), n);
             assert_eq!(
                 system.name,

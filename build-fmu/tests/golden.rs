@@ -2,7 +2,7 @@
 //! the repository, so an interface change shows up in review as a diff. After an
 //! intended change: `UPDATE_GOLDEN=1 cargo test -p build-fmu --test golden`.
 
-use build_fmu::{Fmu, ssp};
+use build_fmu::Fmu;
 use std::path::Path;
 
 fn check(fmu: &Fmu, golden: &str) {
@@ -95,12 +95,11 @@ fn ssd_names_existing_connectors_with_the_right_causality() {
             .find(|v| v.name == name)
             .map(|v| v.causality)
     };
-    for (from, fc, to, tc) in ssp::CONNECTIONS
+    for c in cosim::coupling::SYSTEMS
         .iter()
-        .chain(&ssp::WEATHER_CONNECTIONS)
-        .chain(&ssp::THERMAL_CONNECTIONS)
+        .flat_map(|s| s.connections())
     {
-        assert_eq!(causality(from, fc), Some("output"), "{from}.{fc}");
-        assert_eq!(causality(to, tc), Some("input"), "{to}.{tc}");
+        assert_eq!(causality(c.from, c.output), Some("output"), "{c:?}");
+        assert_eq!(causality(c.to, c.input), Some("input"), "{c:?}");
     }
 }

@@ -1,8 +1,8 @@
 //! The packaged FMUs through the `fmi` crate's importer: each FMU alone, then the
 //! coupled design day against MODEL.md section 10.
 
+use cosim::{Config, Fmu, Run};
 use fmi::fmi2::instance::{CoSimulation, Common};
-use importer_tests::{Config, Fmu, Run};
 
 #[test]
 fn each_fmu_instantiates_initialises_and_steps() {

@@ -12,7 +12,7 @@
 mod common;
 
 use common::*;
-use importer_tests::{Config, Fmu, Run};
+use cosim::{Config, Fmu, Run};
 
 fn expect(what: &str, got: fmi2Status, want: fmi2Status) {
     if got != want {

@@ -151,7 +151,7 @@ impl Lib {
     /// Load `target/fmu/<model>.fmu`.
     pub fn load(model: &'static str) -> Self {
         install_logger();
-        let path = importer_tests::fmu_dir().join(format!("{model}.fmu"));
+        let path = cosim::fmu_dir().join(format!("{model}.fmu"));
         let import = fmi::import::from_path::<Fmi2Import>(&path).unwrap_or_else(|e| {
             panic!(
                 "{}: {e} (run `cargo run --release -p build-fmu`)",

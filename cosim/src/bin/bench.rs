@@ -1,4 +1,4 @@
-//! `cargo run --release -p importer-tests --bin bench [-- OPTIONS]`
+//! `cargo run --release -p cosim --bin bench [-- OPTIONS]`
 //!
 //! Performance figures of the packaged FMUs (`target/fmu/*.fmu`), loaded through the
 //! `fmi` crate, so every figure includes the C ABI and the export layer:
@@ -26,10 +26,12 @@
 
 use std::time::Instant;
 
+use clap::Parser;
+use cosim::{Config, Fmu, Overrides, Run, Summary};
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
-use importer_tests::{Config, Fmu, Overrides, Run, Summary};
+use serde_json::{Value, json};
 
-type Res<T> = importer_tests::Result<T>;
+type Res<T> = cosim::Result<T>;
 
 fn main() {
     if let Err(err) = run() {
@@ -71,38 +73,31 @@ fn time<T>(f: impl FnOnce() -> Res<T>) -> Res<(f64, T)> {
     Ok((t0.elapsed().as_secs_f64(), r))
 }
 
+/// Performance figures of the packaged FMUs through the fmi crate.
+#[derive(Parser, Debug)]
+#[command(name = "bench")]
 struct Args {
+    /// Also write the figures to FILE as JSON.
+    #[arg(long, value_name = "FILE")]
     json: Option<String>,
-    repeat: usize,
-    year: bool,
+    /// Fewer repetitions (3).
+    #[arg(long)]
+    quick: bool,
+    /// Repetitions of each timing.
+    #[arg(long, default_value_t = 9, value_parser = clap::value_parser!(u32).range(1..))]
+    repeat: u32,
+    /// Leave out the year-long run.
+    #[arg(long)]
+    no_year: bool,
+    /// Only the dual-mode design day, best of --repeat, as one JSON line.
+    #[arg(long)]
     coupled_only: bool,
 }
 
-fn args() -> Args {
-    let mut a = Args {
-        json: None,
-        repeat: 9,
-        year: true,
-        coupled_only: false,
-    };
-    let mut it = std::env::args().skip(1);
-    while let Some(s) = it.next() {
-        match s.as_str() {
-            "--json" => a.json = it.next(),
-            "--quick" => a.repeat = 3,
-            "--repeat" => a.repeat = it.next().and_then(|n| n.parse().ok()).unwrap_or(9).max(1),
-            "--no-year" => a.year = false,
-            "--coupled-only" => a.coupled_only = true,
-            other => {
-                eprintln!(
-                    "bench: unknown argument {other:?} \
-                     (--json FILE, --quick, --repeat N, --no-year, --coupled-only)"
-                );
-                std::process::exit(2);
-            }
-        }
+impl Args {
+    fn repetitions(&self) -> usize {
+        if self.quick { 3 } else { self.repeat as usize }
     }
-    a
 }
 
 fn read(path: &str) -> String {
@@ -160,9 +155,7 @@ fn machine() -> Machine {
     }
 }
 
-fn e<'a>(what: &'a str) -> impl Fn(fmi::fmi2::Fmi2Error) -> String + 'a {
-    move |err| format!("{what}: {err}")
-}
+use cosim::fmi_err as e;
 
 /// An initialised instance of `fmu` for [start, stop] with integer parameters `ints`,
 /// debug logging off (as a production master runs).
@@ -181,6 +174,7 @@ fn initialised(fmu: &Fmu, start: f64, stop: f64, ints: &[(&str, i32)]) -> Res<In
 
 /// One plant regime: a window stepped in `step`-second doSteps with `u_cmd(t)` set
 /// before each (and, with `outputs`, the five outputs the master reads after each).
+#[derive(Clone, Copy)]
 struct Regime {
     name: &'static str,
     mount: i32,
@@ -274,18 +268,19 @@ fn mark(ok: bool) -> &'static str {
 }
 
 fn run() -> Res<()> {
-    let a = args();
+    let a = Args::parse();
     let plant = Fmu::load("BpvPlant")?;
     let controller = Fmu::load("BpvController")?;
-    let n_rep = a.repeat;
-
+    let n_rep = a.repetitions();
     if a.coupled_only {
         let run = Run::design_day(&plant, &controller, Config::DualMode);
         let (s, sum) = repeat(n_rep, || run.simulate(|_, _, _, _| {}))?;
-        println!(
-            "{{\"coupled_dual_s_best\": {:.6}, \"coupled_dual_s_median\": {:.6}, \"coupled_dual_E_net_J\": {:?}}}",
-            s.best, s.median, sum.e_net
-        );
+        let line = json!({
+            "coupled_dual_s_best": round(s.best, 6),
+            "coupled_dual_s_median": round(s.median, 6),
+            "coupled_dual_E_net_J": sum.e_net,
+        });
+        println!("{line}");
         return Ok(());
     }
 
@@ -297,12 +292,71 @@ fn run() -> Res<()> {
         m.cpu, m.cores, m.kernel, m.rustc
     );
     println!("load average at start: {load0}   (best and median of {n_rep} runs after a warm-up)");
+    let plant_figures = plant_section(&plant, n_rep)?;
+    let ctrl_ns = controller_section(&controller, n_rep)?;
+    let day = coupled_section(&plant, &controller, n_rep)?;
+    let year = if a.no_year {
+        None
+    } else {
+        Some(year_section(&plant, &controller)?)
+    };
+    let load1 = loadavg();
+    targets(&plant_figures, &day, year.as_ref());
+    println!("load average at end: {load1}");
+    if let Some(path) = &a.json {
+        let exe = std::env::current_exe()
+            .map(|p| p.display().to_string())
+            .unwrap_or_default();
+        let figures = json!({
+            "machine": {"cpu": m.cpu, "cores": m.cores, "kernel": m.kernel, "rustc": m.rustc},
+            "exe": exe,
+            "load_start": load0,
+            "load_end": load1,
+            "plant": plant_figures.json,
+            "plant_call_ns_per_1s_step": round(plant_figures.call_cost, 1),
+            "controller_ns_per_sample_best": round(ctrl_ns, 2),
+            "coupled_dual_s_best": round(day.best, 6),
+            "coupled_dual_s_median": round(day.median, 6),
+            "coupled_dual_E_net_J": day.e_net,
+            "coupled_dual_split_ms": {
+                "plant": round(day.plant_ms, 3),
+                "controller": round(day.ctrl_ms, 3),
+                "master": round(day.master_ms, 3),
+            },
+            "year": year.as_ref().map_or(Value::Null, |y| y.json.clone()),
+        });
+        write_json(path, &figures)?;
+    }
+    Ok(())
+}
 
-    // ---------------------------------------------------------------- 1. plant
-    println!();
-    println!("-- plant: cost per RK4 substep (h = 0.1 s), long communication steps --");
+/// `x` rounded to `digits` decimals, for figures that carry no more.
+fn round(x: f64, digits: i32) -> f64 {
+    let f = 10f64.powi(digits);
+    (x * f).round() / f
+}
+
+fn write_json(path: &str, figures: &Value) -> Res<()> {
+    if let Some(dir) = std::path::Path::new(path).parent() {
+        std::fs::create_dir_all(dir).map_err(|err| format!("{}: {err}", dir.display()))?;
+    }
+    let text = serde_json::to_string_pretty(figures).map_err(|err| err.to_string())?;
+    std::fs::write(path, text + "\n").map_err(|err| format!("{path}: {err}"))?;
+    println!("figures written to {path}");
+    Ok(())
+}
+
+/// The plant's figures: per regime, the worst lit one, the calls of a 1 s step.
+struct PlantFigures {
+    json: Vec<Value>,
+    worst_lit: f64,
+    call_cost: f64,
+}
+
+/// The plant regimes of section 1.
+fn regimes() -> [Regime; 4] {
     let lit = (28_800.0, 64_800.0);
-    let regimes = [
+    [
         Regime {
             name: "tracker, lit day 08-18 h, stuck (u = 0), 3600 s steps",
             mount: 1,
@@ -341,20 +395,27 @@ fn run() -> Res<()> {
             step: 3_600.0,
             u: |_| 0.0,
         },
-    ];
+    ]
+}
+
+/// Section 1: the plant's cost per substep in each regime, and the calls of one 1 s step.
+fn plant_section(plant: &Fmu, n_rep: usize) -> Res<PlantFigures> {
+    println!();
+    println!("-- plant: cost per RK4 substep (h = 0.1 s), long communication steps --");
+    let regimes = regimes();
     // Round robin over the regimes, so that a slow phase of the machine does not
     // fall on all runs of one regime.
     let mut times = vec![Vec::with_capacity(n_rep); regimes.len()];
     let mut e_nets = vec![0.0; regimes.len()];
     for (r, e) in regimes.iter().zip(&mut e_nets) {
-        *e = plant_regime(&plant, r, false)?; // warm-up
+        *e = plant_regime(plant, r, false)?; // warm-up
     }
     for _ in 0..n_rep {
         for (r, t) in regimes.iter().zip(&mut times) {
-            t.push(time(|| plant_regime(&plant, r, false))?.0);
+            t.push(time(|| plant_regime(plant, r, false))?.0);
         }
     }
-    let mut plant_json = Vec::new();
+    let mut json = Vec::new();
     let mut worst_lit = 0.0f64;
     for ((r, t), e_net) in regimes.iter().zip(times).zip(e_nets) {
         let substeps = ((r.stop - r.start) / 0.1).round();
@@ -370,21 +431,31 @@ fn run() -> Res<()> {
             s.best * 1e3,
             e_net / 1e3
         );
-        plant_json.push(format!(
-            "{{\"regime\": \"{}\", \"ns_per_substep_best\": {best:.2}, \"ns_per_substep_median\": {median:.2}}}",
-            r.name
-        ));
+        json.push(json!({
+            "regime": r.name,
+            "ns_per_substep_best": round(best, 2),
+            "ns_per_substep_median": round(median, 2),
+        }));
     }
-    // The calls of a 1 s communication step: the night at 1 s (set u_cmd, doStep, get
-    // five outputs) against the same night in 3600 s steps, interleaved.
+    let call_cost = call_cost(plant, &regimes[3], n_rep)?;
+    Ok(PlantFigures {
+        json,
+        worst_lit,
+        call_cost,
+    })
+}
+
+/// The calls of a 1 s communication step: the night at 1 s (set u_cmd, doStep, get
+/// five outputs) against the same night in long steps, interleaved.
+fn call_cost(plant: &Fmu, night: &Regime, n_rep: usize) -> Res<f64> {
     let night_1s = Regime {
         step: 1.0,
-        ..regimes[3]
+        ..*night
     };
     let (mut t_1s, mut t_long) = (Vec::new(), Vec::new());
     for _ in 0..n_rep.min(5) {
-        t_1s.push(time(|| plant_regime(&plant, &night_1s, true))?.0);
-        t_long.push(time(|| plant_regime(&plant, &regimes[3], false))?.0);
+        t_1s.push(time(|| plant_regime(plant, &night_1s, true))?.0);
+        t_long.push(time(|| plant_regime(plant, night, false))?.0);
     }
     let steps_1s = (night_1s.stop - night_1s.start) / night_1s.step;
     let call_cost = ns(stats(t_1s).best - stats(t_long).best, steps_1s);
@@ -392,20 +463,40 @@ fn run() -> Res<()> {
         "  {:<56} {call_cost:7.1} ns per 1 s step (set u_cmd, doStep, get 5 outputs; the plant's outputs included)",
         "calls of one communication step"
     );
+    Ok(call_cost)
+}
 
-    // ---------------------------------------------------------------- 2. controller
+/// Section 2: the controller's cost per sample (ns).
+fn controller_section(controller: &Fmu, n_rep: usize) -> Res<f64> {
     println!();
     println!("-- controller: cost per sample (Ts = 1 s), 3600 samples per doStep --");
-    let samples = 36_000u64;
-    let (cs, mode) = repeat(n_rep, || controller_samples(&controller, samples))?;
+    let samples = CONTROLLER_SAMPLES;
+    let (cs, mode) = repeat(n_rep, || controller_samples(controller, samples))?;
     let ctrl_ns = ns(cs.best, samples as f64);
     println!(
         "  {:<56} {ctrl_ns:7.1} ns/sample  best {:7.1} median   (mode {mode})",
         "dual-mode, Mode II (held inputs)",
         ns(cs.median, samples as f64)
     );
+    Ok(ctrl_ns)
+}
 
-    // ---------------------------------------------------------------- 3. coupled day
+/// Samples of the controller's figure and of the design day's split.
+const CONTROLLER_SAMPLES: u64 = 36_000;
+
+/// The coupled design day's figures: the dual-mode day (s) and its split (ms).
+struct DayFigures {
+    best: f64,
+    median: f64,
+    e_net: f64,
+    plant_ms: f64,
+    ctrl_ms: f64,
+    master_ms: f64,
+}
+
+/// Section 3: the coupled design day for the three configurations, and the dual-mode
+/// day's split between plant, controller and master.
+fn coupled_section(plant: &Fmu, controller: &Fmu, n_rep: usize) -> Res<DayFigures> {
     println!();
     println!(
         "-- coupled design day through the fmi-crate master (Gauss-Seidel, 1 s steps): 36,000 samples, 360,000 substeps --"
@@ -416,7 +507,7 @@ fn run() -> Res<()> {
         ("Baseline B (tracking)", Config::BaselineB),
         ("Baseline A (fixed, plant only)", Config::BaselineA),
     ] {
-        let run = Run::design_day(&plant, &controller, config);
+        let run = Run::design_day(plant, controller, config);
         let (s, sum) = repeat(n_rep, || run.simulate(|_, _, _, _| {}))?;
         println!(
             "  {label:<32} {:7.1} ms best {:7.1} median   E_net {:9.3} kJ, switches {}, axis moving {:.0} s",
@@ -430,23 +521,8 @@ fn run() -> Res<()> {
             dual = Some((s, sum));
         }
     }
-    let (dual_s, dual_sum) = dual.expect("dual-mode ran");
-    // The split, from interleaved runs: the whole day, the plant alone replaying the
-    // day's u_cmd, the controller's samples alone.
-    let run = Run::design_day(&plant, &controller, Config::DualMode);
-    let mut u_seq = Vec::with_capacity(36_000);
-    run.simulate(|_, _, u, _| u_seq.push(u))?;
-    let (mut whole, mut replay, mut ctrl) = (Vec::new(), Vec::new(), Vec::new());
-    let mut e_replay = 0.0;
-    for _ in 0..n_rep {
-        whole.push(time(|| run.simulate(|_, _, _, _| {}))?.0);
-        let (t, e) = time(|| plant_replay(&plant, &u_seq))?;
-        (e_replay, _) = (e, replay.push(t));
-        ctrl.push(time(|| controller_samples(&controller, samples))?.0);
-    }
-    let (whole, replay, ctrl) = (stats(whole), stats(replay), stats(ctrl));
-    // The day's figure: the best of all its runs.
-    let dual_best = dual_s.best.min(whole.best);
+    let (dual_s, dual_sum) = dual.ok_or("the dual-mode day did not run")?;
+    let (whole, replay, ctrl, e_replay) = split(plant, controller, n_rep)?;
     let plant_ms = replay.best * 1e3;
     let ctrl_ms = ctrl.best * 1e3;
     let master_ms = (whole.best - replay.best - ctrl.best) * 1e3;
@@ -458,81 +534,122 @@ fn run() -> Res<()> {
         ns(replay.best, 360_000.0),
         e_replay / 1e3
     );
+    Ok(DayFigures {
+        // The day's figure: the best of all its runs.
+        best: dual_s.best.min(whole.best),
+        median: dual_s.median,
+        e_net: dual_sum.e_net,
+        plant_ms,
+        ctrl_ms,
+        master_ms,
+    })
+}
 
-    // ---------------------------------------------------------------- 4. year
-    let mut year_json = String::from("null");
-    let mut year_figures = None;
-    if a.year {
-        println!();
-        println!(
-            "-- year-long coupled run: dual-mode, 365 days from 1 January 00:00, 23.5 N, 1 s steps, night included --"
-        );
-        let days = 365u32;
-        let run = Run {
-            start: 0.0,
-            stop: f64::from(days) * 86_400.0,
-            config: Config::DualMode,
-            overrides: Overrides {
-                plant_int: vec![("site.day_of_year".into(), 1)],
-                ..Overrides::default()
-            },
-            ..Run::design_day(&plant, &controller, Config::DualMode)
-        };
-        let hwm_before = proc_status_kb("VmHWM");
-        let mut rss = Vec::new();
-        let mut next_day = 1u32;
-        let t0 = Instant::now();
-        let sum = run.simulate(|t, _, _, _| {
-            if t >= f64::from(next_day) * 86_400.0 {
-                rss.push((next_day, proc_status_kb("VmRSS")));
-                next_day = if next_day == 1 { 30 } else { next_day + 30 };
-            }
-        })?;
-        let wall = t0.elapsed().as_secs_f64();
-        // The kernel folds batched RSS counters into VmHWM lazily, so the peak is the
-        // larger of VmHWM and the samples taken during the run.
-        let hwm_after = proc_status_kb("VmHWM").max(rss.iter().fold(0.0, |m, &(_, kb)| m.max(kb)));
-        let substeps = f64::from(days) * 864_000.0;
-        println!(
-            "  wall time {wall:.1} s for {} steps and {substeps:.3e} substeps ({:.0} ns per communication step, all calls included)",
-            sum.steps,
-            ns(wall, sum.steps as f64)
-        );
-        println!(
-            "  E_net over the year {:.1} MJ ({:.1} kJ/day), E_bio {:.1} MJ, mode switches {}",
-            sum.e_net / 1e6,
-            sum.e_net / 1e3 / f64::from(days),
-            sum.e_bio / 1e6,
-            sum.switches
-        );
-        let samples: Vec<String> = rss
-            .iter()
-            .map(|(d, kb)| format!("d{d} {:.2}", kb / 1024.0))
-            .collect();
-        let (lo, hi) = rss
-            .iter()
-            .fold((f64::INFINITY, 0.0f64), |(lo, hi), &(_, kb)| {
-                (lo.min(kb), hi.max(kb))
-            });
-        println!(
-            "  resident memory (MiB) during the run: {}",
-            samples.join(", ")
-        );
-        println!(
-            "  spread of those samples {:.0} kB; peak RSS of the process (VmHWM, as ru_maxrss) {:.2} MiB, {:.2} MiB before the run",
-            hi - lo,
-            hwm_after / 1024.0,
-            hwm_before / 1024.0
-        );
-        year_json = format!(
-            "{{\"days\": {days}, \"wall_s\": {wall:.3}, \"peak_rss_kib\": {hwm_after}, \"rss_spread_kib\": {}, \"E_net_J\": {:?}}}",
-            hi - lo,
-            sum.e_net
-        );
-        year_figures = Some((wall, hi - lo));
+/// The split, from interleaved runs: the whole day, the plant alone replaying the
+/// day's u_cmd, the controller's samples alone; and the replay's E_net.
+fn split(plant: &Fmu, controller: &Fmu, n_rep: usize) -> Res<(Stats, Stats, Stats, f64)> {
+    let run = Run::design_day(plant, controller, Config::DualMode);
+    let mut u_seq = Vec::with_capacity(36_000);
+    run.simulate(|_, _, u, _| u_seq.push(u))?;
+    let (mut whole, mut replay, mut ctrl) = (Vec::new(), Vec::new(), Vec::new());
+    let mut e_replay = 0.0;
+    for _ in 0..n_rep {
+        whole.push(time(|| run.simulate(|_, _, _, _| {}))?.0);
+        let (t, e) = time(|| plant_replay(plant, &u_seq))?;
+        (e_replay, _) = (e, replay.push(t));
+        ctrl.push(time(|| controller_samples(controller, CONTROLLER_SAMPLES))?.0);
     }
+    Ok((stats(whole), stats(replay), stats(ctrl), e_replay))
+}
 
-    let load1 = loadavg();
+/// The year-long run's figures.
+struct YearFigures {
+    json: Value,
+    wall: f64,
+    spread: f64,
+}
+
+/// Section 4: a year-long coupled run: wall time and resident memory sampled through it.
+fn year_section(plant: &Fmu, controller: &Fmu) -> Res<YearFigures> {
+    println!();
+    println!(
+        "-- year-long coupled run: dual-mode, 365 days from 1 January 00:00, 23.5 N, 1 s steps, night included --"
+    );
+    let days = 365u32;
+    let run = Run {
+        start: 0.0,
+        stop: f64::from(days) * 86_400.0,
+        config: Config::DualMode,
+        overrides: Overrides {
+            plant_int: vec![("site.day_of_year".into(), 1)],
+            ..Overrides::default()
+        },
+        ..Run::design_day(plant, controller, Config::DualMode)
+    };
+    let hwm_before = proc_status_kb("VmHWM");
+    let mut rss = Vec::new();
+    let mut next_day = 1u32;
+    let t0 = Instant::now();
+    let sum = run.simulate(|t, _, _, _| {
+        if t >= f64::from(next_day) * 86_400.0 {
+            rss.push((next_day, proc_status_kb("VmRSS")));
+            next_day = if next_day == 1 { 30 } else { next_day + 30 };
+        }
+    })?;
+    let wall = t0.elapsed().as_secs_f64();
+    // The kernel folds batched RSS counters into VmHWM lazily, so the peak is the
+    // larger of VmHWM and the samples taken during the run.
+    let hwm_after = proc_status_kb("VmHWM").max(rss.iter().fold(0.0, |m, &(_, kb)| m.max(kb)));
+    let substeps = f64::from(days) * 864_000.0;
+    println!(
+        "  wall time {wall:.1} s for {} steps and {substeps:.3e} substeps ({:.0} ns per communication step, all calls included)",
+        sum.steps,
+        ns(wall, sum.steps as f64)
+    );
+    println!(
+        "  E_net over the year {:.1} MJ ({:.1} kJ/day), E_bio {:.1} MJ, mode switches {}",
+        sum.e_net / 1e6,
+        sum.e_net / 1e3 / f64::from(days),
+        sum.e_bio / 1e6,
+        sum.switches
+    );
+    let samples: Vec<String> = rss
+        .iter()
+        .map(|(d, kb)| format!("d{d} {:.2}", kb / 1024.0))
+        .collect();
+    let (lo, hi) = rss
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(lo, hi), &(_, kb)| {
+            (lo.min(kb), hi.max(kb))
+        });
+    println!(
+        "  resident memory (MiB) during the run: {}",
+        samples.join(", ")
+    );
+    println!(
+        "  spread of those samples {:.0} kB; peak RSS of the process (VmHWM, as ru_maxrss) {:.2} MiB, {:.2} MiB before the run",
+        hi - lo,
+        hwm_after / 1024.0,
+        hwm_before / 1024.0
+    );
+    let json = json!({
+        "days": days,
+        "wall_s": round(wall, 3),
+        "peak_rss_kib": hwm_after,
+        "rss_spread_kib": hi - lo,
+        "E_net_J": sum.e_net,
+    });
+    Ok(YearFigures {
+        json,
+        wall,
+        spread: hi - lo,
+    })
+}
+
+/// The figures against the performance targets (Rust side).
+fn targets(plant: &PlantFigures, day: &DayFigures, year: Option<&YearFigures>) {
+    let worst_lit = plant.worst_lit;
+    let plant_ms = day.plant_ms;
     println!();
     println!("-- against the performance targets (Rust side) --");
     println!(
@@ -545,47 +662,18 @@ fn run() -> Res<()> {
     );
     println!(
         "  coupled design day via the Rust importer <= 150 ms:          {:6.1} ms   {}",
-        dual_best * 1e3,
-        mark(dual_best <= 0.150)
+        day.best * 1e3,
+        mark(day.best <= 0.150)
     );
-    if let Some((wall, spread)) = year_figures {
+    if let Some(y) = year {
         println!(
-            "  year-long run <= 60 s, flat memory:                         {wall:6.1} s    {} (RSS spread {spread:.0} kB)",
-            mark(wall <= 60.0)
+            "  year-long run <= 60 s, flat memory:                         {:6.1} s    {} (RSS spread {:.0} kB)",
+            y.wall,
+            mark(y.wall <= 60.0),
+            y.spread
         );
     }
     println!(
         "  (the speed-up over Python, FMPy's split and make paper: python -m experiments bench)"
     );
-    println!("load average at end: {load1}");
-
-    if let Some(path) = a.json {
-        let exe = std::env::current_exe()
-            .map(|p| p.display().to_string())
-            .unwrap_or_default();
-        let json = format!(
-            "{{\n \"machine\": {{\"cpu\": \"{}\", \"cores\": {}, \"kernel\": \"{}\", \"rustc\": \"{}\"}},\n \
-             \"exe\": \"{exe}\", \"load_start\": \"{load0}\", \"load_end\": \"{load1}\",\n \
-             \"plant\": [{}],\n \
-             \"plant_call_ns_per_1s_step\": {call_cost:.1},\n \
-             \"controller_ns_per_sample_best\": {ctrl_ns:.2},\n \
-             \"coupled_dual_s_best\": {:.6}, \"coupled_dual_s_median\": {:.6}, \"coupled_dual_E_net_J\": {:?},\n \
-             \"coupled_dual_split_ms\": {{\"plant\": {plant_ms:.3}, \"controller\": {ctrl_ms:.3}, \"master\": {master_ms:.3}}},\n \
-             \"year\": {year_json}\n}}\n",
-            m.cpu.replace('"', "'"),
-            m.cores,
-            m.kernel,
-            m.rustc,
-            plant_json.join(", "),
-            dual_best,
-            dual_s.median,
-            dual_sum.e_net,
-        );
-        if let Some(dir) = std::path::Path::new(&path).parent() {
-            std::fs::create_dir_all(dir).map_err(|err| format!("{}: {err}", dir.display()))?;
-        }
-        std::fs::write(&path, json).map_err(|err| format!("{path}: {err}"))?;
-        println!("figures written to {path}");
-    }
-    Ok(())
 }
