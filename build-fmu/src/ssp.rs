@@ -562,6 +562,21 @@ mod tests {
             assert_eq!(ssd.matches("<ssd:ParameterBinding>").count(), 3);
             let n = 4 + 3 + thermal.map_or(0, |_| 4);
             assert_eq!(ssd.matches("<ssd:Connection ").count(), n);
+            // The stages, each element once, the stepping annotation beside the step
+            // sizes in the DefaultExperiment.
+            let stage2 = if thermal.is_some() {
+                r#"<Stage><Element name="thermal"/><Element name="plant"/><Element name="weather"/></Stage>"#
+            } else {
+                r#"<Stage><Element name="plant"/><Element name="weather"/></Stage>"#
+            };
+            let stepping = format!(
+                "<Stepping xmlns=\"{STEPPING_NS}\">\n          <Stage><Element name=\"controller\"/></Stage>\n          {stage2}\n        </Stepping>"
+            );
+            let at = ssd
+                .find(&stepping)
+                .unwrap_or_else(|| panic!("{stepping} missing in\n{ssd}"));
+            assert!(at > ssd.find("<ssd:DefaultExperiment").unwrap());
+            assert!(at > ssd.find(STEP_ANNOTATION).unwrap());
             assert_eq!(
                 system.name,
                 if thermal.is_some() {

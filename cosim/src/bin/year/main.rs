@@ -141,6 +141,16 @@ struct Days {
 }
 
 impl Days {
+    fn new(a: &Args) -> Self {
+        Self {
+            daily: Vec::with_capacity(a.days as usize),
+            prev: Totals::default(),
+            acc: DayAcc::new(),
+            total: a.days,
+            progress: a.progress,
+        }
+    }
+
     /// Close the day under way, given the totals at its end.
     fn close(&mut self, now: Totals) {
         self.daily.push((now.minus(&self.prev), self.acc));
@@ -188,6 +198,17 @@ struct Ctrl {
     u: usize,
     mode: u32,
     switches: u32,
+}
+
+impl Ctrl {
+    fn new(run: &mut Coupled, c: &cosim::Fmu, k: usize) -> Result<Self> {
+        Ok(Self {
+            k,
+            u: run.observe(k, &["u_cmd"])?[0],
+            mode: c.vr("mode")?,
+            switches: c.vr("switches")?,
+        })
+    }
 }
 
 /// The thermal model's element and the indices of T and f_T in its outputs.
@@ -257,22 +278,17 @@ impl<'a> Year<'a> {
         if let Some(c) = &fmus.controller {
             let k = setup::controller(a, c, &mut run, window, (&fmus.plant, p))?;
             deadband = get1(c, run.instance(k), "deadband")?;
-            let u = run.observe(k, &["u_cmd"])?[0];
-            let (mode, switches) = (c.vr("mode")?, c.vr("switches")?);
-            ctrl = Some(Ctrl {
-                k,
-                u,
-                mode,
-                switches,
-            });
+            ctrl = Some(Ctrl::new(&mut run, c, k)?);
         }
         let mut therm = None;
         if let Some(th) = &fmus.thermal {
             let k = setup::thermal(a, th, &mut run, window)?;
-            let [t, f_t] = run.observe(k, &["T", "f_T"])?[..] else {
-                unreachable!("two names, two indices")
-            };
-            therm = Some(Therm { k, t, f_t });
+            let out = run.observe(k, &["T", "f_T"])?;
+            therm = Some(Therm {
+                k,
+                t: out[0],
+                f_t: out[1],
+            });
         }
         run.start()?;
         let vrs = |f: &cosim::Fmu, names: &[&str]| -> Result<Vec<u32>> {
@@ -310,13 +326,7 @@ impl<'a> Year<'a> {
             long_ok,
             long_steps: 0,
             long_s: 0,
-            days: Days {
-                daily: Vec::with_capacity(a.days as usize),
-                prev: Totals::default(),
-                acc: DayAcc::new(),
-                total: a.days,
-                progress: a.progress,
-            },
+            days: Days::new(a),
             weeks: a.weeks.iter().map(|&d| (d, vec![])).collect(),
         };
         year.days.prev = year.totals()?;
