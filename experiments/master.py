@@ -17,6 +17,10 @@ from t is, in this order:
 4. plant ``I_eff`` at t -> thermal; the thermal FMU steps [t, t+dt);
 5. the plant steps [t, t+dt); then the weather FMU steps [t, t+dt).
 
+The connections and that order (the stages: controller; then thermal, plant, weather)
+are read from the SSP the packager writes (:data:`COUPLING_SSP`, from the coupling table
+of the Rust crate ``cosim``), not written here.
+
 The plant's outputs have no direct feedthrough (they are computed at the end of its
 steps), so its outputs at t come from the inputs held over the step before.  The
 master copies the weather file's site (calculated parameters ``site.*``) into the
@@ -43,10 +47,13 @@ Usage::
 from __future__ import annotations
 
 import ctypes
+import functools
 import json
 import math
 import shutil
 import tomllib
+import xml.etree.ElementTree as ET
+import zipfile
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -54,20 +61,23 @@ from pathlib import Path
 import numpy as np
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
+from fmpy.ssp.ssd import read_ssd
 
 from . import interface
-from .common import CONFIGURATIONS, CONTROLLER_FMU, PAPER_CONFIGS, PLANT_FMU, Result
+from .common import CONFIGURATIONS, CONTROLLER_FMU, FMU_DIR, PAPER_CONFIGS, PLANT_FMU, Result
 from .interface import Interface
 
-#: Plant outputs wired to the controller's inputs of the same name, in this order.
-COUPLED = ("I_av", "beta", "sun_zenith")
-#: Further (plant output, controller input) pairs, coupled when both FMUs have them.
-COUPLED_OPTIONAL = (("I_dif_av", "I_dif"),)
+#: The SSP whose coupling the master follows (the packager writes it from the coupling
+#: table of the Rust crate ``cosim``): the system with every FMU; a run with fewer uses
+#: the connections among the FMUs it has and the stages without the others.
+COUPLING_SSP = FMU_DIR / "BpvSystemThermal.ssp"
+#: The SSD annotation with the stages, and the namespaces to find it.
+STEPPING_ANNOTATION = "org.bpv-fmu.Stepping"
+_SSD_NS = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
+           "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon",
+           "st": "urn:bpv-fmu:stepping"}
 #: The override groups, one per FMU.
 GROUPS = ("plant", "controller", "weather", "thermal")
-#: Weather outputs -> plant inputs, and -> thermal inputs (MODEL.md section 11).
-WEATHER_TO_PLANT = (("dni", "dni_in"), ("dhi", "dhi_in"))
-WEATHER_TO_THERMAL = (("t_amb", "t_amb"), ("wind_speed", "wind_speed"))
 #: The weather file's site (calculated parameters) copied into the plant's parameters.
 SITE = ("site.latitude", "site.longitude", "site.utc_offset", "site.elevation")
 #: Thermal inputs without a weather FMU: the design day's constant ambient.
@@ -360,11 +370,44 @@ def _free(fmu: FMU2Slave | None, terminate: bool = True) -> None:
     fmu.freeInstance()
 
 
+@functools.cache
+def _coupling(ssp: str) -> tuple[tuple, tuple]:
+    """(connections, stages) of an SSP: the connections (from element, output, to
+    element, input) as FMPy reads them, the stages (element names in stepping order)
+    from the stepping annotation of its DefaultExperiment."""
+    connections = tuple((c.startElement, c.startConnector, c.endElement, c.endConnector)
+                        for c in read_ssd(ssp).system.connections)
+    with zipfile.ZipFile(ssp) as z:
+        root = ET.fromstring(z.read("SystemStructure.ssd"))
+    path = f"ssd:DefaultExperiment/ssd:Annotations/ssc:Annotation[@type='{STEPPING_ANNOTATION}']"
+    stepping = root.find(f"{path}/st:Stepping", _SSD_NS)
+    if stepping is None:
+        raise ValueError(f"{ssp}: no {STEPPING_ANNOTATION} annotation (rebuild the FMUs)")
+    stages = tuple(tuple(e.get("name") for e in stage.findall("st:Element", _SSD_NS))
+                   for stage in stepping.findall("st:Stage", _SSD_NS))
+    return connections, stages
+
+
+def coupling(present) -> tuple[list, list]:
+    """The connections among the elements ``present`` and the stages with only those
+    (per communication step the stages run in order; at the start of a stage every
+    connected input of its elements is set from the outputs as they are then, then its
+    elements step in the listed order)."""
+    connections, stages = _coupling(str(COUPLING_SSP))
+    stages = [[e for e in s if e in present] for s in stages]
+    return ([c for c in connections if c[0] in present and c[2] in present],
+            [s for s in stages if s])
+
+
+def pairs(source: str, target: str) -> tuple[tuple[str, str], ...]:
+    """(output, input) of the connections from element ``source`` to ``target``."""
+    return tuple((o, i) for s, o, t, i in coupling({source, target})[0]
+                 if s == source and t == target)
+
+
 def coupled_pairs(files: FmuFiles) -> tuple[tuple[str, str], ...]:
-    """(plant output, controller input) pairs the master couples: COUPLED, and each of
-    COUPLED_OPTIONAL that both FMUs have."""
-    return tuple((n, n) for n in COUPLED) + tuple(
-        (p, c) for p, c in COUPLED_OPTIONAL if p in files.plant.vars and c in files.controller.vars)
+    """(plant output, controller input) pairs the master couples."""
+    return pairs("plant", "controller")
 
 
 def weather_site(files: FmuFiles, weather: FMU2Slave, config: str) -> dict:
@@ -425,8 +468,8 @@ def _controller(files: FmuFiles, plant: FMU2Slave, ctrl_cfg: dict | None, overri
     beta_min, beta_max = plant.getReal([pf.vr("linkage.beta_min"), pf.vr("linkage.beta_max")])
     ctrl_values = {"beta_min": beta_min, "beta_max": beta_max,
                    **overrides.get("controller", {}), **ctrl_cfg}
-    pairs = coupled_pairs(files)
-    coupled = dict(zip([c for _, c in pairs], plant.getReal([pf.vr(p) for p, _ in pairs])))
+    wired = coupled_pairs(files)
+    coupled = dict(zip([c for _, c in wired], plant.getReal([pf.vr(p) for p, _ in wired])))
     ctrl = files.controller.instantiate(f"controller{name}")
     try:
         _initialise(ctrl, files.controller, ctrl_values, opt, inputs=coupled)
@@ -456,10 +499,11 @@ def _run_coupled(files: FmuFiles, config: str, overrides: dict, opt: Options, na
             weather = wf.instantiate(f"weather{name}")
             _initialise(weather, wf, overrides.get("weather", {}), opt)
             site = weather_site(files, weather, config)
-            plant_inputs = dict(zip([b for _, b in WEATHER_TO_PLANT],
-                                    weather.getReal([wf.vr(a) for a, _ in WEATHER_TO_PLANT])))
-            ambient = dict(zip([b for _, b in WEATHER_TO_THERMAL],
-                               weather.getReal([wf.vr(a) for a, _ in WEATHER_TO_THERMAL])))
+            to_plant, to_thermal = pairs("weather", "plant"), pairs("weather", "thermal")
+            plant_inputs = dict(zip([b for _, b in to_plant],
+                                    weather.getReal([wf.vr(a) for a, _ in to_plant])))
+            ambient = dict(zip([b for _, b in to_thermal],
+                               weather.getReal([wf.vr(a) for a, _ in to_thermal])))
         plant = pf.instantiate(f"plant{name}")
         plant.setupExperiment(startTime=opt.start, stopTime=opt.stop)
         set_values(plant, pf, {**site, **overrides.get("plant", {}), **plant_cfg})
@@ -468,10 +512,13 @@ def _run_coupled(files: FmuFiles, config: str, overrides: dict, opt: Options, na
         if tf is not None:
             # The thermal FMU starts from the plant's initial I_eff; its initial f_T is
             # the plant's bio_scale from the start.
-            i_eff = plant.getReal([pf.vr("I_eff")])[0]
+            from_plant, to_plant = pairs("plant", "thermal"), pairs("thermal", "plant")
+            i_eff = dict(zip([b for _, b in from_plant],
+                             plant.getReal([pf.vr(a) for a, _ in from_plant])))
             thermal = tf.instantiate(f"thermal{name}")
-            _initialise(thermal, tf, thermal_values, opt, inputs={"I_eff": i_eff, **ambient})
-            plant.setReal([pf.vr("bio_scale")], thermal.getReal([tf.vr("f_T")]))
+            _initialise(thermal, tf, thermal_values, opt, inputs={**i_eff, **ambient})
+            plant.setReal([pf.vr(b) for _, b in to_plant],
+                          thermal.getReal([tf.vr(a) for a, _ in to_plant]))
         plant.exitInitializationMode()
         ctrl = _controller(files, plant, ctrl_cfg, overrides, opt, name)
         res = _loop_coupled(files, plant, ctrl, weather, thermal, config, opt)
@@ -500,18 +547,20 @@ def _loop(files: FmuFiles, plant: FMU2Slave, ctrl: FMU2Slave | None, config: str
     # built once: the loop below then makes only foreign calls.
     p_c, p_step, p_get, p_set = (plant.component, plant._functions["fmi2DoStep"],
                                  plant._functions["fmi2GetReal"], plant._functions["fmi2SetReal"])
-    pairs = coupled_pairs(files)
-    n_coupled = len(pairs)
-    vr_coupled_p = _arr(ctypes.c_uint, [pf.vr(p) for p, _ in pairs])
+    coupled = coupled_pairs(files)
+    n_coupled = len(coupled)
+    vr_coupled_p = _arr(ctypes.c_uint, [pf.vr(p) for p, _ in coupled])
     val_coupled = (ctypes.c_double * n_coupled)()
-    vr_u_p = _arr(ctypes.c_uint, [pf.vr("u_cmd")])
-    val_u = (ctypes.c_double * 1)()
+    commands = pairs("controller", "plant")
+    n_u = len(commands)
+    vr_u_p = _arr(ctypes.c_uint, [pf.vr(p) for _, p in commands])
+    val_u = (ctypes.c_double * n_u)()
     recorder = _Recorder(files, plant, ctrl, n_steps + 1) if record else None
     if ctrl is not None:
         c_c, c_step, c_get, c_set = (ctrl.component, ctrl._functions["fmi2DoStep"],
                                      ctrl._functions["fmi2GetReal"], ctrl._functions["fmi2SetReal"])
-        vr_coupled_c = _arr(ctypes.c_uint, [cf.vr(c) for _, c in pairs])
-        vr_u_c = _arr(ctypes.c_uint, [cf.vr("u_cmd")])
+        vr_coupled_c = _arr(ctypes.c_uint, [cf.vr(c) for _, c in coupled])
+        vr_u_c = _arr(ctypes.c_uint, [cf.vr(c) for c, _ in commands])
 
     for i in range(n_steps):
         t = start + i * dt            # no accumulated round-off in the communication points
@@ -522,8 +571,8 @@ def _loop(files: FmuFiles, plant: FMU2Slave, ctrl: FMU2Slave | None, config: str
             status = (p_get(p_c, vr_coupled_p, n_coupled, val_coupled)    # plant outputs at t
                       | c_set(c_c, vr_coupled_c, n_coupled, val_coupled)  # -> controller inputs
                       | c_step(c_c, t, dt, 1)                      # controller samples at t
-                      | c_get(c_c, vr_u_c, 1, val_u)
-                      | p_set(p_c, vr_u_p, 1, val_u))              # -> plant u_cmd, held
+                      | c_get(c_c, vr_u_c, n_u, val_u)
+                      | p_set(p_c, vr_u_p, n_u, val_u))            # -> plant u_cmd, held
         if record:
             recorder.row(i)           # plant outputs at t, controller outputs after its sample
         if n_sub == 1:
@@ -541,101 +590,86 @@ def _loop(files: FmuFiles, plant: FMU2Slave, ctrl: FMU2Slave | None, config: str
 def _loop_coupled(files: FmuFiles, plant: FMU2Slave, ctrl: FMU2Slave | None,
                   weather: FMU2Slave | None, thermal: FMU2Slave | None, config: str,
                   opt: Options) -> Result:
-    """:func:`_loop` with a weather and/or thermal FMU, in the order the module gives."""
-    pf, cf, wf, tf = files.plant, files.controller, files.weather, files.thermal
+    """:func:`_loop` with a weather and/or thermal FMU, stepped by the stages of the
+    coupling (:func:`coupling`); every FMU's outputs are recorded at t after the
+    controller's sample, before the last stage steps."""
     n_steps = int(round((opt.stop - opt.start) / opt.comm_step))
     if not math.isclose(opt.start + n_steps * opt.comm_step, opt.stop, rel_tol=1e-12, abs_tol=1e-9):
         raise ValueError("the window must be a whole number of communication steps")
     dt, n_sub, start, record = opt.comm_step, opt.plant_substeps, opt.start, opt.record
     h = dt / n_sub
-    d = ctypes.c_double
-
-    p_c, p_step, p_get, p_set = (plant.component, plant._functions["fmi2DoStep"],
-                                 plant._functions["fmi2GetReal"], plant._functions["fmi2SetReal"])
-    pairs = coupled_pairs(files)
-    n_coupled = len(pairs)
-    vr_coupled_p = _arr(ctypes.c_uint, [pf.vr(p) for p, _ in pairs])
-    val_coupled = (d * n_coupled)()
-    vr_u_p = _arr(ctypes.c_uint, [pf.vr("u_cmd")])
-    val_u = (d * 1)()
-    extra = [(k, f, fmu) for k, f, fmu in (("weather", wf, weather), ("thermal", tf, thermal))
-             if fmu is not None]
+    slaves = {k: (fmu, file) for k, fmu, file in (
+        ("plant", plant, files.plant), ("controller", ctrl, files.controller),
+        ("weather", weather, files.weather), ("thermal", thermal, files.thermal)) if fmu is not None}
+    connections, stages = coupling(slaves)
+    plans = [_stage_plan(slaves, connections, stage, n_sub) for stage in stages]
+    # f_T at t, as the plant takes it (for the run's mean).
+    f_t = next(((buf, names.index("f_T")) for sets, _ in plans for *_, buf, names in sets
+                if "f_T" in names), None)
+    extra = [(k, files.weather if k == "weather" else files.thermal, slaves[k][0])
+             for k in ("weather", "thermal") if k in slaves]
     recorder = _Recorder(files, plant, ctrl, n_steps + 1, extra) if record else None
-    if ctrl is not None:
-        c_c, c_step, c_get, c_set = (ctrl.component, ctrl._functions["fmi2DoStep"],
-                                     ctrl._functions["fmi2GetReal"], ctrl._functions["fmi2SetReal"])
-        vr_coupled_c = _arr(ctypes.c_uint, [cf.vr(c) for _, c in pairs])
-        vr_u_c = _arr(ctypes.c_uint, [cf.vr("u_cmd")])
-    if weather is not None:
-        # One buffer (dni, dhi, t_amb, wind_speed): the plant takes its first two
-        # values, the thermal FMU the last two (a view at an offset, no copy).
-        w_c, w_step, w_get = (weather.component, weather._functions["fmi2DoStep"],
-                              weather._functions["fmi2GetReal"])
-        w_out = WEATHER_TO_PLANT + WEATHER_TO_THERMAL
-        vr_w = _arr(ctypes.c_uint, [wf.vr(a) for a, _ in w_out])
-        val_w = (d * len(w_out))()
-        vr_w_p = _arr(ctypes.c_uint, [pf.vr(b) for _, b in WEATHER_TO_PLANT])
-        n_wp = len(WEATHER_TO_PLANT)
-        vr_w_t = _arr(ctypes.c_uint, [tf.vr(b) for _, b in WEATHER_TO_THERMAL]) if tf else None
-        val_w_t = (d * len(WEATHER_TO_THERMAL)).from_buffer(val_w, n_wp * ctypes.sizeof(d))
-        n_wt = len(WEATHER_TO_THERMAL)
-    f_sum = 0.0
-    if thermal is not None:
-        t_c, t_step, t_get, t_set = (thermal.component, thermal._functions["fmi2DoStep"],
-                                     thermal._functions["fmi2GetReal"], thermal._functions["fmi2SetReal"])
-        vr_f_t, vr_bio_p = _arr(ctypes.c_uint, [tf.vr("f_T")]), _arr(ctypes.c_uint, [pf.vr("bio_scale")])
-        vr_i_p, vr_i_t = _arr(ctypes.c_uint, [pf.vr("I_eff")]), _arr(ctypes.c_uint, [tf.vr("I_eff")])
-        val_f, val_i = (d * 1)(), (d * 1)()
+    last = plans[-1][0]
 
-    def inputs_at_t() -> int:
-        """Steps 1 and 2, and the plant's I_eff at t -> thermal (for step 4): every input
-        that follows from the outputs at the current communication point (also set
-        before the last row is recorded)."""
+    def set_inputs(sets) -> int:
         status = 0
-        if weather is not None:
-            status |= w_get(w_c, vr_w, len(val_w), val_w) | p_set(p_c, vr_w_p, n_wp, val_w)
-            if thermal is not None:
-                status |= t_set(t_c, vr_w_t, n_wt, val_w_t)
-        if thermal is not None:
-            status |= (t_get(t_c, vr_f_t, 1, val_f) | p_set(p_c, vr_bio_p, 1, val_f)
-                       | p_get(p_c, vr_i_p, 1, val_i) | t_set(t_c, vr_i_t, 1, val_i))
+        for get, src, vr_src, n, set_, dst, vr_dst, buf, _ in sets:
+            status |= get(src, vr_src, n, buf) | set_(dst, vr_dst, n, buf)
         return status
 
+    f_sum = 0.0
     for i in range(n_steps):
         t = start + i * dt
-        status = inputs_at_t()        # 1. weather at t -> plant, thermal; 2. f_T -> bio_scale
-        if thermal is not None:
-            f_sum += val_f[0]
-        if ctrl is not None:                                      # 3. controller
-            status |= (p_get(p_c, vr_coupled_p, n_coupled, val_coupled)
-                       | c_set(c_c, vr_coupled_c, n_coupled, val_coupled)
-                       | c_step(c_c, t, dt, 1)
-                       | c_get(c_c, vr_u_c, 1, val_u)
-                       | p_set(p_c, vr_u_p, 1, val_u))
-        if record:
-            recorder.row(i)           # every FMU's outputs at t (controller after its sample)
-        if thermal is not None:                                   # 4. thermal
-            status |= t_step(t_c, t, dt, 1)
-        if n_sub == 1:                                            # 5. plant, then weather
-            status |= p_step(p_c, t, dt, 1)
-        else:
-            for j in range(n_sub):
-                status |= p_step(p_c, t + j * h, h, 1)
-        if weather is not None:
-            status |= w_step(w_c, t, dt, 1)
+        status = 0
+        for sets, steps in plans:
+            status |= set_inputs(sets)
+            if sets is last:
+                if f_t is not None:
+                    f_sum += f_t[0][f_t[1]]
+                if record:
+                    recorder.row(i)   # every FMU's outputs at t (controller after its sample)
+            for step, c, n in steps:
+                if n == 1:
+                    status |= step(c, t, dt, 1)
+                else:
+                    for j in range(n):
+                        status |= step(c, t + j * h, h, 1)
         if status > 1:
             raise FmuError(f"an FMI call in the step from t = {t} returned status {status}")
-    if inputs_at_t() > 1:
+    if set_inputs(last) > 1:
         raise FmuError(f"setting the inputs at t = {opt.stop} failed")
     if record:
         recorder.row(n_steps)
     res = _result(files, plant, ctrl, config, opt, recorder)
     if thermal is not None:
+        tf = files.thermal
         totals = dict(zip(THERMAL_TOTALS, thermal.getReal([tf.vr(n) for n in THERMAL_TOTALS])))
         res.T_peak, res.t_above_T_max, res.E_cool = (totals["T_peak"], totals["t_above_T_max"],
                                                      totals["E_cool"])
         res.f_T_mean = f_sum / n_steps if n_steps else math.nan
     return res
+
+
+def _stage_plan(slaves: dict, connections: list, stage: list, n_sub: int) -> tuple[list, list]:
+    """One stage as raw ctypes calls with their arguments built once: per element of
+    the stage and per element feeding it, a get of the outputs into a buffer and a set
+    of the inputs from it; then the doSteps (the plant in ``n_sub`` slices)."""
+    def fn(k, name):
+        return slaves[k][0]._functions[name]
+
+    sets = []
+    for target in stage:
+        feeding = [c for c in connections if c[2] == target]
+        for source in dict.fromkeys(c[0] for c in feeding):
+            wired = [(o, i) for s, o, _, i in feeding if s == source]
+            sets.append((fn(source, "fmi2GetReal"), slaves[source][0].component,
+                         _arr(ctypes.c_uint, [slaves[source][1].vr(o) for o, _ in wired]),
+                         len(wired), fn(target, "fmi2SetReal"), slaves[target][0].component,
+                         _arr(ctypes.c_uint, [slaves[target][1].vr(i) for _, i in wired]),
+                         (ctypes.c_double * len(wired))(), [o for o, _ in wired]))
+    steps = [(fn(k, "fmi2DoStep"), slaves[k][0].component, n_sub if k == "plant" else 1)
+             for k in stage]
+    return sets, steps
 
 
 class _Recorder:
