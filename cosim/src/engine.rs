@@ -5,9 +5,9 @@
 //! from the outputs the engine holds.
 //!
 //! Outputs are read once after each step of an element, when first needed (no FMU's
-//! outputs change outside `fmi2DoStep`). An input is set only when its value differs
-//! from what was set last, by bits: an fmi2SetReal of the value an FMU holds changes
-//! nothing (inputs are stored as given, and a value it accepted once it accepts again),
+//! outputs change outside `fmi2DoStep`). An element's inputs are set only when one of
+//! them differs from what was set last, by bits: an fmi2SetReal of the values an FMU
+//! holds changes nothing (inputs are stored as given, and a value it accepted once it accepts again),
 //! and between steps much repeats (a tracker at rest keeps its u_cmd, the weather is
 //! constant for stretches).
 
@@ -15,6 +15,13 @@ use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 
 use crate::coupling::System;
 use crate::{Fmu, Result};
+
+/// An FMI call's error as text; out of the stepping path.
+#[cold]
+#[inline(never)]
+fn failed(element: &str, what: &str, err: fmi::fmi2::Fmi2Error) -> String {
+    format!("{element} {what}: {err}")
+}
 
 /// One element: its instance and the Real outputs read from it after each step.
 struct Element<'a> {
@@ -33,11 +40,12 @@ struct Element<'a> {
 
 impl Element<'_> {
     /// Read the observed outputs unless they are fresh.
+    #[inline]
     fn refresh(&mut self) -> Result<()> {
         if !self.fresh {
             self.inst
                 .get_real(&self.out_vrs, &mut self.out)
-                .map_err(|err| format!("{} get: {err}", self.name))?;
+                .map_err(|err| failed(self.name, "get", err))?;
             for &(i, v) in &self.pinned {
                 self.out[i] = v;
             }
@@ -48,14 +56,17 @@ impl Element<'_> {
 }
 
 /// The connected inputs of one element: value references, their sources (element,
-/// output index) and the bits last set.
+/// output index), the values and bits last set (all of them known once `known`), and
+/// room for a partial set.
 struct Inputs {
     vrs: Vec<u32>,
     from: Vec<(usize, usize)>,
     sources: Vec<usize>,
-    held: Vec<Option<u64>>,
-    set_vrs: Vec<u32>,
-    set_values: Vec<f64>,
+    values: Vec<f64>,
+    held: Vec<u64>,
+    known: bool,
+    part_vrs: Vec<u32>,
+    part_values: Vec<f64>,
 }
 
 /// A coupled run of the elements of a system that the master has.
@@ -143,12 +154,14 @@ impl<'a> Coupled<'a> {
     }
 
     /// The observed outputs of `e` as they are now (read if `e` stepped since).
+    #[inline]
     pub fn outputs(&mut self, e: usize) -> Result<&[f64]> {
         self.refresh(e)?;
         Ok(&self.elements[e].out)
     }
 
     /// The observed outputs of `e` as last read, without reading them.
+    #[inline]
     pub fn last_outputs(&self, e: usize) -> &[f64] {
         &self.elements[e].out
     }
@@ -207,9 +220,11 @@ impl<'a> Coupled<'a> {
                 vrs: vec![],
                 from: vec![],
                 sources: vec![],
+                values: vec![],
                 held: vec![],
-                set_vrs: vec![],
-                set_values: vec![],
+                known: false,
+                part_vrs: vec![],
+                part_values: vec![],
             };
             let links: Vec<_> = self
                 .system
@@ -227,9 +242,10 @@ impl<'a> Coupled<'a> {
                     set.sources.push(src);
                 }
             }
-            set.held = vec![None; set.vrs.len()];
-            set.set_vrs.reserve(set.vrs.len());
-            set.set_values.reserve(set.vrs.len());
+            let n = set.vrs.len();
+            (set.values, set.held) = (vec![0.0; n], vec![0; n]);
+            set.part_vrs.reserve(n);
+            set.part_values.reserve(n);
             inputs.push((!set.vrs.is_empty()).then_some(set));
         }
         self.inputs = inputs;
@@ -249,6 +265,7 @@ impl<'a> Coupled<'a> {
     }
 
     /// At the start of stage `s`: set every connected input of its elements.
+    #[inline]
     pub fn set_stage_inputs(&mut self, s: usize) -> Result<()> {
         for k in 0..self.stages[s].len() {
             let e = self.stages[s][k];
@@ -258,7 +275,8 @@ impl<'a> Coupled<'a> {
     }
 
     /// Set the connected inputs of `e` (only those fed by `from`, if given) from the
-    /// outputs as they are now, skipping those that hold their value already.
+    /// outputs as they are now, unless they all hold their values already.
+    #[inline]
     pub fn set_inputs(&mut self, e: usize, from: Option<usize>) -> Result<()> {
         let Some(set) = self.inputs[e].as_mut() else {
             return Ok(());
@@ -266,30 +284,46 @@ impl<'a> Coupled<'a> {
         for &src in &set.sources {
             self.elements[src].refresh()?;
         }
-        set.set_vrs.clear();
-        set.set_values.clear();
-        for (k, &(src, i)) in set.from.iter().enumerate() {
-            if from.is_some_and(|f| f != src) {
-                continue;
+        // Without a branch per value: the sources' outputs change unpredictably.
+        let mut changed = !set.known;
+        let (vrs, values) = match from {
+            None => {
+                for (k, &(src, i)) in set.from.iter().enumerate() {
+                    let value = self.elements[src].out[i];
+                    changed |= set.held[k] != value.to_bits();
+                    set.held[k] = value.to_bits();
+                    set.values[k] = value;
+                }
+                set.known = true;
+                (&set.vrs, &set.values)
             }
-            let value = self.elements[src].out[i];
-            if set.held[k] != Some(value.to_bits()) {
-                set.held[k] = Some(value.to_bits());
-                set.set_vrs.push(set.vrs[k]);
-                set.set_values.push(value);
+            Some(f) => {
+                set.part_vrs.clear();
+                set.part_values.clear();
+                for (k, &(src, i)) in set.from.iter().enumerate() {
+                    if src == f {
+                        let value = self.elements[src].out[i];
+                        changed |= set.held[k] != value.to_bits();
+                        set.held[k] = value.to_bits();
+                        set.part_vrs.push(set.vrs[k]);
+                        set.part_values.push(value);
+                    }
+                }
+                (&set.part_vrs, &set.part_values)
             }
-        }
-        if set.set_vrs.is_empty() {
+        };
+        if !changed || vrs.is_empty() {
             return Ok(());
         }
         let el = &mut self.elements[e];
         el.inst
-            .set_real(&set.set_vrs, &set.set_values)
-            .map_err(|err| format!("{} inputs: {err}", el.name))?;
+            .set_real(vrs, values)
+            .map_err(|err| failed(el.name, "inputs", err))?;
         Ok(())
     }
 
     /// Step the elements of stage `s` over [t, t + dt], in order.
+    #[inline]
     pub fn step_stage(&mut self, s: usize, t: f64, dt: f64) -> Result<()> {
         for k in 0..self.stages[s].len() {
             let e = self.stages[s][k];
@@ -299,6 +333,7 @@ impl<'a> Coupled<'a> {
     }
 
     /// Step element `e` over [t, t + dt] (in its substeps).
+    #[inline]
     pub fn step(&mut self, e: usize, t: f64, dt: f64) -> Result<()> {
         let el = &mut self.elements[e];
         el.fresh = false;

@@ -59,15 +59,11 @@ pub struct Args {
 }
 
 fn parse_set(item: &str) -> Result<(String, String, String), String> {
-    let (key, v) = item
-        .split_once('=')
-        .ok_or_else(|| format!("--set {item:?}: expected FMU.NAME=VALUE"))?;
+    let (key, v) = item.split_once('=').ok_or("expected FMU.NAME=VALUE")?;
     let (fmu, name) = key
         .split_once('.')
         .filter(|(f, _)| SET_FMUS.contains(f))
-        .ok_or_else(|| {
-            format!("--set {item:?}: FMU must be plant, controller, weather or thermal")
-        })?;
+        .ok_or_else(|| "FMU must be plant, controller, weather or thermal".to_owned())?;
     Ok((fmu.into(), name.into(), v.into()))
 }
 
