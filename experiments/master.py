@@ -128,8 +128,10 @@ class FmuFiles:
 
     def __init__(self, plant: Path | str = PLANT_FMU, controller: Path | str = CONTROLLER_FMU,
                  root: Path | str | None = None, weather: Path | str | None = None,
-                 thermal: Path | str | None = None):
-        """Extract into temporary directories, or into ``root/<fmu>``."""
+                 thermal: Path | str | None = None, coupling: Path | str = COUPLING_SSP):
+        """Extract into temporary directories, or into ``root/<fmu>``; ``coupling``: the
+        SSP whose connections and stages the master follows."""
+        self.coupling = str(coupling)
         sub = (lambda n: Path(root) / n) if root is not None else (lambda n: None)
         self.plant = FmuFile(plant, sub("plant"))
         self.controller = FmuFile(controller, sub("controller"))
@@ -388,26 +390,26 @@ def _coupling(ssp: str) -> tuple[tuple, tuple]:
     return connections, stages
 
 
-def coupling(present) -> tuple[list, list]:
+def coupling(ssp: str, present) -> tuple[list, list]:
     """The connections among the elements ``present`` and the stages with only those
     (per communication step the stages run in order; at the start of a stage every
     connected input of its elements is set from the outputs as they are then, then its
     elements step in the listed order)."""
-    connections, stages = _coupling(str(COUPLING_SSP))
+    connections, stages = _coupling(ssp)
     stages = [[e for e in s if e in present] for s in stages]
     return ([c for c in connections if c[0] in present and c[2] in present],
             [s for s in stages if s])
 
 
-def pairs(source: str, target: str) -> tuple[tuple[str, str], ...]:
+def pairs(files: FmuFiles, source: str, target: str) -> tuple[tuple[str, str], ...]:
     """(output, input) of the connections from element ``source`` to ``target``."""
-    return tuple((o, i) for s, o, t, i in coupling({source, target})[0]
+    return tuple((o, i) for s, o, t, i in coupling(files.coupling, {source, target})[0]
                  if s == source and t == target)
 
 
 def coupled_pairs(files: FmuFiles) -> tuple[tuple[str, str], ...]:
     """(plant output, controller input) pairs the master couples."""
-    return pairs("plant", "controller")
+    return pairs(files, "plant", "controller")
 
 
 def weather_site(files: FmuFiles, weather: FMU2Slave, config: str) -> dict:
@@ -499,7 +501,8 @@ def _run_coupled(files: FmuFiles, config: str, overrides: dict, opt: Options, na
             weather = wf.instantiate(f"weather{name}")
             _initialise(weather, wf, overrides.get("weather", {}), opt)
             site = weather_site(files, weather, config)
-            to_plant, to_thermal = pairs("weather", "plant"), pairs("weather", "thermal")
+            to_plant = pairs(files, "weather", "plant")
+            to_thermal = pairs(files, "weather", "thermal")
             plant_inputs = dict(zip([b for _, b in to_plant],
                                     weather.getReal([wf.vr(a) for a, _ in to_plant])))
             ambient = dict(zip([b for _, b in to_thermal],
@@ -512,7 +515,8 @@ def _run_coupled(files: FmuFiles, config: str, overrides: dict, opt: Options, na
         if tf is not None:
             # The thermal FMU starts from the plant's initial I_eff; its initial f_T is
             # the plant's bio_scale from the start.
-            from_plant, to_plant = pairs("plant", "thermal"), pairs("thermal", "plant")
+            from_plant = pairs(files, "plant", "thermal")
+            to_plant = pairs(files, "thermal", "plant")
             i_eff = dict(zip([b for _, b in from_plant],
                              plant.getReal([pf.vr(a) for a, _ in from_plant])))
             thermal = tf.instantiate(f"thermal{name}")
@@ -551,7 +555,7 @@ def _loop(files: FmuFiles, plant: FMU2Slave, ctrl: FMU2Slave | None, config: str
     n_coupled = len(coupled)
     vr_coupled_p = _arr(ctypes.c_uint, [pf.vr(p) for p, _ in coupled])
     val_coupled = (ctypes.c_double * n_coupled)()
-    commands = pairs("controller", "plant")
+    commands = pairs(files, "controller", "plant")
     n_u = len(commands)
     vr_u_p = _arr(ctypes.c_uint, [pf.vr(p) for _, p in commands])
     val_u = (ctypes.c_double * n_u)()
@@ -601,7 +605,7 @@ def _loop_coupled(files: FmuFiles, plant: FMU2Slave, ctrl: FMU2Slave | None,
     slaves = {k: (fmu, file) for k, fmu, file in (
         ("plant", plant, files.plant), ("controller", ctrl, files.controller),
         ("weather", weather, files.weather), ("thermal", thermal, files.thermal)) if fmu is not None}
-    connections, stages = coupling(slaves)
+    connections, stages = coupling(files.coupling, slaves)
     plans = [_stage_plan(slaves, connections, stage, n_sub) for stage in stages]
     # f_T at t, as the plant takes it (for the run's mean).
     f_t = next(((buf, names.index("f_T")) for sets, _ in plans for *_, buf, names in sets

@@ -28,7 +28,7 @@ import numpy as np
 from . import reference
 from .common import CONTROLLER_FMU, PLANT_FMU, Result
 from .executor import Progress, StudyFailed, execute, stable_key  # noqa: F401 (Progress: for the studies)
-from .master import FmuFiles, Options, run
+from .master import COUPLING_SSP, FmuFiles, Options, run
 
 # --------------------------------------------------------------------------- back ends
 
@@ -39,8 +39,8 @@ class FmuSimulator:
     name = "fmu"
 
     def __init__(self, root: str | None = None, plant: Path | str = PLANT_FMU,
-                 controller: Path | str = CONTROLLER_FMU):
-        self.files = FmuFiles(plant, controller, root=root)
+                 controller: Path | str = CONTROLLER_FMU, coupling: Path | str = COUPLING_SSP):
+        self.files = FmuFiles(plant, controller, root=root, coupling=coupling)
 
     def run(self, config: str, overrides: dict | None, opt: Options) -> Result:
         if config == "A" and not opt.record:
@@ -202,7 +202,9 @@ def run_tasks(tasks: list, backend: str = "fmu", workers: int = 2, label: str = 
     """
     scheduler = scheduler if scheduler is not None else DEFAULTS["scheduler"]
     resume = resume if resume is not None else DEFAULTS["resume"]
-    files = {"plant": PLANT_FMU, "controller": CONTROLLER_FMU} if backend == "fmu" else {}
+    # The coupling SSP travels with the FMUs: a Dask worker has neither.
+    files = ({"plant": PLANT_FMU, "controller": CONTROLLER_FMU, "coupling": COUPLING_SSP}
+             if backend == "fmu" else {})
     try:
         out = execute(functools.partial(_run_task, backend), tasks, files=files, workers=workers,
                       scheduler=scheduler, label=label, resume=Path(resume) if resume else None,
