@@ -14,7 +14,7 @@ FMUS    := target/fmu/BpvPlant.fmu target/fmu/BpvController.fmu
 WIN_TARGET := x86_64-pc-windows-gnu
 ARM_TARGET := aarch64-unknown-linux-gnu
 # The cargo package of the Rust year master (as YEAR_PACKAGE in experiments/studies/year/tasks.py).
-YEAR_PACKAGE := importer-tests
+YEAR_PACKAGE := cosim
 SUDO    := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
 .PHONY: all run paper year year-thermal sites design test bench fuzz windows fmus deps venv lint rust-test py-test clean
@@ -62,7 +62,7 @@ test: deps venv lint fmus rust-test py-test
 ## speed-up measured side by side, make paper's wall time, the executor's scaling on 1 and 2
 ## workers, local and Dask). Prints figures, asserts nothing.
 bench: deps venv fmus
-	$(CARGO) run --release -q -p importer-tests --bin bench -- --json target/bench/rust.json
+	$(CARGO) run --release -q -p cosim --bin bench -- --json target/bench/rust.json
 	$(CARGO) build --release -q -p $(YEAR_PACKAGE) --bin year
 	$(PY) -m experiments bench --rust-json target/bench/rust.json --paper --scaling --year --design
 

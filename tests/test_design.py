@@ -33,7 +33,7 @@ def paths() -> dict[str, Path]:
         os.environ.get("CARGO") or shutil.which("cargo") or str(Path.home() / ".cargo/bin/cargo")
     )
     subprocess.run(
-        [cargo, "build", "--release", "--quiet", "-p", "importer-tests", "--bin", "year"],
+        [cargo, "build", "--release", "--quiet", "-p", "cosim", "--bin", "year"],
         cwd=ROOT,
         check=True,
     )

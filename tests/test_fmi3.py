@@ -13,20 +13,24 @@ from pathlib import Path
 import numpy as np
 import pytest
 from fmpy import read_model_description
-from fmpy.fmi3 import FMU3Slave
 from fmpy.fmi1 import FMICallException
+from fmpy.fmi3 import FMU3Slave
 from fmpy.validation import validate_fmu
 from lxml import etree
 
 from experiments.common import CONTROLLER_FMU, FMU_DIR, PLANT_FMU, THERMAL_FMU, WEATHER_FMU
-from experiments.fmi3 import FMI3_DIR, fmi3_files
-from experiments.master import FmuFiles, Options, run
+from experiments.engine.fmi3 import FMI3_DIR, fmi3_files
+from experiments.engine.master import FmuFiles, Options, run
 
 ROOT = Path(__file__).resolve().parents[1]
 FMI3_SCHEMA = ROOT.parent / "shared" / "schemas" / "fmi3" / "fmi3ModelDescription.xsd"
-FMUS = {"BpvPlant": PLANT_FMU, "BpvController": CONTROLLER_FMU, "BpvWeather": WEATHER_FMU,
-        "BpvThermal": THERMAL_FMU}
-JUNE21 = 171 * 86400.0     # 21 June 00:00 in a weather file's time (t = 0 is 1 January)
+FMUS = {
+    "BpvPlant": PLANT_FMU,
+    "BpvController": CONTROLLER_FMU,
+    "BpvWeather": WEATHER_FMU,
+    "BpvThermal": THERMAL_FMU,
+}
+JUNE21 = 171 * 86400.0  # 21 June 00:00 in a weather file's time (t = 0 is 1 January)
 TIME_VR = 0
 
 
@@ -39,8 +43,10 @@ def _fmu3(model: str) -> Path:
 @pytest.mark.parametrize("model", sorted(FMUS))
 def test_description_valid_against_the_fmi_3_0_schema(model):
     if not FMI3_SCHEMA.is_file():
-        pytest.skip(f"{FMI3_SCHEMA} is absent (the standards' schemas live in ../shared/schemas, "
-                    "outside this repository)")
+        pytest.skip(
+            f"{FMI3_SCHEMA} is absent (the standards' schemas live in ../shared/schemas, "
+            "outside this repository)"
+        )
     schema = etree.XMLSchema(etree.parse(str(FMI3_SCHEMA)))
     with zipfile.ZipFile(_fmu3(model)) as z:
         tree = etree.ElementTree(etree.fromstring(z.read("modelDescription.xml")))
@@ -64,19 +70,42 @@ def test_the_variables_are_the_fmi_2_twins_plus_time(model):
     v2 = {v.valueReference: v for v in md2.modelVariables}
     v3 = {v.valueReference: v for v in md3.modelVariables}
     time = v3.pop(TIME_VR)
-    assert (time.name, time.causality, time.type, time.unit) == ("time", "independent",
-                                                                 "Float64", "s")
+    assert (time.name, time.causality, time.type, time.unit) == (
+        "time",
+        "independent",
+        "Float64",
+        "s",
+    )
     assert TIME_VR not in v2 and sorted(v2) == sorted(v3)
     for vr, a in v2.items():
         b = v3[vr]
         assert types[a.type] == b.type, a.name
-        for attr in ("name", "description", "causality", "variability", "initial", "unit",
-                     "displayUnit", "min", "max", "start"):
+        for attr in (
+            "name",
+            "description",
+            "causality",
+            "variability",
+            "initial",
+            "unit",
+            "displayUnit",
+            "min",
+            "max",
+            "start",
+        ):
             assert getattr(a, attr) == getattr(b, attr), (a.name, attr)
-    outputs = lambda md: [(u.variable.valueReference, [d.valueReference for d in u.dependencies])
-                          for u in md.outputs]
-    initial = lambda md: [(u.variable.valueReference, sorted(d.valueReference for d in u.dependencies))
-                          for u in md.initialUnknowns]
+
+    def outputs(md):
+        return [
+            (u.variable.valueReference, [d.valueReference for d in u.dependencies])
+            for u in md.outputs
+        ]
+
+    def initial(md):
+        return [
+            (u.variable.valueReference, sorted(d.valueReference for d in u.dependencies))
+            for u in md.initialUnknowns
+        ]
+
     assert outputs(md2) == outputs(md3)
     assert initial(md2) == initial(md3)
     cs2, cs3 = md2.coSimulation, md3.coSimulation
@@ -101,23 +130,35 @@ def test_archive_has_the_fmi_3_platforms_and_says_its_standard(model):
     assert f"documentation/{model}_ref.csv" in names
     assert "<p>FMI 3.0 co-simulation (this archive" in page
     with zipfile.ZipFile(FMUS[model]) as z:
-        assert "<p>FMI 2.0 co-simulation, model identifier" in z.read("documentation/index.html").decode()
+        assert (
+            "<p>FMI 2.0 co-simulation, model identifier"
+            in z.read("documentation/index.html").decode()
+        )
 
 
 @pytest.mark.parametrize("model", sorted(FMUS))
-def test_x86_64_linux_exports_the_fmi3_functions_and_needs_no_glibc_newer_than_2_17(model, tmp_path):
+def test_x86_64_linux_exports_the_fmi3_functions_and_needs_no_glibc_newer_than_2_17(
+    model, tmp_path
+):
     """As test_linux_binaries.py checks linux64: the same glibc 2.17 link, and the FMI 3.0
     symbols instead of FMI 2.0's."""
     from test_linux_binaries import GLIBC_SKIP, glibc_versions, too_new
+
     with zipfile.ZipFile(_fmu3(model)) as z:
         so = Path(z.extract(f"binaries/x86_64-linux/{model}.so", tmp_path))
-    dump = subprocess.run(["objdump", "-T", str(so)], check=True, capture_output=True,
-                          text=True).stdout
+    dump = subprocess.run(
+        ["objdump", "-T", str(so)], check=True, capture_output=True, text=True
+    ).stdout
     why = GLIBC_SKIP.read_text().strip() if GLIBC_SKIP.is_file() else None
     assert glibc_versions(dump), f"{model}: no GLIBC versions read"
-    assert too_new(dump) == {}, f"{model}: {too_new(dump)}" + (f" (build-fmu: {why})" if why else "")
-    exported = {line.split()[-1] for line in dump.splitlines()
-                if " .text" in line and line.split()[-1].startswith(("fmi2", "fmi3"))}
+    assert too_new(dump) == {}, f"{model}: {too_new(dump)}" + (
+        f" (build-fmu: {why})" if why else ""
+    )
+    exported = {
+        line.split()[-1]
+        for line in dump.splitlines()
+        if " .text" in line and line.split()[-1].startswith(("fmi2", "fmi3"))
+    }
     assert len(exported) == 75 and all(n.startswith("fmi3") for n in exported), sorted(exported)
 
 
@@ -145,14 +186,15 @@ def test_design_day_through_fmi_3_is_bit_identical(fmu_day, files3, config):
     r3 = run(files3, config, None, Options(record=True))
     _assert_same(r2, r3)
     if config == "dual":
-        assert r3.switches > 0   # the comparison covers mode switches
+        assert r3.switches > 0  # the comparison covers mode switches
 
 
 @pytest.fixture(scope="module")
 def weather_files(plant_fmu, controller_fmu, tmp_path_factory):
     root = tmp_path_factory.mktemp("fmus_w3")
-    files = FmuFiles(plant_fmu, controller_fmu, weather=WEATHER_FMU, thermal=THERMAL_FMU,
-                     root=root / "fmi2")
+    files = FmuFiles(
+        plant_fmu, controller_fmu, weather=WEATHER_FMU, thermal=THERMAL_FMU, root=root / "fmi2"
+    )
     for model in FMUS:
         _fmu3(model)
     yield files, fmi3_files(files, root=root / "fmi3")
@@ -175,11 +217,16 @@ def test_weather_and_thermal_day_through_fmi_3_is_bit_identical(weather_files, c
 
 # ---- the C face through FMPy's own FMI 3.0 calls ------------------------------------------
 
+
 @pytest.fixture
 def controller3(files3):
     f = files3.controller
-    slave = FMU3Slave(guid=f.md.instantiationToken, unzipDirectory=str(f.dir),
-                      modelIdentifier=f.identifier, instanceName="c3")
+    slave = FMU3Slave(
+        guid=f.md.instantiationToken,
+        unzipDirectory=str(f.dir),
+        modelIdentifier=f.identifier,
+        instanceName="c3",
+    )
     slave.instantiate()
     yield slave, f
     slave.freeInstance()
@@ -231,9 +278,10 @@ def test_state_round_trip_serialization_and_reset(controller3):
 def test_a_wrong_instantiation_token_or_fmi_2_guid_is_refused(files3):
     f = files3.controller
     for token in ("{00000000-0000-0000-0000-000000000000}", files3.controller.twin.md.guid):
-        slave = FMU3Slave(guid=token, unzipDirectory=str(f.dir), modelIdentifier=f.identifier,
-                          instanceName="bad")
-        with pytest.raises(Exception):
+        slave = FMU3Slave(
+            guid=token, unzipDirectory=str(f.dir), modelIdentifier=f.identifier, instanceName="bad"
+        )
+        with pytest.raises(Exception, match="instantiate"):
             slave.instantiate()
 
 

@@ -27,7 +27,7 @@ def cosim() -> Path:
         os.environ.get("CARGO") or shutil.which("cargo") or str(Path.home() / ".cargo/bin/cargo")
     )
     subprocess.run(
-        [cargo, "build", "--quiet", "-p", "importer-tests", "--bin", "cosim"],
+        [cargo, "build", "--quiet", "-p", "cosim", "--bin", "cosim"],
         cwd=ROOT,
         check=True,
         timeout=1800,

@@ -18,11 +18,20 @@ import zipfile
 from pathlib import Path
 
 import pytest
+from test_windows import (
+    BUILD,
+    MINGW_GCC,
+    RTOL,
+    WINDOWS_SYSTEM_DLLS,
+    WINE,
+    exported_names,
+    objdump,
+    win64_skip_reason,
+    wine_path,
+)
 
-from experiments.fmi3 import FMI3_DIR
-from experiments.master import run as fmpy_run
-from test_windows import (BUILD, MINGW_GCC, RTOL, WINDOWS_SYSTEM_DLLS, WINE, exported_names,
-                          objdump, wine_path, win64_skip_reason)
+from experiments.engine.fmi3 import FMI3_DIR
+from experiments.engine.master import run as fmpy_run
 
 ROOT = Path(__file__).resolve().parents[1]
 MASTER_C = ROOT / "tests" / "windows" / "fmi3_master.c"
@@ -31,10 +40,19 @@ PLATFORMS = {"x86_64-linux": "so", "x86_64-windows": "dll"}
 
 def fmi3_headers() -> Path:
     """The FMI 3.0 headers in the fmi-sys crate's sources, located through cargo."""
-    cargo = os.environ.get("CARGO") or shutil.which("cargo") or str(Path.home() / ".cargo/bin/cargo")
-    meta = json.loads(subprocess.run([cargo, "metadata", "--format-version", "1", "--locked"],
-                                     cwd=ROOT, check=True, capture_output=True, text=True,
-                                     timeout=600).stdout)
+    cargo = (
+        os.environ.get("CARGO") or shutil.which("cargo") or str(Path.home() / ".cargo/bin/cargo")
+    )
+    meta = json.loads(
+        subprocess.run(
+            [cargo, "metadata", "--format-version", "1", "--locked"],
+            cwd=ROOT,
+            check=True,
+            capture_output=True,
+            text=True,
+            timeout=600,
+        ).stdout
+    )
     for package in meta["packages"]:
         if package["name"] == "fmi-sys":
             headers = Path(package["manifest_path"]).parent / "fmi-standard3" / "headers"
@@ -47,12 +65,15 @@ class Unpacked:
     def __init__(self, model: str, out: Path):
         path = FMI3_DIR / f"{model}.fmu"
         if not path.is_file():
-            pytest.fail(f"{path} is missing: build the FMUs first (`cargo run --release -p build-fmu`)")
+            pytest.fail(
+                f"{path} is missing: build the FMUs first (`cargo run --release -p build-fmu`)"
+            )
         with zipfile.ZipFile(path) as z:
             if f"binaries/x86_64-windows/{model}.dll" not in z.namelist():
                 pytest.skip(f"no Windows binaries: {win64_skip_reason() or 'rebuild the FMUs'}")
             z.extractall(out)
         from fmpy import read_model_description
+
         md = read_model_description(str(out / "modelDescription.xml"))
         self.id, self.dir, self.token = model, out, md.instantiationToken
         self.start, self.stop = md.defaultExperiment.startTime, md.defaultExperiment.stopTime
@@ -66,7 +87,9 @@ class Unpacked:
 def pair(tmp_path_factory) -> tuple[Unpacked, Unpacked]:
     if win64_skip_reason() is not None:
         pytest.skip(f"no Windows binaries: {win64_skip_reason()}")
-    return tuple(Unpacked(m, tmp_path_factory.mktemp(f"fmi3-{m}")) for m in ("BpvPlant", "BpvController"))
+    return tuple(
+        Unpacked(m, tmp_path_factory.mktemp(f"fmi3-{m}")) for m in ("BpvPlant", "BpvController")
+    )
 
 
 @pytest.mark.parametrize("model", ["BpvPlant", "BpvController", "BpvThermal", "BpvWeather"])
@@ -74,13 +97,18 @@ def test_dll_exports_exactly_the_fmi3_functions(model, tmp_path):
     if win64_skip_reason() is not None:
         pytest.skip(f"no Windows binaries: {win64_skip_reason()}")
     fmu = Unpacked(model, tmp_path)
-    expected = set(re.findall(r"\b(fmi3\w+)TYPE\b", (fmi3_headers() / "fmi3FunctionTypes.h").read_text()))
+    expected = set(
+        re.findall(r"\b(fmi3\w+)TYPE\b", (fmi3_headers() / "fmi3FunctionTypes.h").read_text())
+    )
     assert len(expected) == 75
     dump = objdump(fmu.binary("x86_64-windows"))
     names = exported_names(dump)
     assert names == expected, (names - expected, expected - names)
-    imported = {line.split(":", 1)[1].strip().lower() for line in dump.splitlines()
-                if line.strip().startswith("DLL Name:")}
+    imported = {
+        line.split(":", 1)[1].strip().lower()
+        for line in dump.splitlines()
+        if line.strip().startswith("DLL Name:")
+    }
     assert imported <= WINDOWS_SYSTEM_DLLS, imported - WINDOWS_SYSTEM_DLLS
 
 
@@ -91,21 +119,33 @@ def masters3():
         pytest.skip(f"no Windows binaries: {win64_skip_reason()}")
     for tool, package in ((MINGW_GCC, "gcc-mingw-w64-x86-64"), (str(WINE), "wine64")):
         if shutil.which(tool) is None:
-            pytest.skip(f"{tool} is not installed (Debian package {package}; `make deps` installs it)")
+            pytest.skip(
+                f"{tool} is not installed (Debian package {package}; `make deps` installs it)"
+            )
     BUILD.mkdir(parents=True, exist_ok=True)
     flags = ["-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", f"-I{fmi3_headers()}"]
     linux, windows = BUILD / "fmi3_master", BUILD / "fmi3_master.exe"
     subprocess.run(["gcc", *flags, str(MASTER_C), "-ldl", "-o", str(linux)], check=True)
     subprocess.run([MINGW_GCC, *flags, "-static", str(MASTER_C), "-o", str(windows)], check=True)
-    env = dict(os.environ, WINEPREFIX=str(BUILD / "wineprefix3"), WINEDEBUG="-all",
-               WINEDLLOVERRIDES="mscoree,mshtml=")
+    env = dict(
+        os.environ,
+        WINEPREFIX=str(BUILD / "wineprefix3"),
+        WINEDEBUG="-all",
+        WINEDLLOVERRIDES="mscoree,mshtml=",
+    )
     wineserver = str(WINE.with_name("wineserver64"))
     (BUILD / "wineprefix3").mkdir(exist_ok=True)
     subprocess.run([wineserver, "-p"], env=env, check=True)
     try:
-        subprocess.run([str(WINE), "wineboot"], env=env, check=True, timeout=600,
-                       stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
-                       stderr=subprocess.DEVNULL)
+        subprocess.run(
+            [str(WINE), "wineboot"],
+            env=env,
+            check=True,
+            timeout=600,
+            stdin=subprocess.DEVNULL,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+        )
         yield {"x86_64-linux": [str(linux)], "x86_64-windows": [str(WINE), str(windows)]}, env
     finally:
         subprocess.run([wineserver, "-k"], env=env, check=False)
@@ -114,12 +154,15 @@ def masters3():
 def run3(masters3, platform: str, args: list) -> tuple[dict[str, str], list[str]]:
     cmds, env = masters3
     win = platform == "x86_64-windows"
-    cmd = cmds[platform] + [(wine_path(a) if win else str(a)) if isinstance(a, Path) else str(a)
-                            for a in args]
+    cmd = cmds[platform] + [
+        (wine_path(a) if win else str(a)) if isinstance(a, Path) else str(a) for a in args
+    ]
     out = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=600)
     if out.returncode != 0:
-        pytest.fail(f"{platform} FMI 3.0 master {args[0]} exited with {out.returncode}\n"
-                    f"stdout:\n{out.stdout}\nstderr:\n{out.stderr}")
+        pytest.fail(
+            f"{platform} FMI 3.0 master {args[0]} exited with {out.returncode}\n"
+            f"stdout:\n{out.stdout}\nstderr:\n{out.stderr}"
+        )
     values, logs = {}, []
     for line in out.stdout.splitlines():
         if line.startswith("log: "):
@@ -132,19 +175,45 @@ def run3(masters3, platform: str, args: list) -> tuple[dict[str, str], list[str]
 
 def test_coupled_design_day_agrees_with_x86_64_linux_and_fmi2(pair, masters3, fmu_files):
     plant, controller = pair
-    keys = [f"plant.{n}={plant.vr[n]}" for n in
-            ("I_av", "beta", "sun_zenith", "u_cmd", "E_net", "linkage.beta_min", "linkage.beta_max")]
-    keys += [f"controller.{n}={controller.vr[n]}" for n in
-             ("I_av", "beta", "sun_zenith", "u_cmd", "switches", "beta_min", "beta_max")]
-    results = {p: run3(masters3, p, ["coupled", plant.binary(p), plant.token, controller.binary(p),
-                                     controller.token, plant.start, plant.stop, *keys])[0]
-               for p in PLATFORMS}
+    keys = [
+        f"plant.{n}={plant.vr[n]}"
+        for n in (
+            "I_av",
+            "beta",
+            "sun_zenith",
+            "u_cmd",
+            "E_net",
+            "linkage.beta_min",
+            "linkage.beta_max",
+        )
+    ]
+    keys += [
+        f"controller.{n}={controller.vr[n]}"
+        for n in ("I_av", "beta", "sun_zenith", "u_cmd", "switches", "beta_min", "beta_max")
+    ]
+    results = {
+        p: run3(
+            masters3,
+            p,
+            [
+                "coupled",
+                plant.binary(p),
+                plant.token,
+                controller.binary(p),
+                controller.token,
+                plant.start,
+                plant.stop,
+                *keys,
+            ],
+        )[0]
+        for p in PLATFORMS
+    }
     print("FMI 3.0 coupled design day:", results)
     linux, windows = results["x86_64-linux"], results["x86_64-windows"]
     a, b = float(linux["E_net"]), float(windows["E_net"])
     assert abs(a - b) <= RTOL * max(abs(a), abs(b)), (a, b)
     assert int(linux["switches"]) == int(windows["switches"])
-    reference = fmpy_run(fmu_files, "dual")     # the FMI 2.0 FMUs through FMPy
+    reference = fmpy_run(fmu_files, "dual")  # the FMI 2.0 FMUs through FMPy
     assert a == reference.E_net
     assert int(linux["switches"]) == reference.switches > 0
 

@@ -30,7 +30,7 @@ def master() -> Path:
         os.environ.get("CARGO") or shutil.which("cargo") or str(Path.home() / ".cargo/bin/cargo")
     )
     subprocess.run(
-        [cargo, "build", "--release", "--quiet", "-p", "importer-tests", "--bin", "year"],
+        [cargo, "build", "--release", "--quiet", "-p", "cosim", "--bin", "year"],
         cwd=ROOT,
         check=True,
     )

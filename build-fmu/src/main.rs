@@ -65,7 +65,19 @@ fn run() -> Result<(), String> {
         }
     }
     let zig = zigbuild(&root);
-    let linux64 = match &zig {
+    let (platforms, platforms3) = platforms(&out, &zig)?;
+    for fmu in &fmus {
+        let files = package_fmu(fmu, &platforms, (&root, &target, &out), &zig)?;
+        package_fmu3(fmu, &files, &platforms3, (&root, &target3, &out3), &zig)?;
+    }
+    package_systems(&fmus, &out)
+}
+
+/// The platforms to build for, FMI 2.0's and FMI 3.0's; each one left out says why, in
+/// one line and in its skip file.
+type Platforms = (Vec<Platform>, Vec<Platform>);
+fn platforms(out: &Path, zig: &Result<PathBuf, String>) -> Result<Platforms, String> {
+    let linux64 = match zig {
         Ok(_) => LINUX64,
         Err(reason) => {
             println!(
@@ -91,82 +103,111 @@ fn run() -> Result<(), String> {
         println!("build-fmu: no win64 binaries: {reason}");
     }
     record(&out.join(WIN64_SKIP_FILE), win64)?;
-    let aarch64 = aarch64_unavailable(&zig);
+    let aarch64 = aarch64_unavailable(zig);
     if aarch64.is_none() {
         platforms.push(AARCH64);
     } else if let Some(reason) = &aarch64 {
         println!("build-fmu: no aarch64-linux binaries: {reason}");
     }
     record(&out.join(AARCH64_SKIP_FILE), aarch64)?;
-    for fmu in &fmus {
-        let id = fmu.model_identifier();
-        let mut files = vec![(
-            "modelDescription.xml".to_owned(),
-            fmu.description.to_xml().into_bytes(),
-        )];
-        for platform in &platforms {
-            let lib =
-                build_shared_library(&root, &target, fmu.crate_name, platform, &zig, "export")?;
-            let binary = std::fs::read(&lib).map_err(|e| format!("{}: {e}", lib.display()))?;
-            files.push((platform.archive_path(id), binary));
-        }
-        files.push((
-            "documentation/index.html".to_owned(),
-            docs::index_html(fmu).into_bytes(),
-        ));
-        // The default run reads the weather FMU's file from the folder the packager
-        // ships as its resources/, so the reference is what the shipped FMU gives.
-        let resources = format!("file://{}/", ssp::weather_resources().display());
-        let resources = (fmu.crate_name == "fmu-weather").then_some(resources.as_str());
-        let csv = reference::reference_csv(fmu, resources)
-            .map_err(|e| format!("{id}: reference results: {e}"))?;
-        files.push((format!("documentation/{id}_ref.csv"), csv.into_bytes()));
-        if fmu.crate_name == "fmu-weather" {
-            let name = ssp::DEFAULT_WEATHER_FILE;
-            let src = ssp::weather_resources().join(name);
-            let data = std::fs::read(&src).map_err(|e| format!("{}: {e}", src.display()))?;
-            files.push((format!("resources/{name}"), data));
-        }
-        let path = out.join(format!("{id}.fmu"));
-        write_zip(&path, &files)?;
-        let names: Vec<_> = platforms.iter().map(|p| p.fmi_name).collect();
-        println!(
-            "wrote {} ({}; GUID {})",
-            path.display(),
-            names.join(", "),
-            fmu.description.guid
-        );
-        // The FMI 3.0 twin: the same model built with the FMI 3.0 C API, the same
-        // documentation (naming its standard), reference results and resources.
-        let mut files3 = vec![(
-            "modelDescription.xml".to_owned(),
-            fmu.description3.to_xml().into_bytes(),
-        )];
-        for platform in &platforms3 {
-            let lib =
-                build_shared_library(&root, &target3, fmu.crate_name, platform, &zig, "export3")?;
-            let binary = std::fs::read(&lib).map_err(|e| format!("{}: {e}", lib.display()))?;
-            files3.push((platform.archive_path(id), binary));
-        }
-        for (name, data) in &files {
-            if name == "documentation/index.html" {
-                files3.push((name.clone(), docs::index_html_fmi3(fmu).into_bytes()));
-            } else if !name.starts_with("binaries/") && name != "modelDescription.xml" {
-                files3.push((name.clone(), data.clone()));
-            }
-        }
-        let path = out3.join(format!("{id}.fmu"));
-        write_zip(&path, &files3)?;
-        let names: Vec<_> = platforms3.iter().map(|p| p.fmi_name).collect();
-        println!(
-            "wrote {} ({}; instantiationToken {})",
-            path.display(),
-            names.join(", "),
-            fmu.description3.instantiation_token
-        );
+    Ok((platforms, platforms3))
+}
+
+/// A file of an archive: its path in the zip and its bytes.
+type Entry = (String, Vec<u8>);
+
+/// `out/<modelIdentifier>.fmu`: description, binaries, documentation, reference
+/// results, and the weather FMU's weather file; returns the archive's entries.
+fn package_fmu(
+    fmu: &Fmu,
+    platforms: &[Platform],
+    (root, target, out): (&Path, &Path, &Path),
+    zig: &Result<PathBuf, String>,
+) -> Result<Vec<Entry>, String> {
+    let id = fmu.model_identifier();
+    let mut files = vec![(
+        "modelDescription.xml".to_owned(),
+        fmu.description.to_xml().into_bytes(),
+    )];
+    for platform in platforms {
+        let lib = build_shared_library(root, target, fmu.crate_name, platform, zig, "export")?;
+        let binary = std::fs::read(&lib).map_err(|e| format!("{}: {e}", lib.display()))?;
+        files.push((platform.archive_path(id), binary));
     }
-    let plant = std::fs::read(out.join("BpvPlant.fmu")).map_err(|e| e.to_string())?;
-    let controller = std::fs::read(out.join("BpvController.fmu")).map_err(|e| e.to_string())?;
+    files.push((
+        "documentation/index.html".to_owned(),
+        docs::index_html(fmu).into_bytes(),
+    ));
+    // The default run reads the weather FMU's file from the folder the packager
+    // ships as its resources/, so the reference is what the shipped FMU gives.
+    let resources = format!("file://{}/", ssp::weather_resources().display());
+    let resources = (fmu.crate_name == "fmu-weather").then_some(resources.as_str());
+    let csv = reference::reference_csv(fmu, resources)
+        .map_err(|e| format!("{id}: reference results: {e}"))?;
+    files.push((format!("documentation/{id}_ref.csv"), csv.into_bytes()));
+    if fmu.crate_name == "fmu-weather" {
+        let name = ssp::DEFAULT_WEATHER_FILE;
+        let src = ssp::weather_resources().join(name);
+        let data = std::fs::read(&src).map_err(|e| format!("{}: {e}", src.display()))?;
+        files.push((format!("resources/{name}"), data));
+    }
+    let path = out.join(format!("{id}.fmu"));
+    write_zip(&path, &files)?;
+    let names: Vec<_> = platforms.iter().map(|p| p.fmi_name).collect();
+    println!(
+        "wrote {} ({}; GUID {})",
+        path.display(),
+        names.join(", "),
+        fmu.description.guid
+    );
+    Ok(files)
+}
+
+/// The FMI 3.0 twin `out3/<modelIdentifier>.fmu`: the same model built with the FMI 3.0
+/// C API, beside the FMI 2.0 archive's documentation (naming its standard), reference
+/// results and resources (`files2`).
+fn package_fmu3(
+    fmu: &Fmu,
+    files2: &[Entry],
+    platforms3: &[Platform],
+    (root, target3, out3): (&Path, &Path, &Path),
+    zig: &Result<PathBuf, String>,
+) -> Result<(), String> {
+    let id = fmu.model_identifier();
+    let mut files3 = vec![(
+        "modelDescription.xml".to_owned(),
+        fmu.description3.to_xml().into_bytes(),
+    )];
+    for platform in platforms3 {
+        let lib = build_shared_library(root, target3, fmu.crate_name, platform, zig, "export3")?;
+        let binary = std::fs::read(&lib).map_err(|e| format!("{}: {e}", lib.display()))?;
+        files3.push((platform.archive_path(id), binary));
+    }
+    for (name, data) in files2 {
+        if name == "documentation/index.html" {
+            files3.push((name.clone(), docs::index_html_fmi3(fmu).into_bytes()));
+        } else if !name.starts_with("binaries/") && name != "modelDescription.xml" {
+            files3.push((name.clone(), data.clone()));
+        }
+    }
+    let path = out3.join(format!("{id}.fmu"));
+    write_zip(&path, &files3)?;
+    let names: Vec<_> = platforms3.iter().map(|p| p.fmi_name).collect();
+    println!(
+        "wrote {} ({}; instantiationToken {})",
+        path.display(),
+        names.join(", "),
+        fmu.description3.instantiation_token
+    );
+    Ok(())
+}
+
+/// The SSP systems, from the packaged FMUs (`fmus`: plant, controller, thermal,
+/// weather).
+fn package_systems(fmus: &[Fmu; 4], out: &Path) -> Result<(), String> {
+    let read = |name: &str| std::fs::read(out.join(name)).map_err(|e| format!("{name}: {e}"));
+    let plant = read("BpvPlant.fmu")?;
+    let controller = read("BpvController.fmu")?;
     let ssp_path = out.join("BpvSystem.ssp");
     let files = vec![
         (
@@ -179,8 +220,8 @@ fn run() -> Result<(), String> {
     write_zip(&ssp_path, &files)?;
     println!("wrote {}", ssp_path.display());
     let site = ssp::default_weather_site()?;
-    let weather = std::fs::read(out.join("BpvWeather.fmu")).map_err(|e| e.to_string())?;
-    let thermal = std::fs::read(out.join("BpvThermal.fmu")).map_err(|e| e.to_string())?;
+    let weather = read("BpvWeather.fmu")?;
+    let thermal = read("BpvThermal.fmu")?;
     for with_thermal in [false, true] {
         let system = ssp::weather_system(
             &fmus[3],

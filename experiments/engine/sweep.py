@@ -29,7 +29,7 @@ import numpy as np
 from ..common import CONTROLLER_FMU, PLANT_FMU, Result
 from ..reference import model as reference
 from .executor import StudyFailed, execute, stable_key
-from .master import FmuFiles, Options, run
+from .master import COUPLING_SSP, FmuFiles, Options, run
 
 # --------------------------------------------------------------------------- back ends
 
@@ -44,8 +44,9 @@ class FmuSimulator:
         root: str | None = None,
         plant: Path | str = PLANT_FMU,
         controller: Path | str = CONTROLLER_FMU,
+        coupling: Path | str = COUPLING_SSP,
     ):
-        self.files = FmuFiles(plant, controller, root=root)
+        self.files = FmuFiles(plant, controller, root=root, coupling=coupling)
 
     def run(self, config: str, overrides: dict | None, opt: Options) -> Result:
         if config == "A" and not opt.record:
@@ -242,7 +243,12 @@ def run_tasks(
     """
     scheduler = scheduler if scheduler is not None else DEFAULTS["scheduler"]
     resume = resume if resume is not None else DEFAULTS["resume"]
-    files = {"plant": PLANT_FMU, "controller": CONTROLLER_FMU} if backend == "fmu" else {}
+    # The coupling SSP travels with the FMUs: a Dask worker has neither.
+    files = (
+        {"plant": PLANT_FMU, "controller": CONTROLLER_FMU, "coupling": COUPLING_SSP}
+        if backend == "fmu"
+        else {}
+    )
     try:
         out = execute(
             functools.partial(_run_task, backend),

@@ -23,7 +23,7 @@ WEATHER_FMU = FMU_DIR / "BpvWeather.fmu"
 THERMAL_FMU = FMU_DIR / "BpvThermal.fmu"
 #: The cargo package whose binary ``year`` is the year master: the one place to change
 #: when the binary moves to another package.
-YEAR_PACKAGE = "importer-tests"
+YEAR_PACKAGE = "cosim"
 STRATEGIES = ("A", "B", "dual")
 DAY = 86400.0
 #: Day-of-year index (0-based) at which each month of the 365-day year starts.

@@ -2,7 +2,7 @@
 
 Each FMI 3.0 archive is its FMI 2.0 twin's model with the other standard's C API: the
 same variables, names and value references. :class:`Fmi3Slave` puts FMPy's
-``FMU3Slave`` behind the FMI 2.0 calls :mod:`experiments.master` makes (the same
+``FMU3Slave`` behind the FMI 2.0 calls :mod:`experiments.engine.master` makes (the same
 names and arguments, the raw entry points its loops call included), so the Gauss–Seidel
 loop that runs the FMI 2.0 FMUs runs the FMI 3.0 ones unchanged, and any difference
 in the results is the C face's.
@@ -21,7 +21,7 @@ from pathlib import Path
 from fmpy import extract, read_model_description
 from fmpy.fmi3 import FMU3Slave
 
-from .common import FMU_DIR
+from ..common import FMU_DIR
 from .master import FmuFile, FmuFiles
 
 #: Where the packager writes the FMI 3.0 archives, under the FMI 2.0 ones' names.
@@ -39,13 +39,24 @@ class Fmi3Slave:
         self.slave = slave
         self.component = slave.component
         f = slave._functions
-        do_step, get_f, set_f, get_i = (f["fmi3DoStep"], f["fmi3GetFloat64"],
-                                        f["fmi3SetFloat64"], f["fmi3GetInt32"])
-        self.event, self.terminate_simulation, self.early = (ctypes.c_bool(), ctypes.c_bool(),
-                                                             ctypes.c_bool())
+        do_step, get_f, set_f, get_i = (
+            f["fmi3DoStep"],
+            f["fmi3GetFloat64"],
+            f["fmi3SetFloat64"],
+            f["fmi3GetInt32"],
+        )
+        self.event, self.terminate_simulation, self.early = (
+            ctypes.c_bool(),
+            ctypes.c_bool(),
+            ctypes.c_bool(),
+        )
         self.last_successful_time = ctypes.c_double()
-        results = (ctypes.byref(self.event), ctypes.byref(self.terminate_simulation),
-                   ctypes.byref(self.early), ctypes.byref(self.last_successful_time))
+        results = (
+            ctypes.byref(self.event),
+            ctypes.byref(self.terminate_simulation),
+            ctypes.byref(self.early),
+            ctypes.byref(self.last_successful_time),
+        )
         self._functions = {
             "fmi2DoStep": lambda c, t, h, no_prior: do_step(c, t, h, bool(no_prior), *results),
             "fmi2GetReal": lambda c, vr, n, values: get_f(c, vr, n, values, n),
@@ -87,10 +98,15 @@ class Fmi3Slave:
     def setString(self, vr, values):
         self.slave.setString(vr, values)
 
-    def doStep(self, currentCommunicationPoint, communicationStepSize,
-               noSetFMUStatePriorToCurrentPoint=True):
-        return self.slave.doStep(currentCommunicationPoint, communicationStepSize,
-                                 noSetFMUStatePriorToCurrentPoint)
+    def doStep(
+        self,
+        currentCommunicationPoint,
+        communicationStepSize,
+        noSetFMUStatePriorToCurrentPoint=True,
+    ):
+        return self.slave.doStep(
+            currentCommunicationPoint, communicationStepSize, noSetFMUStatePriorToCurrentPoint
+        )
 
     def terminate(self):
         self.slave.terminate()
@@ -107,7 +123,9 @@ class Fmi3File(FmuFile):
     def __init__(self, path: Path | str, twin: FmuFile, unzipdir: Path | str | None = None):
         self.path = Path(path)
         if not self.path.is_file():
-            raise FileNotFoundError(f"FMU not found: {self.path} (build it with the packager first)")
+            raise FileNotFoundError(
+                f"FMU not found: {self.path} (build it with the packager first)"
+            )
         self.md = read_model_description(str(self.path))
         if self.md.fmiVersion != "3.0":
             raise ValueError(f"{self.path} is FMI {self.md.fmiVersion}, not 3.0")
@@ -116,8 +134,12 @@ class Fmi3File(FmuFile):
         self.dir = extract(str(self.path), unzipdir=unzipdir)
 
     def instantiate(self, name: str) -> Fmi3Slave:
-        slave = FMU3Slave(guid=self.md.instantiationToken, unzipDirectory=str(self.dir),
-                          modelIdentifier=self.identifier, instanceName=name)
+        slave = FMU3Slave(
+            guid=self.md.instantiationToken,
+            unzipDirectory=str(self.dir),
+            modelIdentifier=self.identifier,
+            instanceName=name,
+        )
         slave.instantiate(loggingOn=False)
         return Fmi3Slave(slave)
 
@@ -125,8 +147,9 @@ class Fmi3File(FmuFile):
         shutil.rmtree(self.dir, ignore_errors=True)
 
 
-def fmi3_files(files: FmuFiles, fmi3_dir: Path | str = FMI3_DIR,
-               root: Path | str | None = None) -> FmuFiles:
+def fmi3_files(
+    files: FmuFiles, fmi3_dir: Path | str = FMI3_DIR, root: Path | str | None = None
+) -> FmuFiles:
     """``files`` with each FMU replaced by its FMI 3.0 twin of the same file name in
     ``fmi3_dir`` (extracted into ``root/<fmu>3`` if given); ``files`` stays usable."""
     twins = copy.copy(files)
