@@ -6,13 +6,14 @@ for bit; FMU states, serialization and reset behave as in FMI 2.0."""
 
 from __future__ import annotations
 
+import io
 import subprocess
 import zipfile
 from pathlib import Path
 
 import numpy as np
 import pytest
-from fmpy import read_model_description
+from fmpy import read_model_description, simulate_fmu
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi3 import FMU3Slave
 from fmpy.validation import validate_fmu
@@ -59,6 +60,25 @@ def test_description_valid_against_the_fmi_3_0_schema(model):
 @pytest.mark.parametrize("model", sorted(FMUS))
 def test_fmpy_validate_fmu_finds_no_problem(model):
     assert validate_fmu(str(_fmu3(model))) == []
+
+
+@pytest.mark.parametrize("model", sorted(FMUS))
+def test_simulate_fmu_on_the_defaults_gives_the_shipped_reference(model):
+    """`simulate_fmu(path)` alone on the FMI 3.0 archive: the run spans the
+    DefaultExperiment and gives the archive's documentation/<Model>_ref.csv (the
+    FMI 2.0 twin's reference, which the packager copies) bit for bit."""
+    path = _fmu3(model)
+    md = read_model_description(str(path))
+    outputs = [v.name for v in md.modelVariables if v.causality == "output"]
+    with zipfile.ZipFile(path) as z:
+        text = z.read(f"documentation/{model}_ref.csv").decode()
+    ref = np.genfromtxt(io.StringIO(text), delimiter=",", names=True, deletechars="")
+    assert list(ref.dtype.names) == ["time", *outputs]
+    result = simulate_fmu(str(path), output=outputs)
+    assert result["time"][-1] == float(md.defaultExperiment.stopTime)
+    np.testing.assert_array_equal(result["time"], ref["time"])
+    for name in outputs:
+        np.testing.assert_array_equal(result[name].astype(float), ref[name], err_msg=name)
 
 
 @pytest.mark.parametrize("model", sorted(FMUS))

@@ -8,6 +8,7 @@
 //! controller's inputs from the plant, step the controller, set the plant's `u_cmd`,
 //! step the plant (optionally in `plant_substeps` slices).
 #![deny(missing_docs)]
+#![forbid(unsafe_code)]
 
 pub mod coupling;
 

@@ -23,6 +23,7 @@
 //! `--no-year`, `--coupled-only` (only the dual-mode design day, best of `--repeat N`,
 //! as one JSON line: what `python -m experiments bench` runs next to the Python
 //! reference, to measure the speed-up in the same run).
+#![forbid(unsafe_code)]
 
 use std::time::Instant;
 

@@ -8,6 +8,7 @@
 //! Prints the end-of-run figures and, every N communication steps (default 1), the
 //! time, the plant's `beta` and `E_net` after the step and the controller's `u_cmd`
 //! held over it. Floats are printed in their shortest round-trip form.
+#![forbid(unsafe_code)]
 
 use clap::Parser;
 use cosim::{Config, Fmu, Run};

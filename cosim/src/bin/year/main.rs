@@ -39,6 +39,7 @@
 //! trajectories sampled every N communication points (default 60: one a minute).
 //! `--progress` prints `day K/N` to stderr after each day. Floats are printed in their
 //! shortest round-trip form, a non-finite one as `null`.
+#![forbid(unsafe_code)]
 
 mod args;
 mod output;
