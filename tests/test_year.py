@@ -34,7 +34,7 @@ def master() -> Path:
         cwd=ROOT,
         check=True,
     )
-    exe = ROOT / "target" / "release" / "year"
+    exe = year.year_master()  # where cargo puts it, CARGO_TARGET_DIR too
     assert exe.is_file()
     return exe
 
