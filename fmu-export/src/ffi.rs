@@ -109,13 +109,14 @@ impl Fmu {
     }
 }
 
-/// What `fmi2Component` points at. `repr(C)` puts the tag first whatever `M` is, so
-/// that checking the tag of a component of the other FMU (a master that mixes up its
-/// pointers) reads inside that component's allocation.
+/// What `fmi2Component` (and `fmi3Instance`) points at. `repr(C)` puts the tag first
+/// whatever `M` is, so that checking the tag of a component of another FMU, or of the
+/// other standard's face (a master that mixes up its pointers), reads inside that
+/// component's allocation.
 #[repr(C)]
-struct Component<M: FmuModel> {
-    tag: u64,
-    instance: Instance<M>,
+pub(crate) struct Component<M: FmuModel> {
+    pub(crate) tag: u64,
+    pub(crate) instance: Instance<M>,
 }
 
 /// The master's logger. Messages always go out as `"%s"` plus the text, never as a
@@ -156,7 +157,7 @@ impl Logger for CLogger {
     }
 }
 
-fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+pub(crate) fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
     payload
         .downcast_ref::<&str>()
         .map(|s| (*s).to_owned())
@@ -164,18 +165,20 @@ fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
         .unwrap_or_else(|| "unknown panic".into())
 }
 
-fn status(r: Result<(), Status>) -> fmi2Status {
+pub(crate) fn status(r: Result<(), Status>) -> fmi2Status {
     match r {
         Ok(()) => Status::Ok as fmi2Status,
         Err(s) => s as fmi2Status,
     }
 }
 
-/// Resolve the component pointer and run `f` on the instance, catching panics.
+/// Resolve the component pointer and run `f` on the instance, catching panics (for
+/// both faces: `fmi2Status` and `fmi3Status` are the same `c_uint`, and the handles
+/// the same pointer).
 ///
 /// # Safety
 /// `c` is NULL or a live component of this library (module contract).
-unsafe fn with_instance<M: FmuModel>(
+pub(crate) unsafe fn with_instance<M: FmuModel>(
     c: fmi2Component,
     func: &'static str,
     fmu: Fmu,
@@ -186,8 +189,9 @@ unsafe fn with_instance<M: FmuModel>(
         return Status::Error as fmi2Status;
     }
     let comp = c.cast::<Component<M>>();
-    // SAFETY: module contract: `c` came from fmi2Instantiate of this library and is
-    // not used concurrently, so reading its tag is sound.
+    // SAFETY: module contract: `c` came from fmi2Instantiate (or
+    // fmi3InstantiateCoSimulation) of this library and is not used concurrently, so
+    // reading its tag is sound.
     if unsafe { (*comp).tag } != fmu.tag {
         return Status::Error as fmi2Status;
     }
@@ -207,7 +211,7 @@ unsafe fn with_instance<M: FmuModel>(
 ///
 /// # Safety
 /// `ptr` is valid for `n` elements or NULL (module contract).
-unsafe fn slice<'a, T>(ptr: *const T, n: usize) -> Option<&'a [T]> {
+pub(crate) unsafe fn slice<'a, T>(ptr: *const T, n: usize) -> Option<&'a [T]> {
     if n == 0 {
         Some(&[])
     } else if ptr.is_null() {
@@ -222,7 +226,7 @@ unsafe fn slice<'a, T>(ptr: *const T, n: usize) -> Option<&'a [T]> {
 ///
 /// # Safety
 /// `ptr` is valid for `n` elements or NULL (module contract).
-unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize) -> Option<&'a mut [T]> {
+pub(crate) unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize) -> Option<&'a mut [T]> {
     if n == 0 {
         Some(&mut [])
     } else if ptr.is_null() {

@@ -40,7 +40,8 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 
 use super::calls::Function;
 use super::description::TIME_VR;
-use crate::ffi::Fmu;
+// One component layout, pointer check, panic guard and C-array views for both faces.
+use crate::ffi::{Component, Fmu, slice, slice_mut, status, with_instance};
 use crate::instance::{Call, Instance, Logger, Status};
 use crate::model::{FmuModel, VarType};
 
@@ -87,14 +88,6 @@ pub type fmi3LockPreemptionCallback = Option<unsafe extern "C" fn()>;
 pub type fmi3UnlockPreemptionCallback = Option<unsafe extern "C" fn()>;
 
 const OK: fmi3Status = Status::Ok as fmi3Status;
-
-/// What `fmi3Instance` points at; `repr(C)` puts the tag first, as on the FMI 2.0
-/// side, so an instance of another FMU (or of the FMI 2.0 face) is refused.
-#[repr(C)]
-struct Component<M: FmuModel> {
-    tag: u64,
-    instance: Instance<M>,
-}
 
 /// The FMI 2.0 names the shared instance uses in its messages, and what an FMI 3.0
 /// master called instead; the first matching entry wins, `fmi2` → `fmi3` last.
@@ -167,83 +160,6 @@ impl Logger for C3Logger {
         // fmi3InstantiateCoSimulation and keeps them valid for the instance's
         // lifetime; both strings are NUL-terminated and outlive the call.
         unsafe { callback(self.env, status as fmi3Status, cat.as_ptr(), msg.as_ptr()) }
-    }
-}
-
-fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
-    payload
-        .downcast_ref::<&str>()
-        .map(|s| (*s).to_owned())
-        .or_else(|| payload.downcast_ref::<String>().cloned())
-        .unwrap_or_else(|| "unknown panic".into())
-}
-
-fn status(r: Result<(), Status>) -> fmi3Status {
-    match r {
-        Ok(()) => OK,
-        Err(s) => s as fmi3Status,
-    }
-}
-
-/// Resolve the instance pointer and run `f` on it, catching panics.
-///
-/// # Safety
-/// `c` is NULL or a live instance of this library (module contract).
-unsafe fn with_instance<M: FmuModel>(
-    c: fmi3Instance,
-    func: &'static str,
-    fmu: Fmu,
-    f: impl FnOnce(&mut Instance<M>) -> fmi3Status,
-) -> fmi3Status {
-    if c.is_null() {
-        // No instance, so no logger to report through.
-        return Status::Error as fmi3Status;
-    }
-    let comp = c.cast::<Component<M>>();
-    // SAFETY: module contract: `c` came from fmi3InstantiateCoSimulation of this
-    // library and is not used concurrently, so reading its tag is sound.
-    if unsafe { (*comp).tag } != fmu.tag {
-        return Status::Error as fmi3Status;
-    }
-    // SAFETY: as above; the exclusive borrow ends with the closure.
-    let result = catch_unwind(AssertUnwindSafe(|| f(unsafe { &mut (*comp).instance })));
-    match result {
-        Ok(s) => s,
-        Err(payload) => {
-            let msg = panic_message(&*payload);
-            // SAFETY: the borrow taken inside the closure ended with the unwind.
-            unsafe { (*comp).instance.fatal(func, &msg) as fmi3Status }
-        }
-    }
-}
-
-/// A slice from a C array; NULL is fine for an empty array.
-///
-/// # Safety
-/// `ptr` is valid for `n` elements or NULL (module contract).
-unsafe fn slice<'a, T>(ptr: *const T, n: usize) -> Option<&'a [T]> {
-    if n == 0 {
-        Some(&[])
-    } else if ptr.is_null() {
-        None
-    } else {
-        // SAFETY: module contract: valid for n elements.
-        Some(unsafe { std::slice::from_raw_parts(ptr, n) })
-    }
-}
-
-/// A mutable slice from a C array; NULL is fine for an empty array.
-///
-/// # Safety
-/// `ptr` is valid for `n` elements or NULL (module contract).
-unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize) -> Option<&'a mut [T]> {
-    if n == 0 {
-        Some(&mut [])
-    } else if ptr.is_null() {
-        None
-    } else {
-        // SAFETY: module contract: valid for n elements and not aliased.
-        Some(unsafe { std::slice::from_raw_parts_mut(ptr, n) })
     }
 }
 

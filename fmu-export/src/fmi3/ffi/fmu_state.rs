@@ -1,7 +1,15 @@
 //! FMU states: get, set, free, (de)serialize. Each `unsafe fn` keeps the contract of
 //! [`super`].
+//!
+//! The FMI 2.0 functions do the work: the handles are the same `void*`, the statuses
+//! the same `c_uint`, and `fmi3Byte` (`u8`) has the layout of `fmi2Byte` (`c_char`).
+//! Their messages name the FMI 2.0 functions; this face's logger renames them
+//! (`fmi2SerializeFMUstate` → `fmi3SerializeFMUState`, …). The frame a state is
+//! serialized in carries the instantiation token, so a state of another FMU, or of
+//! this model's FMI 2.0 archive, is refused when read back.
 
 use super::*;
+use crate::ffi as fmi2;
 
 /// `fmi3GetFMUState`: a new state if `*out` is NULL, else `*out` must be a state of
 /// this instance and is overwritten.
@@ -13,65 +21,34 @@ pub unsafe fn get_fmu_state<M: FmuModel>(
     c: fmi3Instance,
     out: *mut fmi3FMUState,
 ) -> fmi3Status {
-    const F: &str = "fmi3GetFMUState";
-    // SAFETY: module contract; `out` is checked for NULL before it is read or written.
-    unsafe {
-        with_instance::<M>(c, F, fmu, |inst| {
-            if out.is_null() {
-                return null_arg(inst, F, "FMUState");
-            }
-            match inst.get_state(*out) {
-                Ok(p) => {
-                    *out = p;
-                    OK
-                }
-                Err(s) => s as fmi3Status,
-            }
-        })
-    }
+    // SAFETY: the same contract as fmi2GetFMUstate (same pointer types).
+    unsafe { fmi2::get_fmu_state::<M>(fmu, c, out) }
 }
 
 /// `fmi3SetFMUState`.
 ///
 /// # Safety
-/// Module contract; `state` is only compared, never dereferenced.
+/// Module contract.
 pub unsafe fn set_fmu_state<M: FmuModel>(
     fmu: Fmu,
     c: fmi3Instance,
     state: fmi3FMUState,
 ) -> fmi3Status {
-    // SAFETY: module contract.
-    unsafe {
-        with_instance::<M>(c, "fmi3SetFMUState", fmu, |inst| {
-            status(inst.set_state(state))
-        })
-    }
+    // SAFETY: the same contract as fmi2SetFMUstate.
+    unsafe { fmi2::set_fmu_state::<M>(fmu, c, state) }
 }
 
-/// `fmi3FreeFMUState`: frees `*state` and sets it to NULL; NULL is ignored.
+/// `fmi3FreeFMUState`.
 ///
 /// # Safety
-/// Module contract; `state` is NULL or valid for reading and writing one pointer.
+/// Module contract.
 pub unsafe fn free_fmu_state<M: FmuModel>(
     fmu: Fmu,
     c: fmi3Instance,
     state: *mut fmi3FMUState,
 ) -> fmi3Status {
-    // SAFETY: module contract; `state` is checked for NULL before it is read.
-    unsafe {
-        with_instance::<M>(c, "fmi3FreeFMUState", fmu, |inst| {
-            let p = if state.is_null() {
-                std::ptr::null_mut()
-            } else {
-                *state
-            };
-            let r = inst.free_state(p);
-            if r.is_ok() && !state.is_null() {
-                *state = std::ptr::null_mut();
-            }
-            status(r)
-        })
-    }
+    // SAFETY: the same contract as fmi2FreeFMUstate.
+    unsafe { fmi2::free_fmu_state::<M>(fmu, c, state) }
 }
 
 /// `fmi3SerializedFMUStateSize`.
@@ -84,29 +61,14 @@ pub unsafe fn serialized_fmu_state_size<M: FmuModel>(
     state: fmi3FMUState,
     size: *mut usize,
 ) -> fmi3Status {
-    const F: &str = "fmi3SerializedFMUStateSize";
-    // SAFETY: module contract; `size` is checked for NULL before it is written.
-    unsafe {
-        with_instance::<M>(c, F, fmu, |inst| {
-            if size.is_null() {
-                return null_arg(inst, F, "size");
-            }
-            match inst.serialize_state(F, fmu.guid, state) {
-                Ok(data) => {
-                    *size = data.len();
-                    OK
-                }
-                Err(s) => s as fmi3Status,
-            }
-        })
-    }
+    // SAFETY: the same contract as fmi2SerializedFMUstateSize.
+    unsafe { fmi2::serialized_fmu_state_size::<M>(fmu, c, state, size) }
 }
 
-/// `fmi3SerializeFMUState`: the frame carries the instantiation token, so a state of
-/// another FMU, or of this model's FMI 2.0 archive, is refused when read back.
+/// `fmi3SerializeFMUState`.
 ///
 /// # Safety
-/// Module contract; `bytes` valid for `size` bytes.
+/// Module contract.
 pub unsafe fn serialize_fmu_state<M: FmuModel>(
     fmu: Fmu,
     c: fmi3Instance,
@@ -114,30 +76,16 @@ pub unsafe fn serialize_fmu_state<M: FmuModel>(
     bytes: *mut fmi3Byte,
     size: usize,
 ) -> fmi3Status {
-    const F: &str = "fmi3SerializeFMUState";
-    // SAFETY: module contract; the copy stays within the `size` bytes checked first.
-    unsafe {
-        with_instance::<M>(c, F, fmu, |inst| {
-            let data = match inst.serialize_state(F, fmu.guid, state) {
-                Ok(data) => data,
-                Err(s) => return s as fmi3Status,
-            };
-            if size < data.len() || bytes.is_null() {
-                let n = data.len();
-                return inst.fail(F, &format!("buffer of {size} bytes, the state needs {n}"))
-                    as fmi3Status;
-            }
-            std::ptr::copy_nonoverlapping(data.as_ptr(), bytes, data.len());
-            OK
-        })
-    }
+    // SAFETY: the same contract as fmi2SerializeFMUstate; u8 and c_char have one
+    // size and alignment, so the cast views the same `size` bytes.
+    unsafe { fmi2::serialize_fmu_state::<M>(fmu, c, state, bytes.cast(), size) }
 }
 
 /// `fmi3DeserializeFMUState`: always a new state, validated like a parameter set
 /// before it is accepted.
 ///
 /// # Safety
-/// Module contract; `bytes` valid for `size` bytes.
+/// Module contract.
 pub unsafe fn deserialize_fmu_state<M: FmuModel>(
     fmu: Fmu,
     c: fmi3Instance,
@@ -145,23 +93,6 @@ pub unsafe fn deserialize_fmu_state<M: FmuModel>(
     size: usize,
     out: *mut fmi3FMUState,
 ) -> fmi3Status {
-    const F: &str = "fmi3DeserializeFMUState";
-    // SAFETY: module contract; `out` is checked for NULL before it is written.
-    unsafe {
-        with_instance::<M>(c, F, fmu, |inst| {
-            if let Err(s) = inst.check(Call::DeserializeFmuState, F) {
-                return s as fmi3Status;
-            }
-            let (Some(data), false) = (slice(bytes, size), out.is_null()) else {
-                return null_arg(inst, F, "serializedState or FMUState");
-            };
-            match inst.deserialize_state(fmu.guid, data) {
-                Ok(p) => {
-                    *out = p;
-                    OK
-                }
-                Err(s) => s as fmi3Status,
-            }
-        })
-    }
+    // SAFETY: as for serialize_fmu_state.
+    unsafe { fmi2::deserialize_fmu_state::<M>(fmu, c, bytes.cast(), size, out) }
 }

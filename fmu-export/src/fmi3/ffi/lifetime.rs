@@ -119,28 +119,17 @@ pub unsafe fn instantiate_other(
     std::ptr::null_mut()
 }
 
-/// `fmi3FreeInstance`: NULL is ignored.
+/// `fmi3FreeInstance`: NULL is ignored (as fmi2FreeInstance: one component layout).
 ///
 /// # Safety
 /// `c` is NULL or a live instance (module contract); it is dangling afterwards.
 pub unsafe fn free_instance<M: FmuModel>(fmu: Fmu, c: fmi3Instance) {
-    if c.is_null() {
-        return;
-    }
-    let comp = c.cast::<Component<M>>();
-    // SAFETY: module contract.
-    if unsafe { (*comp).tag } != fmu.tag {
-        return;
-    }
-    // SAFETY: the box was created by `instantiate_co_simulation` and the importer
-    // frees it once; the tag is cleared first so a double free is likely caught.
-    let _ = catch_unwind(AssertUnwindSafe(|| unsafe {
-        (*comp).tag = 0;
-        drop(Box::from_raw(comp));
-    }));
+    // SAFETY: the same contract as fmi2FreeInstance.
+    unsafe { crate::ffi::free_instance::<M>(fmu, c) }
 }
 
-/// `fmi3SetDebugLogging`.
+/// `fmi3SetDebugLogging` (fmi2SetDebugLogging's work; its messages are renamed by this
+/// face's logger).
 ///
 /// # Safety
 /// Module contract; `categories` valid for `n` strings.
@@ -151,26 +140,8 @@ pub unsafe fn set_debug_logging<M: FmuModel>(
     n: usize,
     categories: *const fmi3String,
 ) -> fmi3Status {
-    const F: &str = "fmi3SetDebugLogging";
-    // SAFETY: module contract.
-    unsafe {
-        with_instance::<M>(c, F, fmu, |inst| {
-            let Some(cats) = slice(categories, n) else {
-                return null_arg(inst, F, "categories");
-            };
-            let mut names = Vec::with_capacity(n);
-            for &p in cats {
-                if p.is_null() {
-                    return null_arg(inst, F, "a category");
-                }
-                names.push(CStr::from_ptr(p).to_string_lossy().into_owned());
-            }
-            let refs: Vec<&str> = names.iter().map(String::as_str).collect();
-            match inst.set_debug_logging(logging_on, &refs) {
-                Ok(s) | Err(s) => s as fmi3Status,
-            }
-        })
-    }
+    // SAFETY: the same contract as fmi2SetDebugLogging (fmi3String is fmi2String).
+    unsafe { crate::ffi::set_debug_logging::<M>(fmu, c, i32::from(logging_on), n, categories) }
 }
 
 /// `fmi3EnterInitializationMode`: FMI 2.0's fmi2SetupExperiment and
