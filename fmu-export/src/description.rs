@@ -4,7 +4,7 @@
 use model_description as md;
 
 use crate::model::{
-    Causality, FmuModel, Initial, ModelInfo, UnitDef, VarType, Variability, Variable,
+    Causality, EnumDef, FmuModel, Initial, ModelInfo, UnitDef, VarType, Variability, Variable,
 };
 
 /// The typed model description of `M`, GUID included.
@@ -27,11 +27,7 @@ pub fn model_description<M: FmuModel>() -> md::ModelDescription {
         },
         type_definitions: type_definitions(info),
         log_categories: log_categories(),
-        default_experiment: md::DefaultExperiment {
-            start_time: md::Num(info.default_experiment.0),
-            stop_time: md::Num(info.default_experiment.1),
-            step_size: md::Num(info.default_experiment.2),
-        },
+        default_experiment: default_experiment(info),
         model_variables: md::ModelVariables {
             variables: vars.iter().map(scalar_variable).collect(),
         },
@@ -71,31 +67,48 @@ fn type_definitions(info: &ModelInfo) -> md::TypeDefinitions {
             .iter()
             .map(|e| md::SimpleType {
                 name: e.name.into(),
-                enumeration: md::EnumerationType {
-                    items: e
-                        .items
-                        .iter()
-                        .map(|&(name, value, description)| md::Item {
-                            name: name.into(),
-                            value,
-                            description: description.into(),
-                        })
-                        .collect(),
-                },
+                enumeration: md::EnumerationType { items: items(e) },
+            })
+            .collect(),
+    }
+}
+
+/// An enumeration's items, the same in both standards.
+pub(crate) fn items(e: &EnumDef) -> Vec<md::Item> {
+    e.items
+        .iter()
+        .map(|&(name, value, description)| md::Item {
+            name: name.into(),
+            value,
+            description: description.into(),
+        })
+        .collect()
+}
+
+/// The log categories the instance filters by, their descriptions passed through
+/// `describe` (FMI 3.0 names its statuses `fmi3*`).
+pub(crate) fn log_categories_with(describe: impl Fn(&str) -> String) -> md::LogCategories {
+    md::LogCategories {
+        categories: md::LOG_CATEGORIES
+            .iter()
+            .map(|(name, description)| md::Category {
+                name: (*name).into(),
+                description: describe(description),
             })
             .collect(),
     }
 }
 
 fn log_categories() -> md::LogCategories {
-    md::LogCategories {
-        categories: md::LOG_CATEGORIES
-            .iter()
-            .map(|(name, description)| md::Category {
-                name: (*name).into(),
-                description: (*description).into(),
-            })
-            .collect(),
+    log_categories_with(str::to_owned)
+}
+
+/// `DefaultExperiment` from the model's (start, stop, step).
+pub(crate) fn default_experiment(info: &ModelInfo) -> md::DefaultExperiment {
+    md::DefaultExperiment {
+        start_time: md::Num(info.default_experiment.0),
+        stop_time: md::Num(info.default_experiment.1),
+        step_size: md::Num(info.default_experiment.2),
     }
 }
 
@@ -139,13 +152,34 @@ fn outputs<M>(vars: &[Variable<M>]) -> Vec<md::Unknown> {
 /// `ModelStructure/InitialUnknowns`: the calculated outputs and calculated
 /// parameters, each depending on the inputs the model names and on every parameter.
 fn initial_unknowns<M: FmuModel>(vars: &[Variable<M>]) -> Vec<md::Unknown> {
+    initial_unknown_positions(vars)
+        .into_iter()
+        .map(|(i, deps)| md::Unknown {
+            index: i + 1,
+            dependencies: deps.map(|known| {
+                known
+                    .iter()
+                    .map(|k| (k + 1).to_string())
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            }),
+        })
+        .collect()
+}
+
+/// The initial unknowns as positions in the table, each with the positions it depends
+/// on (sorted) when the model names its inputs: the FMI 2.0 and 3.0 descriptions
+/// write the same structure, by index and by value reference.
+pub(crate) fn initial_unknown_positions<M: FmuModel>(
+    vars: &[Variable<M>],
+) -> Vec<(usize, Option<Vec<usize>>)> {
     // The knowns of Initialization Mode other than inputs (FMI 2.0: "variables with
     // initial = exact"): the parameters.
     let parameters: Vec<usize> = vars
         .iter()
         .enumerate()
         .filter(|(_, v)| v.causality == Causality::Parameter)
-        .map(|(i, _)| i + 1)
+        .map(|(i, _)| i)
         .collect();
     vars.iter()
         .enumerate()
@@ -157,20 +191,18 @@ fn initial_unknowns<M: FmuModel>(vars: &[Variable<M>]) -> Vec<md::Unknown> {
             (v.causality == Causality::Output && calculated)
                 || v.causality == Causality::CalculatedParameter
         })
-        .map(|(i, v)| md::Unknown {
-            index: i + 1,
-            dependencies: M::initial_input_dependencies(v.vr).map(|inputs| {
-                let mut known: Vec<usize> =
-                    inputs.iter().filter_map(|&vr| index_of(vars, vr)).collect();
+        .map(|(i, v)| {
+            let deps = M::initial_input_dependencies(v.vr).map(|inputs| {
+                let mut known: Vec<usize> = inputs
+                    .iter()
+                    .filter_map(|&vr| vars.iter().position(|v| v.vr == vr))
+                    .collect();
                 known.extend(parameters.iter().copied());
                 known.sort_unstable();
                 known.dedup();
                 known
-                    .iter()
-                    .map(usize::to_string)
-                    .collect::<Vec<_>>()
-                    .join(" ")
-            }),
+            });
+            (i, deps)
         })
         .collect()
 }
