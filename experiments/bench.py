@@ -319,21 +319,89 @@ def load() -> str:
         return "n/a"
 
 
-def main(
-    rel_tol: float = 1e-3,
-    json_path: str | None = None,
-    rust_json: str | None = None,
-    paper: bool = False,
-    repeat: int = 5,
-    scaling: bool = False,
-    year: bool = False,
-    design: bool = False,
-) -> int:
+def arguments(p) -> None:
+    p.add_argument("--rel-tol", type=float, default=1e-3, help="E_net agreement required")
+    p.add_argument("--json", metavar="FILE", help="also write the timings as JSON")
+    p.add_argument(
+        "--rust-json",
+        metavar="FILE",
+        help="figures of the Rust bench (default target/bench/rust.json)",
+    )
+    p.add_argument(
+        "--paper",
+        action="store_true",
+        help="also time `python -m experiments paper` (about a minute)",
+    )
+    p.add_argument(
+        "--year",
+        action="store_true",
+        help="also time the year study (python -m experiments year, a few minutes)",
+    )
+    p.add_argument(
+        "--design",
+        action="store_true",
+        help="also time `python -m experiments design` (make design, several minutes)",
+    )
+    p.add_argument("--repeat", type=int, default=5, help="best of N for the FMU timings")
+    p.add_argument(
+        "--scaling",
+        action="store_true",
+        help="also time a 24-task sweep on 1 and 2 local workers and on local:1 vs local:2 (Dask)",
+    )
+
+
+def main(args) -> int:
     """Print timings, the FMPy split and the ratios (optionally also as JSON); non-zero
     exit code if the results disagree."""
     print("== Python benchmarks: reference model, FMPy master ==")
     print(f"machine: {machine()}")
-    print(f"load average at start: {load()}   (FMU timings best of {repeat})")
+    print(f"load average at start: {load()}   (FMU timings best of {args.repeat})")
+    t = day_timings(args.repeat, args.rust_json)
+    print_day(t)
+    ok = print_agreement(t, args.rel_tol)
+    t["paper_s"] = t["tracker_year_alone_s"] = t["year_three_strategies_s"] = math.nan
+    t["make_year_s"] = t["make_design_s"] = math.nan
+    t["tracker_years_s"], t["scaling"] = {}, None
+    if args.paper:
+        ok = bench_paper(t) and ok
+    if args.scaling:
+        t["scaling"] = time_scaling(repeat=args.repeat)
+        print_scaling(t["scaling"])
+        ok = ok and t["scaling"]["identical"]
+    if args.year:
+        ok = bench_year(t) and ok
+    if args.design:
+        ok = bench_design(t) and ok
+    print_targets(t, args)
+    print(f"load average at end: {load()}")
+    if args.json:
+        keys = (
+            "reference_dual_s",
+            "fmu_dual_s",
+            "fmpy_overhead_s",
+            "ratio_dual",
+            "ratio_dual_rust",
+            "reference_A_s",
+            "fmu_A_s",
+            "ratio_A",
+            "E_net_reference_dual",
+            "E_net_fmu_dual",
+            "paper_s",
+            "tracker_year_alone_s",
+            "tracker_years_s",
+            "year_three_strategies_s",
+            "make_year_s",
+            "make_design_s",
+        )
+        figures = {k: t[k] for k in keys}
+        Path(args.json).write_text(
+            json.dumps({**figures, "agree": ok, "scaling": t["scaling"]}, indent=1)
+        )
+    return 0 if ok else 1
+
+
+def day_timings(repeat: int, rust_json: str | None) -> dict:
+    """The design day timed every way (reference, FMPy, Rust master, Baseline A)."""
     rust_path = Path(rust_json) if rust_json else RUST_JSON
     rust = json.loads(rust_path.read_text()) if rust_path.is_file() else None
     exe = Path(rust["exe"]) if rust and rust.get("exe") else REPO / "target" / "release" / "bench"
@@ -344,7 +412,6 @@ def main(
         t_ref1, e_ref = time_reference_design_day("dual")
         rust_now = time_rust_design_day(exe, repeat)
         t_ref2, _ = time_reference_design_day("dual")
-        t_ref = min(t_ref1, t_ref2)
         t_fmu, e_fmu = time_fmu_design_day(files, "dual", repeat)
         t_over = time_fmpy_call_overhead(files, repeat)
         t_ref_a, e_ref_a = time_reference_design_day("A")
@@ -353,14 +420,40 @@ def main(
         t_fmu_a, e_fmu_a = time_fmu_design_day(files, "A", repeat, opt=whole_day)
     finally:
         files.cleanup()
-
     if rust_now:
         rust = {**(rust or {}), **rust_now, "measured": "in this run"}
     elif rust:
         rust["measured"] = f"earlier, from {rust_path}"
+    t_ref = min(t_ref1, t_ref2)
+    return {
+        "reference_runs_s": (t_ref1, t_ref2),
+        "reference_dual_s": t_ref,
+        "fmu_dual_s": t_fmu,
+        "fmpy_overhead_s": t_over,
+        "ratio_dual": t_ref / t_fmu,
+        "ratio_dual_rust": t_ref / rust["coupled_dual_s_best"] if rust else math.nan,
+        "reference_A_s": t_ref_a,
+        "fmu_A_s": t_fmu_a,
+        "ratio_A": t_ref_a / t_fmu_a,
+        "E_net_reference_dual": e_ref,
+        "E_net_fmu_dual": e_fmu,
+        "E_net_reference_A": e_ref_a,
+        "E_net_fmu_A": e_fmu_a,
+        "rust": rust,
+        "rust_exe": exe,
+    }
+
+
+def print_day(t: dict) -> None:
+    """The day's timings, where the FMPy day goes, and the speed-ups."""
+    rust, t_fmu, t_over = t["rust"], t["fmu_dual_s"], t["fmpy_overhead_s"]
     rows = [
-        ("dual-mode, Python reference (0.1 s substeps)", t_ref, e_ref),
-        ("dual-mode, FMUs via FMPy master (1 s steps)", t_fmu, e_fmu),
+        (
+            "dual-mode, Python reference (0.1 s substeps)",
+            t["reference_dual_s"],
+            t["E_net_reference_dual"],
+        ),
+        ("dual-mode, FMUs via FMPy master (1 s steps)", t_fmu, t["E_net_fmu_dual"]),
     ]
     if rust:
         rows.append(
@@ -371,8 +464,8 @@ def main(
             )
         )
     rows += [
-        ("Baseline A, Python reference", t_ref_a, e_ref_a),
-        ("Baseline A, plant FMU, one doStep per day", t_fmu_a, e_fmu_a),
+        ("Baseline A, Python reference", t["reference_A_s"], t["E_net_reference_A"]),
+        ("Baseline A, plant FMU, one doStep per day", t["fmu_A_s"], t["E_net_fmu_A"]),
     ]
     print()
     day = Options()
@@ -380,8 +473,8 @@ def main(
     substeps = round((day.stop - day.start) / interface.default("plant", "mech.h"))
     calls = 6 * samples  # the master's FMI calls per communication step
     print(f"-- design day: {samples:,} controller samples, {substeps:,} plant substeps --")
-    for label, t, e in rows:
-        print(f"  {label:<48s} {t * 1e3:10.1f} ms   E_net = {e / 1e3:9.3f} kJ")
+    for label, secs, e in rows:
+        print(f"  {label:<48s} {secs * 1e3:10.1f} ms   E_net = {e / 1e3:9.3f} kJ")
 
     in_fmu = t_fmu - t_over
     print()
@@ -401,29 +494,31 @@ def main(
             f"(FMPy takes {t_fmu / t_rust:.1f} x as long)"
         )
 
-    ratio, ratio_a = t_ref / t_fmu, t_ref_a / t_fmu_a
     print()
     print("-- speed-up over the Python reference, measured in this run --")
     if rust:
-        ratio_rust = t_ref / rust["coupled_dual_s_best"]
         print(
-            f"  coupled dual-mode day, Rust fmi-crate master:          {ratio_rust:8.1f} x"
-            f"   (Rust day measured {rust['measured']})"
+            f"  coupled dual-mode day, Rust fmi-crate master:          "
+            f"{t['ratio_dual_rust']:8.1f} x   (Rust day measured {rust['measured']})"
         )
     else:
-        ratio_rust = math.nan
         print(
-            f"  coupled dual-mode day, Rust fmi-crate master:          (no {exe}: build the Rust "
-            "bench first)"
+            f"  coupled dual-mode day, Rust fmi-crate master:          (no {t['rust_exe']}: "
+            "build the Rust bench first)"
         )
-    print(f"  coupled dual-mode day, FMPy master (incl. its overhead): {ratio:8.1f} x")
-    print(f"  plant physics alone (Baseline A, one doStep):          {ratio_a:8.1f} x")
+    print(f"  coupled dual-mode day, FMPy master (incl. its overhead): {t['ratio_dual']:8.1f} x")
+    print(f"  plant physics alone (Baseline A, one doStep):          {t['ratio_A']:8.1f} x")
+    t_ref1, t_ref2 = t["reference_runs_s"]
     print(f"  (reference: best of 2 runs, {t_ref1:.2f} s and {t_ref2:.2f} s)")
 
+
+def print_agreement(t: dict, rel_tol: float) -> bool:
+    """Whether the FMUs agree with the reference and the two masters with each other."""
+    rust, e_fmu, e_ref = t["rust"], t["E_net_fmu_dual"], t["E_net_reference_dual"]
+    e_fmu_a, e_ref_a = t["E_net_fmu_A"], t["E_net_reference_A"]
     ok_fmu = abs(e_fmu / e_ref - 1) <= rel_tol and abs(e_fmu_a / e_ref_a - 1) <= rel_tol
     # The two masters drive the same FMUs with the same calls: bit-identical E_net.
     ok_rust = rust is None or rust["coupled_dual_E_net_J"] == e_fmu
-    ok = ok_fmu and ok_rust
     print()
     print(
         f"agreement of E_net with the reference within {rel_tol:g} relative: "
@@ -435,131 +530,88 @@ def main(
             f"FMPy and Rust masters give the same E_net bit for bit: {'yes' if ok_rust else 'NO'} "
             f"({e_fmu!r} J vs {rust['coupled_dual_E_net_J']!r} J)"
         )
+    return ok_fmu and ok_rust
 
-    t_paper = math.nan
-    if paper:
-        print()
-        print("-- python -m experiments paper (what make paper runs), 2 worker processes --")
-        t_paper, code, n_sims = time_paper()
-        print(
-            f"  wall time {t_paper:6.1f} s for {n_sims} day simulations"
-            f"{'' if code == 0 else f'   (FAILED, exit code {code})'}"
-        )
-        ok = ok and code == 0
 
-    scale = None
-    if scaling:
-        scale = time_scaling(repeat=repeat)
-        print_scaling(scale)
-        ok = ok and scale["identical"]
-    t_year3 = t_year = t_tracker = math.nan
-    trackers: dict[str, float] = {}
-    if year:
-        print()
-        print("-- one tracker year alone: 365 days at Greensboro, Rust year master, one run --")
-        trackers = time_tracker_years()
-        t_tracker = max(trackers.values())
-        per = ", ".join(f"{c} {t:.1f} s" for c, t in trackers.items())
-        print(
-            f"  one tracker year run alone: {t_tracker:.1f} s (target ≤ 20 s)   ({per}; the slower)"
-        )
-        ok = ok and not math.isnan(t_tracker)
-        print()
-        print("-- the year study: 365 days at Greensboro, Rust year master, 2 parallel runs --")
-        t_year3, code3 = time_year("--no-diffuse-runs")
-        print(
-            f"  A, B and dual-mode (python -m experiments year --no-diffuse-runs): {t_year3:6.1f} s"
-            f"{'' if code3 == 0 else f'   (FAILED, exit code {code3})'}"
-        )
-        t_year, code = time_year()
-        print(
-            f"  make year (the same plus the three runs without diffuse light):    {t_year:6.1f} s"
-            f"{'' if code == 0 else f'   (FAILED, exit code {code})'}"
-        )
-        ok = ok and code == 0 and code3 == 0
+def _failed(code: int) -> str:
+    return "" if code == 0 else f"   (FAILED, exit code {code})"
 
-    t_design = math.nan
-    if design:
-        print()
-        print(
-            "-- make design: both pvlib TMY3 files x 3 spacings, 31 FMU years, 2 parallel runs --"
-        )
-        t_design, code = time_study("design")
-        print(
-            f"  python -m experiments design: {t_design:6.1f} s"
-            f"{'' if code == 0 else f'   (FAILED, exit code {code})'}"
-        )
-        ok = ok and code == 0
 
-    def mark(good: bool) -> str:
-        return "met" if good else "NOT MET"
+def bench_paper(t: dict) -> bool:
+    print()
+    print("-- python -m experiments paper (what make paper runs), 2 worker processes --")
+    t["paper_s"], code, n_sims = time_paper()
+    print(f"  wall time {t['paper_s']:6.1f} s for {n_sims} day simulations{_failed(code)}")
+    return code == 0
 
+
+def bench_year(t: dict) -> bool:
+    print()
+    print("-- one tracker year alone: 365 days at Greensboro, Rust year master, one run --")
+    trackers = t["tracker_years_s"] = time_tracker_years()
+    t_tracker = t["tracker_year_alone_s"] = max(trackers.values())
+    per = ", ".join(f"{c} {secs:.1f} s" for c, secs in trackers.items())
+    print(f"  one tracker year run alone: {t_tracker:.1f} s (target ≤ 20 s)   ({per}; the slower)")
+    print()
+    print("-- the year study: 365 days at Greensboro, Rust year master, 2 parallel runs --")
+    t["year_three_strategies_s"], code3 = time_year("--no-diffuse-runs")
+    print(
+        f"  A, B and dual-mode (python -m experiments year --no-diffuse-runs): "
+        f"{t['year_three_strategies_s']:6.1f} s{_failed(code3)}"
+    )
+    t["make_year_s"], code = time_year()
+    print(
+        f"  make year (the same plus the three runs without diffuse light):    "
+        f"{t['make_year_s']:6.1f} s{_failed(code)}"
+    )
+    return not math.isnan(t_tracker) and code == 0 and code3 == 0
+
+
+def bench_design(t: dict) -> bool:
+    print()
+    print("-- make design: both pvlib TMY3 files x 3 spacings, 31 FMU years, 2 parallel runs --")
+    t["make_design_s"], code = time_study("design")
+    print(f"  python -m experiments design: {t['make_design_s']:6.1f} s{_failed(code)}")
+    return code == 0
+
+
+def print_targets(t: dict, args) -> None:
+    """Each figure against its performance target."""
+
+    def row(what: str, figure: str, good: bool) -> None:
+        print(f"  {what:<58} {figure}   {'met' if good else 'NOT MET'}")
+
+    cores = os.cpu_count()
+    t_over, t_fmu = t["fmpy_overhead_s"], t["fmu_dual_s"]
     print()
     print("-- against the performance targets (Python side) --")
-    if rust:
-        print(
-            f"  {'>= 100 x faster than the Python reference (Rust master):':<58} "
-            f"{ratio_rust:7.1f} x   {mark(ratio_rust >= 100)}"
-        )
-    print(
-        f"  {'FMPy run dominated by its own per-call overhead:':<58} "
-        f"{100 * t_over / t_fmu:7.1f} %   {mark(t_over > in_fmu)}"
+    if t["rust"]:
+        r = t["ratio_dual_rust"]
+        row(">= 100 x faster than the Python reference (Rust master):", f"{r:7.1f} x", r >= 100)
+    row(
+        "FMPy run dominated by its own per-call overhead:",
+        f"{100 * t_over / t_fmu:7.1f} %",
+        t_over > t_fmu - t_over,
     )
-    if paper:
-        print(
-            f"  {f'make paper <= 3 min on {os.cpu_count()} cores:':<58} "
-            f"{t_paper:7.1f} s   {mark(t_paper <= 180)}"
+    if args.paper:
+        row(f"make paper <= 3 min on {cores} cores:", f"{t['paper_s']:7.1f} s", t["paper_s"] <= 180)
+    if t["scaling"]:
+        speedup = t["scaling"]["local_1_s"] / t["scaling"]["local_2_s"]
+        row(
+            "sweep >= 1.7 x faster on 2 workers than on 1 (local):",
+            f"{speedup:7.2f} x",
+            speedup >= 1.7,
         )
-    if scale:
-        speedup = scale["local_1_s"] / scale["local_2_s"]
-        print(
-            f"  {'sweep >= 1.7 x faster on 2 workers than on 1 (local):':<58} "
-            f"{speedup:7.2f} x   {mark(speedup >= 1.7)}"
+    if args.year:
+        for what, k, limit in (
+            ("one tracker year run alone <= 20 s:", "tracker_year_alone_s", 20),
+            (f"three-strategy year <= 90 s on {cores} cores:", "year_three_strategies_s", 90),
+            (f"make year <= 5 min on {cores} cores:", "make_year_s", 300),
+        ):
+            row(what, f"{t[k]:7.1f} s", t[k] <= limit)
+    if args.design:
+        row(
+            f"make design <= 10 min on {cores} cores:",
+            f"{t['make_design_s']:7.1f} s",
+            t["make_design_s"] <= 600,
         )
-    if year:
-        print(
-            f"  {'one tracker year run alone <= 20 s:':<58} "
-            f"{t_tracker:7.1f} s   {mark(t_tracker <= 20)}"
-        )
-        print(
-            f"  {f'three-strategy year <= 90 s on {os.cpu_count()} cores:':<58} "
-            f"{t_year3:7.1f} s   {mark(t_year3 <= 90)}"
-        )
-        print(
-            f"  {f'make year <= 5 min on {os.cpu_count()} cores:':<58} "
-            f"{t_year:7.1f} s   {mark(t_year <= 300)}"
-        )
-    if design:
-        print(
-            f"  {f'make design <= 10 min on {os.cpu_count()} cores:':<58} "
-            f"{t_design:7.1f} s   {mark(t_design <= 600)}"
-        )
-    print(f"load average at end: {load()}")
-
-    if json_path:
-        Path(json_path).write_text(
-            json.dumps(
-                {
-                    "reference_dual_s": t_ref,
-                    "fmu_dual_s": t_fmu,
-                    "fmpy_overhead_s": t_over,
-                    "ratio_dual": ratio,
-                    "ratio_dual_rust": ratio_rust,
-                    "reference_A_s": t_ref_a,
-                    "fmu_A_s": t_fmu_a,
-                    "ratio_A": ratio_a,
-                    "E_net_reference_dual": e_ref,
-                    "E_net_fmu_dual": e_fmu,
-                    "paper_s": t_paper,
-                    "tracker_year_alone_s": t_tracker,
-                    "tracker_years_s": trackers,
-                    "year_three_strategies_s": t_year3,
-                    "make_year_s": t_year,
-                    "make_design_s": t_design,
-                    "agree": ok,
-                    "scaling": scale,
-                },
-                indent=1,
-            )
-        )
-    return 0 if ok else 1

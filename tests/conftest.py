@@ -58,21 +58,21 @@ def reference_day():
 
 @pytest.fixture
 def run_into(tmp_path, monkeypatch):
-    """`experiments.__main__.main(["run", ...])` with design_day writing into tmp_path
-    instead of results/."""
-    from experiments.studies import design_day
+    """`experiments.__main__.main(["run", ..., "--out", tmp_path])`: the design day's
+    results, written into tmp_path instead of results/."""
+    from experiments.engine import runner
 
-    plain = design_day.main
+    plain = runner.run
     captured = {}
 
-    def wrapped(*a, **k):
-        captured["res"] = plain(*a, out=tmp_path, **k)
+    def wrapped(study, args):
+        captured["res"] = plain(study, args)
         return captured["res"]
 
-    monkeypatch.setattr(design_day, "main", wrapped)
+    monkeypatch.setattr(runner, "run", wrapped)
 
     def call(args):
-        assert main(["run", *args]) == 0
+        assert main(["run", *args, "--out", str(tmp_path)]) == 0
         return captured["res"]
 
     return call

@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from experiments.__main__ import main
 from experiments.common import WEATHER_FMU
 from experiments.engine.master import FmuFiles, Options, run
 from experiments.studies import ceiling, design, year
@@ -312,15 +313,20 @@ def test_committed_design_summary_has_every_figure_finite():
 
 def test_design_study_on_three_days(paths, tmp_path):
     out = tmp_path / "design"
-    s = design.run_study(
-        days=3, spacings=(design.PAPER_SPACING,), out=out, weather_files=[year.default_weather()]
-    )
+    weather = str(year.default_weather())
+    args = ["design", "--days", "3", "--spacing", repr(design.PAPER_SPACING), "--out", str(out)]
+    assert main([*args, "--weather", weather]) == 0
+    s = json.loads((out / "summary.json").read_text())
     assert (out / "REPORT.md").is_file() and (out / "tracking_gain_vs_spacing.png").is_file()
     c = s["cases"][0]
     assert c["strategies"]["Astar"]["E_bio_MJ"] <= c["quasi_static_MJ"]["ceiling_J"] * 1.0005
     text = (out / "REPORT.md").read_text()
     assert "canyon" in text and "A*" in text
+    # The summary and report made again from the runs' record, nothing run, are the same.
+    before = {f: (out / f).read_text() for f in ("summary.json", "REPORT.md")}
+    assert main(["design", "--report-only", "--out", str(out)]) == 0
+    assert {f: (out / f).read_text() for f in before} == before
     with pytest.raises(ValueError, match="array.P"):
-        design.run_study(days=1, sets=["plant.array.P=75"], write=False)
+        main(["design", "--days", "1", "--set", "plant.array.P=75", "--out", str(out)])
     with pytest.raises(ValueError, match="D/P"):
-        design.run_study(days=1, spacings=(1.2,), write=False)
+        main(["design", "--days", "1", "--spacing", "1.2", "--out", str(out)])

@@ -16,7 +16,7 @@ from experiments.engine.master import Options
 from experiments.engine.sweep import run_tasks
 from experiments.studies import paper, paper_report
 
-REDUCED = paper.Study(
+REDUCED = paper.Sizes(
     grid_p=(63.0, 75.0),
     grid_l=(250.0, 400.0),
     mc_n=8,

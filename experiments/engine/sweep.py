@@ -30,6 +30,7 @@ from ..common import CONTROLLER_FMU, PLANT_FMU, Result
 from ..reference import model as reference
 from .executor import StudyFailed, execute, stable_key
 from .master import COUPLING_SSP, FmuFiles, Options, run
+from .runner import Batch, Runs
 
 # --------------------------------------------------------------------------- back ends
 
@@ -222,9 +223,6 @@ def _run_task(backend: str, task, paths: dict) -> dict:
 
 # --------------------------------------------------------------------------- studies
 
-#: Executor settings for ``run_tasks`` calls that do not pass them (set by the command line).
-DEFAULTS: dict = {"scheduler": None, "resume": None}
-
 
 def run_tasks(
     tasks: list,
@@ -241,8 +239,6 @@ def run_tasks(
     :mod:`experiments.engine.executor`).  Raises ``StudyFailed`` (results: ``{key: Result}`` of
     the tasks that succeeded) if some failed.
     """
-    scheduler = scheduler if scheduler is not None else DEFAULTS["scheduler"]
-    resume = resume if resume is not None else DEFAULTS["resume"]
     # The coupling SSP travels with the FMUs: a Dask worker has neither.
     files = (
         {"plant": PLANT_FMU, "controller": CONTROLLER_FMU, "coupling": COUPLING_SSP}
@@ -291,11 +287,31 @@ def expand(res: dict, alias: dict) -> dict:
     return {k: res[v] for k, v in alias.items()}
 
 
-def run_unique(tasks: list, backend: str = "fmu", workers: int = 2, label: str = "") -> tuple:
+def run_unique(
+    tasks: list,
+    backend: str = "fmu",
+    workers: int = 2,
+    label: str = "",
+    scheduler: str | None = None,
+    resume: Path | str | None = None,
+) -> tuple:
     """``run_tasks`` of the tasks with the runs asked for twice made once: ``({key: Result}``
     under every key, the number of simulations run)."""
     unique, alias = dedupe(tasks)
-    return expand(run_tasks(unique, backend, workers, label=label), alias), len(unique)
+    res = run_tasks(unique, backend, workers, label, scheduler, resume)
+    return expand(res, alias), len(unique)
+
+
+def day_batch(tasks: list, backend: str = "fmu", label: str = "") -> Batch:
+    """Day simulations ``(key, config, overrides, Options)`` as a study's batch: on the
+    runner's executor settings, the runs asked for twice made once."""
+    return Batch(label, tasks, functools.partial(_day_runs, backend))
+
+
+def _day_runs(backend: str, tasks: list, runs: Runs, label: str) -> dict:
+    res, n = run_unique(tasks, backend, runs.workers, label, runs.scheduler, runs.resume)
+    runs.sims += n
+    return res
 
 
 def tasks_for_all(

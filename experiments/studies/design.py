@@ -22,8 +22,9 @@ t_awake, ``E_net(P) = E_bio - E_drive - P t_awake [- P_sleep (run - t_awake)]``,
 break-even standby against A* is ``P* = (E_bio - E_drive [- P_sleep (run - t_awake)] -
 E_net(A*)) / t_awake``; the study checks one case by a run at P*.
 
-The study is ``tasks()`` (the FMU runs, built from the quasi-static part), run on the
-year study's executor, then ``summarise()`` and ``report()``.
+The study is :data:`STUDY`: ``plan`` (the quasi-static part of every case), ``tasks``
+(the FMU runs, then the break-even check) on the year study's executor, ``summarise`` and
+``report``.
 """
 
 from __future__ import annotations
@@ -31,24 +32,23 @@ from __future__ import annotations
 import json
 import math
 import os
-import sys
-import time
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from ..common import REPO
 from ..engine import interface
-from ..engine.executor import execute
+from ..engine.runner import Done, Study, executor_arguments
 from . import ceiling
 from .year import (
     _clean,
     build_master,
     check_site,
     default_paths,
+    master_batch,
     pvlib_tmy3_files,
     read_weather,
-    task_days,
     year_task,
 )
 
@@ -529,20 +529,57 @@ def figures(s: dict, out: Path) -> list[str]:
 # --------------------------------------------------------------------------- study
 
 
-def run_study(
-    weather_files: list[Path] | None = None,
-    spacings=SPACINGS,
-    sets: list[str] | None = None,
-    days: int = 365,
-    out: Path = OUT,
-    workers: int = 2,
-    write: bool = True,
-    check_breakeven: bool = True,
-    scheduler: str | None = None,
-    resume: Path | None = None,
-) -> dict:
-    """Run the study; write REPORT.md, summary.json and the figure into ``out``."""
-    t0 = time.perf_counter()
+@dataclass
+class Plan:
+    """The cases (site and spacing, with their quasi-static figures) and the runs' files."""
+
+    cases: list[dict]
+    sets: list[str]
+    days: int
+    paths: dict[str, Path]
+    out: Path
+    #: Summary, report and figure again from ``out/runs.json``, nothing run.
+    report_only: bool = False
+
+
+def arguments(p) -> None:
+    p.add_argument(
+        "--weather",
+        nargs="+",
+        metavar="FILE",
+        help="weather files (default: the TMY3 files pvlib ships)",
+    )
+    p.add_argument(
+        "--spacing",
+        nargs="+",
+        type=float,
+        metavar="D/P",
+        help="tube diameter over pitch (default: 50/69, 0.5, 0.3)",
+    )
+    p.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="FMU.NAME=VALUE",
+        help="override a parameter (plant., controller., weather.)",
+    )
+    p.add_argument("--days", type=int, default=365, help="days from 1 January (default 365)")
+    p.add_argument("--out", metavar="DIR", help="output directory (default results/design)")
+    p.add_argument("--workers", type=int, default=2, help="parallel runs (default 2)")
+    executor_arguments(p)
+    p.add_argument(
+        "--report-only",
+        action="store_true",
+        help="make the summary, report and figure again from OUT/runs.json",
+    )
+
+
+def plan(args) -> Plan:
+    """The arguments checked, each site's weather read and each case's quasi-static part."""
+    out = Path(args.out or OUT)
+    if args.report_only:
+        return Plan([], [], 0, {}, out, report_only=True)
+    days, spacings = args.days, tuple(args.spacing or SPACINGS)
     if not 1 <= days <= 365:
         raise ValueError(f"--days = {days}: 1 to 365")
     for dp in spacings:
@@ -550,9 +587,9 @@ def run_study(
             raise ValueError(
                 f"--spacing {dp}: D/P must be in (0, 1) (tubes narrower than their pitch)"
             )
-    sets = list(sets or [])
+    sets = list(args.set or [])
     groups = _split_sets(sets)
-    files = [Path(f).resolve() for f in (weather_files or pvlib_tmy3_files())]
+    files = [Path(f).resolve() for f in (args.weather or pvlib_tmy3_files())]
     for f in files:
         if not f.is_file():
             raise FileNotFoundError(f"weather file not found or not a regular file: {f}")
@@ -568,52 +605,66 @@ def run_study(
             cases.append(
                 {"key": _key(f, dp), "weather_file": str(f), "site": weather["site"], "qs": qs}
             )
-    items = tasks(cases, sets, days)
-    # Longest first: the trackers, then the fixed mounts.
+    return Plan(cases, sets, days, paths, out)
+
+
+def study_tasks(plan: Plan):
+    """The FMU runs, longest first (the trackers, then the fixed mounts); then the run
+    that checks the highest break-even standby power."""
+    if plan.report_only:
+        return
+    items = tasks(plan.cases, plan.sets, plan.days)
     order = sorted(range(len(items)), key=lambda i: items[i]["config"] == "A")
-    done = execute(
-        design_task,
-        [items[i] for i in order],
-        files=paths,
-        workers=workers,
-        scheduler=scheduler,
-        label="design",
-        resume=resume,
-        threads=True,  # each task is a year master subprocess
-        units=task_days,
-        unit="days",
+    done = yield master_batch(
+        [(("run", i), items[i]) for i in order], plan.paths, "design", design_task, split=False
     )
-    results = [None] * len(items)
-    for i, r in zip(order, done, strict=False):
-        results[i] = r
-    s = summarise(cases, results, None)
-    check = _check_breakeven(s, cases, sets, days, paths) if check_breakeven else {}
-    s["breakeven_check"] = check
-    wall = time.perf_counter() - t0
-    if write:
-        # The runs' totals as well, so the summary and report can be made again from
-        # them (``report_from``) without running the year again.
-        _write(
-            Path(out) / "runs.json",
-            json.dumps(
-                _clean(
-                    _portable(
-                        {
-                            "cases": cases,
-                            "results": results,
-                            "breakeven_check": check,
-                        }
-                    )
-                ),
-                indent=1,
-            )
-            + "\n",
+    check = _breakeven_item(_summary(plan, done), plan)
+    if check is not None:
+        yield master_batch(
+            [("check", check)], plan.paths, "break-even check", design_task, split=False
         )
-        write_outputs(s, Path(out))
-        # The wall time changes with every run: beside the results, not in them.
-        _write(Path(out) / "run.log", f"design: wall time {wall:.0f} s on {os.cpu_count()} cores\n")
-    s["wall_s"] = wall
+
+
+def _results(plan: Plan, done: dict) -> list[dict]:
+    return [done[("run", i)] for i in range(len(tasks(plan.cases, plan.sets, plan.days)))]
+
+
+def _summary(plan: Plan, done: dict) -> dict:
+    return summarise(plan.cases, _results(plan, done), None)
+
+
+def study_summary(plan: Plan, done: Done) -> dict:
+    if plan.report_only:
+        runs = json.loads((plan.out / "runs.json").read_text())
+        return summarise(runs["cases"], runs["results"], runs["breakeven_check"])
+    s = _summary(plan, done)
+    s["breakeven_check"] = _breakeven_check(s, plan, done.get("check"))
     return s
+
+
+def write_report(plan: Plan, s: dict, done: Done) -> None:
+    """runs.json (the runs' totals, so the summary and report can be made again from them
+    without running the year again), summary.json, REPORT.md and the figure."""
+    if plan.report_only:
+        write_outputs(s, plan.out)
+        print(f"summary and report made again from {plan.out / 'runs.json'}")
+        return
+    runs = {
+        "cases": plan.cases,
+        "results": _results(plan, done),
+        "breakeven_check": s["breakeven_check"],
+    }
+    _write(plan.out / "runs.json", json.dumps(_clean(_portable(runs)), indent=1) + "\n")
+    write_outputs(s, plan.out)
+    for c in s["cases"]:
+        st = c["strategies"]
+        print(
+            f"{c['weather_file']} D/P {c['spacing']:.3f}: ceiling "
+            f"{c['quasi_static_MJ']['ceiling_J']:.1f} MJ, A* {c['astar_tilt_deg']:.1f} deg "
+            f"{st['Astar']['E_net_MJ']['fixed']:.1f} MJ; "
+            + ", ".join(f"{n} {st[n]['headline']['gain_pct']:+.1f} %" for n in TRACKERS)
+        )
+    print(f"-> {plan.out}")
 
 
 def _portable(x):
@@ -632,14 +683,6 @@ def write_outputs(s: dict, out: Path) -> None:
     _write(out / "REPORT.md", report(s, figs))
 
 
-def report_from(out: Path = OUT) -> dict:
-    """Summary, report and figure again from ``out/runs.json`` (no simulation)."""
-    runs = json.loads((Path(out) / "runs.json").read_text())
-    s = summarise(runs["cases"], runs["results"], runs["breakeven_check"])
-    write_outputs(s, Path(out))
-    return s
-
-
 def _write(path: Path, text: str) -> None:
     """Write through a temporary name, so an interrupted run leaves the old file."""
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -648,32 +691,45 @@ def _write(path: Path, text: str) -> None:
     os.replace(tmp, path)
 
 
-def _check_breakeven(s: dict, cases: list[dict], sets: list[str], days: int, paths: dict) -> dict:
-    """Run the tracker case with the highest positive sun-up break-even at that P_standby:
-    its E_net must equal A*'s (E_net is linear in P_standby along a fixed trajectory)."""
-    best = None
-    for c, case in zip(s["cases"], cases, strict=False):
-        for name in ("B", "dual", "diffopt"):
-            w = c["strategies"][name]["breakeven_P_standby_W"]["sun_up"]
-            if w > 0 and (best is None or w > best[0]):
-                best = (w, name, c, case)
+def _breakeven_item(s: dict, plan: Plan) -> dict | None:
+    """The run of the tracker case with the highest positive sun-up break-even at that
+    P_standby (its E_net must equal A*'s: E_net is linear in P_standby along a fixed
+    trajectory); None if no tracker breaks even."""
+    best = _breakeven_best(s, plan.cases)
     if best is None:
-        return {"note": "no tracker strategy breaks even at any positive standby power"}
-    w, name, c, case = best
+        return None
+    w, name, _c, case = best
     config, extra, mode = TRACKERS[name]
-    item = {
-        "days": days,
+    return {
+        "days": plan.days,
         "start_day": 0,
         "case": case["key"],
         "weather_file": case["weather_file"],
         "config": config,
         "strategy": name,
         "standby_mode": mode,
-        "set": sets
+        "set": plan.sets
         + [f"plant.array.P={case['qs']['pitch_mm']!r}", f"plant.mech.P_standby={w!r}"]
         + extra,
     }
-    r = design_task(item, paths)
+
+
+def _breakeven_best(s: dict, cases: list[dict]):
+    best = None
+    for c, case in zip(s["cases"], cases, strict=False):
+        for name in ("B", "dual", "diffopt"):
+            w = c["strategies"][name]["breakeven_P_standby_W"]["sun_up"]
+            if w > 0 and (best is None or w > best[0]):
+                best = (w, name, c, case)
+    return best
+
+
+def _breakeven_check(s: dict, plan: Plan, r: dict | None) -> dict:
+    """The check run's E_net against A*'s."""
+    best = _breakeven_best(s, plan.cases)
+    if best is None or r is None:
+        return {"note": "no tracker strategy breaks even at any positive standby power"}
+    w, name, c, case = best
     e_net, e_astar = r["totals"]["E_net"], c["strategies"]["Astar"]["E_net_MJ"]["fixed"] * 1e6
     return {
         "strategy": name,
@@ -685,32 +741,13 @@ def _check_breakeven(s: dict, cases: list[dict], sets: list[str], days: int, pat
     }
 
 
-def main(args) -> int:
-    if args.report_only:
-        s = report_from(Path(args.out or OUT))
-        print(f"summary and report made again from {Path(args.out or OUT) / 'runs.json'}")
-        return 0
-    try:
-        s = run_study(
-            args.weather,
-            tuple(args.spacing or SPACINGS),
-            args.set,
-            args.days,
-            Path(args.out or OUT),
-            args.workers,
-            scheduler=args.scheduler,
-            resume=args.resume,
-        )
-    except (ValueError, FileNotFoundError) as err:
-        print(f"design: {err}", file=sys.stderr)
-        return 2
-    for c in s["cases"]:
-        st = c["strategies"]
-        print(
-            f"{c['weather_file']} D/P {c['spacing']:.3f}: ceiling "
-            f"{c['quasi_static_MJ']['ceiling_J']:.1f} MJ, A* {c['astar_tilt_deg']:.1f} deg "
-            f"{st['Astar']['E_net_MJ']['fixed']:.1f} MJ; "
-            + ", ".join(f"{n} {st[n]['headline']['gain_pct']:+.1f} %" for n in TRACKERS)
-        )
-    print(f"wall time {s['wall_s']:.1f} s -> {args.out or OUT}")
-    return 0
+STUDY = Study(
+    name="design",
+    help="does tracking pay? ceiling, best fixed tilt, strategies "
+    "and break-even per site and spacing: results/design/",
+    arguments=arguments,
+    plan=plan,
+    tasks=study_tasks,
+    summarise=study_summary,
+    report=write_report,
+)

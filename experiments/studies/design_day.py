@@ -13,8 +13,10 @@ of T(t) and f_T(t) is written beside the others.
 
 from __future__ import annotations
 
+import functools
 import io
 import math
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -32,22 +34,12 @@ from ..common import (
 )
 from ..engine import interface
 from ..engine.master import FmuFiles, Options, run
-from ..engine.sweep import run_tasks, tasks_for_all
-from . import figures
+from ..engine.runner import Batch, Done, Runs, Study, UsageError, executor_arguments
+from ..engine.sweep import day_batch, tasks_for_all
+from . import day, figures
 
 OUT = REPO / "results" / "design_day"
-
-
-def simulate_design_day(
-    overrides: dict | None = None,
-    opt: Options | None = None,
-    backend: str = "fmu",
-    workers: int = 2,
-) -> dict[str, Result]:
-    """The three configurations, recorded at every communication point."""
-    opt = opt or Options(record=True)
-    res = run_tasks(tasks_for_all("day", overrides, opt), backend, workers, label="design day")
-    return {c: res[("day", c)] for c in ("A", "B", "dual")}
+CONFIGS = ("A", "B", "dual")
 
 
 def eta_drive(overrides: dict | None) -> float:
@@ -292,34 +284,129 @@ def fig_thermal(res: dict[str, Result], t_max: float, path: Path) -> Path:
     return figures._save(fig, path)
 
 
-def main(
-    overrides: dict | None = None,
-    opt: Options | None = None,
-    backend: str = "fmu",
-    out: Path = OUT,
-    workers: int = 2,
-    thermal: bool = False,
-    weather: Path | str | None = None,
-) -> dict[str, Result]:
-    coupled = thermal or weather is not None
-    if coupled and backend != "fmu":
-        raise ValueError("--thermal and --weather need the FMU backend")
+# --------------------------------------------------------------------------- study
+
+
+@dataclass
+class Plan:
+    """The design day's overrides, window and couplings."""
+
+    overrides: dict
+    opt: Options
+    backend: str
+    thermal: bool
+    weather: Path | str | None
+    out: Path
+
+
+def arguments(p) -> None:
+    day.arguments(p)
+    executor_arguments(p)
+    p.add_argument(
+        "--plant-step",
+        type=float,
+        help="plant doStep size inside each controller step (default: the "
+        "plant's DefaultExperiment step)",
+    )
+    p.add_argument(
+        "--thermal",
+        action="store_true",
+        help="couple BpvThermal (ambient 30 °C, 2 m/s unless --weather)",
+    )
+    p.add_argument(
+        "--weather",
+        metavar="FILE",
+        help="couple BpvWeather reading FILE (TMY3, EPW or CSV), on the design day's date",
+    )
+    p.add_argument("--out", metavar="DIR", help="output directory (default results/design_day)")
+
+
+def plan(args) -> Plan:
+    coupled = args.thermal or args.weather is not None
     if coupled:
-        res = simulate_coupled(overrides, opt or Options(record=True), thermal, weather)
+        # The coupled runs go one after the other through this process's master.
+        ignored = [
+            o
+            for o, given in (
+                ("--scheduler", args.scheduler),
+                ("--resume", args.resume),
+                ("--workers", args.workers),
+            )
+            if given is not None
+        ]
+        if ignored:
+            raise UsageError(
+                f"run --thermal/--weather runs the three configurations in this process: "
+                f"{', '.join(ignored)} would be ignored; leave "
+                f"{'them' if len(ignored) > 1 else 'it'} out"
+            )
+        if args.weather is not None and not Path(args.weather).is_file():
+            # A FIFO or device would block the reader; a missing file would fail later.
+            what = "no such file" if not Path(args.weather).exists() else "not a regular file"
+            raise UsageError(f"--weather {args.weather}: {what}")
+        if args.backend != "fmu":
+            raise ValueError("--thermal and --weather need the FMU backend")
+    overrides, start, stop = day.overrides_and_window(args)
+    # The controller's natural step is the communication step; the plant may take smaller ones.
+    comm = interface.experiment("controller")[2]
+    plant_step = (
+        args.plant_step if args.plant_step is not None else interface.experiment("plant")[2]
+    )
+    n_sub = round(comm / plant_step)
+    if n_sub < 1 or abs(n_sub * plant_step - comm) > 1e-12 * comm:
+        raise UsageError(f"--plant-step must divide the communication step {comm:g} s")
+    return Plan(
+        overrides,
+        Options(start, stop, comm, n_sub, True),
+        args.backend,
+        args.thermal,
+        args.weather,
+        Path(args.out) if args.out else OUT,
+    )
+
+
+def day_tasks(plan: Plan):
+    if plan.thermal or plan.weather is not None:
+        yield Batch("coupled design day", list(CONFIGS), functools.partial(_coupled_runs, plan))
     else:
-        res = simulate_design_day(overrides, opt, backend, workers)
-    t_max = value(overrides, "thermal", "T_max") if thermal else math.nan
+        yield day_batch(tasks_for_all("day", plan.overrides, plan.opt), plan.backend, "design day")
+
+
+def _coupled_runs(plan: Plan, configs: list, runs: Runs, label: str) -> dict:
+    runs.sims += len(configs)
+    res = simulate_coupled(plan.overrides, plan.opt, plan.thermal, plan.weather)
+    return {("day", c): res[c] for c in configs}
+
+
+def summarise(plan: Plan, done: Done) -> dict[str, Result]:
+    return {c: done[("day", c)] for c in CONFIGS}
+
+
+def report(plan: Plan, res: dict[str, Result], done: Done) -> None:
+    """The budget printed; the trajectories and the figures written."""
+    overrides, out = plan.overrides, plan.out
+    t_max = value(overrides, "thermal", "T_max") if plan.thermal else math.nan
     print_budget(
         res,
         eta_drive(overrides),
         value(overrides, "plant", "bio.exposure_band"),
-        thermal_rows(res, t_max) if thermal else None,
+        thermal_rows(res, t_max) if plan.thermal else None,
     )
     csv = write_trajectories(res, out / "trajectories.csv")
     figs = write_figures(res, out, overrides)
-    if thermal:
+    if plan.thermal:
         figs.append(fig_thermal(res, t_max, out / "fig_thermal.png"))
     print(f"\nwrote {csv.relative_to(REPO) if csv.is_relative_to(REPO) else csv}")
     for f in figs:
         print(f"wrote {f.relative_to(REPO) if f.is_relative_to(REPO) else f}")
-    return res
+
+
+STUDY = Study(
+    name="run",
+    help="co-simulate the design day for the three configurations",
+    arguments=arguments,
+    plan=plan,
+    tasks=day_tasks,
+    summarise=summarise,
+    report=report,
+)

@@ -15,8 +15,7 @@ every figure as the paper's, implied by the paper, or ours.
 from __future__ import annotations
 
 import json
-import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -24,8 +23,9 @@ import numpy as np
 from ..common import REPO, gain_pct, write_atomic
 from ..engine import interface
 from ..engine.master import Options, merge
-from ..engine.sweep import run_unique, tasks_for_all
-from . import figures, practitioner
+from ..engine.runner import Done, Study, executor_arguments
+from ..engine.sweep import day_batch, tasks_for_all
+from . import day, figures, practitioner
 from .design_day import (
     dose_reduction_pct,
     eta_drive,
@@ -63,7 +63,7 @@ COND_FIGURES = ("E_net_kJ", "t_over_h", "t_over_band_h", "H_over_kJm2", "t_movin
 
 
 @dataclass
-class Study:
+class Sizes:
     """Sizes of the studies (reduced for tests)."""
 
     grid_p: tuple = tuple(GRID_P)
@@ -114,7 +114,7 @@ def base_version(base: dict) -> str:
     return next(v for v in VERSIONS if stiction(v) == st)
 
 
-def build_tasks(base: dict, study: Study, window: Options) -> list:
+def build_tasks(base: dict, study: Sizes, window: Options) -> list:
     """Every simulation of the paper, long ones first so the two workers stay busy."""
     sweep = Options(window.start, window.stop, window.comm_step, plant_substeps=1, record=False)
     recorded = Options(window.start, window.stop, window.comm_step, plant_substeps=1, record=True)
@@ -182,7 +182,7 @@ def stats(x: np.ndarray) -> dict[str, float]:
     }
 
 
-def summarise(res: dict, study: Study, base: dict | None = None) -> dict:
+def summarise(res: dict, study: Sizes, base: dict | None = None) -> dict:
     """summary.json content from the task results."""
     base = merge(base)
     nominal = {c: res[("nominal", c)] for c in ("A", "B", "dual")}
@@ -307,7 +307,7 @@ def summarise(res: dict, study: Study, base: dict | None = None) -> dict:
     return s
 
 
-def conditioning(res: dict, base: dict, study: Study) -> dict:
+def conditioning(res: dict, base: dict, study: Sizes) -> dict:
     """Per version and parameter: the dual-mode figures at 0 and every perturbation, and
     their spread (max - min); E_net's and H_over's also relative to the nominal value, in %."""
     params = study.cond_params
@@ -332,7 +332,7 @@ def conditioning(res: dict, base: dict, study: Study) -> dict:
     return out
 
 
-def convergence(res: dict, base: dict, study: Study) -> dict:
+def convergence(res: dict, base: dict, study: Sizes) -> dict:
     """Per version: the dual-mode figures at each substep h of CONV_H."""
     h0 = value(base, "plant", "mech.h")
     out: dict = {"h": list(study.conv_h)}
@@ -345,7 +345,7 @@ def convergence(res: dict, base: dict, study: Study) -> dict:
     return out
 
 
-def grid_shape(study: Study, grid: list[dict]) -> dict:
+def grid_shape(study: Sizes, grid: list[dict]) -> dict:
     """The qualitative claims on the (P, L) surface, measured."""
     e = np.array([[g["E_net_kJ"] for g in grid if g["P"] == p] for p in study.grid_p])  # [P, L]
     ls = np.array(study.grid_l)
@@ -362,34 +362,50 @@ def grid_shape(study: Study, grid: list[dict]) -> dict:
     }
 
 
-# --------------------------------------------------------------------------- main
+# --------------------------------------------------------------------------- study
 
 
-def main(
-    base: dict | None = None,
-    window: Options | None = None,
-    backend: str = "fmu",
-    workers: int = 2,
-    out: Path = OUT,
-    study: Study | None = None,
-    practice: practitioner.Practice | None = None,
-) -> dict:
-    base = merge(base)
-    window = window or Options()
-    study = study or Study()
-    t0 = time.perf_counter()
-    # The practitioner's runs go with the paper's; runs asked for twice are made once.
-    first = build_tasks(base, study, window) + practitioner.tasks(base, window, practice)
-    res, n_first = run_unique(first, backend, workers, label="paper")
-    # The crossings to verify and the switching instants come from the first phase.
-    second = practitioner.verify_tasks(res, base, window, practice)
-    more, n_second = run_unique(second, backend, workers, label="verify")
-    res.update(more)
-    n_sims = n_first + n_second
-    elapsed = time.perf_counter() - t0
-    s = summarise(res, study, base)
-    s.update(practitioner.summarise(res, base, practice, s["grid"]))
-    s["workers"] = workers
+@dataclass
+class Plan:
+    """The paper's base overrides, window and sizes."""
+
+    base: dict
+    window: Options
+    backend: str
+    workers: int
+    out: Path
+    sizes: Sizes = field(default_factory=Sizes)
+    practice: practitioner.Practice | None = None
+
+
+def arguments(p) -> None:
+    day.arguments(p)
+    executor_arguments(p)
+    p.add_argument("--out", metavar="DIR", help="output directory (default results/paper)")
+
+
+def plan(args) -> Plan:
+    overrides, start, stop = day.overrides_and_window(args)
+    out = Path(args.out) if args.out else OUT
+    workers = 2 if args.workers is None else args.workers
+    return Plan(merge(overrides), Options(start, stop), args.backend, workers, out)
+
+
+def paper_tasks(plan: Plan):
+    """The paper's and the practitioner's runs (asked for twice: made once); then the
+    crossings to verify and the switching instants, which come from the first batch."""
+    base, window = plan.base, plan.window
+    first = build_tasks(base, plan.sizes, window) + practitioner.tasks(base, window, plan.practice)
+    done = yield day_batch(first, plan.backend, "paper")
+    second = practitioner.verify_tasks(done, base, window, plan.practice)
+    yield day_batch(second, plan.backend, "verify")
+
+
+def paper_summary(plan: Plan, res: Done) -> dict:
+    base = plan.base
+    s = summarise(res, plan.sizes, base)
+    s.update(practitioner.summarise(res, base, plan.practice, s["grid"]))
+    s["workers"] = plan.workers
     s["eta_drive"] = eta_drive(base)
     s["P_mech_peak_W"] = s["eta_drive"] * s["nominal"]["dual"]["P_drive_peak_W"]
     # The tracking error at which the servo torque K_v K_p e breaks the static friction.
@@ -398,8 +414,12 @@ def main(
         / value(base, "plant", "mech.K_v")
         / value(base, "controller", "K_p")
     )
-    out.mkdir(parents=True, exist_ok=True)
-    write_atomic(out / "summary.json", json.dumps(s, indent=1))
+    return s
+
+
+def write_figures(plan: Plan, s: dict, res: dict) -> None:
+    """Figs. 7 to 15 into ``plan.out``."""
+    base, out, sizes = plan.base, plan.out, plan.sizes
     nominal = {c: res[("nominal", c)] for c in ("A", "B", "dual")}
     figures.fig7_tracking(nominal["dual"], out / "fig7_tracking.png")
     figures.fig8_irradiance(
@@ -409,31 +429,43 @@ def main(
         dose_mol={c: s["calibration"]["dose_mol_PAR"][c] for c in nominal},
     )
     figures.fig9_canyon({p: res[("fig9", p)] for p in FIG9_P}, out / "fig9_canyon.png")
-    e = np.array([[res[("grid", p, L)].E_net / 1e3 for L in study.grid_l] for p in study.grid_p])
+    e = np.array([[res[("grid", p, L)].E_net / 1e3 for L in sizes.grid_l] for p in sizes.grid_p])
     nominal_pl = (value(base, "plant", "array.P"), value(base, "plant", "linkage.L"))
     figures.fig10_grid(
-        list(study.grid_p), list(study.grid_l), e, nominal_pl, out / "fig10_grid.png"
+        list(sizes.grid_p), list(sizes.grid_l), e, nominal_pl, out / "fig10_grid.png"
     )
     figures.fig11_budget(nominal, out / "fig11_energy_budget.png")
     mc = s["monte_carlo"]
     figures.fig12_monte_carlo(
         np.array(mc["gains_vs_A"]),
         np.array(mc["gains_vs_B"]),
-        study.mc_seed,
+        sizes.mc_seed,
         out / "fig12_monte_carlo.png",
     )
-    figures.fig13_break_even(
-        s["break_even"],
-        {c: res[("nominal", c)] for c in ("A", "B", "dual")},
-        out / "fig13_break_even.png",
-    )
+    figures.fig13_break_even(s["break_even"], nominal, out / "fig13_break_even.png")
     figures.fig14_tornado(s["sensitivity"], out / "fig14_sensitivity.png")
     figures.fig15_noise(s["noise_switching"], out / "fig15_noise.png")
+
+
+def paper_report(plan: Plan, s: dict, done: Done) -> None:
+    """summary.json, the figures and REPORT.md (printed)."""
     from .paper_report import setting, write_report  # the report reads this module's constants
 
-    report = write_report(s, out, n_sims, backend, setting(base, window))
-    # The wall time changes with every run: beside the results, not in them.
-    write_atomic(out / "run.log", f"paper: {n_sims} day simulations, runs {elapsed:.0f} s\n")
+    plan.out.mkdir(parents=True, exist_ok=True)
+    write_atomic(plan.out / "summary.json", json.dumps(s, indent=1))
+    write_figures(plan, s, done)
+    report = write_report(
+        s, plan.out, done.runs.sims, plan.backend, setting(plan.base, plan.window)
+    )
     print(report.read_text())
-    print(f"total {time.perf_counter() - t0:.1f} s")
-    return s
+
+
+STUDY = Study(
+    name="paper",
+    help="reproduce MODEL.md section 10 into results/paper/",
+    arguments=arguments,
+    plan=plan,
+    tasks=paper_tasks,
+    summarise=paper_summary,
+    report=paper_report,
+)

@@ -1,48 +1,68 @@
 """``python -m experiments sites``: the year study (A, B, dual-mode) at each weather file
 given (default: the TMY3 files pvlib ships), tabulated into ``results/sites/``.
 
-Each site is one year study (``experiments.studies.year.run_study``, its tasks through the same
-executor seam), without the runs that isolate diffuse light and without figures; the
-table gives the annual net energy under both standby modes and the gains of dual-mode.
+Each site is one year study (``experiments.studies.year``: its plan, its tasks as one
+batch on the executor, its summary), without the runs that isolate diffuse light and
+without figures; the table gives the annual net energy under both standby modes and the
+gains of dual-mode.
 """
 
 from __future__ import annotations
 
 import json
-import sys
-import time
+from dataclasses import dataclass
 from pathlib import Path
 
 from ..common import REPO, write_atomic
+from ..engine.runner import Done, Study, executor_arguments
 from . import year
 
 OUT = REPO / "results" / "sites"
 
 
-def run_sites(
-    weather_files: list[Path],
-    days: int = 365,
-    workers: int = 2,
-    out: Path = OUT,
-    scheduler: str | None = None,
-    resume: Path | None = None,
-) -> dict:
-    t0 = time.perf_counter()
+@dataclass
+class Plan:
+    """One year plan per weather file."""
+
+    sites: list[year.Plan]
+    out: Path
+
+
+def arguments(p) -> None:
+    p.add_argument(
+        "--weather",
+        nargs="+",
+        metavar="FILE",
+        help="weather files (default: the TMY3 files pvlib ships)",
+    )
+    p.add_argument("--days", type=int, default=365, help="days from 1 January (default 365)")
+    p.add_argument("--out", metavar="DIR", help="output directory (default results/sites)")
+    p.add_argument("--workers", type=int, default=2, help="parallel runs (default 2)")
+    executor_arguments(p)
+
+
+def plan(args) -> Plan:
+    files = [Path(f) for f in args.weather] if args.weather else year.pvlib_tmy3_files()
+    sites = [
+        year.site_plan(f, days=args.days, workers=args.workers, diffuse_runs=False, label=f.name)
+        for f in files
+    ]
+    return Plan(sites, Path(args.out or OUT))
+
+
+def site_tasks(plan: Plan):
+    """A batch per site (each site's runs read its own weather file)."""
+    for i, p in enumerate(plan.sites):
+        yield year.master_batch(year.keyed_tasks(p, (i,)), p.paths, p.label)
+
+
+def summarise(plan: Plan, done: Done) -> dict:
     sites = []
-    for f in weather_files:
-        s = year.run_study(
-            f,
-            days=days,
-            workers=workers,
-            diffuse_runs=False,
-            write=False,
-            label=Path(f).name,
-            scheduler=scheduler,
-            resume=resume,
-        )
+    for i, p in enumerate(plan.sites):
+        s = year.study_summary(p, done, (i,))
         sites.append(
             {
-                "weather_file": Path(f).name,
+                "weather_file": Path(p.paths["weather_file"]).name,
                 "site": s["site"],
                 "days": s["days"],
                 "strategies": {
@@ -57,14 +77,16 @@ def run_sites(
                 "days_without_direct_light": s["canyon"]["days_without_direct_light"],
             }
         )
-    summary = {"provenance": year.OURS, "sites": sites}
-    out = Path(out)
+    return {"provenance": year.OURS, "sites": sites}
+
+
+def write_report(plan: Plan, summary: dict, done: Done) -> None:
+    out = Path(plan.out)
     out.mkdir(parents=True, exist_ok=True)
     write_atomic(out / "summary.json", json.dumps(year._clean(summary), indent=1) + "\n")
-    write_atomic(out / "REPORT.md", report(summary))
-    # The wall time changes with every run: beside the results, not in them.
-    write_atomic(out / "run.log", f"sites: wall time {time.perf_counter() - t0:.0f} s\n")
-    return summary
+    text = report(summary)
+    write_atomic(out / "REPORT.md", text)
+    print(text)
 
 
 def report(summary: dict) -> str:
@@ -112,19 +134,12 @@ def report(summary: dict) -> str:
     return "\n".join(L)
 
 
-def main(args) -> int:
-    files = [Path(f) for f in args.weather] if args.weather else year.pvlib_tmy3_files()
-    try:
-        s = run_sites(
-            files,
-            args.days,
-            args.workers,
-            Path(args.out or OUT),
-            scheduler=args.scheduler,
-            resume=args.resume,
-        )
-    except (ValueError, FileNotFoundError) as err:
-        print(f"sites: {err}", file=sys.stderr)
-        return 2
-    print(report(s))
-    return 0
+STUDY = Study(
+    name="sites",
+    help="the year at each weather file: results/sites/",
+    arguments=arguments,
+    plan=plan,
+    tasks=site_tasks,
+    summarise=summarise,
+    report=write_report,
+)

@@ -1,11 +1,12 @@
 """``python -m experiments year``: Baseline A, Baseline B and dual-mode for a year on a real
 site, driven by a weather file through BpvWeather, into ``results/year/``.
 
-The engine is the Rust co-simulation master ``tests/importer/src/bin/year.rs`` (weather +
+The engine is the Rust co-simulation master ``cosim/src/bin/year/`` (weather +
 plant + controller [+ thermal], Gauss-Seidel at 1 s, night in exact long steps); the
-study is ``tasks`` (the items and ``year_task``, one run of that master) ->
-``summary`` -> ``figures`` and ``report``, driven by :func:`run_study` on the studies'
-executor (threads around the master's subprocesses, one bar of days done).
+study is :data:`STUDY`: ``plan`` (the weather read, the weeks to record, the best fixed
+tilt) -> ``tasks`` (the items and ``year_task``, one run of that master) -> ``summary`` ->
+``figures`` and ``report``, driven by :func:`experiments.engine.runner.run` on the
+studies' executor (threads around the master's subprocesses, one bar of days done).
 
 Standby (MODEL.md section 7): the tracker runs are simulated with ``mech.standby_mode =
 2`` (electronics asleep at night). The plant's standby mode changes nothing but the
@@ -22,12 +23,12 @@ plant's ``dhi_in`` held at 0 (``--no-diffuse`` of the master), not inferred.
 from __future__ import annotations
 
 import json
-import os
 import sys
-import time
+from dataclasses import dataclass
 from pathlib import Path
 
 from ...common import write_atomic
+from ...engine.runner import Done, Study, UsageError, executor_arguments
 from .figures import _figures
 from .report import report
 from .summary import _clean, _with_whole_day_standby, monthly, summarise
@@ -47,6 +48,7 @@ from .tasks import (
     check_site,
     default_paths,
     default_weather,
+    master_batch,
     merge_chunks,
     pick_weeks,
     pvlib_data,
@@ -81,7 +83,9 @@ __all__ = [
     "task_days",
     "default_paths",
     "default_weather",
-    "main",
+    "STUDY",
+    "Plan",
+    "master_batch",
     "merge_chunks",
     "monthly",
     "pick_weeks",
@@ -89,9 +93,11 @@ __all__ = [
     "pvlib_tmy3_files",
     "read_weather",
     "report",
-    "run_log",
-    "run_study",
     "run_tasks",
+    "keyed_tasks",
+    "site_plan",
+    "study_summary",
+    "study_tasks",
     "split_fixed_mount",
     "summarise",
     "tasks",
@@ -100,32 +106,48 @@ __all__ = [
 ]
 
 
-def run_study(
+@dataclass
+class Plan:
+    """A year study at one site: the files, the weather read and what to run."""
+
+    paths: dict[str, Path]
+    weather: dict
+    strategies: tuple
+    days: int
+    sets: list[str]
+    weeks: dict[str, int]
+    #: The best fixed tilt A* and its quasi-static E_bio (MODEL.md section 9), when A runs.
+    astar: dict | None
+    diffuse_runs: bool
+    thermal: bool
+    cooling: bool
+    workers: int
+    label: str = "year"
+    out: Path | None = None
+    command: str = ""
+
+
+def site_plan(
     weather_file: Path | str | None = None,
     strategies=STRATEGIES,
     days: int = 365,
-    plant_set: list[str] | None = None,
-    out: Path = OUT,
+    sets: list[str] | None = None,
     workers: int = 2,
     diffuse_runs: bool = True,
     thermal: bool = False,
     cooling: bool = False,
     paths: dict[str, Path] | None = None,
-    write: bool = True,
     label: str = "year",
-    scheduler: str | None = None,
-    resume: Path | None = None,
-) -> dict:
-    """Run the study and (unless ``write`` is false) write REPORT.md, summary.json and the
-    figures into ``out``. Returns the summary."""
-    t0 = time.perf_counter()
+) -> Plan:
+    """The study at the site of ``weather_file``: the file read through BpvWeather, the
+    site checked against the plant's, the weeks to record and, with A, the best fixed tilt."""
     paths = paths or default_paths(weather_file)
     weather_file = paths["weather_file"]
     if not Path(weather_file).is_file():
         raise FileNotFoundError(f"weather file not found: {weather_file}")
     if not (1 <= days <= 365):
         raise ValueError(f"--days = {days}: 1 to 365")
-    sets = list(plant_set or [])
+    sets = list(sets or [])
     plant_over, weather_over = {}, {}
     for item in sets:
         key, sep, value = item.partition("=")
@@ -140,7 +162,6 @@ def run_study(
     check_site(plant_over, weather["site"], weather_file)
     if not Path(paths["year_master"]).is_file():
         build_master()
-    weeks = pick_weeks(weather, days)
     astar = None
     if "A" in strategies:
         # MODEL.md section 9: the year's fair fixed baseline is the best fixed tilt A*
@@ -149,79 +170,126 @@ def run_study(
 
         tilt, e_quasi = ceiling.Site(weather, plant_over, days=(0, days)).best_fixed()
         astar = {"tilt_deg": tilt, "E_bio_MJ_quasi_static": e_quasi / 1e6}
-    main_items, extra = tasks(
-        strategies,
+    weeks = pick_weeks(weather, days)
+    return Plan(
+        paths,
+        weather,
+        tuple(strategies),
         days,
         sets,
         weeks,
-        None if astar is None else astar["tilt_deg"],
+        astar,
         diffuse_runs,
         thermal,
         cooling,
+        workers,
+        label,
     )
-    t1 = time.perf_counter()
-    results = run_tasks(main_items + extra, paths, workers, label, scheduler, resume)
-    wall_runs = time.perf_counter() - t1
-    n = len(main_items)
-    main = {r["item"].get("name", r["config"]): r for r in results[:n]}
-    no_diffuse = {r["config"]: r for r in results[n:] if not r["item"].get("diffuse", True)}
-    therm = {r["config"]: r for r in results[n:] if r["item"].get("thermal")}
-    s = summarise(main, no_diffuse, therm, weather_file, weather["site"], weeks)
-    if astar is not None:
-        s["Astar"] = {**astar, "E_bio_MJ_fmu": s["strategies"]["Astar"]["E_bio_MJ"]}
-    s["command"] = (
-        " ".join(["python -m experiments year"] + sys.argv[2:]) if sys.argv[1:2] == ["year"] else ""
+
+
+def keyed_tasks(plan: Plan, prefix: tuple = ()) -> list[tuple]:
+    """The plan's runs as ``(key, item)``: keys ``prefix + ("main", name)`` for the main
+    runs, ``prefix + ("no_diffuse" | "thermal", strategy)`` for the extra ones."""
+    main, extra = tasks(
+        plan.strategies,
+        plan.days,
+        plan.sets,
+        plan.weeks,
+        None if plan.astar is None else plan.astar["tilt_deg"],
+        plan.diffuse_runs,
+        plan.thermal,
+        plan.cooling,
     )
-    s["workers"] = workers
-    if write:
-        out = Path(out)
-        out.mkdir(parents=True, exist_ok=True)
-        figures = _figures(s, main, out)
-        write_atomic(out / "summary.json", json.dumps(_clean(s), indent=1) + "\n")
-        write_atomic(out / "REPORT.md", report(s, figures))
-        write_atomic(out / "run.log", run_log(s, results, wall_runs, time.perf_counter() - t0))
+    keyed = [((*prefix, "main", it.get("name", it["config"])), it) for it in main]
+    for it in extra:
+        kind = "thermal" if it.get("thermal") else "no_diffuse"
+        keyed.append(((*prefix, kind, it["config"]), it))
+    return keyed
+
+
+def study_summary(plan: Plan, done: dict, prefix: tuple = ()) -> dict:
+    """The summary of the plan's runs in ``done`` (under ``prefix``)."""
+
+    def runs(kind: str) -> dict:
+        n = len(prefix)
+        return {k[n + 1]: r for k, r in done.items() if k[:n] == prefix and k[n : n + 1] == (kind,)}
+
+    weather_file = plan.paths["weather_file"]
+    s = summarise(
+        runs("main"),
+        runs("no_diffuse"),
+        runs("thermal"),
+        weather_file,
+        plan.weather["site"],
+        plan.weeks,
+    )
+    if plan.astar is not None:
+        s["Astar"] = {**plan.astar, "E_bio_MJ_fmu": s["strategies"]["Astar"]["E_bio_MJ"]}
+    s["command"] = plan.command
+    s["workers"] = plan.workers
     return s
 
 
-def run_log(s: dict, results: list[dict], wall_runs: float, wall: float) -> str:
-    """The run's wall times and the machine's load, which change with every run: for
-    ``run.log`` beside the results, not for the committed summary and report."""
-    tasks = ", ".join(
-        f"{r['config']}{'' if r['item'].get('diffuse', True) else ' no-diffuse'}"
-        f"{' thermal' if r['item'].get('thermal') else ''} {r['wall_s']:.0f} s"
-        for r in results
+def arguments(p) -> None:
+    p.add_argument(
+        "--weather", metavar="FILE", help="TMY3, EPW or plain CSV (default: pvlib's 723170TYA.CSV)"
     )
-    load = " ".join(f"{x:.1f}" for x in os.getloadavg())
-    return (
-        f"{s.get('command') or 'python -m experiments year'}: wall time {wall:.0f} s, the runs "
-        f"{wall_runs:.0f} s, on {os.cpu_count()} cores with {s['workers']} runs in parallel "
-        f"(load average at the end {load}); each run's own wall time: {tasks}\n"
+    p.add_argument("--strategies", default="A,B,dual", help="comma-separated subset of A,B,dual")
+    p.add_argument("--days", type=int, default=365, help="days from 1 January (default 365)")
+    p.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="FMU.NAME=VALUE",
+        help="override a parameter (plant., controller., weather., thermal.)",
+    )
+    p.add_argument("--out", metavar="DIR", help="output directory (default results/year)")
+    p.add_argument("--workers", type=int, default=2, help="parallel runs (default 2)")
+    executor_arguments(p)
+    p.add_argument(
+        "--no-diffuse-runs",
+        action="store_true",
+        help="skip the runs with dhi_in = 0 that measure the diffuse contribution",
+    )
+    p.add_argument("--thermal", action="store_true", help="also run with BpvThermal coupled")
+    p.add_argument(
+        "--cooling", action="store_true", help="with --thermal: thermal.cool.enabled=true"
     )
 
 
-def main(args) -> int:
-    t0 = time.perf_counter()
+def plan(args) -> Plan:
     strategies = tuple(s.strip() for s in args.strategies.split(",") if s.strip())
     bad = [s for s in strategies if s not in STRATEGIES]
     if bad:
-        raise SystemExit(f"--strategies: unknown {bad} (A, B, dual)")
-    try:
-        s = run_study(
-            args.weather,
-            strategies,
-            args.days,
-            args.set,
-            Path(args.out or OUT),
-            args.workers,
-            diffuse_runs=not args.no_diffuse_runs,
-            thermal=args.thermal,
-            cooling=args.cooling,
-            scheduler=args.scheduler,
-            resume=args.resume,
-        )
-    except (ValueError, FileNotFoundError) as err:
-        print(f"year: {err}", file=sys.stderr)
-        return 2
+        raise UsageError(f"--strategies: unknown {bad} (A, B, dual)")
+    p = site_plan(
+        args.weather,
+        strategies,
+        args.days,
+        args.set,
+        args.workers,
+        diffuse_runs=not args.no_diffuse_runs,
+        thermal=args.thermal,
+        cooling=args.cooling,
+    )
+    p.out = Path(args.out or OUT)
+    p.command = (
+        " ".join(["python -m experiments year"] + sys.argv[2:]) if sys.argv[1:2] == ["year"] else ""
+    )
+    return p
+
+
+def study_tasks(plan: Plan):
+    yield master_batch(keyed_tasks(plan), plan.paths, plan.label)
+
+
+def write_report(plan: Plan, s: dict, done: Done) -> None:
+    """REPORT.md, summary.json and the figures into ``plan.out``; the totals printed."""
+    out = Path(plan.out)
+    out.mkdir(parents=True, exist_ok=True)
+    figures = _figures(s, {k[1]: r for k, r in done.items() if k[0] == "main"}, out)
+    write_atomic(out / "summary.json", json.dumps(_clean(s), indent=1) + "\n")
+    write_atomic(out / "REPORT.md", report(s, figures))
     for c, r in s["strategies"].items():
         print(
             f"{c:5s} E_net {r['E_net_MJ']['whole_day']:8.1f} MJ (standby all day) "
@@ -229,5 +297,23 @@ def main(args) -> int:
         )
     for k, v in s["gains_pct"].items():
         print(f"{k}: {v['whole_day']:+.1f} % (all day), {v['sun_up']:+.1f} % (sun up)")
-    print(f"wall time {time.perf_counter() - t0:.1f} s -> {args.out or OUT}")
-    return 0
+    print(f"-> {out}")
+
+
+def run_notes(done: dict) -> str:
+    """Each run's own wall time, for ``run.log``."""
+    return "each run's own wall time: " + ", ".join(
+        f"{' '.join(str(x) for x in k)} {r['wall_s']:.0f} s" for k, r in done.items()
+    )
+
+
+STUDY = Study(
+    name="year",
+    help="A, B and dual-mode for a year on a weather file: results/year/",
+    arguments=arguments,
+    plan=plan,
+    tasks=study_tasks,
+    summarise=study_summary,
+    report=write_report,
+    notes=run_notes,
+)

@@ -7,6 +7,7 @@ picklable, JSON in and out; ``paths`` names the local files "plant", "controller
 from __future__ import annotations
 
 import calendar
+import functools
 import json
 import os
 import subprocess
@@ -17,6 +18,7 @@ import numpy as np
 
 from ...common import CONTROLLER_FMU, FMU_DIR, PLANT_FMU, REPO
 from ...engine.executor import execute, report_progress
+from ...engine.runner import Batch, Runs
 
 OUT = REPO / "results" / "year"
 WEATHER_FMU = FMU_DIR / "BpvWeather.fmu"
@@ -265,6 +267,23 @@ def tasks(
     return main, extra
 
 
+def master_batch(
+    tasks: list[tuple], paths: dict[str, Path], label: str, fn=None, split: bool = True
+) -> Batch:
+    """Runs ``(key, item)`` of the year master (``fn``, default :func:`year_task`) as a
+    study's batch, on the files ``paths``; ``split``: Baseline A in halves side by side."""
+    return Batch(label, tasks, functools.partial(_master_runs, paths, fn or year_task, split))
+
+
+def _master_runs(paths, fn, split: bool, tasks: list, runs: Runs, label: str) -> dict:
+    items = [item for _, item in tasks]
+    results = run_tasks(
+        items, paths, runs.workers, label, runs.scheduler, runs.resume, fn=fn, split=split
+    )
+    runs.sims += len(items)
+    return {key: r for (key, _), r in zip(tasks, results, strict=True)}
+
+
 def run_tasks(
     items: list[dict],
     paths: dict[str, Path],
@@ -272,13 +291,16 @@ def run_tasks(
     label: str,
     scheduler: str | None = None,
     resume: Path | None = None,
+    fn=None,
+    split: bool = True,
 ) -> list[dict]:
-    """Every item through the studies' executor, one result per item in order: Baseline A
-    in halves side by side (:func:`split_fixed_mount`), each task a thread around its
-    master's subprocess, one bar of the days done."""
-    chunks = [split_fixed_mount(it, workers) for it in items]
+    """Every item through the studies' executor, one result per item in order: each task
+    a thread around its master's subprocess (``fn``, default :func:`year_task`), one bar
+    of the days done; ``split``: Baseline A in halves side by side
+    (:func:`split_fixed_mount`)."""
+    chunks = [split_fixed_mount(it, workers) if split else [it] for it in items]
     flat = execute(
-        year_task,
+        fn or year_task,
         [c for cs in chunks for c in cs],
         files=paths,
         workers=workers,
