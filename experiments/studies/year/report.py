@@ -20,8 +20,16 @@ def _fmt(x, f="{:.1f}"):
 
 
 def report(s: dict, figures: list[str]) -> str:
+    """REPORT.md of the summary ``s`` and the figures' file names."""
+    L = _header(s) + _annual(s) + _gains(s) + _diffuse(s) + _canyon(s) + _monthly(s)
+    L += _thermal_section(s) if s.get("thermal") else _thermal_pointer()
+    L += _weeks(s) + ["## Figures", ""] + [f"- `{n}`" for n in figures] + [""]
+    return "\n".join(L + _how_run(s))
+
+
+def _header(s: dict) -> list[str]:
     site = s["site"]
-    L = [
+    return [
         f"# Year-round study: {s['weather_file']} "
         f"({site['latitude']:g}° N, {site['longitude']:g}° E, UTC{site['utc_offset']:+g})",
         "",
@@ -32,12 +40,16 @@ def report(s: dict, figures: list[str]) -> str:
         "2), "
         "the plant's site taken from the file's header. Baseline A is tilted at |latitude| = "
         f"{abs(site['latitude']):g}°, facing the equator (MODEL.md §9). Co-simulation: the Rust "
-        "master `tests/importer/src/bin/year.rs` (fmi crate), Gauss–Seidel at 1 s, night in exact "
+        "master `cosim/src/bin/year/` (fmi crate), Gauss–Seidel at 1 s, night in exact "
         "long steps (bit-identical to 1 s steps, tested).",
         "",
     ]
+
+
+def _annual(s: dict) -> list[str]:
+    """The table of annual figures per strategy."""
     st = s["strategies"]
-    L += [
+    L = [
         "## Annual figures",
         "",
         "| strategy | E_net, standby all day (MJ) | E_net, standby sun up (MJ) | E_bio (MJ) | "
@@ -55,6 +67,12 @@ def report(s: dict, figures: list[str]) -> str:
             f"{r['t_over_h']:.0f} | {r['mode2_h']:.0f} | {sw['median']:g}, {sw['max']} |"
         )
     L.append("")
+    return L
+
+
+def _gains(s: dict) -> list[str]:
+    """The gains of dual-mode, A*, the dose, and why dual-mode loses where it does."""
+    st, L = s["strategies"], []
     g = s["gains_pct"]
     if g:
         L += ["Gains of dual-mode in annual net energy:", ""]
@@ -101,6 +119,12 @@ def report(s: dict, figures: list[str]) -> str:
         ]
         if loses:
             L += _why_loses(s, loses)
+    return L
+
+
+def _diffuse(s: dict) -> list[str]:
+    """What diffuse light contributes (from the runs without it)."""
+    st, L = s["strategies"], []
     if any("diffuse" in r for r in st.values()):
         L += [
             "## What diffuse light contributes",
@@ -122,8 +146,13 @@ def report(s: dict, figures: list[str]) -> str:
                     f"{d['E_net_MJ_without']['sun_up']:.1f} |"
                 )
         L.append("")
-    cy = s["canyon"]
-    L += [
+    return L
+
+
+def _canyon(s: dict) -> list[str]:
+    """The days the canyon blocks all direct light, by month."""
+    site, cy = s["site"], s["canyon"]
+    L = [
         "## The canyon",
         "",
         f"At the paper's pitch the canyon factor ξ = max(0, 1 − (D/P)·cot α) is 0 below 35.9° sun "
@@ -162,7 +191,13 @@ def report(s: dict, figures: list[str]) -> str:
         + " |",
         "",
     ]
-    L += [
+    return L
+
+
+def _monthly(s: dict) -> list[str]:
+    """Monthly net energy per strategy and the monthly gains."""
+    st = s["strategies"]
+    L = [
         "## Monthly net energy (MJ, standby sun up / all day)",
         "",
         "| strategy | " + " | ".join(MONTHS) + " |",
@@ -192,16 +227,23 @@ def report(s: dict, figures: list[str]) -> str:
                 + " |"
             )
     L.append("")
-    if s.get("thermal"):
-        L += _thermal_section(s)
-    else:
-        L += [
-            "Thermal coupling (BpvThermal) is reported by `python -m experiments year --thermal`; "
-            "the "
-            "committed run is `results/year/thermal/REPORT.md` (`--thermal --no-diffuse-runs --out "
-            "results/year/thermal`).",
-            "",
-        ]
+    return L
+
+
+def _thermal_pointer() -> list[str]:
+    """Where the thermal coupling is reported when this run has none."""
+    return [
+        "Thermal coupling (BpvThermal) is reported by `python -m experiments year --thermal`; "
+        "the "
+        "committed run is `results/year/thermal/REPORT.md` (`--thermal --no-diffuse-runs --out "
+        "results/year/thermal`).",
+        "",
+    ]
+
+
+def _weeks(s: dict) -> list[str]:
+    """The two recorded weeks."""
+    L: list[str] = []
     if s["weeks"]:
         L += [
             "## Two weeks",
@@ -213,8 +255,12 @@ def report(s: dict, figures: list[str]) -> str:
             "(tilt, mode, I_eff, I_av, sampled once a minute).",
             "",
         ]
-    L += ["## Figures", ""] + [f"- `{n}`" for n in figures] + [""]
-    L += [
+    return L
+
+
+def _how_run(s: dict) -> list[str]:
+    """The command and how standby all day is derived."""
+    return [
         "## How it was run",
         "",
         f"`{s.get('command') or 'python -m experiments year'}` with {s.get('workers', 2)} runs "
@@ -224,7 +270,6 @@ def report(s: dict, figures: list[str]) -> str:
         "the standby accumulator; tests/test_year.py checks it against a mode-1 run).",
         "",
     ]
-    return "\n".join(L)
 
 
 def _why_loses(s: dict, losers: list[str]) -> list[str]:
