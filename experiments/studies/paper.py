@@ -32,34 +32,27 @@ from .design_day import (
     i_sat,
     value,
 )
+from .paper_report import setting, write_report
+from .paper_setup import (  # noqa: F401 (re-exported: the study's sizes)
+    COND_FIGURES,
+    COND_PARAMS,
+    CONV_H,
+    FIG9_P,
+    FLAT_L,
+    FLAT_REL,
+    GRID_L,
+    GRID_P,
+    MC_N,
+    MC_SEED,
+    MC_SPREAD,
+    NOISE,
+    PMAX_LOW,
+    SENSITIVITY_EPS,
+    SYMBOLS,
+    VERSIONS,
+)
 
 OUT = REPO / "results" / "paper"
-
-GRID_P = [63.0, 65.0, 67.0, 69.0, 71.0, 73.0, 75.0]
-GRID_L = [200.0, 225.0, 250.0, 275.0, 300.0, 325.0, 350.0, 375.0, 400.0]
-FIG9_P = [63.0, 69.0, 75.0]
-MC_N, MC_SEED, MC_SPREAD = 100, 42, 0.10
-NOISE = {
-    "sensor.noise_sigma": 50.0,
-    "sensor.noise_seed": 7,
-    "sensor.noise_start": 43200.0,
-    "sensor.noise_stop": 45000.0,
-}
-PMAX_LOW = practitioner.P_MAX_EXPERIMENTAL
-#: "Flat for L <= 275": spread of E_net over L in {200..275} at each P, relative to its
-#: mean, no larger than the +-1 % that MODEL.md allows on the grid optimum itself.
-FLAT_L, FLAT_REL = 275.0, 0.01
-#: Round-off-sized perturbations (relative) of K_v, J and tau_s to measure how well
-#: conditioned each nominal dual-mode figure is, under both stick-slip rules.
-SENSITIVITY_EPS = (-1e-8, -1e-10, -1e-12, 1e-12, 1e-10, 1e-8)
-COND_PARAMS = ("mech.K_v", "mech.J", "mech.tau_s")
-#: The two stick-slip rules of MODEL.md section 6 (mech.stiction), by the FMU's choice names.
-VERSIONS = {"v1": "capture", "v2": "event_located"}
-SYMBOLS = {"mech.K_v": "K_v", "mech.J": "J", "mech.tau_s": "τ_s"}
-#: Substeps of the convergence study (mech.h), s.
-CONV_H = (0.1, 0.05, 0.025)
-#: The figures the conditioning and convergence tables show.
-COND_FIGURES = ("E_net_kJ", "t_over_h", "t_over_band_h", "H_over_kJm2", "t_moving_s")
 
 
 @dataclass
@@ -223,14 +216,33 @@ def summarise(res: dict, study: Sizes, base: dict | None = None) -> dict:
         "dose_reduction_dual_vs_B_pct": dose_reduction_pct(nominal["dual"], nominal["B"]),
         "dose_reduction_dual_vs_A_pct": dose_reduction_pct(nominal["dual"], nominal["A"]),
     }
-    grid = [
+    s["grid"] = grid = grid_rows(res, study)
+    s["grid_best"] = max(grid, key=lambda g: g["E_net_kJ"])
+    s["grid_shape"] = grid_shape(study, grid)
+    s["monte_carlo"] = monte_carlo(res, study)
+    noise = res[("noise",)]
+    s["noise"] = {"switches": noise.switches, "E_net_kJ": noise.E_net / 1e3, **NOISE}
+    s["pmax_low"] = {c: res[("pmax", c)].E_net / 1e3 for c in ("A", "B", "dual")}
+    nominal_v = base_version(base)
+    s["stiction"] = {"nominal": nominal_v, "values": {v: stiction(v) for v in VERSIONS}}
+    s["conditioning_K_v"] = conditioning_k_v(res, nominal["dual"], nominal_v, study)
+    s["versions"] = versions(res, base)
+    s["conditioning"] = conditioning(res, base, study)
+    s["convergence"] = convergence(res, base, study)
+    return s
+
+
+def grid_rows(res: dict, study: Sizes) -> list[dict]:
+    """E_net over the (P, L) grid (Fig. 10)."""
+    return [
         {"P": p, "L": L, "E_net_kJ": res[("grid", p, L)].E_net / 1e3}
         for p in study.grid_p
         for L in study.grid_l
     ]
-    s["grid"] = grid
-    s["grid_best"] = max(grid, key=lambda g: g["E_net_kJ"])
-    s["grid_shape"] = grid_shape(study, grid)
+
+
+def monte_carlo(res: dict, study: Sizes) -> dict:
+    """The gains of dual-mode over A and B across the Monte Carlo runs (Fig. 12)."""
     ga = np.array(
         [
             gain_pct(res[("mc", i, "dual")].E_net, res[("mc", i, "A")].E_net)
@@ -243,7 +255,7 @@ def summarise(res: dict, study: Sizes, base: dict | None = None) -> dict:
             for i in range(study.mc_n)
         ]
     )
-    s["monte_carlo"] = {
+    return {
         "n": study.mc_n,
         "seed": study.mc_seed,
         "vs_A": stats(ga),
@@ -253,13 +265,12 @@ def summarise(res: dict, study: Sizes, base: dict | None = None) -> dict:
         "gains_vs_A": ga.tolist(),
         "gains_vs_B": gb.tolist(),
     }
-    noise = res[("noise",)]
-    s["noise"] = {"switches": noise.switches, "E_net_kJ": noise.E_net / 1e3, **NOISE}
-    s["pmax_low"] = {c: res[("pmax", c)].E_net / 1e3 for c in ("A", "B", "dual")}
-    nominal_v = base_version(base)
-    s["stiction"] = {"nominal": nominal_v, "values": {v: stiction(v) for v in VERSIONS}}
-    runs = [nominal["dual"]] + [res[("cond", nominal_v, "mech.K_v", eps)] for eps in study.cond_eps]
-    s["conditioning_K_v"] = {
+
+
+def conditioning_k_v(res: dict, dual, nominal_v: str, study: Sizes) -> dict:
+    """The nominal dual-mode figures with K_v perturbed by round-off-sized amounts."""
+    runs = [dual] + [res[("cond", nominal_v, "mech.K_v", eps)] for eps in study.cond_eps]
+    return {
         "K_v_rel_perturbation": [0.0, *study.cond_eps],
         "stiction": nominal_v,
         **{
@@ -276,6 +287,10 @@ def summarise(res: dict, study: Sizes, base: dict | None = None) -> dict:
             )
         },
     }
+
+
+def versions(res: dict, base: dict) -> dict:
+    """The nominal day under each stick-slip rule."""
     version_keys = (
         *COND_FIGURES,
         "E_bio_kJ",
@@ -285,7 +300,7 @@ def summarise(res: dict, study: Sizes, base: dict | None = None) -> dict:
         "I_eff_peak",
         "duty_cycle_pct",
     )
-    s["versions"] = {
+    out = {
         v: {
             c: {k: version_result(res, base, v, c).summary()[k] for k in version_keys}
             for c in ("A", "B", "dual")
@@ -293,18 +308,16 @@ def summarise(res: dict, study: Sizes, base: dict | None = None) -> dict:
         for v in VERSIONS
     }
     for v in VERSIONS:
-        s["versions"][v]["gain_vs_A_pct"] = gain_pct(
+        out[v]["gain_vs_A_pct"] = gain_pct(
             *(version_result(res, base, v, c).E_net for c in ("dual", "A"))
         )
-        s["versions"][v]["gain_vs_B_pct"] = gain_pct(
+        out[v]["gain_vs_B_pct"] = gain_pct(
             *(version_result(res, base, v, c).E_net for c in ("dual", "B"))
         )
-        s["versions"][v]["dose_reduction_dual_vs_B_pct"] = dose_reduction_pct(
+        out[v]["dose_reduction_dual_vs_B_pct"] = dose_reduction_pct(
             version_result(res, base, v, "dual"), version_result(res, base, v, "B")
         )
-    s["conditioning"] = conditioning(res, base, study)
-    s["convergence"] = convergence(res, base, study)
-    return s
+    return out
 
 
 def conditioning(res: dict, base: dict, study: Sizes) -> dict:
@@ -449,8 +462,6 @@ def write_figures(plan: Plan, s: dict, res: dict) -> None:
 
 def paper_report(plan: Plan, s: dict, done: Done) -> None:
     """summary.json, the figures and REPORT.md (printed)."""
-    from .paper_report import setting, write_report  # the report reads this module's constants
-
     plan.out.mkdir(parents=True, exist_ok=True)
     write_atomic(plan.out / "summary.json", json.dumps(s, indent=1))
     write_figures(plan, s, done)

@@ -18,7 +18,7 @@ from .design_day import (
     T_OVER_LABEL,
     value,
 )
-from .paper import COND_FIGURES, FLAT_REL, SYMBOLS, VERSIONS
+from .paper_setup import COND_FIGURES, FLAT_REL, SYMBOLS, VERSIONS
 
 
 def report_rows(s: dict) -> list[tuple]:
