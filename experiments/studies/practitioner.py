@@ -230,7 +230,23 @@ def summarise(
     and with the paper's ``grid`` the figures of the provenance notes (``notes``)."""
     practice = practice or Practice()
     nominal = {c: res[("nominal", c)] for c in CONFIGS}
-    g0 = _gains(*(nominal[c] for c in CONFIGS))
+    out = {
+        "break_even": break_even(res, base, nominal),
+        "sensitivity": sensitivity(res, base, nominal, practice),
+        "miscalibration": {
+            kind: miscalibration(res, base, nominal, practice, kind)
+            for kind in ("culture", "controller", "both")
+        },
+        "noise_switching": noise_switching(res, base, nominal, practice),
+        "calibration": calibration(res, base, nominal),
+    }
+    if grid is not None:
+        out["notes"] = extras(res, base, grid)
+    return out
+
+
+def break_even(res: dict, base: dict, nominal: dict) -> dict:
+    """The crossings and their verification runs: the day's energy at each crossing."""
     x = crossings(res, base)
     day = {}
     for which, other in (("P_max_vs_A", "A"), ("P_max_vs_B", "B")):
@@ -254,7 +270,12 @@ def summarise(
     x["verification"] = day
     x["P_max_paper_experimental"] = P_MAX_EXPERIMENTAL
     x["P_standby_nominal"] = value(base, "plant", "mech.P_standby")
+    return x
 
+
+def sensitivity(res: dict, base: dict, nominal: dict, practice: Practice) -> list[dict]:
+    """Each parameter 10 % down and up: the dual-mode day and the gains."""
+    g0 = _gains(*(nominal[c] for c in CONFIGS))
     sens = []
     for key, label, fmu, name, unit, configs in practice.rows():
         x0 = value(base, fmu, name)
@@ -281,34 +302,39 @@ def summarise(
                 "H_over_dual_kJm2": r["dual"].H_over / 1e3,
             }
         sens.append(row)
+    return sens
 
+
+def miscalibration(
+    res: dict, base: dict, nominal: dict, practice: Practice, kind: str
+) -> list[dict]:
+    """I_sat miscalibrated in the culture, the controller or both, per value."""
     isat0 = value(base, "plant", "bio.I_sat")
+    rows = []
+    for isat in practice.miscal_isat:
+        if isat == isat0:
+            r = dict(nominal)
+        elif kind == "controller":
+            r = {**nominal, "dual": res[("miscal", "controller", isat, "dual")]}
+        else:
+            r = {c: res[("miscal", "culture", isat, c)] for c in CONFIGS}
+            if kind == "both":
+                r["dual"] = res[("miscal", "both", isat, "dual")]
+        rows.append(
+            {
+                "I_sat_culture": isat0 if kind == "controller" else isat,
+                "I_sat_controller": isat0 if kind == "culture" else isat,
+                **_gains(*(r[c] for c in CONFIGS)),
+                **{k: v for k, v in _figures(r["dual"]).items()},
+                "dose_mol_PAR": dose_mol_par(r["dual"].H_over / 1e3),
+                "H_over_B_kJm2": r["B"].H_over / 1e3,
+            }
+        )
+    return rows
 
-    def miscal(kind: str) -> list[dict]:
-        rows = []
-        for isat in practice.miscal_isat:
-            if isat == isat0:
-                r = dict(nominal)
-            elif kind == "controller":
-                r = {**nominal, "dual": res[("miscal", "controller", isat, "dual")]}
-            else:
-                r = {c: res[("miscal", "culture", isat, c)] for c in CONFIGS}
-                if kind == "both":
-                    r["dual"] = res[("miscal", "both", isat, "dual")]
-            rows.append(
-                {
-                    "I_sat_culture": isat0 if kind == "controller" else isat,
-                    "I_sat_controller": isat0 if kind == "culture" else isat,
-                    **_gains(*(r[c] for c in CONFIGS)),
-                    **{k: v for k, v in _figures(r["dual"]).items()},
-                    "dose_mol_PAR": dose_mol_par(r["dual"].H_over / 1e3),
-                    "H_over_B_kJm2": r["B"].H_over / 1e3,
-                }
-            )
-        return rows
 
-    mis = {"culture": miscal("culture"), "controller": miscal("controller"), "both": miscal("both")}
-
+def noise_switching(res: dict, base: dict, nominal: dict, practice: Practice) -> dict:
+    """Sensor noise around each switching instant, and the paper's noise window."""
     instants = switch_instants(nominal["dual"])
     a = math.exp(-value(base, "controller", "Ts") / value(base, "controller", "tau_f"))
     filt = math.sqrt((1 - a) / (1 + a))
@@ -334,32 +360,40 @@ def summarise(
         "dI_hys": value(base, "controller", "dI_hys"),
         "windows": windows,
     }
-    # The paper's window (the plant's default noise window): how far I_av stays above the
-    # exit threshold there, and how much of it the array spends on the tilt clamp.
-    tr = nominal["dual"].traj
-    t0, t1 = (value(base, "plant", n) for n in ("sensor.noise_start", "sensor.noise_stop"))
-    inside = (tr["time"] >= t0) & (tr["time"] < t1)
-    lo, hi = nominal["dual"].limits
-    on_clamp = np.minimum(np.abs(tr["beta"] - lo), np.abs(tr["beta"] - hi)) < 0.01
-    exit_threshold = value(base, "controller", "I_sat") - value(base, "controller", "dI_hys")
-    noise["paper_window"] = {
-        "start_s": t0,
-        "stop_s": t1,
-        "I_av_min": float(tr["I_av"][inside].min()),
-        "margin_W_m2": float(tr["I_av"][inside].min()) - exit_threshold,
-        "on_clamp_fraction": float(on_clamp[inside].mean()),
-    }
+    noise["paper_window"] = _paper_window(base, nominal["dual"])
     clean = [
         s
         for j, s in enumerate(practice.noise_sigmas)
         if all(w["switches"][k] == nominal["dual"].switches for w in windows for k in range(j + 1))
     ]
     noise["robust_up_to_sigma"] = max(clean) if clean else 0.0
+    return noise
 
+
+def _paper_window(base: dict, dual) -> dict:
+    """The paper's window (the plant's default noise window): how far I_av stays above
+    the exit threshold there, and how much of it the array spends on the tilt clamp."""
+    tr = dual.traj
+    t0, t1 = (value(base, "plant", n) for n in ("sensor.noise_start", "sensor.noise_stop"))
+    inside = (tr["time"] >= t0) & (tr["time"] < t1)
+    lo, hi = dual.limits
+    on_clamp = np.minimum(np.abs(tr["beta"] - lo), np.abs(tr["beta"] - hi)) < 0.01
+    exit_threshold = value(base, "controller", "I_sat") - value(base, "controller", "dI_hys")
+    return {
+        "start_s": t0,
+        "stop_s": t1,
+        "I_av_min": float(tr["I_av"][inside].min()),
+        "margin_W_m2": float(tr["I_av"][inside].min()) - exit_threshold,
+        "on_clamp_fraction": float(on_clamp[inside].mean()),
+    }
+
+
+def calibration(res: dict, base: dict, nominal: dict) -> dict:
+    """I_sat against the literature's I_k, the runs at I_k, and each day's dose in PAR."""
     ik = i_k_total_w_m2()
     r_ik = {c: res[("ik", c)] for c in CONFIGS}
-    cal = {
-        "I_sat": isat0,
+    return {
+        "I_sat": value(base, "plant", "bio.I_sat"),
         "I_k_umol": I_K_UMOL,
         "umol_per_J": UMOL_PER_J,
         "PAR_fraction": PAR_FRACTION,
@@ -371,16 +405,6 @@ def summarise(
         },
         "dose_mol_PAR": {c: dose_mol_par(nominal[c].H_over / 1e3) for c in CONFIGS},
     }
-    out = {
-        "break_even": x,
-        "sensitivity": sens,
-        "miscalibration": mis,
-        "noise_switching": noise,
-        "calibration": cal,
-    }
-    if grid is not None:
-        out["notes"] = extras(res, base, grid)
-    return out
 
 
 def travel_deg(r) -> float:
