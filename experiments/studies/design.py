@@ -322,6 +322,7 @@ def _breakeven_text(w: float) -> str:
 
 
 def report(s: dict, figures: list[str]) -> str:
+    """REPORT.md of the summary ``s`` and the figures' file names."""
     lines = [
         "# Should a BPV array track? The design study",
         "",
@@ -344,105 +345,126 @@ def report(s: dict, figures: list[str]) -> str:
         "",
     ]
     for c in s["cases"]:
-        qs, st = c["quasi_static_MJ"], c["strategies"]
-        lines += [
-            f"## {c['weather_file']} ({c['site']['latitude']:.2f}°, "
-            f"{c['site']['longitude']:.2f}°), D/P = {c['spacing']:.3f} "
-            f"(pitch {c['pitch_mm']:.1f} mm)",
-            "",
-            "| figure | E_bio (MJ) | share of the ceiling |",
-            "|---|---|---|",
-            f"| ceiling E_bio* | {qs['ceiling_J']:.1f} | 100 % |",
-            f"| net ceiling (3.5 W / {LOW_POWER_W} W) | {qs['net_ceiling_J']:.1f} / "
-            f"{qs['net_ceiling_low_power_J']:.1f} | |",
-            f"| A* at {c['astar_tilt_deg']:.1f}° (quasi-static) | {qs['astar_J']:.1f} | "
-            f"{100 * qs['astar_J'] / qs['ceiling_J']:.1f} % |",
-            f"| horizontal (quasi-static) | {qs['horizontal_J']:.1f} | "
-            f"{100 * qs['horizontal_J'] / qs['ceiling_J']:.1f} % |",
-            f"| latitude tilt {c['latitude_tilt_deg']:.1f}° = Baseline A (quasi-static) | "
-            f"{qs['latitude_J']:.1f} | {100 * qs['latitude_J'] / qs['ceiling_J']:.1f} % |",
-            "",
-            f"The FMU run at A* gives {st['Astar']['E_bio_MJ']:.2f} MJ, "
-            f"{c['astar_fmu_vs_quasi_static_pct']:+.3f} % from the quasi-static figure.",
-            "",
-            "| strategy | E_bio (MJ) | % of ceiling | E_drive (MJ) | E_net sun up / whole run "
-            "/ sleep / low power (MJ) | gain over A* sun up / whole / sleep / low power | "
-            "break-even P_standby sun up / whole / sleep | H_over (kJ/m²) | t_moving (h) | "
-            "switches |",
-            "|---|---|---|---|---|---|---|---|---|---|",
-        ]
-        for name in ("Astar", *TRACKERS):
-            if name not in st:
-                continue
-            x = st[name]
-            net, gain, be = x["E_net_MJ"], x["gain_over_Astar_pct"], x["breakeven_P_standby_W"]
-            if name == "Astar":
-                nets = f"{net['fixed']:.1f} (no standby)"
-                gains, bes = "—", "—"
-            else:
-                nets = " / ".join(
-                    _f(net.get(m))
-                    for m in ("sun_up", "whole_run", "sleep_when_idle", "sun_up_low_power")
-                )
-                gains = " / ".join(
-                    _f(gain.get(m), "{:+.1f} %")
-                    for m in ("sun_up", "whole_run", "sleep_when_idle", "sun_up_low_power")
-                )
-                bes = " / ".join(
-                    _breakeven_text(be[m]) if m in be else "n/a"
-                    for m in ("sun_up", "whole_run", "sleep_when_idle")
-                )
-            lines.append(
-                f"| {LABELS[name]} | {x['E_bio_MJ']:.2f} | {x['pct_of_ceiling']:.2f} % | "
-                f"{x['E_drive_MJ']:.2f} | {nets} | {gains} | {bes} | "
-                f"{x['H_over_kJ_m2']:.0f} | {x['t_moving_h']:.1f} | {x['switches']:.0f} |"
+        lines += _case_tables(c) + _case_verdict(c)
+    lines += _breakeven_lines(s)
+    lines += ["## Figures", ""] + [f"![{f}]({f})" for f in figures] + [""]
+    return "\n".join(lines)
+
+
+def _case_tables(c: dict) -> list[str]:
+    """One case's quasi-static figures and strategy rows."""
+    lines: list[str] = []
+    qs, st = c["quasi_static_MJ"], c["strategies"]
+    lines += [
+        f"## {c['weather_file']} ({c['site']['latitude']:.2f}°, "
+        f"{c['site']['longitude']:.2f}°), D/P = {c['spacing']:.3f} "
+        f"(pitch {c['pitch_mm']:.1f} mm)",
+        "",
+        "| figure | E_bio (MJ) | share of the ceiling |",
+        "|---|---|---|",
+        f"| ceiling E_bio* | {qs['ceiling_J']:.1f} | 100 % |",
+        f"| net ceiling (3.5 W / {LOW_POWER_W} W) | {qs['net_ceiling_J']:.1f} / "
+        f"{qs['net_ceiling_low_power_J']:.1f} | |",
+        f"| A* at {c['astar_tilt_deg']:.1f}° (quasi-static) | {qs['astar_J']:.1f} | "
+        f"{100 * qs['astar_J'] / qs['ceiling_J']:.1f} % |",
+        f"| horizontal (quasi-static) | {qs['horizontal_J']:.1f} | "
+        f"{100 * qs['horizontal_J'] / qs['ceiling_J']:.1f} % |",
+        f"| latitude tilt {c['latitude_tilt_deg']:.1f}° = Baseline A (quasi-static) | "
+        f"{qs['latitude_J']:.1f} | {100 * qs['latitude_J'] / qs['ceiling_J']:.1f} % |",
+        "",
+        f"The FMU run at A* gives {st['Astar']['E_bio_MJ']:.2f} MJ, "
+        f"{c['astar_fmu_vs_quasi_static_pct']:+.3f} % from the quasi-static figure.",
+        "",
+        "| strategy | E_bio (MJ) | % of ceiling | E_drive (MJ) | E_net sun up / whole run "
+        "/ sleep / low power (MJ) | gain over A* sun up / whole / sleep / low power | "
+        "break-even P_standby sun up / whole / sleep | H_over (kJ/m²) | t_moving (h) | "
+        "switches |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for name in ("Astar", *TRACKERS):
+        if name not in st:
+            continue
+        x = st[name]
+        net, gain, be = x["E_net_MJ"], x["gain_over_Astar_pct"], x["breakeven_P_standby_W"]
+        if name == "Astar":
+            nets = f"{net['fixed']:.1f} (no standby)"
+            gains, bes = "—", "—"
+        else:
+            nets = " / ".join(
+                _f(net.get(m))
+                for m in ("sun_up", "whole_run", "sleep_when_idle", "sun_up_low_power")
             )
-        best = c["best_tracker"]
-        pays = c["tracking_pays"]
-        lines += [
-            "",
-            f"Per m² of culture (A = {c['area_m2']:g} m²) and of land (A·P/D = {c['land_m2']:.1f} "
-            "m²): "
-            + "; ".join(
-                f"{LABELS[n]} {x['E_net_per_m2_culture_MJ']:.1f} / "
-                f"{x['E_net_per_m2_land_MJ']:.1f} MJ/m²"
-                for n, x in st.items()
+            gains = " / ".join(
+                _f(gain.get(m), "{:+.1f} %")
+                for m in ("sun_up", "whole_run", "sleep_when_idle", "sun_up_low_power")
             )
-            + ".",
-            "",
-        ]
-        verdict = (
-            "**Tracking pays here** with the paper's 3.5 W standby"
-            if pays["paper_standby"]
-            else "**No tracker strategy beats A\\* here** with the paper's 3.5 W standby"
-        )
-        low = c["best_tracker_low_power"]
-        mode_text = {"sun_up": "electronics asleep at night", "sleep_when_idle": "asleep when idle"}
+            bes = " / ".join(
+                _breakeven_text(be[m]) if m in be else "n/a"
+                for m in ("sun_up", "whole_run", "sleep_when_idle")
+            )
         lines.append(
-            f"{verdict}: the best tracker ({LABELS[best]}) gives "
-            f"{st[best]['headline']['gain_pct']:+.1f} % over A* "
-            f"({mode_text[st[best]['headline']['mode']]}); with a {LOW_POWER_W} W controller the "
-            f"best is {LABELS[low]} at {st[low]['headline']['gain_low_power_pct']:+.1f} %. "
-            f"Even the ceiling, net of the least standby, is "
-            f"{c['net_ceiling_gain_over_Astar_pct']:+.1f} % (3.5 W) and "
-            f"{c['net_ceiling_low_power_gain_over_Astar_pct']:+.1f} % ({LOW_POWER_W} W) over A*: "
-            "no controller of any kind can do better."
+            f"| {LABELS[name]} | {x['E_bio_MJ']:.2f} | {x['pct_of_ceiling']:.2f} % | "
+            f"{x['E_drive_MJ']:.2f} | {nets} | {gains} | {bes} | "
+            f"{x['H_over_kJ_m2']:.0f} | {x['t_moving_h']:.1f} | {x['switches']:.0f} |"
         )
-        canyon = 100.0 * (1.0 - c["beam_time_h"] / c["sun_up_h"]) if c["sun_up_h"] else math.nan
-        lines += [
-            "",
-            f"Why: the canyon factor (section 3, the paper's, a function of the sun's "
-            f"altitude applied alike to every mount) blocks all beam below "
-            f"{math.degrees(math.atan(c['spacing'])):.1f}° altitude at this spacing, so of "
-            f"the {c['sun_up_h']:.0f} h with the sun up only {c['beam_time_h']:.0f} h have "
-            f"any beam ({_f(canyon, '{:.0f}')} % have none): there a sun-facing tracker gains "
-            "nothing over a flat array, which sees more of the sky, and the culture saturates "
-            "at 450 W/m², so concentrating the beam buys little. A tracker pays only where "
-            "the beam is unblocked often and the standby is small.",
-            "",
-        ]
-        if c["exceeding_the_ceiling"]:
-            lines.append(f"**Check failed:** {c['exceeding_the_ceiling']} exceed the ceiling.")
+    return lines
+
+
+def _case_verdict(c: dict) -> list[str]:
+    """Per m², whether tracking pays in the case, and why."""
+    st, lines = c["strategies"], []
+    best = c["best_tracker"]
+    pays = c["tracking_pays"]
+    lines += [
+        "",
+        f"Per m² of culture (A = {c['area_m2']:g} m²) and of land (A·P/D = {c['land_m2']:.1f} "
+        "m²): "
+        + "; ".join(
+            f"{LABELS[n]} {x['E_net_per_m2_culture_MJ']:.1f} / "
+            f"{x['E_net_per_m2_land_MJ']:.1f} MJ/m²"
+            for n, x in st.items()
+        )
+        + ".",
+        "",
+    ]
+    verdict = (
+        "**Tracking pays here** with the paper's 3.5 W standby"
+        if pays["paper_standby"]
+        else "**No tracker strategy beats A\\* here** with the paper's 3.5 W standby"
+    )
+    low = c["best_tracker_low_power"]
+    mode_text = {"sun_up": "electronics asleep at night", "sleep_when_idle": "asleep when idle"}
+    lines.append(
+        f"{verdict}: the best tracker ({LABELS[best]}) gives "
+        f"{st[best]['headline']['gain_pct']:+.1f} % over A* "
+        f"({mode_text[st[best]['headline']['mode']]}); with a {LOW_POWER_W} W controller the "
+        f"best is {LABELS[low]} at {st[low]['headline']['gain_low_power_pct']:+.1f} %. "
+        f"Even the ceiling, net of the least standby, is "
+        f"{c['net_ceiling_gain_over_Astar_pct']:+.1f} % (3.5 W) and "
+        f"{c['net_ceiling_low_power_gain_over_Astar_pct']:+.1f} % ({LOW_POWER_W} W) over A*: "
+        "no controller of any kind can do better."
+    )
+    canyon = 100.0 * (1.0 - c["beam_time_h"] / c["sun_up_h"]) if c["sun_up_h"] else math.nan
+    lines += [
+        "",
+        f"Why: the canyon factor (section 3, the paper's, a function of the sun's "
+        f"altitude applied alike to every mount) blocks all beam below "
+        f"{math.degrees(math.atan(c['spacing'])):.1f}° altitude at this spacing, so of "
+        f"the {c['sun_up_h']:.0f} h with the sun up only {c['beam_time_h']:.0f} h have "
+        f"any beam ({_f(canyon, '{:.0f}')} % have none): there a sun-facing tracker gains "
+        "nothing over a flat array, which sees more of the sky, and the culture saturates "
+        "at 450 W/m², so concentrating the beam buys little. A tracker pays only where "
+        "the beam is unblocked often and the standby is small.",
+        "",
+    ]
+    if c["exceeding_the_ceiling"]:
+        lines.append(f"**Check failed:** {c['exceeding_the_ceiling']} exceed the ceiling.")
+    return lines
+
+
+def _breakeven_lines(s: dict) -> list[str]:
+    """The run that checks the derived break-even standby."""
+    lines: list[str] = []
     chk = s.get("breakeven_check") or {}
     if "note" in chk:
         lines += ["## Break-even check", "", f"Not run: {chk['note']}.", ""]
@@ -456,8 +478,7 @@ def report(s: dict, figures: list[str]) -> str:
             f"({chk['rel_diff']:.1e} relative).",
             "",
         ]
-    lines += ["## Figures", ""] + [f"![{f}]({f})" for f in figures] + [""]
-    return "\n".join(lines)
+    return lines
 
 
 def figures(s: dict, out: Path) -> list[str]:
