@@ -39,7 +39,7 @@ import numpy as np
 
 from ..common import REPO
 from ..engine import interface
-from ..engine.runner import Done, Study, executor_arguments
+from ..engine.runner import Done, Study
 from . import ceiling
 from .year import (
     _clean,
@@ -49,6 +49,7 @@ from .year import (
     master_batch,
     pvlib_tmy3_files,
     read_weather,
+    year_arguments,
     year_task,
 )
 
@@ -564,12 +565,7 @@ class Plan:
 
 
 def arguments(p) -> None:
-    p.add_argument(
-        "--weather",
-        nargs="+",
-        metavar="FILE",
-        help="weather files (default: the TMY3 files pvlib ships)",
-    )
+    year_arguments(p, "results/design", many=True, sets="plant., controller., weather.")
     p.add_argument(
         "--spacing",
         nargs="+",
@@ -577,17 +573,6 @@ def arguments(p) -> None:
         metavar="D/P",
         help="tube diameter over pitch (default: 50/69, 0.5, 0.3)",
     )
-    p.add_argument(
-        "--set",
-        action="append",
-        default=[],
-        metavar="FMU.NAME=VALUE",
-        help="override a parameter (plant., controller., weather.)",
-    )
-    p.add_argument("--days", type=int, default=365, help="days from 1 January (default 365)")
-    p.add_argument("--out", metavar="DIR", help="output directory (default results/design)")
-    p.add_argument("--workers", type=int, default=2, help="parallel runs (default 2)")
-    executor_arguments(p)
     p.add_argument(
         "--report-only",
         action="store_true",

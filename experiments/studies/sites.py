@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..common import REPO, write_atomic
-from ..engine.runner import Done, Study, executor_arguments
+from ..engine.runner import Done, Study
 from . import year
 
 OUT = REPO / "results" / "sites"
@@ -29,16 +29,7 @@ class Plan:
 
 
 def arguments(p) -> None:
-    p.add_argument(
-        "--weather",
-        nargs="+",
-        metavar="FILE",
-        help="weather files (default: the TMY3 files pvlib ships)",
-    )
-    p.add_argument("--days", type=int, default=365, help="days from 1 January (default 365)")
-    p.add_argument("--out", metavar="DIR", help="output directory (default results/sites)")
-    p.add_argument("--workers", type=int, default=2, help="parallel runs (default 2)")
-    executor_arguments(p)
+    year.year_arguments(p, "results/sites", many=True)
 
 
 def plan(args) -> Plan:

@@ -95,6 +95,7 @@ __all__ = [
     "report",
     "run_tasks",
     "keyed_tasks",
+    "year_arguments",
     "site_plan",
     "study_summary",
     "study_tasks",
@@ -230,22 +231,40 @@ def study_summary(plan: Plan, done: dict, prefix: tuple = ()) -> dict:
     return s
 
 
-def arguments(p) -> None:
-    p.add_argument(
-        "--weather", metavar="FILE", help="TMY3, EPW or plain CSV (default: pvlib's 723170TYA.CSV)"
-    )
-    p.add_argument("--strategies", default="A,B,dual", help="comma-separated subset of A,B,dual")
+def year_arguments(p, out: str, many: bool = False, sets: str | None = None) -> None:
+    """The options the studies on the year master share: the weather file (``many``:
+    files), ``--set`` (``sets`` names the FMUs it reaches), the days, the output directory
+    (default ``out``), the parallel runs and the executor's."""
+    if many:
+        p.add_argument(
+            "--weather",
+            nargs="+",
+            metavar="FILE",
+            help="weather files (default: the TMY3 files pvlib ships)",
+        )
+    else:
+        p.add_argument(
+            "--weather",
+            metavar="FILE",
+            help="TMY3, EPW or plain CSV (default: pvlib's 723170TYA.CSV)",
+        )
+    if sets:
+        p.add_argument(
+            "--set",
+            action="append",
+            default=[],
+            metavar="FMU.NAME=VALUE",
+            help=f"override a parameter ({sets})",
+        )
     p.add_argument("--days", type=int, default=365, help="days from 1 January (default 365)")
-    p.add_argument(
-        "--set",
-        action="append",
-        default=[],
-        metavar="FMU.NAME=VALUE",
-        help="override a parameter (plant., controller., weather., thermal.)",
-    )
-    p.add_argument("--out", metavar="DIR", help="output directory (default results/year)")
+    p.add_argument("--out", metavar="DIR", help=f"output directory (default {out})")
     p.add_argument("--workers", type=int, default=2, help="parallel runs (default 2)")
     executor_arguments(p)
+
+
+def arguments(p) -> None:
+    year_arguments(p, "results/year", sets="plant., controller., weather., thermal.")
+    p.add_argument("--strategies", default="A,B,dual", help="comma-separated subset of A,B,dual")
     p.add_argument(
         "--no-diffuse-runs",
         action="store_true",
