@@ -322,6 +322,7 @@ def arguments(p) -> None:
 
 
 def plan(args) -> Plan:
+    """The overrides, window and couplings checked; coupled runs refuse executor options."""
     coupled = args.thermal or args.weather is not None
     if coupled:
         # The coupled runs go one after the other through this process's master.
@@ -366,6 +367,7 @@ def plan(args) -> Plan:
 
 
 def day_tasks(plan: Plan):
+    """The three configurations: on the executor, or coupled in this process."""
     if plan.thermal or plan.weather is not None:
         yield Batch("coupled design day", list(CONFIGS), functools.partial(_coupled_runs, plan))
     else:

@@ -398,6 +398,7 @@ def arguments(p) -> None:
 
 
 def plan(args) -> Plan:
+    """The base overrides and window checked (as for ``run``), and the output directory."""
     overrides, start, stop = day.overrides_and_window(args)
     out = Path(args.out) if args.out else OUT
     workers = 2 if args.workers is None else args.workers

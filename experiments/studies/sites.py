@@ -33,6 +33,7 @@ def arguments(p) -> None:
 
 
 def plan(args) -> Plan:
+    """A year plan per weather file (the weather read, the best fixed tilt found)."""
     files = [Path(f) for f in args.weather] if args.weather else year.pvlib_tmy3_files()
     sites = [
         year.site_plan(f, days=args.days, workers=args.workers, diffuse_runs=False, label=f.name)
@@ -133,4 +134,5 @@ STUDY = Study(
     tasks=site_tasks,
     summarise=summarise,
     report=write_report,
+    notes=year.run_notes,
 )

@@ -277,6 +277,7 @@ def arguments(p) -> None:
 
 
 def plan(args) -> Plan:
+    """The command line's year study at the weather file's site."""
     strategies = tuple(s.strip() for s in args.strategies.split(",") if s.strip())
     bad = [s for s in strategies if s not in STRATEGIES]
     if bad:
@@ -299,6 +300,7 @@ def plan(args) -> Plan:
 
 
 def study_tasks(plan: Plan):
+    """One batch: every run of the plan."""
     yield master_batch(keyed_tasks(plan), plan.paths, plan.label)
 
 
