@@ -87,8 +87,9 @@ def executor_arguments(p: argparse.ArgumentParser) -> None:
 
 @dataclass(frozen=True)
 class Batch:
-    """Tasks ``(key, item)`` of one kind and the function that runs them all on the
-    executor: ``run(tasks, runs, label) -> {key: result}``."""
+    """Tasks of one kind, each a tuple that starts with its key (``(key, item)``, or a
+    day run's ``(key, config, overrides, Options)``), and the function that runs them all
+    on the executor: ``run(tasks, runs, label) -> {key: result}``."""
 
     label: str
     tasks: list
