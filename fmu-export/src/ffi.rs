@@ -237,6 +237,96 @@ pub(crate) unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize) -> Option<&'a mut [
     }
 }
 
-fn null_arg(inst: &mut Instance<impl FmuModel>, func: &str, arg: &str) -> fmi2Status {
+pub(crate) fn null_arg(inst: &mut Instance<impl FmuModel>, func: &str, arg: &str) -> fmi2Status {
     inst.fail(func, &format!("{arg} is NULL")) as fmi2Status
+}
+
+/// A get or set call's value references as the master passed them (both faces).
+pub(crate) struct Refs {
+    /// The FMI function, for messages.
+    pub(crate) func: &'static str,
+    /// How the call's two arrays are named when one is NULL.
+    pub(crate) names: &'static str,
+    pub(crate) vr: *const c_uint,
+    pub(crate) nvr: usize,
+    /// FMI 3.0's nValues (FMI 2.0 has no such count).
+    pub(crate) n_values: Option<usize>,
+}
+
+impl Refs {
+    /// Every variable of these FMUs is a scalar, so an FMI 3.0 call passes one value
+    /// per reference; anything else is refused before any array is read.
+    fn counts_differ(&self, inst: &mut Instance<impl FmuModel>) -> Option<fmi2Status> {
+        let n_values = self.n_values.filter(|&n| n != self.nvr)?;
+        let message = format!(
+            "nValues = {n_values} but nValueReferences = {}: every variable of this FMU is \
+             a scalar, one value per reference",
+            self.nvr
+        );
+        Some(inst.fail(self.func, &message) as fmi2Status)
+    }
+}
+
+/// The shape of every getter of both faces: the instance, the counts, both arrays
+/// non-NULL, then `get` on them.
+///
+/// # Safety
+/// Module contract: `c` is NULL or live, `refs.vr` and `values` are NULL or valid for
+/// `refs.nvr` elements.
+pub(crate) unsafe fn get_values<M: FmuModel, T>(
+    fmu: Fmu,
+    c: fmi2Component,
+    refs: Refs,
+    values: *mut T,
+    get: impl FnOnce(&mut Instance<M>, &[c_uint], &mut [T]) -> fmi2Status,
+) -> fmi2Status {
+    // SAFETY: module contract, as above.
+    unsafe {
+        with_instance::<M>(c, refs.func, fmu, |inst| {
+            if let Some(s) = refs.counts_differ(inst) {
+                return s;
+            }
+            match (slice(refs.vr, refs.nvr), slice_mut(values, refs.nvr)) {
+                (Some(vrs), Some(out)) => get(inst, vrs, out),
+                _ => null_arg(inst, refs.func, refs.names),
+            }
+        })
+    }
+}
+
+/// [`get_values`] for the setters: `set` on the references and the values.
+///
+/// # Safety
+/// As [`get_values`].
+pub(crate) unsafe fn set_values<M: FmuModel, T>(
+    fmu: Fmu,
+    c: fmi2Component,
+    refs: Refs,
+    values: *const T,
+    set: impl FnOnce(&mut Instance<M>, &[c_uint], &[T]) -> fmi2Status,
+) -> fmi2Status {
+    // SAFETY: module contract, as above.
+    unsafe {
+        with_instance::<M>(c, refs.func, fmu, |inst| {
+            if let Some(s) = refs.counts_differ(inst) {
+                return s;
+            }
+            match (slice(refs.vr, refs.nvr), slice(values, refs.nvr)) {
+                (Some(vrs), Some(values)) => set(inst, vrs, values),
+                _ => null_arg(inst, refs.func, refs.names),
+            }
+        })
+    }
+}
+
+/// The strings a setter passes, borrowed for the call (the model copies them).
+///
+/// # Safety
+/// Module contract: each pointer is NULL or a NUL-terminated string valid during the
+/// call.
+pub(crate) unsafe fn c_strs<'a>(ptrs: &[*const c_char]) -> Vec<Option<&'a CStr>> {
+    ptrs.iter()
+        // SAFETY: as above.
+        .map(|&p| (!p.is_null()).then(|| unsafe { CStr::from_ptr(p) }))
+        .collect()
 }

@@ -1,10 +1,22 @@
-//! Getting and setting variables: fmi2Get* and fmi2Set*.
+//! Getting and setting variables: fmi2Get* and fmi2Set*, each one call of
+//! [`get_values`]/[`set_values`] on the instance's accessor of its type.
 //!
 //! # Safety
 //! Every `unsafe fn` here relies on the contract in the docs of the parent module
 //! ("module contract").
 
 use super::*;
+
+/// An FMI 2.0 call's references (no separate count of values).
+fn refs(func: &'static str, vr: *const fmi2ValueReference, nvr: usize) -> Refs {
+    Refs {
+        func,
+        names: "vr or value",
+        vr,
+        nvr,
+        n_values: None,
+    }
+}
 
 /// `fmi2GetReal`.
 ///
@@ -17,15 +29,15 @@ pub unsafe fn get_real<M: FmuModel>(
     nvr: usize,
     value: *mut fmi2Real,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetReal";
     // SAFETY: module contract.
     unsafe {
-        with_instance::<M>(c, F, fmu, |inst| {
-            match (slice(vr, nvr), slice_mut(value, nvr)) {
-                (Some(vrs), Some(out)) => status(inst.get_real(vrs, out)),
-                _ => null_arg(inst, F, "vr or value"),
-            }
-        })
+        get_values::<M, _>(
+            fmu,
+            c,
+            refs("fmi2GetReal", vr, nvr),
+            value,
+            |inst, vrs, out| status(inst.get_real(vrs, out)),
+        )
     }
 }
 
@@ -40,15 +52,15 @@ pub unsafe fn get_integer<M: FmuModel>(
     nvr: usize,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetInteger";
     // SAFETY: module contract.
     unsafe {
-        with_instance::<M>(c, F, fmu, |inst| {
-            match (slice(vr, nvr), slice_mut(value, nvr)) {
-                (Some(vrs), Some(out)) => status(inst.get_integer(vrs, out)),
-                _ => null_arg(inst, F, "vr or value"),
-            }
-        })
+        get_values::<M, _>(
+            fmu,
+            c,
+            refs("fmi2GetInteger", vr, nvr),
+            value,
+            |inst, vrs, out| status(inst.get_integer(vrs, out)),
+        )
     }
 }
 
@@ -63,15 +75,15 @@ pub unsafe fn get_boolean<M: FmuModel>(
     nvr: usize,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetBoolean";
     // SAFETY: module contract.
     unsafe {
-        with_instance::<M>(c, F, fmu, |inst| {
-            match (slice(vr, nvr), slice_mut(value, nvr)) {
-                (Some(vrs), Some(out)) => status(inst.get_boolean(vrs, out)),
-                _ => null_arg(inst, F, "vr or value"),
-            }
-        })
+        get_values::<M, _>(
+            fmu,
+            c,
+            refs("fmi2GetBoolean", vr, nvr),
+            value,
+            |inst, vrs, out| status(inst.get_boolean(vrs, out)),
+        )
     }
 }
 
@@ -86,15 +98,15 @@ pub unsafe fn get_string<M: FmuModel>(
     nvr: usize,
     value: *mut fmi2String,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetString";
     // SAFETY: module contract.
     unsafe {
-        with_instance::<M>(c, F, fmu, |inst| {
-            match (slice(vr, nvr), slice_mut(value, nvr)) {
-                (Some(vrs), Some(out)) => status(inst.get_string(vrs, out)),
-                _ => null_arg(inst, F, "vr or value"),
-            }
-        })
+        get_values::<M, _>(
+            fmu,
+            c,
+            refs("fmi2GetString", vr, nvr),
+            value,
+            |inst, vrs, out| status(inst.get_string(vrs, out)),
+        )
     }
 }
 
@@ -109,15 +121,15 @@ pub unsafe fn set_real<M: FmuModel>(
     nvr: usize,
     value: *const fmi2Real,
 ) -> fmi2Status {
-    const F: &str = "fmi2SetReal";
     // SAFETY: module contract.
     unsafe {
-        with_instance::<M>(c, F, fmu, |inst| {
-            match (slice(vr, nvr), slice(value, nvr)) {
-                (Some(vrs), Some(values)) => status(inst.set_real(vrs, values)),
-                _ => null_arg(inst, F, "vr or value"),
-            }
-        })
+        set_values::<M, _>(
+            fmu,
+            c,
+            refs("fmi2SetReal", vr, nvr),
+            value,
+            |inst, vrs, values| status(inst.set_real(vrs, values)),
+        )
     }
 }
 
@@ -132,15 +144,15 @@ pub unsafe fn set_integer<M: FmuModel>(
     nvr: usize,
     value: *const fmi2Integer,
 ) -> fmi2Status {
-    const F: &str = "fmi2SetInteger";
     // SAFETY: module contract.
     unsafe {
-        with_instance::<M>(c, F, fmu, |inst| {
-            match (slice(vr, nvr), slice(value, nvr)) {
-                (Some(vrs), Some(values)) => status(inst.set_integer(vrs, values)),
-                _ => null_arg(inst, F, "vr or value"),
-            }
-        })
+        set_values::<M, _>(
+            fmu,
+            c,
+            refs("fmi2SetInteger", vr, nvr),
+            value,
+            |inst, vrs, values| status(inst.set_integer(vrs, values)),
+        )
     }
 }
 
@@ -155,15 +167,15 @@ pub unsafe fn set_boolean<M: FmuModel>(
     nvr: usize,
     value: *const fmi2Boolean,
 ) -> fmi2Status {
-    const F: &str = "fmi2SetBoolean";
     // SAFETY: module contract.
     unsafe {
-        with_instance::<M>(c, F, fmu, |inst| {
-            match (slice(vr, nvr), slice(value, nvr)) {
-                (Some(vrs), Some(values)) => status(inst.set_boolean(vrs, values)),
-                _ => null_arg(inst, F, "vr or value"),
-            }
-        })
+        set_values::<M, _>(
+            fmu,
+            c,
+            refs("fmi2SetBoolean", vr, nvr),
+            value,
+            |inst, vrs, values| status(inst.set_boolean(vrs, values)),
+        )
     }
 }
 
@@ -178,23 +190,14 @@ pub unsafe fn set_string<M: FmuModel>(
     nvr: usize,
     value: *const fmi2String,
 ) -> fmi2Status {
-    const F: &str = "fmi2SetString";
     // SAFETY: module contract.
     unsafe {
-        with_instance::<M>(c, F, fmu, |inst| {
-            match (slice(vr, nvr), slice(value, nvr)) {
-                (Some(vrs), Some(values)) => {
-                    let texts: Vec<Option<&CStr>> = values
-                        .iter()
-                        // SAFETY: module contract: each pointer is NULL or a
-                        // NUL-terminated string valid for the duration of the call;
-                        // the borrows end before it returns (the model copies).
-                        .map(|&p| (!p.is_null()).then(|| CStr::from_ptr(p)))
-                        .collect();
-                    status(inst.set_string(vrs, &texts))
-                }
-                _ => null_arg(inst, F, "vr or value"),
-            }
-        })
+        set_values::<M, _>(
+            fmu,
+            c,
+            refs("fmi2SetString", vr, nvr),
+            value,
+            |inst, vrs, values| status(inst.set_string(vrs, &c_strs(values))),
+        )
     }
 }

@@ -41,7 +41,9 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use super::calls::Function;
 use super::description::TIME_VR;
 // One component layout, pointer check, panic guard and C-array views for both faces.
-use crate::ffi::{Component, Fmu, slice, slice_mut, status, with_instance};
+use crate::ffi::{
+    Component, Fmu, Refs, c_strs, get_values, null_arg, set_values, slice, status, with_instance,
+};
 use crate::instance::{Call, Instance, Logger, Status};
 use crate::model::{FmuModel, VarType};
 
@@ -161,25 +163,4 @@ impl Logger for C3Logger {
         // lifetime; both strings are NUL-terminated and outlive the call.
         unsafe { callback(self.env, status as fmi3Status, cat.as_ptr(), msg.as_ptr()) }
     }
-}
-
-fn null_arg(inst: &mut Instance<impl FmuModel>, func: &str, arg: &str) -> fmi3Status {
-    inst.fail(func, &format!("{arg} is NULL")) as fmi3Status
-}
-
-/// Every variable of these FMUs is a scalar, so a call passes one value per
-/// reference; anything else is refused before any array is read.
-fn counts_differ(
-    inst: &mut Instance<impl FmuModel>,
-    func: &str,
-    n_refs: usize,
-    n_values: usize,
-) -> fmi3Status {
-    inst.fail(
-        func,
-        &format!(
-            "nValues = {n_values} but nValueReferences = {n_refs}: every variable of this FMU \
-             is a scalar, one value per reference"
-        ),
-    ) as fmi3Status
 }

@@ -3,6 +3,17 @@
 
 use super::*;
 
+/// An FMI 3.0 call's references and its count of values.
+fn refs(func: &'static str, vr: *const fmi3ValueReference, nvr: usize, n_values: usize) -> Refs {
+    Refs {
+        func,
+        names: "valueReferences or values",
+        vr,
+        nvr,
+        n_values: Some(n_values),
+    }
+}
+
 /// `fmi3GetFloat64`; value reference [`TIME_VR`] is `time`.
 ///
 /// # Safety
@@ -18,29 +29,29 @@ pub unsafe fn get_float64<M: FmuModel>(
     const F: &str = "fmi3GetFloat64";
     // SAFETY: module contract.
     unsafe {
-        with_instance::<M>(c, F, fmu, |inst| {
-            if n_values != nvr {
-                return counts_differ(inst, F, nvr, n_values);
-            }
-            let (Some(vrs), Some(out)) = (slice(vr, nvr), slice_mut(values, nvr)) else {
-                return null_arg(inst, F, "valueReferences or values");
-            };
-            if !vrs.contains(&TIME_VR) {
-                return status(inst.get_real(vrs, out));
-            }
-            // Time is the layer's, not in the model's table: one value at a time.
-            for (i, &r) in vrs.iter().enumerate() {
-                let result = if r == TIME_VR {
-                    inst.check(Call::Get, F).map(|()| out[i] = inst.time())
-                } else {
-                    inst.get_real(&vrs[i..=i], &mut out[i..=i])
-                };
-                if let Err(s) = result {
-                    return s as fmi3Status;
+        get_values::<M, _>(
+            fmu,
+            c,
+            refs(F, vr, nvr, n_values),
+            values,
+            |inst, vrs, out| {
+                if !vrs.contains(&TIME_VR) {
+                    return status(inst.get_real(vrs, out));
                 }
-            }
-            OK
-        })
+                // Time is the layer's, not in the model's table: one value at a time.
+                for (i, &r) in vrs.iter().enumerate() {
+                    let result = if r == TIME_VR {
+                        inst.check(Call::Get, F).map(|()| out[i] = inst.time())
+                    } else {
+                        inst.get_real(&vrs[i..=i], &mut out[i..=i])
+                    };
+                    if let Err(s) = result {
+                        return s as fmi3Status;
+                    }
+                }
+                OK
+            },
+        )
     }
 }
 
@@ -59,24 +70,24 @@ pub unsafe fn set_float64<M: FmuModel>(
     const F: &str = "fmi3SetFloat64";
     // SAFETY: module contract.
     unsafe {
-        with_instance::<M>(c, F, fmu, |inst| {
-            if n_values != nvr {
-                return counts_differ(inst, F, nvr, n_values);
-            }
-            let (Some(vrs), Some(values)) = (slice(vr, nvr), slice(values, nvr)) else {
-                return null_arg(inst, F, "valueReferences or values");
-            };
-            if vrs.contains(&TIME_VR) {
-                return inst.fail(
-                    F,
-                    &format!(
-                        "value reference {TIME_VR} is time, the independent variable, which \
+        set_values::<M, _>(
+            fmu,
+            c,
+            refs(F, vr, nvr, n_values),
+            values,
+            |inst, vrs, values| {
+                if vrs.contains(&TIME_VR) {
+                    return inst.fail(
+                        F,
+                        &format!(
+                            "value reference {TIME_VR} is time, the independent variable, which \
                          the master advances with fmi3DoStep and cannot set"
-                    ),
-                ) as fmi3Status;
-            }
-            status(inst.set_real(vrs, values))
-        })
+                        ),
+                    ) as fmi3Status;
+                }
+                status(inst.set_real(vrs, values))
+            },
+        )
     }
 }
 
@@ -92,17 +103,11 @@ pub unsafe fn get_int32<M: FmuModel>(
     values: *mut fmi3Int32,
     n_values: usize,
 ) -> fmi3Status {
-    const F: &str = "fmi3GetInt32";
+    let refs = refs("fmi3GetInt32", vr, nvr, n_values);
     // SAFETY: module contract.
     unsafe {
-        with_instance::<M>(c, F, fmu, |inst| {
-            if n_values != nvr {
-                return counts_differ(inst, F, nvr, n_values);
-            }
-            match (slice(vr, nvr), slice_mut(values, nvr)) {
-                (Some(vrs), Some(out)) => status(inst.get_integer(vrs, out)),
-                _ => null_arg(inst, F, "valueReferences or values"),
-            }
+        get_values::<M, _>(fmu, c, refs, values, |inst, vrs, out| {
+            status(inst.get_integer(vrs, out))
         })
     }
 }
@@ -119,23 +124,30 @@ pub unsafe fn set_int32<M: FmuModel>(
     values: *const fmi3Int32,
     n_values: usize,
 ) -> fmi3Status {
-    const F: &str = "fmi3SetInt32";
+    let refs = refs("fmi3SetInt32", vr, nvr, n_values);
     // SAFETY: module contract.
     unsafe {
-        with_instance::<M>(c, F, fmu, |inst| {
-            if n_values != nvr {
-                return counts_differ(inst, F, nvr, n_values);
-            }
-            match (slice(vr, nvr), slice(values, nvr)) {
-                (Some(vrs), Some(values)) => status(inst.set_integer(vrs, values)),
-                _ => null_arg(inst, F, "valueReferences or values"),
-            }
+        set_values::<M, _>(fmu, c, refs, values, |inst, vrs, values| {
+            status(inst.set_integer(vrs, values))
         })
     }
 }
 
 /// The Booleans one call converts on the stack; a longer call converts on the heap.
 const BOOL_BATCH: usize = 64;
+
+/// `f` on `n` zeroed FMI 2.0 Booleans (the instance's representation), on the stack
+/// for a short call.
+fn with_ints(n: usize, f: impl FnOnce(&mut [i32]) -> fmi3Status) -> fmi3Status {
+    let mut stack = [0i32; BOOL_BATCH];
+    let mut heap = Vec::new();
+    f(if n <= BOOL_BATCH {
+        &mut stack[..n]
+    } else {
+        heap.resize(n, 0);
+        &mut heap[..]
+    })
+}
 
 /// `fmi3GetBoolean`: the instance reads FMI 2.0 Booleans (0 or 1), converted here.
 ///
@@ -149,31 +161,19 @@ pub unsafe fn get_boolean<M: FmuModel>(
     values: *mut fmi3Boolean,
     n_values: usize,
 ) -> fmi3Status {
-    const F: &str = "fmi3GetBoolean";
+    let refs = refs("fmi3GetBoolean", vr, nvr, n_values);
     // SAFETY: module contract.
     unsafe {
-        with_instance::<M>(c, F, fmu, |inst| {
-            if n_values != nvr {
-                return counts_differ(inst, F, nvr, n_values);
-            }
-            let (Some(vrs), Some(out)) = (slice(vr, nvr), slice_mut(values, nvr)) else {
-                return null_arg(inst, F, "valueReferences or values");
-            };
-            let mut stack = [0i32; BOOL_BATCH];
-            let mut heap = Vec::new();
-            let ints = if nvr <= BOOL_BATCH {
-                &mut stack[..nvr]
-            } else {
-                heap.resize(nvr, 0);
-                &mut heap[..]
-            };
-            let r = inst.get_boolean(vrs, ints);
-            if r.is_ok() {
-                for (o, &i) in out.iter_mut().zip(ints.iter()) {
-                    *o = i != 0;
+        get_values::<M, _>(fmu, c, refs, values, |inst, vrs, out| {
+            with_ints(nvr, |ints| {
+                let r = inst.get_boolean(vrs, ints);
+                if r.is_ok() {
+                    for (o, &i) in out.iter_mut().zip(ints.iter()) {
+                        *o = i != 0;
+                    }
                 }
-            }
-            status(r)
+                status(r)
+            })
         })
     }
 }
@@ -191,28 +191,16 @@ pub unsafe fn set_boolean<M: FmuModel>(
     values: *const fmi3Boolean,
     n_values: usize,
 ) -> fmi3Status {
-    const F: &str = "fmi3SetBoolean";
+    let refs = refs("fmi3SetBoolean", vr, nvr, n_values);
     // SAFETY: module contract; `bool` and `u8` have the same size and alignment.
     unsafe {
-        with_instance::<M>(c, F, fmu, |inst| {
-            if n_values != nvr {
-                return counts_differ(inst, F, nvr, n_values);
-            }
-            let (Some(vrs), Some(bytes)) = (slice(vr, nvr), slice(values.cast::<u8>(), nvr)) else {
-                return null_arg(inst, F, "valueReferences or values");
-            };
-            let mut stack = [0i32; BOOL_BATCH];
-            let mut heap = Vec::new();
-            let ints = if nvr <= BOOL_BATCH {
-                &mut stack[..nvr]
-            } else {
-                heap.resize(nvr, 0);
-                &mut heap[..]
-            };
-            for (i, &b) in ints.iter_mut().zip(bytes) {
-                *i = i32::from(b != 0);
-            }
-            status(inst.set_boolean(vrs, ints))
+        set_values::<M, _>(fmu, c, refs, values.cast::<u8>(), |inst, vrs, bytes| {
+            with_ints(nvr, |ints| {
+                for (i, &b) in ints.iter_mut().zip(bytes) {
+                    *i = i32::from(b != 0);
+                }
+                status(inst.set_boolean(vrs, ints))
+            })
         })
     }
 }
@@ -230,17 +218,11 @@ pub unsafe fn get_string<M: FmuModel>(
     values: *mut fmi3String,
     n_values: usize,
 ) -> fmi3Status {
-    const F: &str = "fmi3GetString";
+    let refs = refs("fmi3GetString", vr, nvr, n_values);
     // SAFETY: module contract.
     unsafe {
-        with_instance::<M>(c, F, fmu, |inst| {
-            if n_values != nvr {
-                return counts_differ(inst, F, nvr, n_values);
-            }
-            match (slice(vr, nvr), slice_mut(values, nvr)) {
-                (Some(vrs), Some(out)) => status(inst.get_string(vrs, out)),
-                _ => null_arg(inst, F, "valueReferences or values"),
-            }
+        get_values::<M, _>(fmu, c, refs, values, |inst, vrs, out| {
+            status(inst.get_string(vrs, out))
         })
     }
 }
@@ -257,25 +239,11 @@ pub unsafe fn set_string<M: FmuModel>(
     values: *const fmi3String,
     n_values: usize,
 ) -> fmi3Status {
-    const F: &str = "fmi3SetString";
+    let refs = refs("fmi3SetString", vr, nvr, n_values);
     // SAFETY: module contract.
     unsafe {
-        with_instance::<M>(c, F, fmu, |inst| {
-            if n_values != nvr {
-                return counts_differ(inst, F, nvr, n_values);
-            }
-            match (slice(vr, nvr), slice(values, nvr)) {
-                (Some(vrs), Some(values)) => {
-                    let texts: Vec<Option<&CStr>> = values
-                        .iter()
-                        // SAFETY: module contract: each pointer is NULL or a
-                        // NUL-terminated string valid during the call; the model copies.
-                        .map(|&p| (!p.is_null()).then(|| CStr::from_ptr(p)))
-                        .collect();
-                    status(inst.set_string(vrs, &texts))
-                }
-                _ => null_arg(inst, F, "valueReferences or values"),
-            }
+        set_values::<M, _>(fmu, c, refs, values, |inst, vrs, values| {
+            status(inst.set_string(vrs, &c_strs(values)))
         })
     }
 }
