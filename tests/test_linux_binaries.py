@@ -252,22 +252,7 @@ def test_coupled_design_day_under_qemu_agrees_with_linux64(masters, tmp_path_fac
                 pytest.skip(f"no {ARM} binaries: {arm_skip_reason() or 'rebuild the FMUs'}")
         fmus[name] = win.parse(path, tmp_path_factory.mktemp(f"coupled-{name}"))
     plant, controller = fmus["BpvPlant"], fmus["BpvController"]
-    keys = [
-        f"plant.{n}={plant.variables[n].vr}"
-        for n in (
-            "I_av",
-            "beta",
-            "sun_zenith",
-            "u_cmd",
-            "E_net",
-            "linkage.beta_min",
-            "linkage.beta_max",
-        )
-    ]
-    keys += [
-        f"controller.{n}={controller.variables[n].vr}"
-        for n in ("I_av", "beta", "sun_zenith", "u_cmd", "switches", "beta_min", "beta_max")
-    ]
+    keys = win.coupled_keys(lambda n: plant.variables[n].vr, lambda n: controller.variables[n].vr)
     results = {
         p: run_master(
             masters,

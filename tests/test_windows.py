@@ -234,8 +234,15 @@ class Masters:
 
 @pytest.fixture(scope="module")
 def masters() -> Masters:
-    """The C master for both platforms, and the environment for Wine: a prefix of its
-    own in the build tree, no debug output, no Mono/Gecko installer prompts."""
+    """The FMI 2.0 C master for both platforms and its Wine environment."""
+    yield from build_masters(MASTER_C, fmi2_headers(), "fmi2_master", "wineprefix")
+
+
+def build_masters(source: Path, headers: Path, stem: str, prefix: str):
+    """The C master `source` built against `headers` for Linux and (MinGW) Windows, and
+    the environment for Wine: a prefix of its own in the build tree, no debug output,
+    no Mono/Gecko installer prompts. A generator for a module fixture: it yields the
+    Masters and stops the prefix's wine server after the module."""
     if win64_skip_reason() is not None:
         pytest.skip(f"no win64 binaries: {win64_skip_reason()}")
     for tool, package in ((MINGW_GCC, "gcc-mingw-w64-x86-64"), (str(WINE), "wine64")):
@@ -244,14 +251,14 @@ def masters() -> Masters:
                 f"{tool} is not installed (Debian package {package}; `make deps` installs it)"
             )
     BUILD.mkdir(parents=True, exist_ok=True)
-    flags = ["-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", f"-I{fmi2_headers()}"]
-    linux, windows = BUILD / "fmi2_master", BUILD / "fmi2_master.exe"
-    subprocess.run(["gcc", *flags, str(MASTER_C), "-ldl", "-o", str(linux)], check=True)
+    flags = ["-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", f"-I{headers}"]
+    linux, windows = BUILD / stem, BUILD / f"{stem}.exe"
+    subprocess.run(["gcc", *flags, str(source), "-ldl", "-o", str(linux)], check=True)
     # -static: no MinGW runtime DLL next to the program.
-    subprocess.run([MINGW_GCC, *flags, "-static", str(MASTER_C), "-o", str(windows)], check=True)
+    subprocess.run([MINGW_GCC, *flags, "-static", str(source), "-o", str(windows)], check=True)
     env = dict(
         os.environ,
-        WINEPREFIX=str(BUILD / "wineprefix"),
+        WINEPREFIX=str(BUILD / prefix),
         WINEDEBUG="-all",
         WINEDLLOVERRIDES="mscoree,mshtml=",
     )
@@ -260,7 +267,7 @@ def masters() -> Masters:
     # the prefix the first time) starts the services with no terminal or pipe of ours,
     # so that they do not hold the masters' output pipes open.
     wineserver = str(WINE.with_name("wineserver64"))
-    (BUILD / "wineprefix").mkdir(exist_ok=True)  # the server starts in it
+    (BUILD / prefix).mkdir(exist_ok=True)  # the server starts in it
     subprocess.run([wineserver, "-p"], env=env, check=True)
     try:
         subprocess.run(
@@ -283,9 +290,10 @@ def wine_path(path: Path) -> str:
 
 
 def run_master(masters: Masters, platform: str, args: list) -> tuple[dict[str, str], list[str]]:
-    """Run the master on `platform` ("linux64" natively, "win64" under Wine); `args`
-    holds Paths for the binaries. Returns the NAME=VALUE lines and the log lines."""
-    if platform == "win64":
+    """Run the master on `platform` ("linux64" or FMI 3.0's "x86_64-linux" natively,
+    "win64" or "x86_64-windows" under Wine); `args` holds Paths for the binaries.
+    Returns the NAME=VALUE lines and the log lines."""
+    if platform in ("win64", "x86_64-windows"):
         cmd = [str(WINE), str(masters.windows)] + [
             wine_path(a) if isinstance(a, Path) else str(a) for a in args
         ]
@@ -306,6 +314,16 @@ def run_master(masters: Masters, platform: str, args: list) -> tuple[dict[str, s
             name, value = line.split("=", 1)
             values[name] = value
     return values, logs
+
+
+def coupled_keys(plant_vr, controller_vr) -> list[str]:
+    """The C masters' `plant.NAME=VR` and `controller.NAME=VR` arguments of a coupled run:
+    what they read, write and report; `*_vr(name)` gives a value reference."""
+    plant = ("I_av", "beta", "sun_zenith", "u_cmd", "E_net", "linkage.beta_min", "linkage.beta_max")
+    controller = ("I_av", "beta", "sun_zenith", "u_cmd", "switches", "beta_min", "beta_max")
+    return [f"plant.{n}={plant_vr(n)}" for n in plant] + [
+        f"controller.{n}={controller_vr(n)}" for n in controller
+    ]
 
 
 def on_both(masters, make_args) -> dict[str, dict[str, str]]:
@@ -472,22 +490,7 @@ def test_coupled_design_day_agrees_with_linux64_and_fmpy(coupled_fmus, masters, 
     1e-6 on E_net and exactly on the switches; the C master on linux64 gives exactly
     the FMPy master's figures (same binaries, same calls), so its loop is the project's."""
     plant, controller = coupled_fmus
-    keys = [
-        f"plant.{n}={plant.variables[n].vr}"
-        for n in (
-            "I_av",
-            "beta",
-            "sun_zenith",
-            "u_cmd",
-            "E_net",
-            "linkage.beta_min",
-            "linkage.beta_max",
-        )
-    ]
-    keys += [
-        f"controller.{n}={controller.variables[n].vr}"
-        for n in ("I_av", "beta", "sun_zenith", "u_cmd", "switches", "beta_min", "beta_max")
-    ]
+    keys = coupled_keys(lambda n: plant.variables[n].vr, lambda n: controller.variables[n].vr)
     results = on_both(
         masters,
         lambda p: [

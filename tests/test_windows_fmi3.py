@@ -19,15 +19,14 @@ from pathlib import Path
 
 import pytest
 from test_windows import (
-    BUILD,
-    MINGW_GCC,
     RTOL,
     WINDOWS_SYSTEM_DLLS,
-    WINE,
+    build_masters,
+    coupled_keys,
     exported_names,
     objdump,
+    run_master,
     win64_skip_reason,
-    wine_path,
 )
 
 from experiments.engine.fmi3 import FMI3_DIR
@@ -115,84 +114,14 @@ def test_dll_exports_exactly_the_fmi3_functions(model, tmp_path):
 @pytest.fixture(scope="module")
 def masters3():
     """The FMI 3.0 C master for both platforms and a Wine environment of its own."""
-    if win64_skip_reason() is not None:
-        pytest.skip(f"no Windows binaries: {win64_skip_reason()}")
-    for tool, package in ((MINGW_GCC, "gcc-mingw-w64-x86-64"), (str(WINE), "wine64")):
-        if shutil.which(tool) is None:
-            pytest.skip(
-                f"{tool} is not installed (Debian package {package}; `make deps` installs it)"
-            )
-    BUILD.mkdir(parents=True, exist_ok=True)
-    flags = ["-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", f"-I{fmi3_headers()}"]
-    linux, windows = BUILD / "fmi3_master", BUILD / "fmi3_master.exe"
-    subprocess.run(["gcc", *flags, str(MASTER_C), "-ldl", "-o", str(linux)], check=True)
-    subprocess.run([MINGW_GCC, *flags, "-static", str(MASTER_C), "-o", str(windows)], check=True)
-    env = dict(
-        os.environ,
-        WINEPREFIX=str(BUILD / "wineprefix3"),
-        WINEDEBUG="-all",
-        WINEDLLOVERRIDES="mscoree,mshtml=",
-    )
-    wineserver = str(WINE.with_name("wineserver64"))
-    (BUILD / "wineprefix3").mkdir(exist_ok=True)
-    subprocess.run([wineserver, "-p"], env=env, check=True)
-    try:
-        subprocess.run(
-            [str(WINE), "wineboot"],
-            env=env,
-            check=True,
-            timeout=600,
-            stdin=subprocess.DEVNULL,
-            stdout=subprocess.DEVNULL,
-            stderr=subprocess.DEVNULL,
-        )
-        yield {"x86_64-linux": [str(linux)], "x86_64-windows": [str(WINE), str(windows)]}, env
-    finally:
-        subprocess.run([wineserver, "-k"], env=env, check=False)
-
-
-def run3(masters3, platform: str, args: list) -> tuple[dict[str, str], list[str]]:
-    cmds, env = masters3
-    win = platform == "x86_64-windows"
-    cmd = cmds[platform] + [
-        (wine_path(a) if win else str(a)) if isinstance(a, Path) else str(a) for a in args
-    ]
-    out = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=600)
-    if out.returncode != 0:
-        pytest.fail(
-            f"{platform} FMI 3.0 master {args[0]} exited with {out.returncode}\n"
-            f"stdout:\n{out.stdout}\nstderr:\n{out.stderr}"
-        )
-    values, logs = {}, []
-    for line in out.stdout.splitlines():
-        if line.startswith("log: "):
-            logs.append(line)
-        elif "=" in line:
-            name, value = line.split("=", 1)
-            values[name] = value
-    return values, logs
+    yield from build_masters(MASTER_C, fmi3_headers(), "fmi3_master", "wineprefix3")
 
 
 def test_coupled_design_day_agrees_with_x86_64_linux_and_fmi2(pair, masters3, fmu_files):
     plant, controller = pair
-    keys = [
-        f"plant.{n}={plant.vr[n]}"
-        for n in (
-            "I_av",
-            "beta",
-            "sun_zenith",
-            "u_cmd",
-            "E_net",
-            "linkage.beta_min",
-            "linkage.beta_max",
-        )
-    ]
-    keys += [
-        f"controller.{n}={controller.vr[n]}"
-        for n in ("I_av", "beta", "sun_zenith", "u_cmd", "switches", "beta_min", "beta_max")
-    ]
+    keys = coupled_keys(plant.vr.__getitem__, controller.vr.__getitem__)
     results = {
-        p: run3(
+        p: run_master(
             masters3,
             p,
             [
@@ -221,9 +150,9 @@ def test_coupled_design_day_agrees_with_x86_64_linux_and_fmi2(pair, masters3, fm
 def test_wrong_token_and_illegal_sequence_are_refused_under_wine(pair, masters3):
     plant, _ = pair
     dll = plant.binary("x86_64-windows")
-    values, logs = run3(masters3, "x86_64-windows", ["wrong-token", dll, plant.token])
+    values, logs = run_master(masters3, "x86_64-windows", ["wrong-token", dll, plant.token])
     assert values == {"wrong_token": "refused", "right_token": "accepted"}
     assert any("instantiationToken" in line and "does not match" in line for line in logs), logs
-    values, logs = run3(masters3, "x86_64-windows", ["bad-sequence", dll, plant.token])
+    values, logs = run_master(masters3, "x86_64-windows", ["bad-sequence", dll, plant.token])
     assert values == {"doStep_before_initialization": "fmi3Error"}
     assert any("fmi3DoStep: illegal call sequence" in line for line in logs), logs
