@@ -31,15 +31,7 @@ def choice_parameters() -> list[tuple[str, str]]:
 
 def slave(fmu_files, fmu: str, name: str) -> FMU2Slave:
     """An instance with FMPy's own logger callbacks, logging on."""
-    file = getattr(fmu_files, fmu)
-    s = FMU2Slave(
-        guid=file.md.guid,
-        unzipDirectory=str(file.dir),
-        modelIdentifier=file.identifier,
-        instanceName=name,
-    )
-    s.instantiate(loggingOn=True)
-    return s
+    return getattr(fmu_files, fmu).instantiate(name, logging=True)
 
 
 def test_choice_parameters_are_integer_with_their_values_listed(plant_fmu, controller_fmu):

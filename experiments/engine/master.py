@@ -125,15 +125,16 @@ class FmuFile:
         """Value reference of a variable, with a helpful error for a wrong name."""
         return self.iface.vr(name)
 
-    def instantiate(self, name: str) -> FMU2Slave:
-        """A new, instantiated co-simulation slave (library loaded from the extracted dir)."""
+    def instantiate(self, name: str, logging: bool = False) -> FMU2Slave:
+        """A new, instantiated co-simulation slave (library loaded from the extracted dir);
+        ``logging``: the FMU's log messages on (FMPy prints them)."""
         fmu = FMU2Slave(
             guid=self.md.guid,
             unzipDirectory=str(self.dir),
             modelIdentifier=self.identifier,
             instanceName=name,
         )
-        fmu.instantiate(loggingOn=False)
+        fmu.instantiate(loggingOn=logging)
         return fmu
 
     def cleanup(self) -> None:
@@ -263,6 +264,12 @@ def pairs(files: FmuFiles, source: str, target: str) -> tuple[tuple[str, str], .
     )
 
 
+def connected(slave, file: FmuFile, connections) -> dict[str, float]:
+    """The outputs of ``slave`` that ``connections`` (output, input) carry, by input."""
+    values = slave.getReal([file.vr(a) for a, _ in connections])
+    return dict(zip([b for _, b in connections], values, strict=True))
+
+
 def coupled_pairs(files: FmuFiles) -> tuple[tuple[str, str], ...]:
     """(plant output, controller input) pairs the master couples."""
     return pairs(files, "plant", "controller")
@@ -343,10 +350,7 @@ def _controller(
         **overrides.get("controller", {}),
         **ctrl_cfg,
     }
-    wired = coupled_pairs(files)
-    coupled = dict(
-        zip([c for _, c in wired], plant.getReal([pf.vr(p) for p, _ in wired]), strict=False)
-    )
+    coupled = connected(plant, pf, coupled_pairs(files))
     ctrl = files.controller.instantiate(f"controller{name}")
     try:
         _initialise(ctrl, files.controller, ctrl_values, opt, inputs=coupled)
@@ -380,20 +384,8 @@ def _run_coupled(files: FmuFiles, config: str, overrides: dict, opt: Options, na
             site = weather_site(files, weather, config)
             to_plant = pairs(files, "weather", "plant")
             to_thermal = pairs(files, "weather", "thermal")
-            plant_inputs = dict(
-                zip(
-                    [b for _, b in to_plant],
-                    weather.getReal([wf.vr(a) for a, _ in to_plant]),
-                    strict=False,
-                )
-            )
-            ambient = dict(
-                zip(
-                    [b for _, b in to_thermal],
-                    weather.getReal([wf.vr(a) for a, _ in to_thermal]),
-                    strict=False,
-                )
-            )
+            plant_inputs = connected(weather, wf, to_plant)
+            ambient = connected(weather, wf, to_thermal)
         plant = pf.instantiate(f"plant{name}")
         plant.setupExperiment(startTime=opt.start, stopTime=opt.stop)
         set_values(plant, pf, {**site, **overrides.get("plant", {}), **plant_cfg})
@@ -404,13 +396,7 @@ def _run_coupled(files: FmuFiles, config: str, overrides: dict, opt: Options, na
             # the plant's bio_scale from the start.
             from_plant = pairs(files, "plant", "thermal")
             to_plant = pairs(files, "thermal", "plant")
-            i_eff = dict(
-                zip(
-                    [b for _, b in from_plant],
-                    plant.getReal([pf.vr(a) for a, _ in from_plant]),
-                    strict=False,
-                )
-            )
+            i_eff = connected(plant, pf, from_plant)
             thermal = tf.instantiate(f"thermal{name}")
             _initialise(thermal, tf, thermal_values, opt, inputs={**i_eff, **ambient})
             plant.setReal(

@@ -32,7 +32,7 @@ from __future__ import annotations
 import json
 import math
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -560,6 +560,8 @@ class Plan:
     days: int
     paths: dict[str, Path]
     out: Path
+    #: The FMU runs of every case (:func:`tasks`).
+    items: list[dict] = field(default_factory=list)
     #: Summary, report and figure again from ``out/runs.json``, nothing run.
     report_only: bool = False
 
@@ -611,7 +613,7 @@ def plan(args) -> Plan:
             cases.append(
                 {"key": _key(f, dp), "weather_file": str(f), "site": weather["site"], "qs": qs}
             )
-    return Plan(cases, sets, days, paths, out)
+    return Plan(cases, sets, days, paths, out, tasks(cases, sets, days))
 
 
 def study_tasks(plan: Plan):
@@ -619,7 +621,7 @@ def study_tasks(plan: Plan):
     that checks the highest break-even standby power."""
     if plan.report_only:
         return
-    items = tasks(plan.cases, plan.sets, plan.days)
+    items = plan.items
     order = sorted(range(len(items)), key=lambda i: items[i]["config"] == "A")
     done = yield master_batch(
         [(("run", i), items[i]) for i in order], plan.paths, "design", design_task, split=False
@@ -632,7 +634,7 @@ def study_tasks(plan: Plan):
 
 
 def _results(plan: Plan, done: dict) -> list[dict]:
-    return [done[("run", i)] for i in range(len(tasks(plan.cases, plan.sets, plan.days)))]
+    return [done[("run", i)] for i in range(len(plan.items))]
 
 
 def _summary(plan: Plan, done: dict) -> dict:

@@ -385,7 +385,6 @@ class Plan:
     base: dict
     window: Options
     backend: str
-    workers: int
     out: Path
     sizes: Sizes = field(default_factory=Sizes)
     practice: practitioner.Practice | None = None
@@ -401,8 +400,7 @@ def plan(args) -> Plan:
     """The base overrides and window checked (as for ``run``), and the output directory."""
     overrides, start, stop = day.overrides_and_window(args)
     out = Path(args.out) if args.out else OUT
-    workers = 2 if args.workers is None else args.workers
-    return Plan(merge(overrides), Options(start, stop), args.backend, workers, out)
+    return Plan(merge(overrides), Options(start, stop), args.backend, out)
 
 
 def paper_tasks(plan: Plan):
@@ -419,7 +417,7 @@ def paper_summary(plan: Plan, res: Done) -> dict:
     base = plan.base
     s = summarise(res, plan.sizes, base)
     s.update(practitioner.summarise(res, base, plan.practice, s["grid"]))
-    s["workers"] = plan.workers
+    s["workers"] = res.runs.workers
     s["eta_drive"] = eta_drive(base)
     s["P_mech_peak_W"] = s["eta_drive"] * s["nominal"]["dual"]["P_drive_peak_W"]
     # The tracking error at which the servo torque K_v K_p e breaks the static friction.

@@ -35,10 +35,7 @@ def arguments(p) -> None:
 def plan(args) -> Plan:
     """A year plan per weather file (the weather read, the best fixed tilt found)."""
     files = [Path(f) for f in args.weather] if args.weather else year.pvlib_tmy3_files()
-    sites = [
-        year.site_plan(f, days=args.days, workers=args.workers, diffuse_runs=False, label=f.name)
-        for f in files
-    ]
+    sites = [year.site_plan(f, days=args.days, diffuse_runs=False, label=f.name) for f in files]
     return Plan(sites, Path(args.out or OUT))
 
 

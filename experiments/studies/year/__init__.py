@@ -122,7 +122,6 @@ class Plan:
     diffuse_runs: bool
     thermal: bool
     cooling: bool
-    workers: int
     label: str = "year"
     out: Path | None = None
     command: str = ""
@@ -133,7 +132,6 @@ def site_plan(
     strategies=STRATEGIES,
     days: int = 365,
     sets: list[str] | None = None,
-    workers: int = 2,
     diffuse_runs: bool = True,
     thermal: bool = False,
     cooling: bool = False,
@@ -183,7 +181,6 @@ def site_plan(
         diffuse_runs,
         thermal,
         cooling,
-        workers,
         label,
     )
 
@@ -208,7 +205,7 @@ def keyed_tasks(plan: Plan, prefix: tuple = ()) -> list[tuple]:
     return keyed
 
 
-def study_summary(plan: Plan, done: dict, prefix: tuple = ()) -> dict:
+def study_summary(plan: Plan, done: Done, prefix: tuple = ()) -> dict:
     """The summary of the plan's runs in ``done`` (under ``prefix``)."""
 
     def runs(kind: str) -> dict:
@@ -227,7 +224,7 @@ def study_summary(plan: Plan, done: dict, prefix: tuple = ()) -> dict:
     if plan.astar is not None:
         s["Astar"] = {**plan.astar, "E_bio_MJ_fmu": s["strategies"]["Astar"]["E_bio_MJ"]}
     s["command"] = plan.command
-    s["workers"] = plan.workers
+    s["workers"] = done.runs.workers
     return s
 
 
@@ -287,7 +284,6 @@ def plan(args) -> Plan:
         strategies,
         args.days,
         args.set,
-        args.workers,
         diffuse_runs=not args.no_diffuse_runs,
         thermal=args.thermal,
         cooling=args.cooling,
