@@ -170,7 +170,7 @@ def masters() -> win.Masters:
             f"{ARM_SYSROOT}/lib has no aarch64 libc (Debian libc6-arm64-cross; `make deps`)"
         )
     BUILD.mkdir(parents=True, exist_ok=True)
-    flags = ["-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", f"-I{win.fmi2_headers()}"]
+    flags = ["-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", f"-I{win.fmi_headers(2)}"]
     linux, arm = BUILD / "fmi2_master", BUILD / "fmi2_master.aarch64"
     subprocess.run(["gcc", *flags, str(win.MASTER_C), "-ldl", "-o", str(linux)], check=True)
     subprocess.run([ARM_GCC, *flags, str(win.MASTER_C), "-ldl", "-o", str(arm)], check=True)

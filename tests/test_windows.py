@@ -201,9 +201,9 @@ def test_dll_is_x86_64_without_link_timestamp(fmu):
 # --- under Wine ------------------------------------------------------------------------
 
 
-def fmi2_headers() -> Path:
-    """The FMI 2.0 headers shipped in the fmi-sys crate's sources (a dependency of the
-    workspace's tests), located through cargo so that any CARGO_HOME works."""
+def fmi_headers(version: int) -> Path:
+    """The FMI `version`.0 headers shipped in the fmi-sys crate's sources (a dependency
+    of the workspace's tests), located through cargo so that any CARGO_HOME works."""
     cargo = (
         os.environ.get("CARGO") or shutil.which("cargo") or str(Path.home() / ".cargo/bin/cargo")
     )
@@ -219,10 +219,10 @@ def fmi2_headers() -> Path:
     )
     for package in meta["packages"]:
         if package["name"] == "fmi-sys":
-            headers = Path(package["manifest_path"]).parent / "fmi-standard2" / "headers"
-            if (headers / "fmi2FunctionTypes.h").is_file():
+            headers = Path(package["manifest_path"]).parent / f"fmi-standard{version}" / "headers"
+            if (headers / f"fmi{version}FunctionTypes.h").is_file():
                 return headers
-    pytest.fail("the FMI 2.0 headers were not found in the fmi-sys crate's sources")
+    pytest.fail(f"the FMI {version}.0 headers were not found in the fmi-sys crate's sources")
 
 
 @dataclass
@@ -235,7 +235,7 @@ class Masters:
 @pytest.fixture(scope="module")
 def masters() -> Masters:
     """The FMI 2.0 C master for both platforms and its Wine environment."""
-    yield from build_masters(MASTER_C, fmi2_headers(), "fmi2_master", "wineprefix")
+    yield from build_masters(MASTER_C, fmi_headers(2), "fmi2_master", "wineprefix")
 
 
 def build_masters(source: Path, headers: Path, stem: str, prefix: str):

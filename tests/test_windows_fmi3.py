@@ -9,11 +9,7 @@ where there are no Windows binaries."""
 
 from __future__ import annotations
 
-import json
-import os
 import re
-import shutil
-import subprocess
 import zipfile
 from pathlib import Path
 
@@ -24,6 +20,7 @@ from test_windows import (
     build_masters,
     coupled_keys,
     exported_names,
+    fmi_headers,
     objdump,
     run_master,
     win64_skip_reason,
@@ -35,29 +32,6 @@ from experiments.engine.master import run as fmpy_run
 ROOT = Path(__file__).resolve().parents[1]
 MASTER_C = ROOT / "tests" / "windows" / "fmi3_master.c"
 PLATFORMS = {"x86_64-linux": "so", "x86_64-windows": "dll"}
-
-
-def fmi3_headers() -> Path:
-    """The FMI 3.0 headers in the fmi-sys crate's sources, located through cargo."""
-    cargo = (
-        os.environ.get("CARGO") or shutil.which("cargo") or str(Path.home() / ".cargo/bin/cargo")
-    )
-    meta = json.loads(
-        subprocess.run(
-            [cargo, "metadata", "--format-version", "1", "--locked"],
-            cwd=ROOT,
-            check=True,
-            capture_output=True,
-            text=True,
-            timeout=600,
-        ).stdout
-    )
-    for package in meta["packages"]:
-        if package["name"] == "fmi-sys":
-            headers = Path(package["manifest_path"]).parent / "fmi-standard3" / "headers"
-            if (headers / "fmi3FunctionTypes.h").is_file():
-                return headers
-    pytest.fail("the FMI 3.0 headers were not found in the fmi-sys crate's sources")
 
 
 class Unpacked:
@@ -97,7 +71,7 @@ def test_dll_exports_exactly_the_fmi3_functions(model, tmp_path):
         pytest.skip(f"no Windows binaries: {win64_skip_reason()}")
     fmu = Unpacked(model, tmp_path)
     expected = set(
-        re.findall(r"\b(fmi3\w+)TYPE\b", (fmi3_headers() / "fmi3FunctionTypes.h").read_text())
+        re.findall(r"\b(fmi3\w+)TYPE\b", (fmi_headers(3) / "fmi3FunctionTypes.h").read_text())
     )
     assert len(expected) == 75
     dump = objdump(fmu.binary("x86_64-windows"))
@@ -114,7 +88,7 @@ def test_dll_exports_exactly_the_fmi3_functions(model, tmp_path):
 @pytest.fixture(scope="module")
 def masters3():
     """The FMI 3.0 C master for both platforms and a Wine environment of its own."""
-    yield from build_masters(MASTER_C, fmi3_headers(), "fmi3_master", "wineprefix3")
+    yield from build_masters(MASTER_C, fmi_headers(3), "fmi3_master", "wineprefix3")
 
 
 def test_coupled_design_day_agrees_with_x86_64_linux_and_fmi2(pair, masters3, fmu_files):
